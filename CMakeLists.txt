@@ -54,6 +54,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(tuner)
+add_subdirectory(bench)
 add_subdirectory(cli)
 
 include(CTest)

@@ -1,14 +1,22 @@
 add_library(quadtune_cli
+  bench_command.cc
   cost_options.cc
   flight_options.cc
   json.cc
   option_parsing.cc
   optbench_command.cc
+  scenario_options.cc
   simulate_command.cc
+  stop_signal.cc
+  sweep_command.cc
+  sweep_grid.cc
+  sweep_table.cc
   tune_command.cc
+  tune_job.cc
   tune_outputs.cc
 )
-target_link_libraries(quadtune_cli PUBLIC quadtune_tuner quadtune_sim Boost::program_options
+target_link_libraries(quadtune_cli PUBLIC quadtune_bench quadtune_tuner quadtune_sim
+                      Boost::program_options
                       OpenMP::OpenMP_CXX)
 
 add_executable(quadtune main.cc)

@@ -2,32 +2,39 @@
 
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "cli/usage_error.h"
 
 namespace quadtune {
 
 po::options_description cost_options() {
   const CostWeights w;
+  // Bounded so that no sum of capped terms and failure penalties can overflow: the cost of every
+  // flight stays finite.
+  const Range weight = Range::closed(0.0, 1e6);
+  const Range penalty = Range::closed(0.0, 1e9);
+  const Range scale = Range::above(0.0);
   po::options_description d("Cost J = sum of weight * metric / scale, plus a failure penalty");
   // clang-format off
   d.add_options()
-    ("weight-tracking", po::value<double>()->default_value(w.tracking), "weight of RMS 3-D error")
-    ("tracking-scale", po::value<double>()->default_value(w.tracking_scale_m),
+    ("weight-tracking", number(weight)->default_value(w.tracking), "weight of RMS 3-D error")
+    ("tracking-scale", number(scale)->default_value(w.tracking_scale_m),
      "RMS error that costs one weight (m)")
-    ("weight-heading", po::value<double>()->default_value(w.heading), "weight of RMS yaw error")
-    ("heading-scale", po::value<double>()->default_value(w.heading_scale_rad),
+    ("weight-heading", number(weight)->default_value(w.heading), "weight of RMS yaw error")
+    ("heading-scale", number(scale)->default_value(w.heading_scale_rad),
      "RMS yaw error that costs one weight (rad)")
-    ("weight-saturation", po::value<double>()->default_value(w.saturation),
+    ("weight-saturation", number(weight)->default_value(w.saturation),
      "weight of the saturation fraction")
-    ("saturation-scale", po::value<double>()->default_value(w.saturation_scale),
+    ("saturation-scale", number(scale)->default_value(w.saturation_scale),
      "saturation fraction that costs one weight")
-    ("weight-chattering", po::value<double>()->default_value(w.chattering),
+    ("weight-chattering", number(weight)->default_value(w.chattering),
      "weight of chattering")
-    ("chattering-scale", po::value<double>()->default_value(w.chattering_scale_rad_s2),
+    ("chattering-scale", number(scale)->default_value(w.chattering_scale_rad_s2),
      "chattering that costs one weight (rad/s^2)")
-    ("failure-base", po::value<double>()->default_value(w.failure_base),
+    ("failure-base", number(penalty)->default_value(w.failure_base),
      "cost added to a failed flight")
-    ("failure-per-unflown", po::value<double>()->default_value(w.failure_per_unflown),
+    ("failure-per-unflown", number(penalty)->default_value(w.failure_per_unflown),
      "cost per share of the flight a failure did not fly");
   // clang-format on
   return d;
@@ -48,7 +55,7 @@ CostWeights read_cost_weights(const po::variables_map& vm) {
   try {
     validate(w);
   } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
+    throw UsageError(fmt::format("option {}", e.what()));
   }
   return w;
 }

@@ -1,5 +1,7 @@
 #include "cli/flight_options.h"
 
+#include <array>
+#include <charconv>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -13,18 +15,75 @@ namespace quadtune {
 namespace {
 
 constexpr double kRadPerDeg = 0.017453292519943295;
+// The longest flight (last waypoint plus hold) and the farthest waypoint: beyond these a flight
+// is no longer a flight of this vehicle, and step counts would overflow.
+constexpr double kMaxFlightSeconds = 3600.0;
+constexpr double kMaxWaypointDistanceM = 1000.0;
 
 po::options_description gain_options() {
   po::options_description d("Gains (each overrides --gains)");
   for (const std::string_view name : gain_names()) {
-    d.add_options()(std::string(name).c_str(), po::value<double>(),
+    const bool boundary_layer = name[0] == 'b';
+    d.add_options()(std::string(name).c_str(),
+                    number(boundary_layer ? Range::above(0.0) : Range::at_least(0.0)),
                     fmt::format("gain {}", name).c_str());
   }
   return d;
 }
 
-double get(const po::variables_map& vm, const char* name, double fallback) {
-  return vm.count(name) ? vm[name].as<double>() : fallback;
+// Why `text` is not a trajectory ("" if it is one), in the words of an allowed-values message.
+std::string waypoints_problem(const std::string& text, std::vector<Waypoint>* out) {
+  constexpr const char* kForm = "a trajectory is 't,x,y,z; t,x,y,z; ...' (s, m)";
+  std::vector<Waypoint> waypoints;
+  std::stringstream entries(text);
+  std::string entry;
+  while (std::getline(entries, entry, ';')) {
+    if (entry.find_first_not_of(" \t") == std::string::npos) continue;
+    const std::size_t k = waypoints.size();
+    std::array<double, 4> v{};
+    std::stringstream fields(entry);
+    std::string field;
+    int n = 0;
+    while (std::getline(fields, field, ',')) {
+      if (n == 4) return fmt::format("waypoint {} has more than four fields; {}", k, kForm);
+      const auto first = field.find_first_not_of(" \t");
+      const auto last = field.find_last_not_of(" \t");
+      const std::string number_text =
+          first == std::string::npos ? "" : field.substr(first, last - first + 1);
+      const char* begin = number_text.data();
+      const char* end = begin + number_text.size();
+      const auto [ptr, ec] = std::from_chars(begin, end, v[n]);
+      if (number_text.empty() || ec != std::errc() || ptr != end || !std::isfinite(v[n])) {
+        return fmt::format("waypoint {} field {} = {} is not a finite number; {}", k, n + 1,
+                           quote(number_text), kForm);
+      }
+      ++n;
+    }
+    if (n != 4) return fmt::format("waypoint {} has {} field(s), not four; {}", k, n, kForm);
+    if (v[0] < 0.0 || v[0] > kMaxFlightSeconds) {
+      return fmt::format("waypoint {} time {} s: times must be in [0, {}] s", k, v[0],
+                         kMaxFlightSeconds);
+    }
+    if (k > 0 && !(v[0] > waypoints.back().time_s)) {
+      return fmt::format(
+          "waypoint {} time {} s does not come after waypoint {}'s {} s: times must strictly "
+          "increase",
+          k, v[0], k - 1, waypoints.back().time_s);
+    }
+    for (int i = 1; i < 4; ++i) {
+      if (std::abs(v[i]) > kMaxWaypointDistanceM) {
+        return fmt::format("waypoint {} coordinate {} = {} m: coordinates must be in [-{}, {}] m",
+                           k, "xyz"[i - 1], v[i], kMaxWaypointDistanceM, kMaxWaypointDistanceM);
+      }
+    }
+    waypoints.push_back({v[0], {v[1], v[2], v[3]}});
+  }
+  if (waypoints.size() < 2) {
+    return fmt::format("{} waypoint(s) given: at least two are needed; {}", waypoints.size(),
+                       kForm);
+  }
+  if (out != nullptr) *out = std::move(waypoints);
+  return "";
 }
 
 }  // namespace
@@ -38,49 +97,62 @@ po::options_description flight_options(const OdometryNoise& noise) {
   const SimulationOptions sim;
   const FailureLimits limits;
   const WindConfig wind;
+  const Range scale = Range::closed(0.01, 100.0);  // A hundredth to a hundred times the model.
+  const Range speed = Range::closed(-100.0, 100.0);
+  const Range sigma = Range::closed(0.0, 1000.0);
+  const auto gains_check = [](const std::string& token, std::string&) {
+    return token.empty() ? std::string("must be 'published' or a gains file (INI with kp ... b4)")
+                         : std::string();
+  };
+  const auto waypoints_check = [](const std::string& token, std::string&) {
+    return waypoints_problem(token, nullptr);
+  };
   // clang-format off
   d.add_options()
-    ("plant", po::value<std::string>()->default_value("crazys"),
+    ("plant", one_of({"crazys", "design"})->default_value("crazys"),
      "plant: crazys (the Gazebo plant the seed was tuned on) or design (eqs 1-6)")
-    ("gains", po::value<std::string>()->default_value("published"),
+    ("gains", text(gains_check)->default_value("published"),
      "start gains: 'published' or a gains file (INI with kp ... b4)")
-    ("waypoints", po::value<std::string>(),
+    ("waypoints", text(waypoints_check),
      "trajectory as 't,x,y,z; t,x,y,z; ...' (s, m); default: the handout's five segments")
-    ("seed", po::value<std::string>()->default_value("0"), "seed of every random stream")
-    ("mass-scale", po::value<double>()->default_value(1.0), "plant mass / model mass")
-    ("inertia-scale", po::value<double>()->default_value(1.0), "plant inertia / model inertia")
-    ("thrust-coefficient-scale", po::value<double>()->default_value(1.0), "plant kF / model kF")
-    ("moment-coefficient-scale", po::value<double>()->default_value(1.0), "plant kM / model kM")
-    ("motor-time-constant-scale", po::value<double>()->default_value(1.0),
+    ("seed", unsigned_text()->default_value("0"), "seed of every random stream")
+    ("mass-scale", number(scale)->default_value(1.0), "plant mass / model mass")
+    ("inertia-scale", number(scale)->default_value(1.0), "plant inertia / model inertia")
+    ("thrust-coefficient-scale", number(scale)->default_value(1.0), "plant kF / model kF")
+    ("moment-coefficient-scale", number(scale)->default_value(1.0), "plant kM / model kM")
+    ("motor-time-constant-scale", number(scale)->default_value(1.0),
      "scale of both motor time constants (crazys)")
-    ("wind-x", po::value<double>()->default_value(0.0), "mean wind, world x (m/s; crazys)")
-    ("wind-y", po::value<double>()->default_value(0.0), "mean wind, world y (m/s; crazys)")
-    ("wind-z", po::value<double>()->default_value(0.0), "mean wind, world z (m/s; crazys)")
-    ("gust-intensity", po::value<double>()->default_value(0.0),
+    ("wind-x", number(speed)->default_value(0.0), "mean wind, world x (m/s; crazys)")
+    ("wind-y", number(speed)->default_value(0.0), "mean wind, world y (m/s; crazys)")
+    ("wind-z", number(speed)->default_value(0.0), "mean wind, world z (m/s; crazys)")
+    ("gust-intensity", number(Range::closed(0.0, 100.0))->default_value(0.0),
      "gust standard deviation per axis (m/s; crazys)")
-    ("gust-time-constant", po::value<double>()->default_value(wind.gust_time_constant_s),
+    ("gust-time-constant",
+     number(Range::open_closed(0.0, kMaxFlightSeconds))->default_value(wind.gust_time_constant_s),
      "gust correlation time (s)")
-    ("noise-position", po::value<double>()->default_value(noise.position_m),
+    ("noise-position", number(sigma)->default_value(noise.position_m),
      "odometry noise, position (m)")
-    ("noise-velocity", po::value<double>()->default_value(noise.velocity_m_s),
+    ("noise-velocity", number(sigma)->default_value(noise.velocity_m_s),
      "odometry noise, velocity (m/s)")
-    ("noise-attitude", po::value<double>()->default_value(noise.attitude_rad),
+    ("noise-attitude", number(sigma)->default_value(noise.attitude_rad),
      "odometry noise, angles (rad)")
-    ("noise-rate", po::value<double>()->default_value(noise.rate_rad_s),
+    ("noise-rate", number(sigma)->default_value(noise.rate_rad_s),
      "odometry noise, angle rates (rad/s)")
-    ("control-delay", po::value<int>()->default_value(0),
+    ("control-delay", integer(0, kMaxControlDelaySteps)->default_value(0),
      "commands reach the motors this many control periods late")
-    ("control-rate", po::value<double>()->default_value(sim.control_rate_hz),
+    ("control-rate", number(Range::closed(0.1, 1e6))->default_value(sim.control_rate_hz),
      "controller rate (Hz); its period must be a whole number of plant steps")
-    ("plant-step", po::value<double>()->default_value(sim.plant_step_s), "RK4 step (s)")
-    ("hold", po::value<double>()->default_value(sim.hold_s), "flight time after the last waypoint (s)")
-    ("max-position-error", po::value<double>()->default_value(limits.max_position_error_m),
+    ("plant-step", number(Range::closed(1e-6, 0.1))->default_value(sim.plant_step_s),
+     "RK4 step (s)")
+    ("hold", number(Range::closed(0.0, kMaxFlightSeconds))->default_value(sim.hold_s),
+     "flight time after the last waypoint (s)")
+    ("max-position-error", number(Range::above(0.0))->default_value(limits.max_position_error_m),
      "a flight further than this from the reference has diverged (m)")
-    ("max-tilt", po::value<double>()->default_value(limits.max_tilt_rad / kRadPerDeg),
+    ("max-tilt", number(Range::open_closed(0.0, 90.0))->default_value(limits.max_tilt_rad / kRadPerDeg),
      "a flight tilted more than this has diverged (deg)")
-    ("max-impact-speed", po::value<double>()->default_value(limits.max_impact_speed_m_s),
+    ("max-impact-speed", number(Range::above(0.0))->default_value(limits.max_impact_speed_m_s),
      "touching the ground faster than this is a crash (m/s)")
-    ("max-runaway-time", po::value<double>()->default_value(limits.max_all_rotors_at_limit_s),
+    ("max-runaway-time", number(Range::above(0.0))->default_value(limits.max_all_rotors_at_limit_s),
      "all rotors at a limit longer than this is a runaway (s)");
   // clang-format on
   d.add(gain_options());
@@ -89,41 +161,16 @@ po::options_description flight_options(const OdometryNoise& noise) {
 
 std::vector<Waypoint> parse_waypoints(const std::string& text) {
   std::vector<Waypoint> waypoints;
-  std::stringstream entries(text);
-  std::string entry;
-  while (std::getline(entries, entry, ';')) {
-    if (entry.find_first_not_of(" \t") == std::string::npos) continue;
-    std::array<double, 4> v{};
-    std::stringstream fields(entry);
-    std::string field;
-    int n = 0;
-    while (std::getline(fields, field, ',')) {
-      if (n == 4) break;
-      try {
-        std::size_t used = 0;
-        v[n] = std::stod(field, &used);
-        if (field.find_first_not_of(" \t", used) != std::string::npos)
-          throw std::invalid_argument("");
-      } catch (const std::exception&) {
-        throw UsageError(
-            fmt::format("option 'waypoints': waypoint {} field {} = '{}' is not a number",
-                        waypoints.size(), n + 1, field));
-      }
-      ++n;
-    }
-    if (n != 4 || std::getline(fields, field, ',')) {
-      throw UsageError(
-          fmt::format("option 'waypoints': waypoint {} = '{}' must have four fields t,x,y,z",
-                      waypoints.size(), entry));
-    }
-    waypoints.push_back({v[0], {v[1], v[2], v[3]}});
+  const std::string problem = waypoints_problem(text, &waypoints);
+  if (!problem.empty()) {
+    throw UsageError(fmt::format("option 'waypoints' = {}: {}", quote(text), problem));
   }
   return waypoints;
 }
 
 Gains read_gains_file(const std::string& path) {
   po::variables_map vm;
-  parse_config_file(path, gain_options(), vm);
+  parse_config_file(path, gain_options(), vm, "gains file");
   std::array<double, kGainCount> values{};
   std::string missing;
   for (int i = 0; i < kGainCount; ++i) {
@@ -135,8 +182,8 @@ Gains read_gains_file(const std::string& path) {
     }
   }
   if (!missing.empty()) {
-    throw UsageError(
-        fmt::format("gains file '{}' lacks {}; a gains file gives all 14 gains", path, missing));
+    throw UsageError(fmt::format("gains file {} lacks {}: a gains file gives all 14 gains",
+                                 quote(path), missing));
   }
   return Gains::from_array(values);
 }
@@ -158,16 +205,23 @@ FlightSetup read_flight_setup(const po::variables_map& vm) {
                 .options = {},
                 .crazys = {}};
 
+  // The values were checked as they were parsed (option_parsing.h); what is left are the checks
+  // that involve more than one option, and those of callers that filled `vm` themselves.
   const std::string plant = vm["plant"].as<std::string>();
   if (plant == "crazys") {
     s.scenario.plant = PlantKind::kCrazyS;
   } else if (plant == "design") {
     s.scenario.plant = PlantKind::kDesign;
   } else {
-    throw UsageError(fmt::format("option 'plant' = '{}': must be 'crazys' or 'design'", plant));
+    throw UsageError(
+        fmt::format("option 'plant' = {}: must be 'crazys' or 'design'", quote(plant)));
   }
 
   const std::string gains = vm["gains"].as<std::string>();
+  if (gains.empty()) {
+    throw UsageError(
+        "option 'gains' = '': must be 'published' or a gains file (INI with kp ... b4)");
+  }
   if (gains != "published") {
     s.gains = read_gains_file(gains);
     s.gains_source = gains;
@@ -206,7 +260,12 @@ FlightSetup read_flight_setup(const po::variables_map& vm) {
   o.plant_step_s = vm["plant-step"].as<double>();
   o.hold_s = vm["hold"].as<double>();
   o.limits.max_position_error_m = vm["max-position-error"].as<double>();
-  o.limits.max_tilt_rad = vm["max-tilt"].as<double>() * kRadPerDeg;
+  const double max_tilt_deg = vm["max-tilt"].as<double>();
+  if (!(max_tilt_deg > 0.0 && max_tilt_deg <= 90.0)) {
+    throw UsageError(
+        fmt::format("option 'max-tilt' = {}: must be a number in (0, 90] (degrees)", max_tilt_deg));
+  }
+  o.limits.max_tilt_rad = max_tilt_deg * kRadPerDeg;
   o.limits.max_impact_speed_m_s = vm["max-impact-speed"].as<double>();
   o.limits.max_all_rotors_at_limit_s = vm["max-runaway-time"].as<double>();
 
@@ -216,6 +275,12 @@ FlightSetup read_flight_setup(const po::variables_map& vm) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(fmt::format("option 'waypoints': {}", e.what()));
   }
+  const double end_time = s.trajectory->end_time();
+  if (!(o.hold_s >= 0.0 && end_time + o.hold_s <= kMaxFlightSeconds)) {
+    throw UsageError(fmt::format(
+        "option 'hold' = {}: the flight, last waypoint at {} s plus the hold, must be at most {} s",
+        o.hold_s, end_time, kMaxFlightSeconds));
+  }
   try {
     validate(s.gains);
     validate(s.scenario.mismatch);
@@ -223,10 +288,6 @@ FlightSetup read_flight_setup(const po::variables_map& vm) {
     validate(s.options);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
-  }
-  if (!std::isfinite(get(vm, "max-tilt", 0)) || o.limits.max_tilt_rad > 90.0 * kRadPerDeg) {
-    throw UsageError(fmt::format("option 'max-tilt' = {}: must be in (0, 90] degrees",
-                                 vm["max-tilt"].as<double>()));
   }
   return s;
 }

@@ -18,6 +18,8 @@ commands:
   tune       search the gains for the lowest cost (the default run tunes the CrazyS plant)
   simulate   fly the controller once and print its metrics
   optbench   evaluations an optimiser needs on sphere, ellipsoid or rosenbrock
+  sweep      fly a grid over gains, plants and disturbances into a CSV table
+  bench      time rollouts and tuning on this machine
 
 Exit codes: 0 success, 1 failure at run time, 2 usage error.
 )";
@@ -42,13 +44,18 @@ int main(int argc, char** argv) {
     if (words[0] == "simulate") return run_simulate(context);
     if (words[0] == "tune") return run_tune(context);
     if (words[0] == "optbench") return run_optbench(context);
-    throw UsageError(
-        fmt::format("unknown command '{}'; commands: tune, simulate, optbench", words[0]));
+    if (words[0] == "sweep") return run_sweep(context);
+    if (words[0] == "bench") return run_bench(context);
+    throw UsageError(fmt::format(
+        "unknown command '{}'; commands: tune, simulate, optbench, sweep, bench", words[0]));
   } catch (const UsageError& e) {
-    fmt::print(stderr, "quadtune {}: error: {}\n", words[0], e.what());
+    fmt::print(stderr, "quadtune {}: error: {}\n", one_line(words[0]), one_line(e.what()));
     return 2;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "quadtune {}: failed: {}\n", words[0], e.what());
+    fmt::print(stderr, "quadtune {}: failed: {}\n", one_line(words[0]), one_line(e.what()));
+    return 1;
+  } catch (...) {
+    fmt::print(stderr, "quadtune {}: failed: an unknown error\n", one_line(words[0]));
     return 1;
   }
 }

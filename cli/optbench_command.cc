@@ -1,8 +1,10 @@
 // quadtune optbench: evaluations an optimiser needs to reach a target on a benchmark function,
 // to set it beside the published behaviour of reference implementations.
 #include <iostream>
+#include <stdexcept>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cli/commands.h"
 #include "cli/json.h"
@@ -12,23 +14,34 @@
 
 namespace quadtune {
 
+namespace {
+
+// Beyond these a benchmark is no longer a quick check: CMA-ES keeps a dim x dim covariance.
+constexpr int kMaxDimension = 1000;
+constexpr int kMaxSeeds = 10000;
+constexpr long kMaxEvaluations = 1000000000;
+
+}  // namespace
+
 int run_optbench(const CommandContext& context) {
   po::options_description cli("optbench");
   po::options_description options("Benchmark");
+  const std::vector<std::string> functions = {"sphere", "ellipsoid", "rosenbrock", "rastrigin"};
   // clang-format off
   cli.add_options()
     ("help,h", "show this help")
-    ("config", po::value<std::vector<std::string>>(), "INI file with any benchmark option")
+    ("config", text_list(), "INI file with any benchmark option")
     ("json", "print one JSON object instead of a table");
   options.add_options()
-    ("function", po::value<std::string>()->default_value("sphere"),
+    ("function", one_of(functions)->default_value("sphere"),
      "sphere, ellipsoid, rosenbrock or rastrigin")
-    ("dim", po::value<int>()->default_value(10), "dimension")
-    ("seeds", po::value<int>()->default_value(11), "independent runs")
-    ("target", po::value<double>()->default_value(1e-10), "stop when f <= target")
-    ("algo", po::value<std::string>()->default_value("cmaes"), "optimiser")
-    ("max-evaluations", po::value<long>()->default_value(0), "budget per run (0: 10^4 dim)")
-    ("seed", po::value<std::string>()->default_value("0"), "seed of the first run");
+    ("dim", integer(1, kMaxDimension)->default_value(10), "dimension")
+    ("seeds", integer(1, kMaxSeeds)->default_value(11), "independent runs")
+    ("target", number()->default_value(1e-10), "stop when f <= target")
+    ("algo", one_of(optimizer_names())->default_value("cmaes"), "optimiser")
+    ("max-evaluations", integer(0L, kMaxEvaluations)->default_value(0L),
+     "budget per run (0: 10^4 dim)")
+    ("seed", unsigned_text()->default_value("0"), "seed of the first run");
   // clang-format on
   const po::variables_map vm = parse_arguments(context.args, cli, options);
   if (vm.count("help")) {
@@ -40,18 +53,32 @@ int run_optbench(const CommandContext& context) {
     return 0;
   }
   OptbenchConfig config;
+  const std::string function = vm["function"].as<std::string>();
   try {
-    config.function = test_function_from_name(vm["function"].as<std::string>());
-    config.dimension = vm["dim"].as<int>();
-    config.seeds = vm["seeds"].as<int>();
-    config.target = vm["target"].as<double>();
-    config.algorithm = vm["algo"].as<std::string>();
-    config.max_evaluations = vm["max-evaluations"].as<long>();
-    config.base_seed = parse_unsigned(vm["seed"].as<std::string>(), "seed");
+    config.function = test_function_from_name(function);
+  } catch (const std::invalid_argument&) {
+    throw UsageError(fmt::format("option 'function' = {}: must be one of {}", quote(function),
+                                 fmt::join(functions, ", ")));
+  }
+  config.dimension = vm["dim"].as<int>();
+  config.seeds = vm["seeds"].as<int>();
+  config.target = vm["target"].as<double>();
+  config.algorithm = vm["algo"].as<std::string>();
+  config.max_evaluations = vm["max-evaluations"].as<long>();
+  config.base_seed = parse_unsigned(vm["seed"].as<std::string>(), "seed");
+  const int minimum_dimension = config.function == TestFunction::kRosenbrock ? 2 : 1;
+  if (config.dimension < minimum_dimension || config.dimension > kMaxDimension) {
+    throw UsageError(fmt::format("option 'dim' = {}: must be an integer in [{}, {}] for {}",
+                                 config.dimension, minimum_dimension, kMaxDimension, function));
+  }
+  if (config.max_evaluations < 0 || config.max_evaluations > kMaxEvaluations) {
+    throw UsageError(fmt::format("option 'max-evaluations' = {}: must be an integer in [0, {}]",
+                                 config.max_evaluations, kMaxEvaluations));
+  }
+  try {
     config.validate();
-    if (config.max_evaluations < 0) throw std::invalid_argument("max-evaluations must be >= 0");
   } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
+    throw UsageError(fmt::format("option {}", e.what()));
   }
 
   const OptbenchResult r = run_optbench(config);

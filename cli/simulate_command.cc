@@ -1,5 +1,8 @@
 // quadtune simulate: one flight, its status and metrics as a table or as JSON.
+#include <filesystem>
 #include <iostream>
+#include <optional>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -7,6 +10,7 @@
 #include "cli/cost_options.h"
 #include "cli/flight_options.h"
 #include "cli/json.h"
+#include "cli/stop_signal.h"
 #include "cli/usage_error.h"
 #include "core/atomic_file.h"
 #include "core/build_info.h"
@@ -21,8 +25,8 @@ po::options_description simulate_cli_options() {
   // clang-format off
   d.add_options()
     ("help,h", "show this help")
-    ("config", po::value<std::vector<std::string>>(), "INI file with any flight option (repeatable)")
-    ("trace", po::value<std::string>(), "write a per-control-step CSV trace to this file")
+    ("config", text_list(), "INI file with any flight option (repeatable)")
+    ("trace", text(), "write a per-control-step CSV trace to this file")
     ("json", "print one JSON object instead of a table");
   // clang-format on
   return d;
@@ -82,11 +86,26 @@ void print_table(const FlightSetup& setup, const RolloutResult& r, const CostTer
              m.chattering_rad_s2);
   fmt::print("control effort    {:.4g} rad/s (rms command deviation from hover)\n",
              m.control_effort_rad_s);
-  fmt::print("cost              {:.4g} (tracking {:.3g}, heading {:.3g}, saturation {:.3g}, "
-             "chattering {:.3g}, failure {:.3g})\n",
-             cost.total(), cost.tracking, cost.heading, cost.saturation, cost.chattering,
-             cost.failure);
+  fmt::print(
+      "cost              {:.4g} (tracking {:.3g}, heading {:.3g}, saturation {:.3g}, "
+      "chattering {:.3g}, failure {:.3g})\n",
+      cost.total(), cost.tracking, cost.heading, cost.saturation, cost.chattering, cost.failure);
 }
+
+// Passes rows on until SIGINT or SIGTERM, then ends the flight by throwing: the trace, not yet
+// committed, is dropped and the previous file (if any) stays.
+class InterruptibleTrace : public TraceSink {
+ public:
+  struct Interrupted {};
+  explicit InterruptibleTrace(TraceSink& sink) : sink_(sink) {}
+  void record(const TraceRow& row) override {
+    if (stop_signal() != 0) throw Interrupted{};
+    sink_.record(row);
+  }
+
+ private:
+  TraceSink& sink_;
+};
 
 }  // namespace
 
@@ -109,14 +128,34 @@ int run_simulate(const CommandContext& context) {
   RolloutResult result;
   if (vm.count("trace")) {
     const std::string path = vm["trace"].as<std::string>();
-    AtomicFile file(path);
+    constexpr const char* kAllowed = "must be a file name in a writable folder";
+    if (path.empty() || std::filesystem::is_directory(path)) {
+      throw UsageError(fmt::format("option 'trace' = {}: is {}; {}", quote(path),
+                                   path.empty() ? "empty" : "a folder", kAllowed));
+    }
+    install_stop_handlers();
+    // Opened before the flight, so that an unwritable place is a usage error, not lost work.
+    std::optional<AtomicFile> file;
+    try {
+      file.emplace(path);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(fmt::format("option 'trace' = {}: {}; {}", quote(path), e.what(), kAllowed));
+    }
     CsvTraceWriter writer(
-        file.stream(), {fmt::format("quadtune trace: {}", context.command_line),
-                        fmt::format("plant {}, gains {}, seed {}", to_string(setup.scenario.plant),
-                                    setup.gains_source, setup.scenario.seed),
-                        fmt::format("revision {}", kGitRevision)});
-    result = fly(inputs, &writer);
-    file.commit();
+        file->stream(), {fmt::format("quadtune trace: {}", one_line(context.command_line)),
+                         fmt::format("plant {}, gains {}, seed {}", to_string(setup.scenario.plant),
+                                     setup.gains_source, setup.scenario.seed),
+                         fmt::format("revision {}", kGitRevision)});
+    InterruptibleTrace sink(writer);
+    try {
+      result = fly(inputs, &sink);
+    } catch (const InterruptibleTrace::Interrupted&) {
+      file.reset();  // Removes the temporary file.
+      fmt::print(stderr, "quadtune simulate: stopped by {}; {} was not written\n",
+                 signal_name(stop_signal()), path);
+      return 128 + stop_signal();
+    }
+    file->commit();
   } else {
     result = fly(inputs);
   }

@@ -1,234 +1,109 @@
-// quadtune tune: search the gains, write history, best gains and a summary.
+// quadtune tune: search the gains, write history, best gains and a summary; --resume continues an
+// interrupted run.
+//
+// Interrupts. SIGINT and SIGTERM only set a flag (cli/stop_signal.h), polled between batches:
+// the batch in flight finishes, then history.csv, best_gains.ini and summary.json are written
+// (each atomically, the summary last, so a summary that says "complete" vouches for the others)
+// and the command exits 128 + signal. A second signal changes nothing: the writes go on.
+//
+// Checkpoints. Every --checkpoint-seconds (5 s; 0: after every batch), and whenever 1 MiB of
+// history rows is waiting (so that memory stays flat however fast the rollouts), the same three
+// files are rewritten with the work so far. The folder always holds complete files, so a crash or a
+// kill at any moment leaves the last checkpoint.
+//
+// Resume. `tune --resume DIR` is a deterministic replay: the options come from DIR/config.ini,
+// the optimiser runs again from the start with the same seed, and the evaluations in
+// DIR/history.csv answer its first requests (checked bit for bit, see TuneSettings::replay), so
+// the run goes on exactly as the uninterrupted run would have, for every algorithm. It ends with
+// the same history.csv, best_gains.ini, config.ini and scenario.ini, and a summary.json that
+// differs only in wall_time_s and threads.
+#include <signal.h>
 #include <unistd.h>
 
-#include <atomic>
+#include <cerrno>
 #include <chrono>
-#include <csignal>
+#include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <optional>
 
 #include <fmt/format.h>
-#include <omp.h>
+#include <fmt/ranges.h>
 
 #include "cli/commands.h"
 #include "cli/cost_options.h"
-#include "cli/flight_options.h"
 #include "cli/json.h"
+#include "cli/stop_signal.h"
+#include "cli/tune_job.h"
 #include "cli/tune_outputs.h"
 #include "cli/usage_error.h"
 #include "core/atomic_file.h"
 #include "core/build_info.h"
-#include "tuner/tune.h"
 
 namespace quadtune {
 
 namespace {
 
-std::atomic<int> g_stop_signal{0};
+namespace fs = std::filesystem;
 
-extern "C" void on_stop_signal(int signal) { g_stop_signal.store(signal); }
+constexpr const char* kOutputFiles[] = {"history.csv", "best_gains.ini", "summary.json",
+                                        "config.ini", "scenario.ini"};
+constexpr const char* kWriteCheck = ".quadtune-write-check";
 
-po::options_description tune_cli_options() {
-  po::options_description d("tune");
-  // clang-format off
-  d.add_options()
-    ("help,h", "show this help")
-    ("config", po::value<std::vector<std::string>>(), "INI file with any tune option (repeatable)")
-    ("out", po::value<std::string>()->default_value("runs/tune"), "output folder")
-    ("threads", po::value<int>()->default_value(omp_get_num_procs()),
-     "threads flying rollouts (results do not depend on it)");
-  // clang-format on
-  return d;
-}
-
-po::options_description search_options() {
-  const TuneSettings t;
-  const PerturbationRanges r;
-  po::options_description d("Search");
-  // clang-format off
-  d.add_options()
-    ("algo", po::value<std::string>()->default_value(t.algorithm),
-     "cmaes, random, or an NLopt algorithm: bobyqa cobyla sbplx neldermead praxis crs2 isres esch "
-     "direct-l mlsl")
-    ("budget", po::value<long>()->default_value(t.budget_rollouts),
-     "rollouts in all (an evaluation flies every scenario once)")
-    ("scenarios", po::value<int>()->default_value(1),
-     "plants per evaluation: 1 is the nominal plant, more adds perturbed copies")
-    ("aggregate", po::value<std::string>()->default_value("mean"),
-     "combine scenario costs by mean, worst or cvar")
-    ("cvar-alpha", po::value<double>()->default_value(0.25), "share of worst scenarios CVaR averages")
-    ("free", po::value<std::string>()->default_value("all"), "searched gains: all, or kp,kd,...")
-    ("no-ties", po::value<bool>()->default_value(false)->implicit_value(true),
-     "search roll and pitch gains separately (default: k3 = k2, lambda3 = lambda2, b3 = b2)")
-    ("bounds", po::value<std::vector<std::string>>(),
-     "override a gain's bounds, NAME=LOWER:UPPER (repeatable; default published / 20 .. x 20)")
-    ("initial-step", po::value<double>()->default_value(t.initial_step_fraction),
-     "initial step (CMA-ES sigma0) as a share of the log-bounds range")
-    ("noise-streams", po::value<std::string>()->default_value("common"),
-     "common: every candidate meets the same gusts and noise; per-candidate: fresh draws")
-    ("polish", po::value<bool>()->default_value(false)->implicit_value(true),
-     "polish the best point with Ceres Levenberg-Marquardt")
-    ("polish-share", po::value<double>()->default_value(t.polish_share),
-     "share of the budget kept for the polish")
-    ("polish-step", po::value<double>()->default_value(t.polish_settings.step),
-     "finite-difference step of the polish in log-bounds coordinates")
-    ("perturb-mass", po::value<double>()->default_value(r.mass), "mass half-range (relative)")
-    ("perturb-inertia", po::value<double>()->default_value(r.inertia), "inertia half-range")
-    ("perturb-thrust-coefficient", po::value<double>()->default_value(r.thrust_coefficient),
-     "kF half-range")
-    ("perturb-moment-coefficient", po::value<double>()->default_value(r.moment_coefficient),
-     "kM half-range")
-    ("perturb-motor-time-constant", po::value<double>()->default_value(r.motor_time_constant),
-     "motor time constant half-range")
-    ("perturb-wind", po::value<double>()->default_value(r.max_wind_m_s),
-     "largest steady horizontal wind (m/s)")
-    ("perturb-gust", po::value<double>()->default_value(r.max_gust_intensity_m_s),
-     "largest gust intensity (m/s)");
-  // clang-format on
-  return d;
-}
-
-struct TuneJob {
-  FlightSetup flight;
-  TuningProblem problem;
-  TuneSettings settings;
-  GainBounds bounds;
-  std::array<bool, kGainCount> free{};
-  bool ties = true;
-  int scenario_count = 1;
-  std::string out;
-  int threads = 1;
-};
-
-template <typename F>
-auto usage(F&& f) {
-  try {
-    return f();
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
-}
-
-TuneJob read_job(const po::variables_map& vm) {
-  TuneJob job;
-  job.flight = read_flight_setup(vm);
-  job.out = vm["out"].as<std::string>();
-  job.threads = vm["threads"].as<int>();
-  if (job.threads < 1) {
-    throw UsageError(fmt::format("option 'threads' = {}: must be at least 1", job.threads));
-  }
-  TuneSettings& t = job.settings;
-  t.algorithm = vm["algo"].as<std::string>();
-  usage([&] { return make_optimizer(t.algorithm); });
-  t.budget_rollouts = vm["budget"].as<long>();
-  if (t.budget_rollouts < 1) {
-    throw UsageError(
-        fmt::format("option 'budget' = {}: must be at least 1 rollout", t.budget_rollouts));
-  }
-  t.seed = job.flight.scenario.seed;
-  t.initial_step_fraction = vm["initial-step"].as<double>();
-  if (!(t.initial_step_fraction > 0.0 && t.initial_step_fraction <= 1.0)) {
-    throw UsageError(
-        fmt::format("option 'initial-step' = {}: must be in (0, 1]", t.initial_step_fraction));
-  }
-  t.polish = vm["polish"].as<bool>();
-  t.polish_share = vm["polish-share"].as<double>();
-  if (!(t.polish_share > 0.0 && t.polish_share < 1.0)) {
-    throw UsageError(fmt::format("option 'polish-share' = {}: must be in (0, 1)", t.polish_share));
-  }
-  t.polish_settings.step = vm["polish-step"].as<double>();
-  if (!(t.polish_settings.step > 0.0 && t.polish_settings.step < 0.5)) {
-    throw UsageError(
-        fmt::format("option 'polish-step' = {}: must be in (0, 0.5)", t.polish_settings.step));
-  }
-
-  job.scenario_count = vm["scenarios"].as<int>();
-  if (job.scenario_count < 1 || job.scenario_count > 10000) {
-    throw UsageError(
-        fmt::format("option 'scenarios' = {}: must be in [1, 10000]", job.scenario_count));
-  }
-  PerturbationRanges ranges;
-  ranges.mass = vm["perturb-mass"].as<double>();
-  ranges.inertia = vm["perturb-inertia"].as<double>();
-  ranges.thrust_coefficient = vm["perturb-thrust-coefficient"].as<double>();
-  ranges.moment_coefficient = vm["perturb-moment-coefficient"].as<double>();
-  ranges.motor_time_constant = vm["perturb-motor-time-constant"].as<double>();
-  ranges.max_wind_m_s = vm["perturb-wind"].as<double>();
-  ranges.max_gust_intensity_m_s = vm["perturb-gust"].as<double>();
-  usage([&] {
-    validate(ranges);
-    return 0;
-  });
-
-  TuningProblem& p = job.problem;
-  p.model = job.flight.model;
-  p.trajectory = *job.flight.trajectory;
-  p.options = job.flight.options;
-  p.crazys = job.flight.crazys;
-  p.scenarios = make_scenarios(job.flight.scenario, job.scenario_count, t.seed, ranges);
-  p.weights = read_cost_weights(vm);
-  p.aggregate = usage([&] { return parse_aggregate(vm["aggregate"].as<std::string>()); });
-  p.cvar_alpha = vm["cvar-alpha"].as<double>();
-  if (!(p.cvar_alpha > 0.0 && p.cvar_alpha <= 1.0)) {
-    throw UsageError(fmt::format("option 'cvar-alpha' = {}: must be in (0, 1]", p.cvar_alpha));
-  }
-  const std::string streams = vm["noise-streams"].as<std::string>();
-  if (streams == "common") {
-    p.streams = NoiseStreams::kCommon;
-  } else if (streams == "per-candidate") {
-    p.streams = NoiseStreams::kPerCandidate;
-  } else {
-    throw UsageError(
-        fmt::format("option 'noise-streams' = '{}': must be 'common' or 'per-candidate'", streams));
-  }
-
-  job.bounds = default_gain_bounds();
-  if (vm.count("bounds")) {
-    for (const std::string& entry : vm["bounds"].as<std::vector<std::string>>()) {
-      usage([&] {
-        apply_bound_override(entry, job.bounds);
-        return 0;
-      });
-    }
-  }
-  job.free = usage([&] { return parse_free_gains(vm["free"].as<std::string>()); });
-  job.ties = !vm["no-ties"].as<bool>();
-  return job;
-}
-
-// Writes history rows as they come, checkpoints every few seconds with the best evaluation so
-// far, shows progress on a terminal.
+// Writes history rows as they come, checkpoints every few seconds once it is past the replayed
+// part, shows progress on a terminal, and keeps the best evaluation of the whole history.
 class TuneRecorder : public TuneObserver {
  public:
-  TuneRecorder(HistoryWriter& history, long planned_evaluations,
-               std::function<void(const Evaluation& best)> checkpoint)
+  TuneRecorder(HistoryWriter& history, const std::vector<Evaluation>& replayed, long planned,
+               const TuneJob& job, std::function<void()> checkpoint)
       : history_(history),
-        planned_(planned_evaluations),
+        planned_(planned),
+        checkpoint_interval_(job.checkpoint_seconds),
+        interrupt_after_(job.interrupt_after),
         checkpoint_(std::move(checkpoint)),
         interactive_(::isatty(STDERR_FILENO) != 0),
         start_(std::chrono::steady_clock::now()),
         last_checkpoint_(start_),
-        last_progress_(start_) {}
-
-  void on_evaluation(long index, const Gains&, const Evaluation& e) override {
-    history_.add(index, e);
-    if (e.cost < best_.cost) best_ = e;
+        last_progress_(start_) {
+    // What the uninterrupted run had found after these rows (the first of equal costs).
+    for (const Evaluation& e : replayed) {
+      if (e.cost < best_.cost) best_ = e;
+    }
   }
 
-  void on_progress(long evaluations, const Evaluation& best) override {
+  void on_evaluation(long index, const Gains&, const Evaluation& e) override {
+    if (index > history_.rows()) {
+      throw std::logic_error(
+          fmt::format("evaluation {} reported after {} rows", index, history_.rows()));
+    }
+    if (index == history_.rows()) history_.add(index, e);  // Replayed rows are there already.
+    if (e.cost < best_.cost) best_ = e;
+    seen_ = index + 1;
+    if (interrupt_after_ > 0 && seen_ == interrupt_after_) ::raise(SIGINT);
+  }
+
+  void on_progress(long evaluations, const Evaluation&) override {
     const auto now = std::chrono::steady_clock::now();
-    if (now - last_checkpoint_ > std::chrono::seconds(5)) {
-      checkpoint_(best_);
+    const bool caught_up = seen_ >= history_.rows();
+    const bool due =
+        std::chrono::duration<double>(now - last_checkpoint_).count() >= checkpoint_interval_ ||
+        history_.rows_due();
+    if (caught_up && due) {
+      checkpoint_();
       last_checkpoint_ = now;
     }
     if (interactive_ && now - last_progress_ > std::chrono::milliseconds(200)) {
       const double elapsed = std::chrono::duration<double>(now - start_).count();
       const double eta = evaluations > 0 ? elapsed * (planned_ - evaluations) / evaluations : 0.0;
       fmt::print(stderr, "\r  {:>6}/{} evaluations  best cost {:.5g}  ETA {:.0f} s   ", evaluations,
-                 planned_, best.cost, std::max(eta, 0.0));
+                 planned_, best_.cost, std::max(eta, 0.0));
       last_progress_ = now;
     }
   }
+
+  const Evaluation& best() const { return best_; }
 
   void finish() const {
     if (interactive_) fmt::print(stderr, "\n");
@@ -237,8 +112,11 @@ class TuneRecorder : public TuneObserver {
  private:
   HistoryWriter& history_;
   long planned_;
-  std::function<void(const Evaluation&)> checkpoint_;
+  double checkpoint_interval_;
+  long interrupt_after_;
+  std::function<void()> checkpoint_;
   Evaluation best_ = unevaluated();
+  long seen_ = 0;
   bool interactive_;
   std::chrono::steady_clock::time_point start_, last_checkpoint_, last_progress_;
 };
@@ -262,38 +140,195 @@ std::string gains_json(const Gains& g) {
   return o.str(false);
 }
 
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  for (std::size_t start = 0, end; start < text.size(); start = end + 1) {
+    end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    lines.push_back(text.substr(start, end - start));
+  }
+  return lines;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Creates the output folder and makes sure files can be written in it: a usage error before any
+// work, not a failure after the first checkpoint.
+void prepare_output_folder(const std::string& out) {
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out)) {
+    throw UsageError(
+        fmt::format("option 'out' = {}: cannot create the folder ({}); must be a "
+                    "folder that can be created and written",
+                    quote(out), ec ? ec.message() : "a file is in the way"));
+  }
+  try {
+    write_file_atomically(out + "/" + kWriteCheck, "");
+  } catch (const std::exception& e) {
+    throw UsageError(fmt::format(
+        "option 'out' = {}: files cannot be written in the folder ({}); must be a writable folder",
+        quote(out), e.what()));
+  }
+  fs::remove(out + "/" + kWriteCheck, ec);
+}
+
+// Temporary files that a killed run left beside its outputs (core/atomic_file.h names them
+// "<file>.tmp-<pid>").
+void remove_stale_temporaries(const std::string& dir) {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(kWriteCheck, 0) == 0) fs::remove(entry.path(), ec);
+    for (const char* file : kOutputFiles) {
+      if (name.rfind(std::string(file) + ".tmp-", 0) == 0) fs::remove(entry.path(), ec);
+    }
+  }
+}
+
+// The number after "key": in a summary.json, or -1.
+long summary_number(const std::string& json, const std::string& key) {
+  const std::string tag = "\"" + key + "\": ";
+  const auto at = json.find(tag);
+  if (at == std::string::npos) return -1;
+  try {
+    return std::stol(json.substr(at + tag.size()));
+  } catch (const std::exception&) {
+    return -1;
+  }
+}
+
+std::string first_difference(const std::vector<std::string>& a, const std::vector<std::string>& b) {
+  for (std::size_t i = 0; i < std::max(a.size(), b.size()); ++i) {
+    const std::string x = i < a.size() ? a[i] : "(nothing)";
+    const std::string y = i < b.size() ? b[i] : "(nothing)";
+    if (x != y) return fmt::format("{} against {}", quote(x), quote(y));
+  }
+  return "";
+}
+
+const char* kHelp =
+    "usage: quadtune tune [options]\n"
+    "       quadtune tune --resume DIR [--threads N]\n\n"
+    "Searches the 14 gains for the lowest cost on the CrazyS plant (by default) with\n"
+    "odometry noise, and writes history.csv, best_gains.ini, summary.json, config.ini and\n"
+    "scenario.ini into the output folder. SIGINT or SIGTERM stops it after the batch in\n"
+    "flight with every file complete (exit 130 or 143); --resume DIR then continues it and\n"
+    "ends with the files of the uninterrupted run.\n\n";
+
 }  // namespace
 
 int run_tune(const CommandContext& context) {
+  // First of all, so that no signal can cut a write short from here on.
+  install_stop_handlers();
   const po::options_description cli = tune_cli_options();
-  po::options_description configurable;
-  configurable.add(search_options())
-      .add(cost_options())
-      .add(flight_options(typical_odometry_noise()));
-  const po::variables_map vm = parse_arguments(context.args, cli, configurable);
+  po::options_description cli_all;
+  cli_all.add(cli).add(tune_hidden_options());
+  const po::options_description configurable = tune_configurable_options();
+  po::variables_map vm = parse_arguments(context.args, cli_all, configurable);
   if (vm.count("help")) {
-    std::cout << "usage: quadtune tune [options]\n\n"
-                 "Searches the 14 gains for the lowest cost on the CrazyS plant (by default) with\n"
-                 "odometry noise, and writes history.csv, best_gains.ini, summary.json,\n"
-                 "config.ini and scenario.ini into the output folder.\n\n"
-              << cli << '\n'
-              << configurable << '\n';
+    std::cout << kHelp << cli << '\n' << configurable << '\n';
     return 0;
   }
-  TuneJob job = read_job(vm);
-  const SearchSpace space =
-      usage([&] { return SearchSpace(job.bounds, job.free, job.ties, job.flight.gains); });
 
-  std::error_code ec;
-  std::filesystem::create_directories(job.out, ec);
-  if (ec || !std::filesystem::is_directory(job.out)) {
-    throw UsageError(fmt::format("option 'out' = '{}': cannot create the folder ({})", job.out,
-                                 ec ? ec.message() : "not a folder"));
+  // --resume DIR: the options of the run are those of DIR/config.ini.
+  const bool resuming = vm.count("resume") != 0;
+  if (resuming) {
+    const std::string dir = vm["resume"].as<std::string>();
+    reject_given_options(
+        vm, {"resume", "threads", "checkpoint-seconds", "test-interrupt-after"},
+        "cannot be given with --resume: a resumed run takes every option from its config.ini "
+        "(only --threads may be given)");
+    if (!dir.empty() && !fs::exists(dir)) {
+      throw UsageError(fmt::format(
+          "option 'resume' = {}: nothing to resume, the folder does not exist (a run stopped this "
+          "early wrote nothing); start the run without --resume",
+          quote(dir)));
+    }
+    if (!fs::is_directory(dir)) {
+      throw UsageError(
+          fmt::format("option 'resume' = {}: must be the output folder of a tune", quote(dir)));
+    }
+    if (!fs::exists(dir + "/config.ini")) {
+      throw UsageError(fmt::format(
+          "option 'resume' = {}: nothing to resume there, it has no config.ini (a tune writes it "
+          "before anything else); start the run without --resume",
+          quote(dir)));
+    }
+    std::vector<std::string> args = {"--config", dir + "/config.ini", "--out", dir};
+    for (const char* name : {"threads", "checkpoint-seconds", "test-interrupt-after"}) {
+      if (vm.count(name) && !vm[name].defaulted()) {
+        const boost::any& v = vm[name].value();
+        if (const auto* i = boost::any_cast<int>(&v))
+          args.push_back(fmt::format("--{}={}", name, *i));
+        if (const auto* l = boost::any_cast<long>(&v))
+          args.push_back(fmt::format("--{}={}", name, *l));
+        if (const auto* d = boost::any_cast<double>(&v))
+          args.push_back(fmt::format("--{}={}", name, *d));
+      }
+    }
+    vm = parse_arguments(args, cli_all, configurable);
   }
+
+  TuneJob job = read_job(vm);
+  const SearchSpace space = make_search_space(job);
+  prepare_output_folder(job.out);
   const std::string dir = job.out + "/";
-  // Options that do not change the result stay out of the files, so that runs on any thread
-  // count (or resumed runs) write identical files.
+  // Options that do not change the result (--out, --threads) stay out of the files, so that runs
+  // on any thread count, in any folder, resumed or not, write identical files.
   const std::string config = format_config(vm, configurable);
+  std::vector<std::string> header = {"quadtune tune history",
+                                     fmt::format("revision {}", kGitRevision)};
+  for (const std::string& line : lines_of(config)) header.push_back("config " + line);
+
+  // What an interrupted run left: its history (complete, as every write is atomic).
+  remove_stale_temporaries(job.out);
+  HistoryLog log;
+  if (resuming) {
+    if (fs::exists(dir + "history.csv")) {
+      try {
+        log = read_history(dir + "history.csv");
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error(
+            fmt::format("cannot resume {}: {}; start the run again without --resume",
+                        quote(job.out), e.what()));
+      }
+      std::vector<std::string> logged_config, config_lines;
+      for (const std::string& line : log.comments) {
+        if (line.rfind("config ", 0) == 0) logged_config.push_back(line);
+      }
+      for (const std::string& line : header) {
+        if (line.rfind("config ", 0) == 0) config_lines.push_back(line);
+      }
+      if (logged_config != config_lines) {
+        throw std::runtime_error(fmt::format(
+            "cannot resume {}: history.csv was written with other options than config.ini now "
+            "gives ({}); start the run again without --resume",
+            quote(job.out), first_difference(logged_config, config_lines)));
+      }
+    }
+    const std::string summary = read_text(dir + "summary.json");
+    const long rows = static_cast<long>(log.rows.size());
+    if (summary.find("\"status\": \"complete\"") != std::string::npos &&
+        summary_number(summary, "evaluations") == rows && fs::exists(dir + "best_gains.ini")) {
+      fmt::print(stderr,
+                 "quadtune tune: {} holds a complete run ({} evaluations): nothing to resume\n",
+                 job.out, rows);
+      return 0;
+    }
+    fmt::print(stderr, "quadtune tune: resuming {} from {} evaluations in its history\n", job.out,
+               rows);
+  }
+
+  if (!resuming) {
+    // A new run: what an earlier run left in the folder must not pass for this run's results.
+    std::error_code ec;
+    fs::remove(dir + "summary.json", ec);
+    fs::remove(dir + "best_gains.ini", ec);
+  }
   write_file_atomically(dir + "config.ini", "# quadtune tune options\n" + config);
   // The flight options and cost weights alone: simulate --config scenario.ini re-flies the
   // nominal scenario and prices it as the tune did.
@@ -302,94 +337,111 @@ int run_tune(const CommandContext& context) {
   write_file_atomically(dir + "scenario.ini",
                         "# flight options of this tune: quadtune simulate --config scenario.ini\n" +
                             format_config(vm, refly, {"gains"}));
+  HistoryWriter history =
+      log.rows.empty()
+          ? HistoryWriter(dir + "history.csv", header)
+          : HistoryWriter::continuing(dir + "history.csv", static_cast<long>(log.rows.size()));
+  history.checkpoint();  // A new history exists from the start, rows or not.
 
   Evaluator evaluator(job.problem, job.threads);
   const auto start_time = std::chrono::steady_clock::now();
   const Evaluation published = evaluator.evaluate({published_gains()}, -1).front();
   const long reference_rollouts = evaluator.rollouts();
-
-  std::vector<std::string> header = {"quadtune tune history",
-                                     fmt::format("revision {}", kGitRevision)};
-  for (std::size_t start = 0, end; start < config.size(); start = end + 1) {
-    end = config.find('\n', start);
-    header.push_back("config " + config.substr(start, end - start));
-  }
-  HistoryWriter history(dir + "history.csv", header);
-
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
-  job.settings.stop_requested = [] { return g_stop_signal.load() != 0; };
-
   const long scenarios = static_cast<long>(job.problem.scenarios.size());
-  TuneOutcome outcome;
-  outcome.best = unevaluated();
-  auto write_outputs = [&](bool complete) {
+  const long planned = job.settings.budget_rollouts / scenarios;
+
+  enum class State { kRunning, kInterrupted, kComplete };
+  std::optional<TuneOutcome> outcome;
+  const TuneRecorder* recorder_ptr = nullptr;
+  auto write_outputs = [&](State state) {
     history.checkpoint();
+    const Evaluation& best = recorder_ptr ? recorder_ptr->best() : unevaluated();
+    if (std::isfinite(best.cost)) {
+      write_file_atomically(dir + "best_gains.ini",
+                            format_gains_ini(best.gains, {"quadtune tune: best gains",
+                                                          fmt::format("cost {}", best.cost)}));
+    }
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+    const char* status = state == State::kComplete      ? "complete"
+                         : state == State::kInterrupted ? "interrupted"
+                                                        : "running";
     JsonObject s;
-    s.add("complete", complete)
+    s.add("status", status)
+        .add("complete", state == State::kComplete)
         .add("algorithm", job.settings.algorithm)
         .add("seed", job.settings.seed)
         .add("plant", to_string(job.flight.scenario.plant))
         .add("scenarios", scenarios)
         .add("aggregate", to_string(job.problem.aggregate))
         .add("budget", job.settings.budget_rollouts)
-        .add("rollouts", complete ? outcome.rollouts : history.rows() * scenarios)
+        .add("rollouts", history.rows() * scenarios)
         .add("evaluations", history.rows())
         .add("reference_rollouts", reference_rollouts)
         .add("threads", job.threads)
         .add("wall_time_s", wall)
-        .add("best_cost", outcome.best.cost)
+        .add("best_cost", best.cost)
         .add("published_cost", published.cost)
-        .add("improvement", 1.0 - outcome.best.cost / published.cost)
-        .add_raw("best", terms_json(outcome.best))
+        .add("improvement", 1.0 - best.cost / published.cost)
+        .add_raw("best", terms_json(best))
         .add_raw("published", terms_json(published))
-        .add_raw("best_gains", gains_json(outcome.best.gains))
+        .add_raw("best_gains", gains_json(best.gains))
         .add("start_gains", job.flight.gains_source)
         .add("searched", fmt::format("{}", fmt::join(space.coordinate_names(), ",")));
-    if (complete) {
-      s.add("stop_reason", to_string(outcome.search.stop_reason))
-          .add("optimizer_detail", outcome.search.detail)
-          .add("polished", outcome.polish.has_value() && outcome.polish->improved);
-      if (outcome.polish) s.add("polish_report", outcome.polish->report);
+    if (state == State::kComplete) {
+      s.add("stop_reason", to_string(outcome->search.stop_reason))
+          .add("optimizer_detail", outcome->search.detail)
+          .add("polished", outcome->polish.has_value() && outcome->polish->improved);
+      if (outcome->polish) s.add("polish_report", outcome->polish->report);
+    } else if (state == State::kInterrupted) {
+      s.add("stop_reason", "interrupted").add("signal", signal_name(stop_signal()));
     }
     s.add("refly",
-          fmt::format("quadtune simulate --config {0}scenario.ini --gains {0}best_gains.ini", dir))
+          "quadtune simulate --config scenario.ini --gains best_gains.ini (in this folder)")
         .add("revision", kGitRevision);
+    // Last: a summary that says "complete" vouches for the files above.
     write_file_atomically(dir + "summary.json", s.str() + "\n");
-    if (std::isfinite(outcome.best.cost)) {
-      write_file_atomically(
-          dir + "best_gains.ini",
-          format_gains_ini(outcome.best.gains, {"quadtune tune: best gains",
-                                                fmt::format("cost {}", outcome.best.cost)}));
-    }
   };
 
-  const long planned = job.settings.budget_rollouts / scenarios;
-  TuneRecorder recorder(history, planned, [&](const Evaluation& best) {
-    outcome.best = best;
-    write_outputs(false);
-  });
-  outcome = run_tune(evaluator, space, job.settings, recorder);
-  recorder.finish();
-  write_outputs(true);
+  TuneRecorder recorder(history, log.rows, planned, job, [&] { write_outputs(State::kRunning); });
+  recorder_ptr = &recorder;
+  if (stop_signal() == 0) {
+    job.settings.stop_requested = [] { return stop_signal() != 0; };
+    job.settings.replay = log.rows;
+    try {
+      outcome = run_tune(evaluator, space, job.settings, recorder);
+    } catch (const ReplayMismatch& e) {
+      throw std::runtime_error(fmt::format("cannot resume {}: {}", quote(job.out), e.what()));
+    }
+    recorder.finish();
+  }
+  const bool complete = outcome.has_value() && !outcome->stopped_early;
+  write_outputs(complete ? State::kComplete : State::kInterrupted);
 
-  fmt::print("{} on {} ({} scenario{}): {} evaluations, {} rollouts\n", job.settings.algorithm,
+  const Evaluation& best = recorder.best();
+  fmt::print("{} on {} ({} scenario{}): {} evaluations, {} rollouts{}\n", job.settings.algorithm,
              to_string(job.flight.scenario.plant), scenarios, scenarios > 1 ? "s" : "",
-             outcome.evaluations, outcome.rollouts);
+             history.rows(), history.rows() * scenarios, complete ? "" : " (interrupted)");
   fmt::print(
       "best cost {:.5g} (tracking {:.4g}, heading {:.4g}, saturation {:.4g}, chattering "
       "{:.4g}, failure {:.4g})\n",
-      outcome.best.cost, outcome.best.terms.tracking, outcome.best.terms.heading,
-      outcome.best.terms.saturation, outcome.best.terms.chattering, outcome.best.terms.failure);
+      best.cost, best.terms.tracking, best.terms.heading, best.terms.saturation,
+      best.terms.chattering, best.terms.failure);
   fmt::print("published set cost {:.5g}: {:.1f} % lower\n", published.cost,
-             100.0 * (1.0 - outcome.best.cost / published.cost));
-  fmt::print("wrote {0}best_gains.ini, {0}history.csv, {0}summary.json\n", dir);
-  const int signal = g_stop_signal.load();
+             100.0 * (1.0 - best.cost / published.cost));
+  fmt::print("wrote {0}history.csv, {0}summary.json{1}\n", dir,
+             std::isfinite(best.cost) ? fmt::format(", {}best_gains.ini", dir) : "");
+  const int signal = stop_signal();
   if (signal != 0) {
-    fmt::print(stderr, "quadtune tune: stopped by signal {}; outputs hold the finished work\n",
-               signal);
+    if (complete) {
+      fmt::print(stderr, "quadtune tune: {} received after the run had finished; {} is complete\n",
+                 signal_name(signal), job.out);
+    } else {
+      fmt::print(stderr,
+                 "quadtune tune: stopped by {} after {} evaluations, every file complete; "
+                 "continue with: quadtune tune --resume {}\n",
+                 signal_name(signal), history.rows(), job.out);
+    }
     return 128 + signal;
   }
   return 0;

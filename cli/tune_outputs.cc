@@ -1,13 +1,31 @@
 #include "cli/tune_outputs.h"
 
+#include <algorithm>
+#include <charconv>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "core/atomic_file.h"
 
 namespace quadtune {
+
+namespace {
+
+constexpr int kHistoryColumns = 8 + kGainCount;
+
+template <typename T>
+bool parse_field(const std::string& text, T& value) {
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  return !text.empty() && ec == std::errc() && ptr == end;
+}
+
+}  // namespace
 
 std::string history_header_row() {
   std::string row = "index,cost,tracking,heading,saturation,chattering,failure,failed_flights";
@@ -21,6 +39,21 @@ HistoryWriter::HistoryWriter(std::string path, const std::vector<std::string>& c
   header_ += history_header_row();
 }
 
+HistoryWriter HistoryWriter::continuing(std::string path, long rows) {
+  HistoryWriter writer(std::move(path));
+  writer.rows_ = rows;
+  writer.started_ = true;
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(writer.path_, ec);
+  writer.written_bytes_ = ec ? 0 : static_cast<std::size_t>(size);
+  return writer;
+}
+
+bool HistoryWriter::rows_due() const {
+  constexpr std::size_t kMinimum = 1 << 20;
+  return pending_.size() >= std::max(kMinimum, written_bytes_ / 32);
+}
+
 void HistoryWriter::add(long index, const Evaluation& e) {
   auto out = std::back_inserter(pending_);
   fmt::format_to(out, "{},{},{},{},{},{},{},{}", index, e.cost, e.terms.tracking, e.terms.heading,
@@ -31,17 +64,69 @@ void HistoryWriter::add(long index, const Evaluation& e) {
 }
 
 void HistoryWriter::checkpoint() {
+  if (started_ && pending_.empty()) return;  // The file on disk is already complete.
   AtomicFile file(path_);
   if (started_) {
     std::ifstream previous(path_, std::ios::binary);
+    if (!previous) throw std::runtime_error(fmt::format("cannot read back {}", path_));
     file.stream() << previous.rdbuf();
   } else {
     file.stream() << header_;
   }
   file.stream() << pending_;
   file.commit();
+  written_bytes_ += (started_ ? 0 : header_.size()) + pending_.size();
   started_ = true;
   pending_.clear();
+  pending_.shrink_to_fit();
+}
+
+HistoryLog read_history(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("cannot read {}", path));
+  HistoryLog log;
+  std::string line;
+  bool header_seen = false;
+  const std::string header = history_header_row();
+  for (long number = 1; std::getline(in, line); ++number) {
+    const std::string at = fmt::format("{} line {}", path, number);
+    if (!header_seen && line.rfind("# ", 0) == 0) {
+      log.comments.push_back(line.substr(2));
+      continue;
+    }
+    if (!header_seen) {
+      if (line + "\n" != header) {
+        throw std::runtime_error(fmt::format("{}: not the header row of a tune history", at));
+      }
+      header_seen = true;
+      continue;
+    }
+    std::vector<std::string> fields;
+    std::stringstream row(line);
+    for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+    if (static_cast<int>(fields.size()) != kHistoryColumns) {
+      throw std::runtime_error(fmt::format("{}: {} fields where a history row has {}", at,
+                                           fields.size(), kHistoryColumns));
+    }
+    long index = -1;
+    Evaluation e;
+    std::array<double, kGainCount> gains{};
+    bool ok = parse_field(fields[0], index) && parse_field(fields[1], e.cost) &&
+              parse_field(fields[2], e.terms.tracking) && parse_field(fields[3], e.terms.heading) &&
+              parse_field(fields[4], e.terms.saturation) &&
+              parse_field(fields[5], e.terms.chattering) &&
+              parse_field(fields[6], e.terms.failure) && parse_field(fields[7], e.failed_flights);
+    for (int i = 0; ok && i < kGainCount; ++i) ok = parse_field(fields[8 + i], gains[i]);
+    if (!ok) throw std::runtime_error(fmt::format("{}: a field is not a number", at));
+    if (index != static_cast<long>(log.rows.size())) {
+      throw std::runtime_error(
+          fmt::format("{}: index {} where {} comes next", at, index, log.rows.size()));
+    }
+    e.gains = Gains::from_array(gains);
+    log.rows.push_back(e);
+  }
+  if (!header_seen) throw std::runtime_error(fmt::format("{}: no header row", path));
+  return log;
 }
 
 }  // namespace quadtune

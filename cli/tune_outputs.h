@@ -2,10 +2,11 @@
 //   history.csv      a row per evaluation: index, cost, each term, failed flights, the 14 gains
 //   best_gains.ini   loadable by --gains
 //   summary.json     what ran and what it found
-//   config.ini       every option of the run, loadable by --config
+//   config.ini       every option of the run, loadable by --config (and by --resume)
 //   scenario.ini     the flight options alone: simulate --config scenario.ini re-flies scenario 0
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -15,22 +16,47 @@ namespace quadtune {
 
 // The history grows by whole rows: each checkpoint() writes the complete file under a temporary
 // name (the previous complete file plus the rows since) and renames it into place, so a crash
-// leaves the previous complete history and memory stays flat however long the run.
+// leaves the previous complete history and memory stays flat however long the run: only the rows
+// since the last checkpoint are held, and the caller checkpoints once rows_due() (as well as every
+// few seconds).
+
 class HistoryWriter {
  public:
+  // A new history: the first checkpoint() writes the comment lines and the header row.
   HistoryWriter(std::string path, const std::vector<std::string>& comment_lines);
+  // Continues the complete history already at `path`, which holds `rows` rows; add() goes on at
+  // index `rows`.
+  static HistoryWriter continuing(std::string path, long rows);
+
   void add(long index, const Evaluation& evaluation);
+  // Writes the rows added since the last checkpoint (a new history is written even when empty).
   void checkpoint();
   long rows() const { return rows_; }
+  // True once the rows held reach 1 MiB or 1/32 of the file: memory stays at about 1 MiB for any
+  // history below 32 MiB (100,000 rows), and the copying of checkpoints stays linear in the file
+  // size beyond.
+  bool rows_due() const;
 
  private:
+  explicit HistoryWriter(std::string path) : path_(std::move(path)) {}
   std::string path_;
   std::string pending_;
   long rows_ = 0;
+  std::size_t written_bytes_ = 0;  // Of the file on disk.
   bool started_ = false;
   std::string header_;
 };
 
 std::string history_header_row();
+
+// A history read back: its comment lines (without "# ") and its rows as evaluations, bit for bit
+// what was written (numbers are written in their shortest round-trip form).
+struct HistoryLog {
+  std::vector<std::string> comments;
+  std::vector<Evaluation> rows;
+};
+// Throws std::runtime_error naming the file and line for anything but a history as HistoryWriter
+// writes it.
+HistoryLog read_history(const std::string& path);
 
 }  // namespace quadtune

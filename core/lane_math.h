@@ -9,9 +9,8 @@
 // measures it against libm).
 //
 // sin, cos: reduction to z = x - k pi/2 with pi/2 split in three parts of 33, 33 and 53 bits
-// (Cody and Waite; k pi/2_1 is exact for |k| < 2^20, i.e. |x| < 1.6e6), then the Taylor series
-// of sin z and cos z on |z| <= pi/4 to the z^17 and z^18 terms (remainder below 1e-19) and the
-// quadrant k mod 4.
+// (Cody and Waite; k pi/2_1 is exact for |k| < 2^20, i.e. |x| < 1.6e6), then fdlibm's degree-13
+// and degree-14 minimax polynomials for sin z and cos z on |z| <= pi/4, and the quadrant k mod 4.
 // atan: |x| > 1 maps to pi/2 - atan(1/|x|); t in [0, 1] is reduced around c in {0, 1/2, 1}
 // with atan t = atan c + atan((t - c) / (1 + t c)), leaving |u| <= 1/4 for the series
 // u - u^3/3 + ... to the u^27 term (remainder below 1e-17 u).
@@ -37,32 +36,28 @@ inline constexpr double kHalfPi3 = 0x1.3198a2e037073p-69;
 
 namespace detail {
 
-// (sin z - z) / z^3: -1/3! + z^2/5! - ... + z^14/17!  (Horner in zz = z^2; n! is exact in a
-// double up to 18!, so each coefficient is the correctly rounded 1/n!).
+// (sin z - z) / z^3 and (cos z - 1 + z^2/2) / z^4 on |z| <= pi/4 as polynomials in zz = z^2:
+// the minimax coefficients of fdlibm's __kernel_sin and __kernel_cos (Sun Microsystems 1993,
+// freely redistributable), |error| below 2^-58 relative.
 template <typename T>
 T sin_tail(const T& zz) {
-  T p = 1.0 / 355687428096000.0;
-  p = -1.0 / 1307674368000.0 + zz * p;
-  p = 1.0 / 6227020800.0 + zz * p;
-  p = -1.0 / 39916800.0 + zz * p;
-  p = 1.0 / 362880.0 + zz * p;
-  p = -1.0 / 5040.0 + zz * p;
-  p = 1.0 / 120.0 + zz * p;
-  p = -1.0 / 6.0 + zz * p;
+  T p = 1.58969099521155010221e-10;
+  p = -2.50507602534068634195e-08 + zz * p;
+  p = 2.75573137070700676789e-06 + zz * p;
+  p = -1.98412698298579493134e-04 + zz * p;
+  p = 8.33333333332248946124e-03 + zz * p;
+  p = -1.66666666666666324348e-01 + zz * p;
   return p;
 }
 
-// (cos z - 1 + z^2/2) / z^4: 1/4! - z^2/6! + ... - z^14/18!.
 template <typename T>
 T cos_tail(const T& zz) {
-  T p = -1.0 / 6402373705728000.0;
-  p = 1.0 / 20922789888000.0 + zz * p;
-  p = -1.0 / 87178291200.0 + zz * p;
-  p = 1.0 / 479001600.0 + zz * p;
-  p = -1.0 / 3628800.0 + zz * p;
-  p = 1.0 / 40320.0 + zz * p;
-  p = -1.0 / 720.0 + zz * p;
-  p = 1.0 / 24.0 + zz * p;
+  T p = -1.13596475577881948265e-11;
+  p = 2.08757232129817482790e-09 + zz * p;
+  p = -2.75573143513906633035e-07 + zz * p;
+  p = 2.48015872894767294178e-05 + zz * p;
+  p = -1.38888888888741095749e-03 + zz * p;
+  p = 4.16666666666666019037e-02 + zz * p;
   return p;
 }
 
@@ -93,8 +88,11 @@ void sincos(const T& x, T& sine, T& cosine) {
   const T k = floor(x * kTwoOverPi + 0.5);  // Nearest multiple of pi/2.
   const T z = ((x - k * kHalfPi1) - k * kHalfPi2) - k * kHalfPi3;
   const T zz = z * z;
-  const T s = z + z * zz * detail::sin_tail(zz);
-  const T c = (1.0 - 0.5 * zz) + zz * zz * detail::cos_tail(zz);
+  const T s = z + (z * zz) * detail::sin_tail(zz);
+  // 1 - zz/2 loses the low bits of zz/2; fdlibm's compensation adds them back.
+  const T half_zz = 0.5 * zz;
+  const T w = 1.0 - half_zz;
+  const T c = w + (((1.0 - w) - half_zz) + (zz * zz) * detail::cos_tail(zz));
   // Quadrant q = k mod 4: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s).
   const T q = k - 4.0 * floor(k * 0.25);
   const auto odd = (q == 1.0) || (q == 3.0);
@@ -156,6 +154,31 @@ T atan2(const T& y, const T& x) {
   r = select(steep, T(kHalfPi - r), r);
   r = select(x < 0.0 || (x == 0.0 && copysign(T(1.0), x) < 0.0), T(kPi - r), r);
   return copysign(r, y);
+}
+
+// Natural logarithm for normal positive x (no zero, subnormal, infinity or NaN handling: the
+// simulator takes it of uniforms in (0, 1] only). x = 2^e m with m in [sqrt(1/2), sqrt(2)), then
+// log m = 2 atanh(s), s = (m - 1) / (m + 1), |s| <= 0.1716, by its series to s^23 (remainder
+// below 1e-19), and log x = e ln 2 + log m with ln 2 in two parts.
+template <typename T>
+T log(const T& x) {
+  using Bits = BitsTraits<T>;
+  const BitsOf<T> bits = Bits::of(x);
+  constexpr std::uint64_t kMantissa = 0x000fffffffffffffULL, kOne = 0x3ff0000000000000ULL;
+  T m = Bits::from((bits & kMantissa) | kOne);  // In [1, 2).
+  // The exponent as a double: (bits >> 52) is below 2^11, so adding 2^52's pattern and
+  // subtracting 2^52 converts it exactly without an integer-to-double instruction.
+  const T biased = Bits::from((bits >> 52) | 0x4330000000000000ULL) - 4503599627370496.0;
+  const auto high = m > 1.4142135623730951;
+  m = select(high, T(0.5 * m), m);
+  const T e = (biased - 1023.0) + select(high, T(1.0), T(0.0));
+  const T s = (m - 1.0) / (m + 1.0);
+  const T ss = s * s;
+  T p = 1.0 / 23.0;
+  for (int k = 21; k >= 3; k -= 2) p = 1.0 / k + ss * p;
+  const T log_m = 2.0 * (s + (s * ss) * p);
+  constexpr double kLn2High = 0x1.62e42fefa3800p-1, kLn2Low = 0x1.ef35793c76730p-45;
+  return (e * kLn2High + log_m) + e * kLn2Low;
 }
 
 // For |x| <= 1.

@@ -11,6 +11,7 @@
 // (select, any, all, lane) have double/bool overloads so that generic code compiles for both.
 #pragma once
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #if defined(__AVX__)
@@ -31,16 +32,19 @@ template <>
 struct VectorTypes<2> {
   typedef double Double __attribute__((vector_size(16), __may_alias__));
   typedef std::int64_t Mask __attribute__((vector_size(16), __may_alias__));
+  typedef std::uint64_t Bits __attribute__((vector_size(16), __may_alias__));
 };
 template <>
 struct VectorTypes<4> {
   typedef double Double __attribute__((vector_size(32), __may_alias__));
   typedef std::int64_t Mask __attribute__((vector_size(32), __may_alias__));
+  typedef std::uint64_t Bits __attribute__((vector_size(32), __may_alias__));
 };
 template <>
 struct VectorTypes<8> {
   typedef double Double __attribute__((vector_size(64), __may_alias__));
   typedef std::int64_t Mask __attribute__((vector_size(64), __may_alias__));
+  typedef std::uint64_t Bits __attribute__((vector_size(64), __may_alias__));
 };
 template <int W>
 using DoubleVector = typename VectorTypes<W>::Double;
@@ -224,6 +228,23 @@ template <typename T>
 using MaskOf = typename LaneTraits<T>::Mask;
 template <typename T>
 inline constexpr int kLaneCount = LaneTraits<T>::kWidth;
+
+// The 64 bits of each lane as unsigned integers, for generators and bit-level tricks:
+// std::uint64_t for a double, a vector of them for lanes.
+template <typename T>
+struct BitsTraits {
+  using Bits = std::uint64_t;
+  static Bits of(double x) { return std::bit_cast<std::uint64_t>(x); }
+  static double from(Bits b) { return std::bit_cast<double>(b); }
+};
+template <int W>
+struct BitsTraits<Lanes<W>> {
+  using Bits = typename VectorTypes<W>::Bits;
+  static Bits of(const Lanes<W>& x) { return reinterpret_cast<Bits>(x.v); }
+  static Lanes<W> from(Bits b) { return Lanes<W>(reinterpret_cast<DoubleVector<W>>(b)); }
+};
+template <typename T>
+using BitsOf = typename BitsTraits<T>::Bits;
 
 // A mask with every lane set to `value`.
 template <typename T>

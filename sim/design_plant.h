@@ -12,7 +12,6 @@
 #include "core/scalar.h"
 #include "core/smc_controller.h"
 #include "sim/plant_params.h"
-#include "sim/rk4.h"
 
 namespace quadtune {
 
@@ -37,12 +36,25 @@ class DesignPlant {
     return x;
   }
 
+  // Sines and cosines of the Euler angles (phi, theta, psi).
+  struct Trig {
+    T s[3], c[3];
+  };
+
+  static Trig trig_of(const State& x) {
+    Trig t;
+    for (int i = 0; i < 3; ++i) math::sincos(x[3 + i], t.s[i], t.c[i]);
+    return t;
+  }
+
   // dX/dt, eqs (1)-(6), for wrench U = (u1, u2, u3, u4) and rotor speed sum Omega.
   State derivative(const State& x, const Vec4<T>& u, const T& omega) const {
-    T s_phi, c_phi, s_theta, c_theta, s_psi, c_psi;
-    math::sincos(x[3], s_phi, c_phi);
-    math::sincos(x[4], s_theta, c_theta);
-    math::sincos(x[5], s_psi, c_psi);
+    return derivative(x, trig_of(x), u, omega);
+  }
+
+  State derivative(const State& x, const Trig& t, const Vec4<T>& u, const T& omega) const {
+    const T &s_phi = t.s[0], &c_phi = t.c[0], &s_theta = t.s[1], &c_theta = t.c[1],
+            &s_psi = t.s[2], &c_psi = t.c[2];
     const T phi_dot = x[9], theta_dot = x[10], psi_dot = x[11];
     const T &ix = c_.inertia_xx_kg_m2, &iy = c_.inertia_yy_kg_m2, &iz = c_.inertia_zz_kg_m2;
     const double ip = rotor_inertia_;
@@ -64,22 +76,75 @@ class DesignPlant {
   }
 
   // One RK4 step of h seconds with the rotors at `rotor_speed` throughout.
+  //
+  // The angles of the later RK4 stages differ from the step's by a small delta (h/2 or h times
+  // an Euler rate), so their sines and cosines come from the angle-addition formulas with
+  // sin(delta) and cos(delta) from short series, instead of three full sincos per stage: the
+  // trigonometry was most of the design plant's cost. A lane whose delta exceeds kSmallAngle
+  // (a rate over 100 rad/s) takes the full sincos.
   void step(State& x, const Vec4<T>& rotor_speed, double h) const {
+    step(x, trig_of(x), rotor_speed, h);
+  }
+  // The same, with the sines and cosines of x's angles already at hand.
+  void step(State& x, const Trig& base, const Vec4<T>& rotor_speed, double h) const {
     const Vec4<T> u = mixer_.wrench(Vec4<T>(rotor_speed.cwiseProduct(rotor_speed)));
     const T omega = differential_rotor_speed(rotor_speed);
-    x = rk4_step(x, h, [&](const State& s, RkStage) { return derivative(s, u, omega); });
+    const State k1 = derivative(x, base, u, omega);
+    const State x2 = x + (0.5 * h) * k1;
+    const State k2 = derivative(x2, shifted(base, x, x2), u, omega);
+    const State x3 = x + (0.5 * h) * k2;
+    const State k3 = derivative(x3, shifted(base, x, x3), u, omega);
+    const State x4 = x + h * k3;
+    const State k4 = derivative(x4, shifted(base, x, x4), u, omega);
+    x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
-
   // The state is already in the controller's coordinates.
   static Measurement<T> measure(const State& x) {
     return {x.template segment<3>(0), x.template segment<3>(6), x.template segment<3>(3),
             x.template segment<3>(9)};
   }
 
+  // sin and cos of the angles of `to`, from those of `from` (`base`) and the small differences.
+  static Trig shifted(const Trig& base, const State& from, const State& to) {
+    using std::abs;
+    Trig t;
+    MaskOf<T> large = uniform_mask<T>(false);
+    for (int i = 0; i < 3; ++i) {
+      const T d = to[3 + i] - from[3 + i];
+      const T dd = d * d;
+      // sin d = d - d^3/3! + ... - d^11/11!... to d^9 and cos d to d^10 (|d| <= 0.05: remainder
+      // below 1e-21).
+      T sp = 1.0 / 362880.0;
+      sp = -1.0 / 5040.0 + dd * sp;
+      sp = 1.0 / 120.0 + dd * sp;
+      sp = -1.0 / 6.0 + dd * sp;
+      const T sin_d = d + (d * dd) * sp;
+      T cp = -1.0 / 3628800.0;
+      cp = 1.0 / 40320.0 + dd * cp;
+      cp = -1.0 / 720.0 + dd * cp;
+      cp = 1.0 / 24.0 + dd * cp;
+      const T cos_d = (1.0 - 0.5 * dd) + (dd * dd) * cp;
+      t.s[i] = base.s[i] * cos_d + base.c[i] * sin_d;
+      t.c[i] = base.c[i] * cos_d - base.s[i] * sin_d;
+      large = large || abs(d) > kSmallAngle;
+    }
+    if (any(large)) {
+      const Trig full = trig_of(to);
+      for (int i = 0; i < 3; ++i) {
+        const MaskOf<T> big = abs(T(to[3 + i] - from[3 + i])) > kSmallAngle;
+        t.s[i] = select(big, full.s[i], t.s[i]);
+        t.c[i] = select(big, full.c[i], t.c[i]);
+      }
+    }
+    return t;
+  }
+
   // cos(tilt) = cos(phi) cos(theta), the cosine of the angle between body z and world z.
   static T tilt_cosine(const State& x) { return math::cos(x[3]) * math::cos(x[4]); }
 
  private:
+  static constexpr double kSmallAngle = 0.05;  // rad
+
   LaneConstants<T> c_;
   double gravity_;
   double rotor_inertia_;

@@ -38,22 +38,4 @@ void validate(const Disturbances& d) {
   }
 }
 
-GustProcess::GustProcess(const WindConfig& config, double step_s, RandomEngine& engine)
-    : mean_(config.mean_m_s),
-      sigma_(config.gust_intensity_m_s),
-      decay_(std::exp(-step_s / config.gust_time_constant_s)),
-      innovation_(config.gust_intensity_m_s *
-                  std::sqrt(-std::expm1(-2.0 * step_s / config.gust_time_constant_s))) {
-  if (active()) {
-    for (int i = 0; i < 3; ++i) gust_[i] = sigma_ * normal_(engine);
-  }
-}
-
-Eigen::Vector3d GustProcess::next(RandomEngine& engine) {
-  if (!active()) return mean_;
-  const Eigen::Vector3d wind = mean_ + gust_;
-  for (int i = 0; i < 3; ++i) gust_[i] = decay_ * gust_[i] + innovation_ * normal_(engine);
-  return wind;
-}
-
 }  // namespace quadtune

@@ -2,10 +2,12 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 
 #include <Eigen/Core>
 
-#include "core/random.h"
+#include "core/lane_random.h"
+#include "core/scalar.h"
 
 namespace quadtune {
 
@@ -41,24 +43,70 @@ inline constexpr int kMaxControlDelaySteps = 50;
 // Throws std::invalid_argument naming the option that is not finite or out of range.
 void validate(const Disturbances& disturbances);
 
-// The gust process sampled every plant step: exact discretisation
+// The gusts of kLaneCount<T> flights, sampled every plant step: each axis of each lane is the
+// exact discretisation of its Ornstein-Uhlenbeck process,
 //   g(t + h) = a g(t) + sigma sqrt(1 - a^2) n,  a = exp(-h / tau),
-// started from its stationary distribution.
-class GustProcess {
+// started from its stationary distribution, with n from the lane's own stream. Lanes without
+// gusts feel their steady wind exactly.
+template <typename T>
+class GustField {
  public:
-  GustProcess() = default;  // No wind at all.
-  GustProcess(const WindConfig& config, double step_s, RandomEngine& engine);
-  bool active() const { return sigma_ > 0.0; }
-  // The wind for the coming step; draws three normals when gusts are on, none otherwise.
-  Eigen::Vector3d next(RandomEngine& engine);
+  // configs[l] is lane l's wind. Draws the stationary start when any lane has gusts.
+  GustField(const WindConfig* const* configs, double step_s, const std::uint64_t* seeds)
+      : random_(seeds) {
+    for (int l = 0; l < kLaneCount<T>; ++l) {
+      const WindConfig& c = *configs[l];
+      for (int i = 0; i < 3; ++i) lane(mean_[i], l) = c.mean_m_s[i];
+      lane(sigma_, l) = c.gust_intensity_m_s;
+      lane(decay_, l) = std::exp(-step_s / c.gust_time_constant_s);
+      lane(innovation_, l) =
+          c.gust_intensity_m_s * std::sqrt(-std::expm1(-2.0 * step_s / c.gust_time_constant_s));
+      active_ = active_ || c.gust_intensity_m_s > 0.0;
+    }
+    gusty_ = sigma_ > 0.0;
+    if (active_) {
+      const Vec3<T> n = normals();
+      for (int i = 0; i < 3; ++i) gust_[i] = sigma_ * n[i];
+    }
+  }
+
+  // The wind for the coming step (world frame); then the gusts advance.
+  Vec3<T> next() {
+    if (!active_) return mean_;
+    Vec3<T> wind;
+    for (int i = 0; i < 3; ++i) wind[i] = select(gusty_, T(mean_[i] + gust_[i]), mean_[i]);
+    const Vec3<T> n = normals();
+    for (int i = 0; i < 3; ++i) gust_[i] = decay_ * gust_[i] + innovation_ * n[i];
+    return wind;
+  }
 
  private:
-  Eigen::Vector3d mean_ = Eigen::Vector3d::Zero();
-  double sigma_ = 0.0;
-  double decay_ = 0.0;
-  double innovation_ = 0.0;
-  Eigen::Vector3d gust_ = Eigen::Vector3d::Zero();
-  NormalSampler normal_;
+  // Three normals from pairs, keeping the spare for the next call.
+  Vec3<T> normals() {
+    Vec3<T> n;
+    int i = 0;
+    if (has_spare_) n[i++] = spare_;
+    while (i < 3) {
+      T a, b;
+      random_.normal_pair(a, b);
+      n[i++] = a;
+      if (i < 3) {
+        n[i++] = b;
+        has_spare_ = false;
+      } else {
+        spare_ = b;
+        has_spare_ = true;
+      }
+    }
+    return n;
+  }
+
+  LaneRandom<T> random_;
+  Vec3<T> mean_, gust_ = Vec3<T>::Constant(T(0.0));
+  T sigma_, decay_, innovation_, spare_ = T(0.0);
+  MaskOf<T> gusty_;
+  bool active_ = false;
+  bool has_spare_ = false;
 };
 
 }  // namespace quadtune

@@ -4,14 +4,15 @@
 // Per control period: check the true state against the failure limits, add odometry noise,
 // update the controller, record metrics (and a trace row), then hold the command for the
 // period's plant steps. A lane that fails stops contributing; the others fly on. Each lane draws
-// its gusts and noise from its own engine in the same order as a lone rollout, so batching
-// changes nothing in any lane's result.
+// its gusts and its noise from two streams of its own, in the same order as a lone rollout, so
+// batching changes nothing in any lane's result.
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 
+#include "core/lane_random.h"
 #include "core/random.h"
 #include "core/smc_controller.h"
 #include "sim/disturbances.h"
@@ -20,6 +21,10 @@
 #include "sim/rollout.h"
 
 namespace quadtune::detail {
+
+// Tags of a flight's random streams, mixed with its scenario seed.
+inline constexpr std::uint64_t kGustStream = 0x67757374;   // "gust"
+inline constexpr std::uint64_t kNoiseStream = 0x6e6f6973;  // "nois"
 
 // Commands wait here `delay` control periods before they reach the motors. Until the first
 // command is that old, the motors get the first one.
@@ -43,12 +48,8 @@ class CommandDelay {
   std::array<Eigen::Vector4d, kMaxControlDelaySteps + 1> buffer_;
 };
 
-// Everything a lane owns beyond the shared state: its random streams, delay line and outcome.
+// Everything a lane owns beyond the shared state: its delay line and outcome.
 struct LaneState {
-  RandomEngine engine;
-  NormalSampler normal;
-  OdometryNoise noise;
-  bool has_noise = false;
   CommandDelay delay;
   bool active = true;
   long flown_steps = 0;
@@ -58,29 +59,42 @@ struct LaneState {
   double failure_value = 0.0;
 };
 
+// Odometry noise: twelve normals a control period from each lane's own stream, added to the
+// channels whose deviation is non-zero (x + 0 would turn a -0 into +0, so those stay as they are).
 template <typename T>
-Vec3<T> lane_vector(const std::array<Eigen::Vector3d, kLaneCount<T>>& per_lane) {
-  Vec3<T> v;
-  for (int l = 0; l < kLaneCount<T>; ++l) {
-    for (int i = 0; i < 3; ++i) lane(v[i], l) = per_lane[l][i];
-  }
-  return v;
-}
-
-// Adds odometry noise to one lane in a fixed order: position, velocity, attitude, rates, x
-// before y before z, each channel only when its deviation is non-zero.
-template <typename T>
-void add_noise(LaneState& s, int l, Measurement<T>& y) {
-  auto perturb = [&](Vec3<T>& v, double sigma) {
-    if (sigma > 0.0) {
-      for (int i = 0; i < 3; ++i) lane(v[i], l) += sigma * s.normal(s.engine);
+class OdometryNoiseSource {
+ public:
+  OdometryNoiseSource(const OdometryNoise* const* noise, const std::uint64_t* seeds)
+      : random_(seeds) {
+    for (int l = 0; l < kLaneCount<T>; ++l) {
+      lane(sigma_[0], l) = noise[l]->position_m;
+      lane(sigma_[1], l) = noise[l]->velocity_m_s;
+      lane(sigma_[2], l) = noise[l]->attitude_rad;
+      lane(sigma_[3], l) = noise[l]->rate_rad_s;
+      any_ = any_ || noise[l]->any();
     }
-  };
-  perturb(y.position_m, s.noise.position_m);
-  perturb(y.velocity_m_s, s.noise.velocity_m_s);
-  perturb(y.euler_rad, s.noise.attitude_rad);
-  perturb(y.euler_rate_rad_s, s.noise.rate_rad_s);
-}
+  }
+  bool any() const { return any_; }
+
+  // Perturbs position, velocity, attitude and rates, x before y before z.
+  void apply(Measurement<T>& y) {
+    T n[12];
+    for (int k = 0; k < 12; k += 2) random_.normal_pair(n[k], n[k + 1]);
+    Vec3<T>* channels[4] = {&y.position_m, &y.velocity_m_s, &y.euler_rad, &y.euler_rate_rad_s};
+    for (int c = 0; c < 4; ++c) {
+      const MaskOf<T> on = sigma_[c] > 0.0;
+      for (int i = 0; i < 3; ++i) {
+        T& v = (*channels[c])[i];
+        v = select(on, T(v + sigma_[c] * n[3 * c + i]), v);
+      }
+    }
+  }
+
+ private:
+  LaneRandom<T> random_;
+  T sigma_[4];
+  bool any_ = false;
+};
 
 template <typename T>
 Eigen::Vector4d lane_of(const Vec4<T>& v, int l) {
@@ -106,33 +120,33 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results,
   std::array<PlantParams, kW> plant;
   const PlantParams* plant_ptr[kW];
   const Gains* gains_ptr[kW];
+  const WindConfig* wind_ptr[kW];
+  const OdometryNoise* noise_ptr[kW];
+  std::uint64_t gust_seed[kW], noise_seed[kW];
   std::array<LaneState, kW> lanes;
-  std::array<GustProcess, kW> gust;
-  bool any_noise = false, any_delay = false, any_gust = false;
-  std::array<Eigen::Vector3d, kW> mean_wind;
+  bool any_delay = false;
   for (int l = 0; l < kW; ++l) {
     const Scenario& sc = inputs[l]->scenario;
     plant[l] = perturbed_plant(shared.model, shared.crazys, sc.mismatch);
     plant_ptr[l] = &plant[l];
     gains_ptr[l] = &inputs[l]->gains;
-    LaneState& s = lanes[l];
-    s.engine.seed(derive_seed({sc.seed}));
-    gust[l] = GustProcess(sc.disturbances.wind, opt.plant_step_s, s.engine);
-    s.noise = sc.disturbances.noise;
-    s.has_noise = s.noise.any();
-    s.delay.reset(sc.disturbances.control_delay_steps);
-    any_noise = any_noise || s.has_noise;
+    wind_ptr[l] = &sc.disturbances.wind;
+    noise_ptr[l] = &sc.disturbances.noise;
+    // Separate streams, so that a lane's gusts do not depend on whether its neighbours in a
+    // batch draw noise.
+    gust_seed[l] = derive_seed({sc.seed, kGustStream});
+    noise_seed[l] = derive_seed({sc.seed, kNoiseStream});
+    lanes[l].delay.reset(sc.disturbances.control_delay_steps);
     any_delay = any_delay || sc.disturbances.control_delay_steps > 0;
-    any_gust = any_gust || gust[l].active();
-    mean_wind[l] = sc.disturbances.wind.mean_m_s;
   }
+  GustField<T> gusts(wind_ptr, opt.plant_step_s, gust_seed);
+  OdometryNoiseSource<T> noise(noise_ptr, noise_seed);
 
   Flight<T> flight(plant[0], LaneConstants<T>::gather(plant_ptr), opt.plant_step_s,
                    shared.trajectory.sample(0.0).position_m);
   SmcController<T> controller(shared.model, LawGains<T>::gather(gains_ptr));
   MetricsAccumulator<T> metrics(final_window_start, hover_rotor_speed(shared.model));
   const double min_tilt_cosine = std::cos(limits.max_tilt_rad);
-  const Vec3<T> steady_wind = lane_vector<T>(mean_wind);
   const double min_speed = shared.model.min_rotor_speed_rad_s;
   const double max_speed = shared.model.max_rotor_speed_rad_s;
 
@@ -182,11 +196,7 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results,
     if (active_count == 0) break;
 
     Measurement<T> seen = truth;
-    if (any_noise) {
-      for (int l = 0; l < kW; ++l) {
-        if (lanes[l].active && lanes[l].has_noise) add_noise(lanes[l], l, seen);
-      }
-    }
+    if (noise.any()) noise.apply(seen);
     const ControlOutput<T> out = controller.update(seen, ref);
     const Vec4<T>& command = out.rotor_speed_command;
     const Vec3<T> attitude_error(wrap_angle(T(truth.euler_rad[0] - out.roll_desired_rad)),
@@ -226,15 +236,7 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results,
       }
     }
     for (long j = 0; j < substeps; ++j) {
-      Vec3<T> wind = steady_wind;
-      if (any_gust) {
-        std::array<Eigen::Vector3d, kW> per_lane;
-        for (int l = 0; l < kW; ++l) {
-          per_lane[l] = lanes[l].active ? gust[l].next(lanes[l].engine) : mean_wind[l];
-        }
-        wind = lane_vector<T>(per_lane);
-      }
-      const GroundContact<T> contact = flight.step(applied, wind);
+      const GroundContact<T> contact = flight.step(applied, gusts.next());
       if (any(contact.touched_down)) {
         for (int l = 0; l < kW; ++l) {
           if (lanes[l].active && lane(contact.touched_down, l) &&

@@ -17,7 +17,12 @@ class DesignFlight {
       : plant_(shared, lanes), step_s_(step_s), x_(DesignPlant<T>::initial_state(start)) {}
   Measurement<T> measure() const { return DesignPlant<T>::measure(x_); }
   const Vec4<T>& rotor_speed() const { return rotor_speed_; }
-  T tilt_cosine() const { return DesignPlant<T>::tilt_cosine(x_); }
+  // The angles' sines and cosines serve the tilt check and then the next step's first RK4
+  // stage: computed once per state.
+  T tilt_cosine() {
+    const typename DesignPlant<T>::Trig& t = trig();
+    return t.c[0] * t.c[1];
+  }
   MaskOf<T> finite() const {
     using std::isfinite;
     MaskOf<T> ok = uniform_mask<T>(true);
@@ -26,14 +31,25 @@ class DesignFlight {
   }
   GroundContact<T> step(const Vec4<T>& command, const Vec3<T>& /*wind: no aerodynamics*/) {
     rotor_speed_ = command;  // Instant motors.
-    plant_.step(x_, command, step_s_);
+    plant_.step(x_, trig(), command, step_s_);
+    trig_valid_ = false;
     return {uniform_mask<T>(false), T(0.0)};
   }
 
  private:
+  const typename DesignPlant<T>::Trig& trig() {
+    if (!trig_valid_) {
+      trig_ = DesignPlant<T>::trig_of(x_);
+      trig_valid_ = true;
+    }
+    return trig_;
+  }
+
   DesignPlant<T> plant_;
   double step_s_;
   typename DesignPlant<T>::State x_;
+  typename DesignPlant<T>::Trig trig_;
+  bool trig_valid_ = false;
   Vec4<T> rotor_speed_ = Vec4<T>::Constant(T(0.0));
 };
 

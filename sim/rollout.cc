@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <cstring>
+#include <type_traits>
 
 #include "core/lanes.h"
 #include "sim/flight_loop.h"
@@ -117,10 +118,28 @@ RolloutResult fly(const RolloutInputs& in, TraceSink* trace) {
 
 namespace {
 
+// Lanes share everything but gains and scenario (plant kind aside). The structs compared
+// bytewise hold doubles only, so equal bytes mean equal values.
+template <typename T>
+bool same_bytes(const T& a, const T& b) {
+  static_assert(std::is_trivially_copyable_v<T> && sizeof(T) % sizeof(double) == 0);
+  return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
+
+bool same_trajectory(const QuinticTrajectory& a, const QuinticTrajectory& b) {
+  if (&a == &b) return true;
+  const auto &wa = a.waypoints(), &wb = b.waypoints();
+  if (wa.size() != wb.size()) return false;
+  for (std::size_t i = 0; i < wa.size(); ++i) {
+    if (wa[i].time_s != wb[i].time_s || wa[i].position_m != wb[i].position_m) return false;
+  }
+  return true;
+}
+
 bool can_share_lanes(const RolloutInputs& a, const RolloutInputs& b) {
-  return &a.model == &b.model && &a.trajectory == &b.trajectory && &a.options == &b.options &&
-         a.scenario.plant == b.scenario.plant &&
-         std::memcmp(&a.crazys, &b.crazys, sizeof(CrazySExtras)) == 0;
+  return a.scenario.plant == b.scenario.plant && same_bytes(a.model, b.model) &&
+         same_bytes(a.options, b.options) && same_bytes(a.crazys, b.crazys) &&
+         same_trajectory(a.trajectory, b.trajectory);
 }
 
 template <typename T>

@@ -78,9 +78,11 @@ std::string describe(const RolloutResult& result, const FailureLimits& limits);
 // one row per control step.
 RolloutResult fly(const RolloutInputs& inputs, TraceSink* trace = nullptr);
 
-// Rollouts flown together in lanes (SIMD across rollouts) when they share the controller model,
-// trajectory and options (the same objects) and the plant kind; each result is bit-identical to
-// fly() of the same inputs. results[i] belongs to inputs[i].
+// Rollouts flown together in lanes (SIMD across rollouts) when neighbours share the controller
+// model, trajectory, options, CrazyS constants and plant kind (equal values); each result is
+// bit-identical to fly() of the same inputs. results[i] belongs to inputs[i].
+// Four lanes fill one AVX2 register (the default x86-64-v3 build); measured, eight lanes on
+// AVX2 are slower (the 64-byte vectors leave the registers) and on AVX-512 no faster here.
 inline constexpr std::size_t kBatchWidth = 4;
 void fly_batch(const RolloutInputs* const* inputs, std::size_t count, RolloutResult* results);
 

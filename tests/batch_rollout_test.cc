@@ -50,7 +50,8 @@ void check_plant(PlantKind plant) {
   scenarios[5].disturbances.control_delay_steps = 3;
   scenarios[6].mismatch.thrust_coefficient_scale = 0.6;  // Cannot hold itself up.
   std::vector<RolloutInputs> inputs;
-  for (int i = 0; i < 7; ++i) inputs.push_back({model, gains[i], trajectory, scenarios[i], options});
+  for (int i = 0; i < 7; ++i)
+    inputs.push_back({model, gains[i], trajectory, scenarios[i], options});
   std::vector<const RolloutInputs*> pointers;
   for (const RolloutInputs& in : inputs) pointers.push_back(&in);
 

@@ -1,6 +1,4 @@
 // The quadtune binary end to end: options, config and gains files, JSON output, exit codes.
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -8,22 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/run_quadtune.h"
+
 namespace {
 
-struct CommandResult {
-  int exit_code;
-  std::string out;  // stdout and stderr together.
-};
+using quadtune::testing::CommandResult;
 
-CommandResult quadtune(const std::string& args) {
-  const std::string command = std::string(QUADTUNE_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  char buffer[4096];
-  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+CommandResult quadtune(const std::string& args) { return quadtune::testing::run_quadtune(args); }
 
 std::string temp_file(const std::string& name, const std::string& contents) {
   const auto path = std::filesystem::temp_directory_path() / ("quadtune_cli_test_" + name);
@@ -80,8 +69,8 @@ TEST(Cli, UsageErrorsExitTwoAndNameTheOption) {
   const std::string unknown_key = temp_file("unknown.ini", "kdd = 5\n");
   for (const Case& c : std::initializer_list<Case>{
            {"simulate --plant gazebo", "'plant' = 'gazebo'"},
-           {"simulate --kd -1", "gain kd = -1"},
-           {"simulate --b2 0", "gain b2 = 0"},
+           {"simulate --kd -1", "option 'kd' = '-1'"},
+           {"simulate --b2 0", "option 'b2' = '0'"},
            {"simulate --kd five", "kd"},
            {"simulate --lamda1 3", "did you mean 'lambda1'"},
            {"simulate --plant-step 0.002", "plant-step"},

@@ -171,7 +171,8 @@ TEST(CrazySPlant, TouchdownStopsAndReportsSpeed) {
 TEST(CrazySPlant, MotorLagMatchesRotorS) {
   // RotorS: w = a w + (1 - a) w_cmd, a = exp(-dt / tau), tau_up speeding up, tau_down slowing.
   const CrazySExtras e;
-  const MotorModel<double> motor(e.motor_time_constant_up_s, e.motor_time_constant_down_s, 1e-3, 2618.0);
+  const MotorModel<double> motor(e.motor_time_constant_up_s, e.motor_time_constant_down_s, 1e-3,
+                                 2618.0);
   Eigen::Vector4d w(0, 2000, 1000, 2618);
   const Eigen::Vector4d cmd(2000, 1000, 1000, 3000);  // Up, down, hold, above the cap.
   const RotorSpeedsOverStep<double> next = motor.advance(w, cmd);

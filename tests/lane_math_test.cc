@@ -76,6 +76,15 @@ TEST(LaneMath, Atan2CoversEveryQuadrant) {
   EXPECT_EQ(math::atan2(-0.0, -1.0), -math::kPi);
 }
 
+TEST(LaneMath, LogarithmWithinTwoUlp) {
+  auto l = [](double x) { return math::log(x); };
+  auto ll = [](double x) { return std::log(x); };
+  EXPECT_LE(worst_ulp(l, ll, 1e-16, 1.0, 200000, 7), 2.0);
+  EXPECT_LE(worst_ulp(l, ll, 0.5, 2.0, 200000, 8), 2.0);
+  EXPECT_LE(worst_ulp(l, ll, 1.0, 1e300, 200000, 9), 2.0);
+  EXPECT_EQ(math::log(1.0), 0.0);
+}
+
 TEST(LaneMath, LanesComputeExactlyWhatDoublesCompute) {
   Lanes<4> x;
   for (int i = 0; i < 4; ++i) x[i] = -3.0 + 0.77 * i;
@@ -83,6 +92,7 @@ TEST(LaneMath, LanesComputeExactlyWhatDoublesCompute) {
   math::sincos(x, s, c);
   const Lanes<4> a2 = math::atan2(s, Lanes<4>(c - 0.3));
   const Lanes<4> as = math::asin(Lanes<4>(s * 0.999));
+  const Lanes<4> lg = math::log(Lanes<4>(c * c + 0.01));
   for (int i = 0; i < 4; ++i) {
     double si, ci;
     math::sincos(x[i], si, ci);
@@ -90,6 +100,7 @@ TEST(LaneMath, LanesComputeExactlyWhatDoublesCompute) {
     EXPECT_EQ(c[i], ci);
     EXPECT_EQ(a2[i], math::atan2(si, ci - 0.3));
     EXPECT_EQ(as[i], math::asin(si * 0.999));
+    EXPECT_EQ(lg[i], math::log(ci * ci + 0.01));
   }
 }
 

@@ -1,4 +1,5 @@
 add_library(quadtune_tuner
+  batch_flights.cc
   cmaes.cc
   cost.cc
   evaluator.cc

@@ -91,6 +91,7 @@ class FlightResiduals : public ceres::CostFunction {
     }
     const long flights = static_cast<long>(points.size()) * scenarios_;
     if (rollouts_ + flights > settings_.max_rollouts) return false;  // Out of budget.
+    if (settings_.stop_requested && settings_.stop_requested()) return false;
 
     const int m = num_residuals();
     std::vector<double> all(static_cast<std::size_t>(m) * points.size());
@@ -161,20 +162,23 @@ class FlightResiduals : public ceres::CostFunction {
   EvaluationRecorder record_;
 };
 
-// Stops Ceres before an iteration could need more flights than the budget has left.
+// Stops Ceres before an iteration could need more flights than the budget has left, or once a
+// stop is requested.
 class BudgetCallback : public ceres::IterationCallback {
  public:
-  BudgetCallback(const FlightResiduals& residuals, long max_rollouts)
-      : residuals_(residuals), max_rollouts_(max_rollouts) {}
+  BudgetCallback(const FlightResiduals& residuals, const PolishSettings& settings)
+      : residuals_(residuals), settings_(settings) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
-    return residuals_.rollouts() + residuals_.flights_per_iteration() > max_rollouts_
+    const bool stop = settings_.stop_requested && settings_.stop_requested();
+    return stop || residuals_.rollouts() + residuals_.flights_per_iteration() >
+                       settings_.max_rollouts
                ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
                : ceres::SOLVER_CONTINUE;
   }
 
  private:
   const FlightResiduals& residuals_;
-  long max_rollouts_;
+  const PolishSettings& settings_;
 };
 
 }  // namespace
@@ -205,7 +209,7 @@ PolishResult polish(Evaluator& evaluator, const SearchSpace& space, const Eigen:
     problem.SetParameterLowerBound(x.data(), i, 0.0);
     problem.SetParameterUpperBound(x.data(), i, 1.0);
   }
-  BudgetCallback budget(*residuals, settings.max_rollouts);
+  BudgetCallback budget(*residuals, settings);
   ceres::Solver::Options options;
   options.minimizer_type = ceres::TRUST_REGION;
   options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;

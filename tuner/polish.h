@@ -31,6 +31,8 @@ struct PolishSettings {
   long max_rollouts = 600;
   double step = 0.01;       // Finite-difference step in unit-box coordinates.
   int sample_stride = 100;  // Control steps between tracking residuals.
+  // Polled before each batch of flights; true ends the polish with the best point so far.
+  std::function<bool()> stop_requested;
 };
 
 struct PolishResult {

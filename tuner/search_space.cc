@@ -25,8 +25,11 @@ GainBounds default_gain_bounds() {
   GainBounds b;
   const auto published = published_gains().to_array();
   for (int i = 0; i < kGainCount; ++i) {
-    b.lower[i] = published[i] / 20.0;
-    b.upper[i] = published[i] * 20.0;
+    // Boundary layers get a factor of 100: b is measured in units of s = e_dot + lambda e, which
+    // reaches tens once lambda is tens, and tuned roll/pitch layers settle near 30.
+    const double factor = i >= gain_index("b1") ? 100.0 : 20.0;
+    b.lower[i] = published[i] / factor;
+    b.upper[i] = published[i] * factor;
   }
   return b;
 }

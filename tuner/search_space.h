@@ -23,9 +23,10 @@ struct GainBounds {
   std::array<double, kGainCount> upper;
 };
 
-// A factor of 20 either side of the published set (kd from 0.05 to 20, every b from 0.05 to
-// 20): wide enough that nothing sensible is excluded, narrow enough that the log-space search
-// does not waste its budget on absurd controllers.
+// A factor of 20 either side of the published set (kd from 0.05 to 20), and of 100 for the
+// boundary layers (0.01 to 100): wide enough that nothing sensible is excluded (a tune of the
+// default scenario puts the roll/pitch layer near 30, past a factor of 20), narrow enough that
+// the log-space search does not waste its budget on absurd controllers.
 GainBounds default_gain_bounds();
 
 class SearchSpace {

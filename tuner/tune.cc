@@ -1,11 +1,62 @@
 #include "tuner/tune.h"
 
+#include "tuner/cmaes.h"
+
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 namespace quadtune {
+
+namespace {
+
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+// "" when `requested` is, bit for bit, what the log holds; else the first difference.
+std::string gains_difference(const Gains& requested, const Gains& logged) {
+  const auto r = requested.to_array(), l = logged.to_array();
+  for (int i = 0; i < kGainCount; ++i) {
+    if (!same_bits(r[i], l[i])) {
+      return fmt::format("{} = {} where the log holds {}", gain_names()[i], r[i], l[i]);
+    }
+  }
+  return "";
+}
+
+// "" when a flown evaluation reproduces the logged one bit for bit; else the first difference.
+std::string evaluation_difference(const Evaluation& flown, const Evaluation& logged) {
+  const std::string gains = gains_difference(flown.gains, logged.gains);
+  if (!gains.empty()) return "gains " + gains;
+  const std::pair<const char*, double> fields[][2] = {
+      {{"cost", flown.cost}, {"cost", logged.cost}},
+      {{"tracking", flown.terms.tracking}, {"", logged.terms.tracking}},
+      {{"heading", flown.terms.heading}, {"", logged.terms.heading}},
+      {{"saturation", flown.terms.saturation}, {"", logged.terms.saturation}},
+      {{"chattering", flown.terms.chattering}, {"", logged.terms.chattering}},
+      {{"failure", flown.terms.failure}, {"", logged.terms.failure}},
+  };
+  for (const auto& f : fields) {
+    if (!same_bits(f[0].second, f[1].second)) {
+      return fmt::format("{} {} where the log holds {}", f[0].first, f[0].second, f[1].second);
+    }
+  }
+  if (flown.failed_flights != logged.failed_flights) {
+    return fmt::format("{} failed flights where the log holds {}", flown.failed_flights,
+                       logged.failed_flights);
+  }
+  return "";
+}
+
+constexpr const char* kReplayAdvice =
+    "the history was written by other code or with other options, so the run cannot be resumed "
+    "exactly; start it again without --resume";
+
+}  // namespace
 
 TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneSettings& settings,
                      TuneObserver& observer) {
@@ -20,8 +71,23 @@ TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneS
         "budget {} rollouts is less than one evaluation ({} scenarios{})", settings.budget_rollouts,
         scenarios, settings.polish ? " after the polish share" : ""));
   }
-  const long rollouts_before = evaluator.rollouts();
-  std::unique_ptr<Optimizer> optimizer = make_optimizer(settings.algorithm);
+  std::unique_ptr<Optimizer> optimizer =
+      settings.algorithm == "cmaes"
+          ? std::make_unique<CmaesOptimizer>(CmaesOptions{.population_size = settings.population})
+          : make_optimizer(settings.algorithm);
+  const std::span<const Evaluation> replay = settings.replay;
+  const long replay_size = static_cast<long>(replay.size());
+
+  // The log must come from this simulator: its last evaluation, flown again, gives its cost.
+  if (replay_size > 0) {
+    const Evaluation& last = replay.back();
+    const Evaluation again = evaluator.evaluate({last.gains}, replay_size - 1).front();
+    const std::string difference = evaluation_difference(again, last);
+    if (!difference.empty()) {
+      throw ReplayMismatch(fmt::format("evaluation {} flown again gives {}: {}", replay_size - 1,
+                                       difference, kReplayAdvice));
+    }
+  }
 
   TuneOutcome outcome;
   outcome.best = unevaluated();
@@ -36,13 +102,30 @@ TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneS
 
   const BatchObjective objective = [&](const std::vector<Eigen::VectorXd>& points,
                                        std::vector<double>& costs) {
+    const long n = static_cast<long>(points.size());
     std::vector<Gains> gains;
     gains.reserve(points.size());
     for (const Eigen::VectorXd& u : points) gains.push_back(space.to_gains(u));
-    const std::vector<Evaluation> evaluations = evaluator.evaluate(gains, next_index);
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      costs[i] = evaluations[i].cost;
-      record(next_index++, evaluations[i], points[i]);
+    // The head of the batch that the log answers, then the rest flown.
+    long logged = 0;
+    while (logged < n && next_index + logged < replay_size) {
+      const long index = next_index + logged;
+      const std::string difference = gains_difference(gains[logged], replay[index].gains);
+      if (!difference.empty()) {
+        throw ReplayMismatch(
+            fmt::format("evaluation {} asks for {}: {}", index, difference, kReplayAdvice));
+      }
+      ++logged;
+    }
+    std::vector<Evaluation> flown;
+    if (logged < n) {
+      flown = evaluator.evaluate({gains.begin() + logged, gains.end()}, next_index + logged);
+    }
+    outcome.replayed += logged;
+    for (long i = 0; i < n; ++i) {
+      const Evaluation& e = i < logged ? replay[next_index] : flown[i - logged];
+      costs[i] = e.cost;
+      record(next_index++, e, points[i]);
     }
     observer.on_progress(next_index, outcome.best);
   };
@@ -52,20 +135,36 @@ TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneS
   os.seed = settings.seed;
   os.initial_step_fraction = settings.initial_step_fraction;
   bool stopped = false;
-  os.stop_requested = [&] {
+  auto stop_requested = [&] {
     stopped = stopped || (settings.stop_requested && settings.stop_requested());
     return stopped;
   };
+  os.stop_requested = stop_requested;
   outcome.search = optimizer->minimize(objective, space.start_coordinates(), space.unit_box(), os);
+  // Every search evaluation flies every scenario, replayed ones counted as the original run flew
+  // them: the same count whether or not the run was resumed.
+  const long search_rollouts = next_index * scenarios;
 
+  long polish_rollouts = 0;
   if (settings.polish && !stopped && std::isfinite(outcome.best.cost)) {
     PolishSettings ps = settings.polish_settings;
-    ps.max_rollouts = settings.budget_rollouts - (evaluator.rollouts() - rollouts_before);
+    ps.max_rollouts = settings.budget_rollouts - search_rollouts;
+    std::string mismatch;
+    ps.stop_requested = [&] { return !mismatch.empty() || stop_requested(); };
     const EvaluationRecorder recorder = [&](long index, const Evaluation& e) {
+      if (index < replay_size && mismatch.empty()) {
+        const std::string difference = evaluation_difference(e, replay[index]);
+        if (!difference.empty()) {
+          mismatch =
+              fmt::format("polish evaluation {} gives {}: {}", index, difference, kReplayAdvice);
+        }
+      }
       observer.on_evaluation(index, e.gains, e);
     };
     outcome.polish = quadtune::polish(evaluator, space, outcome.best_point, outcome.best,
                                       next_index, ps, recorder);
+    if (!mismatch.empty()) throw ReplayMismatch(mismatch);
+    polish_rollouts = outcome.polish->rollouts;
     next_index += outcome.polish->rollouts / scenarios;
     if (outcome.polish->improved) {
       outcome.best = outcome.polish->best;
@@ -73,8 +172,12 @@ TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneS
     }
     observer.on_progress(next_index, outcome.best);
   }
+  if (!stopped && replay_size > next_index) {
+    throw ReplayMismatch(fmt::format("the log holds {} evaluations but the run ends after {}: {}",
+                                     replay_size, next_index, kReplayAdvice));
+  }
   outcome.evaluations = next_index;
-  outcome.rollouts = evaluator.rollouts() - rollouts_before;
+  outcome.rollouts = search_rollouts + polish_rollouts;
   outcome.stopped_early = stopped;
   return outcome;
 }

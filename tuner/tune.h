@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
+#include <stdexcept>
 #include <string>
 
 #include <Eigen/Core>
@@ -18,16 +20,38 @@ namespace quadtune {
 
 struct TuneSettings {
   std::string algorithm = "cmaes";
-  long budget_rollouts = 6000;  // Flights in all: search plus polish.
+  // Flights in all, search plus polish: the default tune's minute on two cores.
+  long budget_rollouts = 8000;
+  // CMA-ES population. 16 rather than CMA-ES's own 4 + floor(3 ln 11) = 11: a larger population
+  // is the standard remedy for a rugged landscape (the rotor clamp and the failure cliff make
+  // this one rugged), and 16 flights fill whole batches of four lanes on two threads, so a
+  // generation of 16 takes no longer than one of 11 would. 0 means CMA-ES's default.
+  int population = 16;
   std::uint64_t seed = 1;
   double initial_step_fraction = 0.15;  // Of each coordinate's [0, 1] range.
   bool polish = false;
   double polish_share = 0.2;             // Of the budget, kept for the polish.
   PolishSettings polish_settings;        // Its max_rollouts is set from the share.
-  std::function<bool()> stop_requested;  // Polled between batches.
+  std::function<bool()> stop_requested;  // Polled between batches, the polish's included.
+  // Resume by deterministic replay. The first replay.size() evaluations are answered from this
+  // log (the history of an earlier run with the same settings) instead of being flown: the
+  // optimiser runs from the start with the same seed, so it asks for the same candidates, and
+  // each request is checked bit for bit against the logged gains. Since NLopt's state cannot be
+  // saved, this is what makes a resumed run of every algorithm end exactly like an uninterrupted
+  // one. The last logged evaluation is flown again first and must reproduce its logged cost (the
+  // simulator has not changed); polish evaluations are flown again (their residuals are not
+  // logged) and must reproduce theirs. Any difference throws ReplayMismatch.
+  std::span<const Evaluation> replay;
 };
 
-// Receives every evaluation in index order, from the thread that called run_tune.
+// A replayed run asked for, or flew, something other than its log holds: the log was written by
+// other code or with other settings.
+struct ReplayMismatch : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Receives every evaluation in index order, from the thread that called run_tune; replayed ones
+// (index < settings.replay.size()) too.
 class TuneObserver {
  public:
   virtual ~TuneObserver() = default;
@@ -40,14 +64,15 @@ struct TuneOutcome {
   Evaluation best;
   Eigen::VectorXd best_point;
   long evaluations = 0;
-  long rollouts = 0;  // Flights of the search and polish (not the reference below).
+  long rollouts = 0;  // Flights of the search and polish, replayed ones included.
+  long replayed = 0;  // Evaluations answered from settings.replay.
   OptimizerResult search;
   std::optional<PolishResult> polish;
   bool stopped_early = false;  // stop_requested() ended the run.
 };
 
 // Throws std::invalid_argument for bad settings (unknown algorithm, budget below one
-// evaluation) and rethrows anything the rollouts throw.
+// evaluation), ReplayMismatch, and rethrows anything the rollouts throw.
 TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneSettings& settings,
                      TuneObserver& observer);
 

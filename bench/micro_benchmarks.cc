@@ -1,0 +1,61 @@
+// Google Benchmark view of the hot paths, one 65 s flight per iteration:
+//   build/bench/quadtune_benchmarks [--benchmark_filter=...]
+// `quadtune bench` gives the same figures as medians in one report.
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "bench/reference_design_flight.h"
+#include "sim/rollout.h"
+
+namespace quadtune {
+namespace {
+
+struct Flight {
+  VehicleParams model = crazyflie2();
+  Gains gains = published_gains();
+  QuinticTrajectory trajectory = default_trajectory();
+  Scenario scenario;
+  SimulationOptions options;
+  explicit Flight(PlantKind plant) {
+    scenario.plant = plant;
+    options.hold_s = 0.0;
+    if (plant == PlantKind::kDesign) gains.kd = 5.0;
+  }
+  RolloutInputs inputs() const { return {model, gains, trajectory, scenario, options}; }
+};
+
+void BM_Rollout(benchmark::State& state, PlantKind plant) {
+  const Flight flight(plant);
+  const RolloutInputs in = flight.inputs();
+  for (auto _ : state) benchmark::DoNotOptimize(fly(in));
+  state.SetItemsProcessed(state.iterations() * 65000);  // Plant steps.
+}
+
+void BM_BatchRollout(benchmark::State& state, PlantKind plant) {
+  const Flight flight(plant);
+  const RolloutInputs in = flight.inputs();
+  std::vector<const RolloutInputs*> inputs(kBatchWidth, &in);
+  std::vector<RolloutResult> results(kBatchWidth);
+  for (auto _ : state) {
+    fly_batch(inputs.data(), inputs.size(), results.data());
+    benchmark::DoNotOptimize(results.data());
+  }
+  state.SetItemsProcessed(state.iterations() * 65000 * kBatchWidth);
+}
+
+void BM_ReferenceDesign(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(reference::fly_design(5.0, 0.0));
+  state.SetItemsProcessed(state.iterations() * 65000);
+}
+
+BENCHMARK_CAPTURE(BM_Rollout, crazys, PlantKind::kCrazyS)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Rollout, design, PlantKind::kDesign)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BatchRollout, crazys, PlantKind::kCrazyS)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BatchRollout, design, PlantKind::kDesign)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReferenceDesign)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace quadtune
+
+BENCHMARK_MAIN();

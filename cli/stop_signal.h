@@ -1,0 +1,15 @@
+// SIGINT and SIGTERM as a request to stop: the handler only records the first signal, so the
+// command finishes what it is writing (a second signal changes nothing) and exits 128 + signal.
+#pragma once
+
+namespace quadtune {
+
+// Installs the handler for SIGINT and SIGTERM (with SA_RESTART, so that a write in progress is
+// not cut short) and clears any earlier request.
+void install_stop_handlers();
+// The first signal received since install_stop_handlers(), or 0.
+int stop_signal();
+// "SIGINT", "SIGTERM", or "signal N".
+const char* signal_name(int signal);
+
+}  // namespace quadtune

@@ -1,0 +1,241 @@
+// quadtune sweep: fly a grid over gains, gain sets, plants, plant mismatch, disturbances and
+// simulation options, and write a CSV row per point with its status, metrics and cost terms.
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "cli/commands.h"
+#include "cli/cost_options.h"
+#include "cli/flight_options.h"
+#include "cli/scenario_options.h"
+#include "cli/sweep_grid.h"
+#include "cli/sweep_table.h"
+#include "cli/usage_error.h"
+#include "core/atomic_file.h"
+#include "core/build_info.h"
+
+namespace quadtune {
+
+namespace {
+
+constexpr const char* kDescription =
+    R"(usage: quadtune sweep --vary NAME=lo:hi:n [--vary ...] [options] --out FILE.csv
+
+Flies every point of the Cartesian product of the --vary axes (the first one outermost, the last
+one changing fastest) and writes one CSV row per point: the varied values, status, every metric,
+every cost term and the 14 gains flown. The other options describe the base flight as in
+simulate and tune, with tune's odometry noise by default; every point meets the same seeded
+noise and gusts, so rows differ only by what was varied. Rows do not depend on --threads.
+
+Axes:
+  NAME=lo:hi:n       n values from lo to hi, evenly spaced; geometrically with --log NAME
+  NAME=v1,v2,...     the listed values          NAME=v   one value
+  A+B=...            several variables set to the same values (b2+b3=0.1:10:9 ties roll, pitch)
+  gains=SET,...      whole gain sets: published, public_95_6, public_100_5, public_90_10, a gains
+                     file, or LABEL=FILE (the label goes in the CSV)
+  plant=design,crazys
+NAME is a gain (kp kd k1..k4 lambda1..lambda4 b1..b4) or one of
+  mass-scale inertia-scale thrust-coefficient-scale moment-coefficient-scale
+  motor-time-constant-scale wind-x wind-y wind-z gust-intensity gust-time-constant
+  noise-position noise-velocity noise-attitude noise-rate control-delay control-rate
+  plant-step hold
+
+With --scenarios N > 1 each point is flown on N plants: the point itself and N - 1 perturbed
+copies (as tune draws them from --seed). failed_flights counts the failed ones; status,
+failure_reason and failure_time_s are those of the first failed scenario ("ok" if none); the
+metric columns are the mean over the flights --aggregate combines (all N for mean, the costliest
+one for worst, the ceil(alpha N) costliest for cvar); the cost columns are the aggregate, as tune
+prices a candidate. --per-scenario writes a row per flight instead, with the scenario's index,
+mismatch, wind and seed.
+)";
+
+po::options_description sweep_cli_options() {
+  po::options_description d("sweep");
+  // clang-format off
+  d.add_options()
+    ("help,h", "show this help")
+    ("config", text_list(), "INI file with any sweep option (repeatable)")
+    ("out", text(), "the CSV file to write (required)")
+    ("comment", text_list(),
+     "a line for the CSV's comment header, e.g. how to regenerate it (repeatable)")
+    ("threads", integer(1, kMaxThreads)->default_value(default_thread_count()),
+     "threads flying rollouts (results do not depend on it)");
+  // clang-format on
+  return d;
+}
+
+po::options_description grid_options() {
+  po::options_description d("Grid");
+  // clang-format off
+  d.add_options()
+    ("vary", text_list(),
+     "an axis: NAME=lo:hi:n, NAME=v1,v2,..., NAME=v, A+B=..., gains=SET,..., plant=... "
+     "(repeatable)")
+    ("log", text_list(),
+     "space this axis geometrically (repeatable, or comma-separated names)")
+    ("per-scenario", switch_value(false),
+     "a row per point and scenario (each flight alone, with its plant and wind) instead of per "
+     "point");
+  // clang-format on
+  return d;
+}
+
+std::vector<std::string> split_names(const std::vector<std::string>& items) {
+  std::vector<std::string> names;
+  for (const std::string& item : items) {
+    std::size_t start = 0;
+    while (start <= item.size()) {
+      const std::size_t end = std::min(item.find(',', start), item.size());
+      if (end > start) names.push_back(item.substr(start, end - start));
+      start = end + 1;
+    }
+  }
+  return names;
+}
+
+// The invocation without --threads, which must not show in a file that does not depend on it.
+std::string recorded_command(const std::vector<std::string>& args) {
+  std::string text = "quadtune sweep";
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--threads") {
+      ++i;
+      continue;
+    }
+    if (args[i].rfind("--threads=", 0) == 0) continue;
+    const bool plain = args[i].find_first_of(" \t'\";") == std::string::npos && !args[i].empty();
+    text += plain ? " " + args[i] : " '" + args[i] + "'";
+  }
+  return text;
+}
+
+}  // namespace
+
+int run_sweep(const CommandContext& context) {
+  const po::options_description cli = sweep_cli_options();
+  po::options_description configurable;
+  configurable.add(grid_options())
+      .add(scenario_set_options())
+      .add(cost_options())
+      .add(flight_options(typical_odometry_noise()));
+  const po::variables_map vm = parse_arguments(context.args, cli, configurable);
+  if (vm.count("help")) {
+    std::cout << kDescription << '\n' << cli << '\n' << configurable << '\n';
+    return 0;
+  }
+  if (vm.count("out") == 0) throw UsageError("option 'out' is required: --out FILE.csv");
+  const std::string out = vm["out"].as<std::string>();
+  const int threads = vm["threads"].as<int>();
+  if (threads < 1) {
+    throw UsageError(fmt::format("option 'threads' = {}: must be at least 1", threads));
+  }
+  // Lines for the header from the caller, e.g. the script that regenerates the file.
+  const std::vector<std::string> extra_comments = vm.count("comment")
+                                                      ? vm["comment"].as<std::vector<std::string>>()
+                                                      : std::vector<std::string>{};
+  for (const std::string& line : extra_comments) {
+    if (line.find_first_of("\n\r") != std::string::npos) {
+      throw UsageError("option 'comment': must be one line");
+    }
+  }
+
+  const FlightSetup flight = read_flight_setup(vm);
+  SweepSettings settings;
+  settings.grid = SweepGrid(
+      vm.count("vary") ? vm["vary"].as<std::vector<std::string>>() : std::vector<std::string>{},
+      split_names(vm.count("log") ? vm["log"].as<std::vector<std::string>>()
+                                  : std::vector<std::string>{}));
+  if (settings.grid.varies_gains()) {
+    for (const std::string_view name : gain_names()) {
+      if (vm.count(std::string(name))) {
+        throw UsageError(fmt::format(
+            "option '{}' with a gains axis: the axis replaces all 14 gains; vary {} on an axis "
+            "of its own instead",
+            name, name));
+      }
+    }
+  }
+  settings.base = {flight.gains, flight.scenario, flight.options};
+  settings.common = {flight.model, *flight.trajectory, flight.crazys};
+  settings.scenarios = read_scenario_set_options(vm);
+  settings.seed = flight.scenario.seed;
+  settings.weights = read_cost_weights(vm);
+  settings.per_scenario = vm["per-scenario"].as<bool>();
+  validate_sweep(settings);
+
+  const bool design_only =
+      flight.scenario.plant == PlantKind::kDesign && !settings.grid.varies("plant");
+  for (const SweepAxis& axis : settings.grid.axes()) {
+    for (const SweepVariable* v : axis.variables) {
+      if (design_only && v->crazys_only) {
+        fmt::print(stderr, "quadtune sweep: note: {} has no effect on the design plant\n", v->name);
+      }
+    }
+  }
+
+  const std::filesystem::path parent = std::filesystem::path(out).parent_path();
+  if (!parent.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(parent, ec);
+    if (ec) {
+      throw UsageError(fmt::format("option 'out' = '{}': cannot create {} ({})", out,
+                                   parent.string(), ec.message()));
+    }
+  }
+
+  const std::size_t points = settings.grid.size();
+  const int scenarios = settings.scenarios.count;
+  const bool interactive = ::isatty(STDERR_FILENO) != 0;
+  const std::vector<SweepRow> rows = fly_sweep(settings, threads, [&](std::size_t done) {
+    if (interactive) fmt::print(stderr, "\r  {:>6}/{} points", done, points);
+  });
+  if (interactive) fmt::print(stderr, "\n");
+
+  // Everything the rows depend on, and nothing else (no thread count, no time).
+  std::string axes;
+  for (const SweepAxis& a : settings.grid.axes()) {
+    axes += fmt::format("{}{}{}", axes.empty() ? "" : " x ", a.spec, a.log ? " (log)" : "");
+  }
+  std::vector<std::string> comments = {
+      fmt::format("command: {}", recorded_command(context.args)),
+      fmt::format("revision {}", kGitRevision),
+      fmt::format("seed {}, plant {}, gains {}", settings.seed, to_string(flight.scenario.plant),
+                  flight.gains_source),
+      fmt::format("grid {}: {} points x {} scenario{}, aggregate {}", axes, points, scenarios,
+                  scenarios > 1 ? "s" : "", to_string(settings.scenarios.aggregate)),
+      settings.per_scenario ? "a row per point and scenario: metrics and cost of that flight"
+      : scenarios > 1       ? "metric columns: mean over the flights the aggregate combines; cost "
+                              "columns: the aggregate; status: the first failed scenario's"
+                            : "one flight per point: metrics and cost of that flight",
+  };
+  comments.insert(comments.end(), extra_comments.begin(), extra_comments.end());
+  const std::string config = format_config(vm, configurable);
+  for (std::size_t start = 0, end; start < config.size(); start = end + 1) {
+    end = config.find('\n', start);
+    comments.push_back("config " + config.substr(start, end - start));
+  }
+  write_file_atomically(out, sweep_csv(settings, rows, comments));
+
+  std::size_t best = 0, failed = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].cost.total() < rows[best].cost.total()) best = i;
+    failed += rows[i].failed_flights;
+  }
+  fmt::print("swept {} points x {} scenario{} = {} flights; {} failed\n", points, scenarios,
+             scenarios > 1 ? "s" : "", points * scenarios, failed);
+  const std::size_t best_point = settings.per_scenario ? best / scenarios : best;
+  std::string best_values;
+  const std::vector<std::size_t> c = settings.grid.coordinates(best_point);
+  for (std::size_t a = 0; a < c.size(); ++a) {
+    best_values += fmt::format("{}{} = {}", a == 0 ? "" : ", ", settings.grid.axes()[a].column,
+                               settings.grid.axes()[a].labels[c[a]]);
+  }
+  if (settings.per_scenario) best_values += fmt::format(", scenario {}", rows[best].scenario_index);
+  fmt::print("lowest cost {:.5g} at point {} ({})\nwrote {}\n", rows[best].cost.total(), best_point,
+             best_values, out);
+  return 0;
+}
+
+}  // namespace quadtune

@@ -1,0 +1,261 @@
+#include "cli/tune_job.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "cli/cost_options.h"
+#include "cli/scenario_options.h"
+#include "cli/usage_error.h"
+
+namespace quadtune {
+
+namespace {
+
+constexpr long kMaxBudget = 1000000000;  // Rollouts; keeps every count within an int.
+
+bool parse_bound(const std::string& text, double& value) {
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  return !text.empty() && ec == std::errc() && ptr == end && std::isfinite(value);
+}
+
+// "NAME=LOWER:UPPER" with NAME a gain and 0 < LOWER < UPPER, both finite.
+std::string bound_problem(const std::string& entry) {
+  constexpr const char* kForm = "must be NAME=LOWER:UPPER with NAME a gain and 0 < LOWER < UPPER";
+  const auto eq = entry.find('=');
+  const auto colon = entry.find(':', eq == std::string::npos ? 0 : eq);
+  if (eq == std::string::npos || colon == std::string::npos) {
+    return fmt::format("{}, e.g. kd=0.5:20", kForm);
+  }
+  const std::string name = entry.substr(0, eq);
+  if (gain_index(name) < 0) {
+    return fmt::format("{}: '{}' is not a gain (kp, kd, k1..k4, lambda1..lambda4, b1..b4)", kForm,
+                       name);
+  }
+  double lo = 0.0, hi = 0.0;
+  if (!parse_bound(entry.substr(eq + 1, colon - eq - 1), lo) ||
+      !parse_bound(entry.substr(colon + 1), hi)) {
+    return fmt::format("{}: LOWER and UPPER must be finite numbers", kForm);
+  }
+  if (!(lo > 0.0 && lo < hi)) return kForm;
+  return "";
+}
+
+std::string free_problem(const std::string& list) {
+  try {
+    parse_free_gains(list);
+  } catch (const std::invalid_argument&) {
+    return "must be 'all' or a comma list of gains (kp, kd, k1..k4, lambda1..lambda4, b1..b4)";
+  }
+  return "";
+}
+
+}  // namespace
+
+po::options_description tune_cli_options() {
+  po::options_description d("tune");
+  // clang-format off
+  d.add_options()
+    ("help,h", "show this help")
+    ("config", text_list(), "INI file with any tune option (repeatable)")
+    ("out", text()->default_value("runs/tune"), "output folder")
+    ("threads", integer(1, kMaxThreads)->default_value(default_thread_count()),
+     "threads flying rollouts (results do not depend on it)")
+    ("resume", text(),
+     "continue the interrupted run in this folder with the options of its config.ini (only "
+     "--threads may be given besides)");
+  // clang-format on
+  return d;
+}
+
+po::options_description tune_hidden_options() {
+  po::options_description d("tests");
+  // clang-format off
+  d.add_options()
+    ("checkpoint-seconds", number(Range::closed(0.0, 86400.0))->default_value(5.0),
+     "seconds between checkpoints (0: after every batch)")
+    ("test-interrupt-after", integer(0L, kMaxBudget)->default_value(0L),
+     "send this process SIGINT once this many evaluations are recorded (0: never)");
+  // clang-format on
+  return d;
+}
+
+po::options_description search_options() {
+  const TuneSettings t;
+  const auto free_check = [](const std::string& token, std::string&) {
+    return free_problem(token);
+  };
+  const auto bound_check = [](const std::string& token, std::string&) {
+    return bound_problem(token);
+  };
+  po::options_description d("Search");
+  // clang-format off
+  d.add_options()
+    ("algo", one_of(optimizer_names())->default_value(t.algorithm),
+     "cmaes, random, or an NLopt algorithm: bobyqa cobyla sbplx neldermead praxis crs2 isres esch "
+     "direct-l mlsl")
+    ("budget", integer(1L, kMaxBudget)->default_value(t.budget_rollouts),
+     "rollouts in all (an evaluation flies every scenario once)")
+    ("free", text(free_check)->default_value("all"), "searched gains: all, or kp,kd,...")
+    ("no-ties", switch_value(false),
+     "search roll and pitch gains separately (default: k3 = k2, lambda3 = lambda2, b3 = b2)")
+    ("bounds", text_list(bound_check),
+     "override a gain's bounds, NAME=LOWER:UPPER (repeatable; default published / 20 .. x 20, "
+     "boundary layers / 100 .. x 100)")
+    ("population", integer(0, 4096)->default_value(t.population),
+     "CMA-ES population (0: 4 + floor(3 ln n)); ignored by the other algorithms")
+    ("initial-step", number(Range::open_closed(0.0, 1.0))->default_value(t.initial_step_fraction),
+     "initial step (CMA-ES sigma0) as a share of the log-bounds range")
+    ("noise-streams", one_of({"common", "per-candidate"})->default_value("common"),
+     "common: every candidate meets the same gusts and noise; per-candidate: fresh draws")
+    ("polish", switch_value(false), "polish the best point with Ceres Levenberg-Marquardt")
+    ("polish-share", number(Range::open(0.0, 1.0))->default_value(t.polish_share),
+     "share of the budget kept for the polish")
+    ("polish-step", number(Range::open(0.0, 0.5))->default_value(t.polish_settings.step),
+     "finite-difference step of the polish in log-bounds coordinates");
+  // clang-format on
+  return d;
+}
+
+po::options_description tune_configurable_options() {
+  po::options_description d;
+  d.add(search_options())
+      .add(scenario_set_options())
+      .add(cost_options())
+      .add(flight_options(typical_odometry_noise()));
+  return d;
+}
+
+TuneJob read_job(const po::variables_map& vm) {
+  // Every value below was range-checked as it was parsed; these checks repeat the ranges for
+  // callers that fill `vm` another way, and add the checks across options.
+  auto require = [](bool ok, const std::string& message) {
+    if (!ok) throw UsageError(message);
+  };
+  TuneJob job;
+  job.flight = read_flight_setup(vm);
+  job.out = vm["out"].as<std::string>();
+  require(!job.out.empty(), "option 'out' = '': must be a folder name");
+  while (job.out.size() > 1 && job.out.back() == '/') job.out.pop_back();
+  job.threads = vm["threads"].as<int>();
+  require(job.threads >= 1 && job.threads <= kMaxThreads,
+          fmt::format("option 'threads' = {}: must be an integer in [1, {}]", job.threads,
+                      kMaxThreads));
+  if (vm.count("checkpoint-seconds"))
+    job.checkpoint_seconds = vm["checkpoint-seconds"].as<double>();
+  if (vm.count("test-interrupt-after")) job.interrupt_after = vm["test-interrupt-after"].as<long>();
+
+  TuneSettings& t = job.settings;
+  t.algorithm = vm["algo"].as<std::string>();
+  const std::vector<std::string> names = optimizer_names();
+  require(std::find(names.begin(), names.end(), t.algorithm) != names.end(),
+          fmt::format("option 'algo' = {}: must be one of {}", quote(t.algorithm),
+                      fmt::join(names, ", ")));
+  t.budget_rollouts = vm["budget"].as<long>();
+  require(t.budget_rollouts >= 1 && t.budget_rollouts <= kMaxBudget,
+          fmt::format("option 'budget' = {}: must be an integer in [1, {}]", t.budget_rollouts,
+                      kMaxBudget));
+  t.seed = job.flight.scenario.seed;
+  t.population = vm["population"].as<int>();
+  require(t.population == 0 || t.population >= 2,
+          fmt::format("option 'population' = {}: must be 0 (the default size) or at least 2",
+                      t.population));
+  t.initial_step_fraction = vm["initial-step"].as<double>();
+  require(t.initial_step_fraction > 0.0 && t.initial_step_fraction <= 1.0,
+          fmt::format("option 'initial-step' = {}: must be a number in (0, 1]",
+                      t.initial_step_fraction));
+  t.polish = vm["polish"].as<bool>();
+  t.polish_share = vm["polish-share"].as<double>();
+  require(t.polish_share > 0.0 && t.polish_share < 1.0,
+          fmt::format("option 'polish-share' = {}: must be a number in (0, 1)", t.polish_share));
+  t.polish_settings.step = vm["polish-step"].as<double>();
+  require(t.polish_settings.step > 0.0 && t.polish_settings.step < 0.5,
+          fmt::format("option 'polish-step' = {}: must be a number in (0, 0.5)",
+                      t.polish_settings.step));
+
+  const ScenarioSetOptions scenarios = read_scenario_set_options(vm);
+  job.scenario_count = scenarios.count;
+  const long polish_rollouts =
+      t.polish ? static_cast<long>(std::floor(t.polish_share * t.budget_rollouts)) : 0;
+  const long search_evaluations = (t.budget_rollouts - polish_rollouts) / job.scenario_count;
+  require(search_evaluations >= 1,
+          fmt::format(
+              "option 'budget' = {}: less than one evaluation of {} scenario(s){}; must be "
+              "at least {}",
+              t.budget_rollouts, job.scenario_count, t.polish ? " after the polish share" : "",
+              t.polish ? static_cast<long>(std::ceil(job.scenario_count / (1.0 - t.polish_share)))
+                       : job.scenario_count));
+
+  TuningProblem& p = job.problem;
+  p.model = job.flight.model;
+  p.trajectory = *job.flight.trajectory;
+  p.options = job.flight.options;
+  p.crazys = job.flight.crazys;
+  p.scenarios = make_scenarios(job.flight.scenario, job.scenario_count, t.seed, scenarios.ranges);
+  p.weights = read_cost_weights(vm);
+  p.aggregate = scenarios.aggregate;
+  p.cvar_alpha = scenarios.cvar_alpha;
+  const std::string streams = vm["noise-streams"].as<std::string>();
+  if (streams == "common") {
+    p.streams = NoiseStreams::kCommon;
+  } else if (streams == "per-candidate") {
+    p.streams = NoiseStreams::kPerCandidate;
+  } else {
+    throw UsageError(fmt::format("option 'noise-streams' = {}: must be 'common' or 'per-candidate'",
+                                 quote(streams)));
+  }
+
+  job.bounds = default_gain_bounds();
+  if (vm.count("bounds")) {
+    std::array<bool, kGainCount> seen{};
+    for (const std::string& entry : vm["bounds"].as<std::vector<std::string>>()) {
+      const std::string problem = bound_problem(entry);
+      require(problem.empty(), fmt::format("option 'bounds' = {}: {}", quote(entry), problem));
+      const int i = gain_index(entry.substr(0, entry.find('=')));
+      require(!seen[i], fmt::format("option 'bounds' = {}: {} has bounds already: give each "
+                                    "gain's bounds once",
+                                    quote(entry), gain_names()[i]));
+      seen[i] = true;
+      apply_bound_override(entry, job.bounds);
+    }
+  }
+  const std::string free = vm["free"].as<std::string>();
+  try {
+    job.free = parse_free_gains(free);
+  } catch (const std::invalid_argument&) {
+    throw UsageError(fmt::format("option 'free' = {}: {}", quote(free), free_problem(free)));
+  }
+  job.ties = !vm["no-ties"].as<bool>();
+  bool any_searched = false;
+  for (int i = 0; i < kGainCount; ++i) {
+    const std::string_view name = gain_names()[i];
+    const bool follows_roll = job.ties && (name == "k3" || name == "lambda3" || name == "b3");
+    any_searched = any_searched || (job.free[i] && !follows_roll);
+  }
+  if (!any_searched) {
+    throw UsageError(fmt::format(
+        "option 'free' = {}: names only pitch gains, which follow the roll gains while roll and "
+        "pitch are tied; name k2, lambda2 or b2 instead, or give --no-ties",
+        quote(free)));
+  }
+  make_search_space(job);  // Checks the start gains against the bounds.
+  return job;
+}
+
+SearchSpace make_search_space(const TuneJob& job) {
+  try {
+    return SearchSpace(job.bounds, job.free, job.ties, job.flight.gains);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(fmt::format(
+        "option 'bounds': {}; the bounds of a searched gain must hold its start value (from "
+        "--gains and the gain options)",
+        e.what()));
+  }
+}
+
+}  // namespace quadtune

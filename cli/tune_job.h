@@ -1,0 +1,48 @@
+// The options of `quadtune tune` and the job they describe, checked before any work starts.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "cli/flight_options.h"
+#include "cli/option_parsing.h"
+#include "tuner/search_space.h"
+#include "tuner/tune.h"
+
+namespace quadtune {
+
+// --help, --config, --out, --threads, --resume: options that never change the result and so stay
+// out of config.ini.
+po::options_description tune_cli_options();
+// Options for tests only, left out of --help: --checkpoint-seconds S (default 5; 0 checkpoints
+// after every batch) and --test-interrupt-after N (the process sends itself SIGINT once N
+// evaluations are recorded, to interrupt at a known point).
+po::options_description tune_hidden_options();
+// --algo, --budget, --scenarios, ... : the search.
+po::options_description search_options();
+// Everything config.ini holds: search, cost and flight options.
+po::options_description tune_configurable_options();
+
+struct TuneJob {
+  FlightSetup flight;
+  TuningProblem problem;
+  TuneSettings settings;
+  GainBounds bounds;
+  std::array<bool, kGainCount> free{};
+  bool ties = true;
+  int scenario_count = 1;
+  std::string out;
+  int threads = 1;
+  double checkpoint_seconds = 5.0;
+  long interrupt_after = 0;  // 0: never.
+};
+
+// Reads and checks every option, including those that involve several (the budget against the
+// scenarios, the bounds against the start gains); throws UsageError naming the option. Reads the
+// gains file but writes nothing and flies nothing.
+TuneJob read_job(const po::variables_map& vm);
+
+// The search space of a job; throws UsageError.
+SearchSpace make_search_space(const TuneJob& job);
+
+}  // namespace quadtune

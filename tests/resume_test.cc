@@ -1,0 +1,267 @@
+// Interrupting `quadtune tune` and resuming it: SIGINT or SIGTERM stops a run with every file
+// complete and exit 130 or 143; `tune --resume DIR` then ends with the files of the uninterrupted
+// run, byte for byte (summary.json but for wall_time_s and threads), for CMA-ES, an NLopt
+// algorithm and a polished run, from any point: after a known evaluation (the hidden
+// --test-interrupt-after sends the process SIGINT itself), at a moment the test does not choose,
+// in the last batch, before anything was evaluated, from a history shorter than its summary.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/run_quadtune.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string shell_quote(const std::string& s) { return "'" + s + "'"; }
+
+using quadtune::testing::CommandResult;
+
+// stderr alone: what a run prints on stdout is not under test here.
+CommandResult quadtune(const std::string& args) {
+  return quadtune::testing::run_quadtune(args, quadtune::testing::Captured::kStderrOnly);
+}
+
+std::string read(const fs::path& path) { return quadtune::testing::read_file_bytes(path); }
+
+long history_rows(const fs::path& dir) {
+  std::ifstream in(dir / "history.csv");
+  long rows = -1;  // The header row.
+  for (std::string line; std::getline(in, line);) rows += !line.empty() && line[0] != '#';
+  return rows;
+}
+
+// summary.json without the fields that depend on the machine rather than the run.
+std::string comparable_summary(const fs::path& dir) {
+  std::stringstream in(read(dir / "summary.json"));
+  std::string out;
+  for (std::string line; std::getline(in, line);) {
+    if (line.find("\"wall_time_s\"") != std::string::npos) continue;
+    if (line.find("\"threads\"") != std::string::npos) continue;
+    out += line + "\n";
+  }
+  return out;
+}
+
+void expect_same_run(const fs::path& expected, const fs::path& actual) {
+  for (const char* name : {"history.csv", "best_gains.ini", "config.ini", "scenario.ini"}) {
+    const std::string a = read(expected / name), b = read(actual / name);
+    EXPECT_FALSE(a.empty()) << name;
+    EXPECT_TRUE(a == b) << name << " differs between " << expected << " and " << actual;
+  }
+  EXPECT_EQ(comparable_summary(expected), comparable_summary(actual));
+  // Nothing else is left behind (no temporary files of a killed run).
+  for (const auto& entry : fs::directory_iterator(actual)) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_TRUE(name == "history.csv" || name == "best_gains.ini" || name == "config.ini" ||
+                name == "scenario.ini" || name == "summary.json")
+        << "left behind: " << name;
+  }
+}
+
+class Resume : public ::testing::Test {
+ protected:
+  static fs::path folder(const std::string& name) {
+    const fs::path dir = fs::temp_directory_path() / "quadtune_resume_test" / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir.parent_path());
+    return dir;
+  }
+  // A 3 s flight on the design plant: fast, and still a search worth resuming.
+  static std::string tune(const std::string& options, const fs::path& out) {
+    return "tune --plant design --hold 2 --waypoints '0,0,0,0; 1,0,0,0.3' --seed 11 " + options +
+           " --out " + shell_quote(out.string());
+  }
+  // Runs uninterrupted into `reference`, interrupted after `after` evaluations into `run`, and
+  // resumes `run`.
+  static void interrupt_and_resume(const std::string& options, long after,
+                                   const std::string& name) {
+    const fs::path reference = folder(name + "_reference"), run = folder(name);
+    ASSERT_EQ(quadtune(tune(options, reference)).exit_code, 0);
+    const CommandResult stopped =
+        quadtune(tune(options, run) + " --checkpoint-seconds 0 --test-interrupt-after " +
+                 std::to_string(after));
+    ASSERT_EQ(stopped.exit_code, 130) << stopped.out;
+    EXPECT_NE(stopped.out.find("stopped by SIGINT"), std::string::npos) << stopped.out;
+    EXPECT_NE(stopped.out.find("--resume"), std::string::npos) << stopped.out;
+    const std::string summary = read(run / "summary.json");
+    EXPECT_NE(summary.find("\"status\": \"interrupted\""), std::string::npos) << summary;
+    EXPECT_NE(summary.find("\"signal\": \"SIGINT\""), std::string::npos) << summary;
+    EXPECT_GE(history_rows(run), after);  // The batch in flight was finished and written.
+    EXPECT_LT(history_rows(run), history_rows(reference));
+    const CommandResult resumed = quadtune("tune --resume " + shell_quote(run.string()));
+    ASSERT_EQ(resumed.exit_code, 0) << resumed.out;
+    expect_same_run(reference, run);
+  }
+};
+
+TEST_F(Resume, CmaesResumesToTheFilesOfTheUninterruptedRun) {
+  interrupt_and_resume("--budget 300", 40, "cmaes");
+}
+
+TEST_F(Resume, BobyqaResumesToTheFilesOfTheUninterruptedRun) {
+  // NLopt's state cannot be saved: the replay is what makes this exact.
+  interrupt_and_resume("--algo bobyqa --budget 120", 30, "bobyqa");
+}
+
+TEST_F(Resume, APolishInterruptedHalfwayResumes) {
+  // 70 search evaluations, then the polish: stopped inside it.
+  interrupt_and_resume("--budget 100 --polish --polish-share 0.3 --free kp,kd,k1", 80, "polish");
+}
+
+TEST_F(Resume, PerCandidateNoiseOnSeveralScenariosResumes) {
+  interrupt_and_resume("--algo random --budget 120 --scenarios 3 --noise-streams per-candidate", 20,
+                       "random_scenarios");
+}
+
+TEST_F(Resume, ASignalInTheLastBatchStillEndsComplete) {
+  const fs::path reference = folder("last_reference"), run = folder("last");
+  const std::string options = "--budget 60";
+  ASSERT_EQ(quadtune(tune(options, reference)).exit_code, 0);
+  const CommandResult r = quadtune(tune(options, run) + " --test-interrupt-after 60");
+  EXPECT_EQ(r.exit_code, 130) << r.out;
+  EXPECT_NE(read(run / "summary.json").find("\"status\": \"complete\""), std::string::npos);
+  const CommandResult again = quadtune("tune --resume " + shell_quote(run.string()));
+  EXPECT_EQ(again.exit_code, 0) << again.out;
+  EXPECT_NE(again.out.find("nothing to resume"), std::string::npos) << again.out;
+  expect_same_run(reference, run);
+}
+
+TEST_F(Resume, ResumingTwiceAndOnOtherThreadCountsGivesTheSameFiles) {
+  const fs::path reference = folder("twice_reference"), run = folder("twice");
+  const std::string options = "--budget 200 --algo sbplx";
+  ASSERT_EQ(quadtune(tune(options, reference)).exit_code, 0);
+  ASSERT_EQ(quadtune(tune(options, run) + " --test-interrupt-after 30").exit_code, 130);
+  // Interrupted again while resuming, on one thread.
+  ASSERT_EQ(quadtune("tune --resume " + shell_quote(run.string()) +
+                     " --threads 1 --test-interrupt-after 90 --checkpoint-seconds 0")
+                .exit_code,
+            130);
+  EXPECT_GE(history_rows(run), 90);
+  ASSERT_EQ(quadtune("tune --resume " + shell_quote(run.string()) + " --threads 2").exit_code, 0);
+  expect_same_run(reference, run);
+}
+
+TEST_F(Resume, FromAFolderThatHoldsOnlyItsConfig) {
+  // What a run killed right after writing config.ini leaves: resume runs it all.
+  const fs::path reference = folder("config_only_reference"), run = folder("config_only");
+  const std::string options = "--budget 80";
+  ASSERT_EQ(quadtune(tune(options, reference)).exit_code, 0);
+  fs::create_directories(run);
+  fs::copy_file(reference / "config.ini", run / "config.ini");
+  std::ofstream(run / "history.csv.tmp-99999") << "torn";  // A killed run's temporary file.
+  const CommandResult r = quadtune("tune --resume " + shell_quote(run.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  expect_same_run(reference, run);
+}
+
+TEST_F(Resume, AHistoryShorterThanItsSummaryStillResumes) {
+  const fs::path reference = folder("short_reference"), run = folder("short");
+  const std::string options = "--budget 150";
+  ASSERT_EQ(quadtune(tune(options, reference)).exit_code, 0);
+  ASSERT_EQ(quadtune(tune(options, run) + " --test-interrupt-after 60").exit_code, 130);
+  // Keep the comments, the header row and 12 rows: a summary that counts more.
+  std::stringstream in(read(run / "history.csv"));
+  std::string kept;
+  int rows = -1;
+  for (std::string line; std::getline(in, line) && rows < 12;) {
+    kept += line + "\n";
+    rows += line[0] != '#';
+  }
+  std::ofstream(run / "history.csv", std::ios::trunc) << kept;
+  ASSERT_EQ(history_rows(run), 12);
+  const CommandResult r = quadtune("tune --resume " + shell_quote(run.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  expect_same_run(reference, run);
+}
+
+TEST_F(Resume, AnEditedHistoryIsARunTimeErrorNamingTheEvaluation) {
+  const fs::path run = folder("edited");
+  ASSERT_EQ(quadtune(tune("--budget 150", run) + " --test-interrupt-after 40").exit_code, 130);
+  const std::string original = read(run / "history.csv");
+  // A gain of evaluation 5 changed: the optimiser asks for something else.
+  {
+    std::stringstream in(original);
+    std::string out;
+    for (std::string line; std::getline(in, line);) {
+      // The last gain, b4, becomes 0.5.
+      if (line.rfind("5,", 0) == 0) line = line.substr(0, line.rfind(',') + 1) + "0.5";
+      out += line + "\n";
+    }
+    std::ofstream(run / "history.csv", std::ios::trunc) << out;
+    const CommandResult r = quadtune("tune --resume " + shell_quote(run.string()));
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_NE(r.out.find("evaluation 5 asks for b4"), std::string::npos) << r.out;
+  }
+  // The cost of the last row changed: flying it again tells.
+  {
+    std::stringstream in(original);
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    std::string& last = lines.back();
+    const auto comma = last.find(',');
+    last = last.substr(0, comma) + ",12345" + last.substr(last.find(',', comma + 1));
+    std::string out;
+    for (const std::string& line : lines) out += line + "\n";
+    std::ofstream(run / "history.csv", std::ios::trunc) << out;
+    const CommandResult r = quadtune("tune --resume " + shell_quote(run.string()));
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_NE(r.out.find("flown again gives cost"), std::string::npos) << r.out;
+  }
+  // Other options in config.ini than the history was written with.
+  {
+    std::ofstream(run / "history.csv", std::ios::trunc) << original;
+    std::string config = read(run / "config.ini");
+    config.replace(config.find("budget = 150"), 12, "budget = 151");
+    std::ofstream(run / "config.ini", std::ios::trunc) << config;
+    const CommandResult r = quadtune("tune --resume " + shell_quote(run.string()));
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_NE(r.out.find("other options"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("budget = 151"), std::string::npos) << r.out;
+  }
+}
+
+// SIGTERM (twice) from outside at a moment the test does not choose: once the first
+// checkpoint is on disk.
+TEST_F(Resume, SigtermFromOutsideAtAnyMoment) {
+  const fs::path reference = folder("sigterm_reference"), run = folder("sigterm");
+  const std::string options = "--budget 1500";
+  ASSERT_EQ(quadtune(tune(options, reference)).exit_code, 0);
+  const std::string command = "exec " + std::string(QUADTUNE_BINARY) + " " + tune(options, run) +
+                              " --checkpoint-seconds 0 >/dev/null 2>&1";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (history_rows(run) < 20 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  kill(pid, SIGTERM);
+  kill(pid, SIGTERM);  // A second signal does not cut the writes short.
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 143);
+  EXPECT_LT(history_rows(run), history_rows(reference));
+  EXPECT_NE(read(run / "summary.json").find("\"signal\": \"SIGTERM\""), std::string::npos);
+  const CommandResult r = quadtune("tune --resume " + shell_quote(run.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  expect_same_run(reference, run);
+}
+
+}  // namespace

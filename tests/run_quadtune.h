@@ -1,0 +1,46 @@
+// Runs the quadtune binary the tests were built beside (QUADTUNE_BINARY, a compile definition)
+// through the shell, for the tests of the command line.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace quadtune::testing {
+
+struct CommandResult {
+  bool exited = false;  // False: killed by a signal (a crash or an abort).
+  int exit_code = -1;   // -1 when killed.
+  std::string out;      // What was captured, see Captured.
+};
+
+enum class Captured { kStdoutAndStderr, kStderrOnly };
+
+// `args` are shell words after the program name (quote them as the shell needs).
+inline CommandResult run_quadtune(const std::string& args,
+                                  Captured captured = Captured::kStdoutAndStderr) {
+  const char* redirect = captured == Captured::kStderrOnly ? " 2>&1 >/dev/null" : " 2>&1";
+  const std::string command = std::string(QUADTUNE_BINARY) + " " + args + redirect;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return {};
+  std::string out;
+  char buffer[4096];
+  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
+  const int status = pclose(pipe);
+  const bool exited = WIFEXITED(status);
+  return {exited, exited ? WEXITSTATUS(status) : -1, out};
+}
+
+// The whole file as bytes ("" when it cannot be read).
+inline std::string read_file_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace quadtune::testing

@@ -1,0 +1,329 @@
+// quadtune sweep: grid parsing and spacing, the points it flies, the rows it writes, and the
+// same table on any number of threads, through the library and through the binary.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "cli/flight_options.h"
+#include "cli/sweep_grid.h"
+#include "cli/sweep_table.h"
+#include "cli/usage_error.h"
+#include "tests/run_quadtune.h"
+
+namespace quadtune {
+namespace {
+
+// A 3 s flight (a 0.5 m step in x at hover height) keeps the flown tests fast.
+SweepPoint short_flight_base() {
+  SweepPoint p{published_gains(), {}, {}};
+  p.scenario.disturbances.noise = typical_odometry_noise();
+  p.options.hold_s = 1.0;
+  return p;
+}
+
+FlightCommon short_flight_common() {
+  FlightCommon c;
+  c.trajectory = QuinticTrajectory({{0.0, {0, 0, 1}}, {2.0, {0.5, 0, 1}}});
+  return c;
+}
+
+SweepSettings settings_for(const std::vector<std::string>& vary,
+                           const std::vector<std::string>& logs = {}) {
+  SweepSettings s;
+  s.grid = SweepGrid(vary, logs);
+  s.base = short_flight_base();
+  s.common = short_flight_common();
+  return s;
+}
+
+TEST(SweepGrid, LinearRangeEndsExactlyAndReadsWell) {
+  const SweepAxis a = parse_axis("kd=0:1:11", false);
+  ASSERT_EQ(a.size(), 11u);
+  EXPECT_EQ(a.values.front(), 0.0);
+  EXPECT_EQ(a.values.back(), 1.0);
+  EXPECT_EQ(a.values[3], 0.3);  // Not 0.30000000000000004.
+  EXPECT_EQ(a.labels[3], "0.3");
+  EXPECT_EQ(a.column, "kd");
+}
+
+TEST(SweepGrid, LogRangeHasAConstantRatio) {
+  const SweepAxis a = parse_axis("b1=0.01:100:9", true);
+  ASSERT_EQ(a.size(), 9u);
+  EXPECT_EQ(a.values.front(), 0.01);
+  EXPECT_EQ(a.values.back(), 100.0);
+  EXPECT_EQ(a.values[4], 1.0);  // The geometric middle.
+  for (std::size_t i = 1; i < a.size(); ++i) {
+    EXPECT_NEAR(a.values[i] / a.values[i - 1], std::sqrt(10.0), 1e-10) << i;
+  }
+}
+
+TEST(SweepGrid, ListsSingleValuesAndTiedVariables) {
+  const SweepAxis list = parse_axis("control-rate=1000,500,250,100", false);
+  EXPECT_EQ(list.values, (std::vector<double>{1000, 500, 250, 100}));
+  const SweepAxis one = parse_axis("wind-x=0.1", false);
+  EXPECT_EQ(one.values, (std::vector<double>{0.1}));
+
+  const SweepAxis tied = parse_axis("b2+b3=0.5:2:2", false);
+  EXPECT_EQ(tied.column, "b2+b3");
+  SweepPoint p = short_flight_base();
+  tied.apply(1, p);
+  EXPECT_EQ(p.gains.b[1], 2.0);
+  EXPECT_EQ(p.gains.b[2], 2.0);
+  EXPECT_EQ(p.gains.b[0], 1.0);  // Untouched.
+}
+
+TEST(SweepGrid, EveryFlightVariableSetsItsField) {
+  SweepPoint p = short_flight_base();
+  for (const char* name : {"mass-scale", "inertia-scale", "thrust-coefficient-scale",
+                           "moment-coefficient-scale", "motor-time-constant-scale", "wind-x",
+                           "wind-y", "gust-intensity", "noise-position", "control-rate"}) {
+    ASSERT_NE(find_sweep_variable(name), nullptr) << name;
+  }
+  find_sweep_variable("mass-scale")->set(p, 0.7);
+  find_sweep_variable("wind-y")->set(p, 0.2);
+  find_sweep_variable("control-rate")->set(p, 250);
+  find_sweep_variable("control-delay")->set(p, 3);
+  find_sweep_variable("noise-rate")->set(p, 0.01);
+  EXPECT_EQ(p.scenario.mismatch.mass_scale, 0.7);
+  EXPECT_EQ(p.scenario.disturbances.wind.mean_m_s.y(), 0.2);
+  EXPECT_EQ(p.options.control_rate_hz, 250.0);
+  EXPECT_EQ(p.scenario.disturbances.control_delay_steps, 3);
+  EXPECT_EQ(p.scenario.disturbances.noise.rate_rad_s, 0.01);
+}
+
+TEST(SweepGrid, GainSetsAndPlantsAreAxesToo) {
+  const SweepGrid grid({"gains=published,public_90_10", "plant=design,crazys", "kd=2,3"}, {});
+  ASSERT_EQ(grid.size(), 8u);
+  // The last axis changes fastest.
+  EXPECT_EQ(grid.coordinates(1), (std::vector<std::size_t>{0, 0, 1}));
+  EXPECT_EQ(grid.coordinates(6), (std::vector<std::size_t>{1, 1, 0}));
+  const SweepPoint p = grid.point(7, short_flight_base());
+  EXPECT_EQ(p.gains.kp, 90.0);  // From the set...
+  EXPECT_EQ(p.gains.kd, 3.0);   // ...refined by the kd axis, whatever the axis order.
+  EXPECT_EQ(p.scenario.plant, PlantKind::kCrazyS);
+  EXPECT_EQ(grid.point(0, short_flight_base()).scenario.plant, PlantKind::kDesign);
+}
+
+TEST(SweepGrid, BadSpecsAreOneLineUsageErrors) {
+  struct Case {
+    std::vector<std::string> vary, logs;
+    std::string expect;
+  };
+  for (const Case& c : std::initializer_list<Case>{
+           {{"kdd=1:2:3"}, {}, "unknown variable 'kdd' (did you mean 'kd'?)"},
+           {{"mass-scal=0.7:1.3:7"}, {}, "did you mean 'mass-scale'"},
+           {{"kd=5:1:3"}, {}, "lo = 5 is above hi = 1"},
+           {{"kd=1:5:0"}, {}, "n = 0: must be at least 1"},
+           {{"kd=1:5:-2"}, {}, "must be at least 1"},
+           {{"kd=1:5:100000"}, {}, "at most 10000 points per axis"},
+           {{"kd=1:5:2.5"}, {}, "whole number of points"},
+           {{"kd=1:inf:3"}, {}, "'inf' is not finite"},
+           {{"kd=nan"}, {}, "'nan' is not finite"},
+           {{"kd=1:x:3"}, {}, "'x' is not a number"},
+           {{"kd=1:5:1"}, {}, "n = 1 with lo < hi"},
+           {{"kd=0:5:3"}, {"kd"}, "--log needs lo > 0"},
+           {{"kd=1,2,3"}, {"kd"}, "--log applies to a lo:hi:n range"},
+           {{"kd=1:2"}, {}, "three fields"},
+           {{"kd"}, {}, "expected NAME=lo:hi:n"},
+           {{"kd="}, {}, "no values"},
+           {{"control-delay=0:3:3"}, {}, "control-delay takes whole numbers"},
+           {{"kd=1:2:2", "kd=3"}, {}, "already varied"},
+           {{"b2+b3=1:2:2", "b3=1"}, {}, "already varied"},
+           {{"b2+b2=1:2:2"}, {}, "named twice"},
+           {{"kd=1:2:2"}, {"kp"}, "option 'log' = 'kp': no --vary axis varies 'kp'"},
+           {{"gains=published,nosuchset"}, {}, "neither a public set"},
+           {{"plant=gazebo"}, {}, "must be 'crazys' or 'design'"},
+           {{}, {}, "option 'vary' is required"},
+       }) {
+    try {
+      SweepGrid grid(c.vary, c.logs);
+      ADD_FAILURE() << "no error for " << (c.vary.empty() ? "" : c.vary[0]);
+    } catch (const UsageError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find(c.expect), std::string::npos) << message;
+      EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    }
+  }
+}
+
+TEST(SweepTable, InvalidPointsAndOversizedSweepsAreRefusedBeforeFlying) {
+  SweepSettings s = settings_for({"control-rate=1000,700"});
+  try {
+    validate_sweep(s);
+    ADD_FAILURE() << "700 Hz is not a whole number of 1 ms steps";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("sweep point 1 (control-rate = 700)"), std::string::npos)
+        << e.what();
+  }
+  s = settings_for({"kd=1:2:1000", "kp=1:2:1000"});
+  EXPECT_THROW(validate_sweep(s), UsageError);
+}
+
+TEST(SweepTable, AggregatedScenariosMatchTheTunersAggregate) {
+  std::vector<CostTerms> per = {{1, 0, 0, 0, 0}, {3, 0, 0, 0, 0}, {2, 0, 0, 0, 0}, {3, 1, 0, 0, 0}};
+  EXPECT_EQ(aggregated_scenarios(per, Aggregate::kMean, 0.25), (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(aggregated_scenarios(per, Aggregate::kWorst, 0.25), (std::vector<int>{3}));
+  EXPECT_EQ(aggregated_scenarios(per, Aggregate::kCvar, 0.5), (std::vector<int>{3, 1}));
+  for (const Aggregate how : {Aggregate::kMean, Aggregate::kWorst, Aggregate::kCvar}) {
+    const std::vector<int> used = aggregated_scenarios(per, how, 0.5);
+    double sum = 0;
+    for (const int s : used) sum += per[s].total();
+    EXPECT_DOUBLE_EQ(aggregate(per, how, 0.5).total(), sum / used.size()) << to_string(how);
+  }
+}
+
+TEST(SweepTable, RowsAreTheFlightsSimulateWouldFly) {
+  const SweepSettings s = settings_for({"kd=1,5", "plant=design"});
+  const std::vector<SweepRow> rows = fly_sweep(s, 2);
+  ASSERT_EQ(rows.size(), 2u);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const SweepPoint p = s.grid.point(i, s.base);
+    const RolloutResult one =
+        fly({s.common.model, p.gains, s.common.trajectory, p.scenario, p.options, s.common.crazys});
+    EXPECT_EQ(rows[i].status, one.status);
+    EXPECT_EQ(rows[i].metrics.rms_position_error_m, one.metrics.rms_position_error_m);
+    EXPECT_EQ(rows[i].cost.total(), cost_terms(one, s.weights).total());
+    EXPECT_EQ(rows[i].gains, p.gains);
+    EXPECT_EQ(rows[i].failed_flights, one.status == RolloutStatus::kOk ? 0 : 1);
+  }
+  // kd = 5 tracks the design model to a few millimetres through the odometry noise.
+  EXPECT_EQ(rows[1].status, RolloutStatus::kOk);
+  EXPECT_LT(rows[1].metrics.rms_position_error_m, 0.01);
+}
+
+TEST(SweepTable, ScenariosAggregateAndCountFailures) {
+  SweepSettings s = settings_for({"mass-scale=1,1.6"});
+  s.scenarios.count = 3;
+  s.scenarios.aggregate = Aggregate::kWorst;
+  const std::vector<SweepRow> rows = fly_sweep(s, 2);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].failed_flights, 0);
+  EXPECT_EQ(rows[0].status, RolloutStatus::kOk);
+  // 1.6 x the mass needs more thrust than the rotors have: every scenario falls.
+  EXPECT_EQ(rows[1].failed_flights, 3);
+  EXPECT_NE(rows[1].status, RolloutStatus::kOk);
+  EXPECT_GT(rows[1].cost.failure, 100.0);
+  // The worst scenario's metrics go with the worst cost.
+  std::vector<CostTerms> per;
+  std::vector<RolloutResult> flights;
+  for (const FlightCase& f : point_flights(s, 0)) {
+    flights.push_back(fly(
+        {s.common.model, f.gains, s.common.trajectory, f.scenario, f.options, s.common.crazys}));
+    per.push_back(cost_terms(flights.back(), s.weights));
+  }
+  const int worst = aggregated_scenarios(per, Aggregate::kWorst, 0.25).front();
+  EXPECT_EQ(rows[0].metrics.rms_position_error_m, flights[worst].metrics.rms_position_error_m);
+  EXPECT_EQ(rows[0].cost.total(), per[worst].total());
+}
+
+TEST(SweepTable, PerScenarioRowsAreTheSingleFlights) {
+  SweepSettings s = settings_for({"kd=1,2"});
+  s.scenarios.count = 3;
+  const std::vector<SweepRow> points = fly_sweep(s, 2);
+  s.per_scenario = true;
+  const std::vector<SweepRow> flights = fly_sweep(s, 2);
+  ASSERT_EQ(flights.size(), 6u);
+  for (std::size_t p = 0; p < 2; ++p) {
+    double sum = 0;
+    for (int k = 0; k < 3; ++k) {
+      const SweepRow& f = flights[3 * p + k];
+      EXPECT_EQ(f.scenario_index, k);
+      EXPECT_EQ(f.scenario.seed, point_flights(s, p)[k].scenario.seed);
+      sum += f.cost.total();
+    }
+    EXPECT_DOUBLE_EQ(points[p].cost.total(), sum / 3);  // The mean of its flights.
+  }
+  const std::string csv = sweep_csv(s, flights, {});
+  EXPECT_EQ(csv.rfind("point,kd,scenario,scenario_mass_scale,", 0), 0u) << csv;
+  EXPECT_NE(csv.find("\n1,2,2,"), std::string::npos) << csv;  // Point 1, kd 2, scenario 2.
+}
+
+TEST(SweepTable, SameTableOnOneAndTwoThreads) {
+  SweepSettings s = settings_for({"kd=0.5:8:3", "wind-x=0:0.1:2"}, {"kd"});
+  s.scenarios.count = 2;
+  s.base.scenario.disturbances.wind.gust_intensity_m_s = 0.02;
+  const std::string one = sweep_csv(s, fly_sweep(s, 1), {"test"});
+  const std::string two = sweep_csv(s, fly_sweep(s, 2), {"test"});
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(std::count(one.begin(), one.end(), '\n'), 1 + 1 + 6);
+}
+
+// --- Through the binary --------------------------------------------------------------------
+
+using quadtune::testing::CommandResult;
+
+CommandResult quadtune(const std::string& args) { return quadtune::testing::run_quadtune(args); }
+
+std::string read_file(const std::filesystem::path& path) {
+  return quadtune::testing::read_file_bytes(path);
+}
+
+constexpr const char* kShortFlight = "--waypoints '0,0,0,1; 2,0.5,0,1' --hold 1";
+
+TEST(SweepCli, WritesTheSameCsvOnOneAndTwoThreads) {
+  const auto dir = std::filesystem::temp_directory_path() / "quadtune_sweep_test";
+  std::filesystem::remove_all(dir);
+  const std::string out = (dir / "sub" / "sweep.csv").string();
+  const std::string args = std::string("sweep ") + kShortFlight +
+                           " --vary kd=1:4:2 --vary b2+b3=0.5,1 --scenarios 2 --out " + out +
+                           " --comment 'regenerate: by hand'";
+  const CommandResult one = quadtune(args + " --threads 1");
+  ASSERT_EQ(one.exit_code, 0) << one.out;
+  const std::string first = read_file(out);
+  const CommandResult two = quadtune(args + " --threads=2");
+  ASSERT_EQ(two.exit_code, 0) << two.out;
+  EXPECT_EQ(first, read_file(out));
+  EXPECT_NE(one.out.find("swept 4 points x 2 scenarios = 8 flights"), std::string::npos) << one.out;
+
+  EXPECT_EQ(first.rfind("# command: quadtune sweep --waypoints", 0), 0u) << first;
+  EXPECT_EQ(first.find("threads"), std::string::npos);
+  EXPECT_NE(first.find("\n# revision "), std::string::npos);
+  EXPECT_NE(first.find("\n# seed 0, plant crazys"), std::string::npos);
+  EXPECT_NE(first.find("\n# config vary = b2+b3=0.5,1\n"), std::string::npos);
+  EXPECT_NE(first.find("\n# regenerate: by hand\n"), std::string::npos);
+  EXPECT_NE(first.find("\npoint,kd,b2+b3,status,failure_reason,"), std::string::npos);
+  EXPECT_NE(first.find(",cost,cost_tracking,cost_heading,cost_saturation,cost_chattering,"
+                       "cost_failure,gain_kp,"),
+            std::string::npos);
+  EXPECT_NE(first.find("\n3,4,1,ok,none,"), std::string::npos) << first;
+}
+
+TEST(SweepCli, ConfigFileHoldsTheAxes) {
+  const auto dir = std::filesystem::temp_directory_path() / "quadtune_sweep_test_config";
+  std::filesystem::create_directories(dir);
+  const auto config = dir / "sweep.ini";
+  std::ofstream(config) << "vary = kd=1,2\nvary = plant=design\nhold = 1\n"
+                           "waypoints = 0,0,0,1; 2,0.5,0,1\n";
+  const std::string out = (dir / "sweep.csv").string();
+  const CommandResult r = quadtune("sweep --config " + config.string() + " --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const std::string csv = read_file(out);
+  EXPECT_NE(csv.find("\n1,2,design,"), std::string::npos) << csv;
+}
+
+TEST(SweepCli, UsageErrorsExitTwo) {
+  struct Case {
+    std::string args, expect;
+  };
+  for (const Case& c : std::initializer_list<Case>{
+           {"sweep --vary kd=1:2:2", "'out' is required"},
+           {"sweep --vary kdd=1:2:2 --out /tmp/x.csv", "did you mean 'kd'"},
+           {"sweep --vary kd=0:2:3 --log kd --out /tmp/x.csv", "--log needs lo > 0"},
+           {"sweep --vary gains=published --kd 3 --out /tmp/x.csv", "replaces all 14 gains"},
+           {"sweep --vary kd=1 --aggregate median --out /tmp/x.csv", "aggregate"},
+           {"sweep --vary kd=1 --threads 0 --out /tmp/x.csv", "threads"},
+       }) {
+    const CommandResult r = quadtune(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.args << "\n" << r.out;
+  }
+}
+
+}  // namespace
+}  // namespace quadtune
