@@ -1,0 +1,62 @@
+# Sourced by every study script: where things are, the binary, Python, and small helpers.
+#
+#   QUADTUNE  the binary (default build/quadtune, configured and built first if missing, brought up
+#             to date with `cmake --build build` otherwise; set it to skip building)
+#   PYTHON    an interpreter with Debian's matplotlib and numpy (default /usr/bin/python3;
+#             scripts/setup.sh --studies installs them)
+#   THREADS   threads for the rollouts (default: all cores; the results do not depend on it)
+# Raw outputs that are not results (traces, tune folders, logs with wall times) go to
+# runs/studies/, which git ignores.
+set -euo pipefail
+
+STUDIES=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+REPO=$(cd "$STUDIES/.." && pwd)
+cd "$REPO"
+PYTHON=${PYTHON:-/usr/bin/python3}
+THREADS=${THREADS:-$(nproc)}
+SCRATCH=runs/studies
+mkdir -p "$SCRATCH"
+
+if [[ -z "${QUADTUNE:-}" ]]; then
+  QUADTUNE=build/quadtune
+  if [[ ! -x $QUADTUNE ]]; then
+    cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >&2
+  fi
+  cmake --build build -j"$(nproc)" >&2
+fi
+export QUADTUNE PYTHON THREADS
+
+if ! "$PYTHON" -c 'import matplotlib, numpy' 2>/dev/null; then
+  echo "$(basename "$0"): $PYTHON lacks matplotlib or numpy; run scripts/setup.sh --studies" >&2
+  exit 1
+fi
+
+# For every sweep: a header line saying which script writes the file.
+REGENERATE=(--comment "regenerate: studies/$(basename "$0")")
+
+# Prints a command, then runs it.
+run() {
+  echo "+ $*" >&2
+  "$@"
+}
+
+# The tuned gain sets several studies compare with the published one.
+NOMINAL_GAINS=results/tuned/nominal/best_gains.ini
+ROBUST_WORST_GAINS=results/tuned/robust_worst/best_gains.ini
+ROBUST_MEAN_GAINS=results/tuned/robust_mean/best_gains.ini
+ensure_tuned_sets() {
+  if [[ ! -f $NOMINAL_GAINS || ! -f $ROBUST_WORST_GAINS || ! -f $ROBUST_MEAN_GAINS ]]; then
+    bash "$STUDIES/tuned_sets.sh"
+  fi
+}
+# The gains axis: the published set and the three tunes, labelled.
+COMPARED_SETS="gains=published,nominal_tune=$NOMINAL_GAINS,robust_worst=$ROBUST_WORST_GAINS"
+COMPARED_SETS+=",robust_mean=$ROBUST_MEAN_GAINS"
+
+# Appends "<script>: <seconds> s" to runs/studies/timing.log when the script ends.
+STUDY_START=$SECONDS
+log_time() {
+  echo "$(date -u +%FT%TZ) $(basename "$0") $((SECONDS - STUDY_START)) s (threads $THREADS)" \
+    >> "$SCRATCH/timing.log"
+}
+trap 'log_time' EXIT
