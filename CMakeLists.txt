@@ -38,16 +38,6 @@ find_package(NLopt REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
-# The revision stamped into every CSV and JSON header.
-execute_process(
-  COMMAND git describe --always --dirty --abbrev=12
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-  OUTPUT_VARIABLE QUADTUNE_GIT_REVISION
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT QUADTUNE_GIT_REVISION)
-  set(QUADTUNE_GIT_REVISION "unknown")
-endif()
-
 # Executables land at build/ so the README's commands are short.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

@@ -15,7 +15,7 @@ add_library(quadtune_cli
   tune_job.cc
   tune_outputs.cc
 )
-target_link_libraries(quadtune_cli PUBLIC quadtune_bench quadtune_tuner quadtune_sim
+target_link_libraries(quadtune_cli PUBLIC quadtune_build_info quadtune_bench quadtune_tuner quadtune_sim
                       Boost::program_options
                       OpenMP::OpenMP_CXX)
 

@@ -71,10 +71,11 @@ TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneS
         "budget {} rollouts is less than one evaluation ({} scenarios{})", settings.budget_rollouts,
         scenarios, settings.polish ? " after the polish share" : ""));
   }
-  std::unique_ptr<Optimizer> optimizer =
-      settings.algorithm == "cmaes"
-          ? std::make_unique<CmaesOptimizer>(CmaesOptions{.population_size = settings.population})
-          : make_optimizer(settings.algorithm);
+  CmaesOptions cmaes_options;
+  cmaes_options.population_size = settings.population;
+  std::unique_ptr<Optimizer> optimizer = settings.algorithm == "cmaes"
+                                             ? std::make_unique<CmaesOptimizer>(cmaes_options)
+                                             : make_optimizer(settings.algorithm);
   const std::span<const Evaluation> replay = settings.replay;
   const long replay_size = static_cast<long>(replay.size());
 
