@@ -152,6 +152,8 @@ po::options_description flight_options(const OdometryNoise& noise) {
      "a flight tilted more than this has diverged (deg)")
     ("max-impact-speed", number(Range::above(0.0))->default_value(limits.max_impact_speed_m_s),
      "touching the ground faster than this is a crash (m/s)")
+    ("max-touchdown-height", number(Range::above(0.0))->default_value(limits.max_touchdown_height_m),
+     "touching the ground while the reference is higher than this is a failure: landed (m)")
     ("max-runaway-time", number(Range::above(0.0))->default_value(limits.max_all_rotors_at_limit_s),
      "all rotors at a limit longer than this is a runaway (s)");
   // clang-format on
@@ -267,6 +269,7 @@ FlightSetup read_flight_setup(const po::variables_map& vm) {
   }
   o.limits.max_tilt_rad = max_tilt_deg * kRadPerDeg;
   o.limits.max_impact_speed_m_s = vm["max-impact-speed"].as<double>();
+  o.limits.max_touchdown_height_m = vm["max-touchdown-height"].as<double>();
   o.limits.max_all_rotors_at_limit_s = vm["max-runaway-time"].as<double>();
 
   try {

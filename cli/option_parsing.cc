@@ -544,6 +544,38 @@ void reject_given_options(const po::variables_map& vm, const std::vector<std::st
   }
 }
 
+std::string recorded_command(const std::string& command, const std::vector<std::string>& args,
+                             const std::vector<std::string>& dropped) {
+  std::string text = "quadtune " + command;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& word = args[i];
+    bool drop = false;
+    for (const std::string& option : dropped) {
+      if (word == option) {
+        ++i;  // Its value is the next word.
+        drop = true;
+      } else if (word.rfind(option + "=", 0) == 0) {
+        drop = true;
+      }
+    }
+    if (drop) continue;
+    std::string shown = word;
+    for (char& c : shown) {
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+    }
+    const bool plain =
+        !shown.empty() && shown.find_first_of(" \t'\";$&|<>*?()`\\") == std::string::npos;
+    if (plain) {
+      text += " " + shown;
+      continue;
+    }
+    text += " '";
+    for (char c : shown) text += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    text += "'";
+  }
+  return text;
+}
+
 int default_thread_count() { return std::clamp(omp_get_num_procs(), 1, kMaxThreads); }
 
 }  // namespace quadtune

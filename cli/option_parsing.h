@@ -90,6 +90,12 @@ void parse_config_text(const std::string& text, const std::string& where,
                        const po::options_description& description, po::variables_map& vm,
                        const po::options_description* command_line_only = nullptr);
 
+// "quadtune COMMAND ARGS..." for a file header, with the options in `dropped` and their values
+// left out (a file must not depend on its own name or on the thread count), each word quoted
+// for the shell where it needs it and control bytes shown as '?', so the result is one line.
+std::string recorded_command(const std::string& command, const std::vector<std::string>& args,
+                             const std::vector<std::string>& dropped);
+
 // The most threads any command accepts, and the default: every core, within that limit.
 inline constexpr int kMaxThreads = 1024;
 int default_thread_count();

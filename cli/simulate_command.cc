@@ -142,10 +142,11 @@ int run_simulate(const CommandContext& context) {
       throw UsageError(fmt::format("option 'trace' = {}: {}; {}", quote(path), e.what(), kAllowed));
     }
     CsvTraceWriter writer(
-        file->stream(), {fmt::format("quadtune trace: {}", one_line(context.command_line)),
-                         fmt::format("plant {}, gains {}, seed {}", to_string(setup.scenario.plant),
-                                     setup.gains_source, setup.scenario.seed),
-                         fmt::format("revision {}", kGitRevision)});
+        file->stream(),
+        {fmt::format("quadtune trace: {}", recorded_command("simulate", context.args, {"--trace"})),
+         fmt::format("plant {}, gains {}, seed {}", to_string(setup.scenario.plant),
+                     setup.gains_source, setup.scenario.seed),
+         fmt::format("revision {}", kGitRevision)});
     InterruptibleTrace sink(writer);
     try {
       result = fly(inputs, &sink);

@@ -96,21 +96,6 @@ std::vector<std::string> split_names(const std::vector<std::string>& items) {
   return names;
 }
 
-// The invocation without --threads, which must not show in a file that does not depend on it.
-std::string recorded_command(const std::vector<std::string>& args) {
-  std::string text = "quadtune sweep";
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--threads") {
-      ++i;
-      continue;
-    }
-    if (args[i].rfind("--threads=", 0) == 0) continue;
-    const bool plain = args[i].find_first_of(" \t'\";") == std::string::npos && !args[i].empty();
-    text += plain ? " " + args[i] : " '" + args[i] + "'";
-  }
-  return text;
-}
-
 }  // namespace
 
 int run_sweep(const CommandContext& context) {
@@ -199,7 +184,7 @@ int run_sweep(const CommandContext& context) {
     axes += fmt::format("{}{}{}", axes.empty() ? "" : " x ", a.spec, a.log ? " (log)" : "");
   }
   std::vector<std::string> comments = {
-      fmt::format("command: {}", recorded_command(context.args)),
+      fmt::format("command: {}", recorded_command("sweep", context.args, {"--threads"})),
       fmt::format("revision {}", kGitRevision),
       fmt::format("seed {}, plant {}, gains {}", settings.seed, to_string(flight.scenario.plant),
                   flight.gains_source),

@@ -104,8 +104,7 @@ Eigen::Vector4d lane_of(const Vec4<T>& v, int l) {
 // Flies kLaneCount<T> rollouts that share model, trajectory, options, CrazyS constants and plant
 // kind; inputs[l] and results[l] belong to lane l. `trace` is only for a single rollout.
 template <typename T, template <typename> class Flight>
-void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results,
-               TraceSink* trace) {
+void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, TraceSink* trace) {
   constexpr int kW = kLaneCount<T>;
   const RolloutInputs& shared = *inputs[0];
   const SimulationOptions& opt = shared.options;
@@ -222,8 +221,8 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results,
     const MaskOf<T> running_away = active && all_at_limit_s > limits.max_all_rotors_at_limit_s;
     for (int l = 0; l < kW && any(running_away); ++l) {
       if (lane(running_away, l)) {
-        fail(l, RolloutStatus::kDiverged, FailureReason::kRotorRunaway, t,
-             lane(all_at_limit_s, l), k + 1);
+        fail(l, RolloutStatus::kDiverged, FailureReason::kRotorRunaway, t, lane(all_at_limit_s, l),
+             k + 1);
       }
     }
     if (active_count == 0) break;
@@ -235,14 +234,21 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results,
         for (int i = 0; i < 4; ++i) lane(applied[i], l) = late[i];
       }
     }
+    // A touchdown fails the flight when it is a crash (too fast) or comes where the reference
+    // is in the air (the vehicle landed; it would sit there with a bounded error, flying nothing).
+    const bool reference_airborne = ref.position_m[2] > limits.max_touchdown_height_m;
     for (long j = 0; j < substeps; ++j) {
       const GroundContact<T> contact = flight.step(applied, gusts.next());
       if (any(contact.touched_down)) {
+        const double touchdown_time = t + (j + 1) * opt.plant_step_s;
         for (int l = 0; l < kW; ++l) {
-          if (lanes[l].active && lane(contact.touched_down, l) &&
-              lane(contact.impact_speed_m_s, l) > limits.max_impact_speed_m_s) {
-            fail(l, RolloutStatus::kDiverged, FailureReason::kGroundImpact,
-                 t + (j + 1) * opt.plant_step_s, lane(contact.impact_speed_m_s, l), k + 1);
+          if (!lanes[l].active || !lane(contact.touched_down, l)) continue;
+          if (lane(contact.impact_speed_m_s, l) > limits.max_impact_speed_m_s) {
+            fail(l, RolloutStatus::kDiverged, FailureReason::kGroundImpact, touchdown_time,
+                 lane(contact.impact_speed_m_s, l), k + 1);
+          } else if (reference_airborne) {
+            fail(l, RolloutStatus::kDiverged, FailureReason::kLanded, touchdown_time,
+                 ref.position_m[2], k + 1);
           }
         }
       }

@@ -3,12 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
+#include <type_traits>
 
 #include <fmt/format.h>
-
-#include <cstring>
-#include <type_traits>
 
 #include "core/lanes.h"
 #include "sim/flight_loop.h"
@@ -41,6 +40,8 @@ std::string_view to_string(FailureReason reason) {
       return "tilt";
     case FailureReason::kGroundImpact:
       return "ground_impact";
+    case FailureReason::kLanded:
+      return "landed";
     case FailureReason::kRotorRunaway:
       return "rotor_runaway";
     case FailureReason::kNonFinite:
@@ -65,6 +66,10 @@ std::string describe(const RolloutResult& r, const FailureLimits& limits) {
     case FailureReason::kGroundImpact:
       return fmt::format("crashed at t = {:.3f} s: hit the ground at {:.3g} m/s (limit {:.3g} m/s)",
                          t, r.failure_value, limits.max_impact_speed_m_s);
+    case FailureReason::kLanded:
+      return fmt::format(
+          "landed at t = {:.3f} s: touched down with the reference {:.3g} m up (limit {:.3g} m)", t,
+          r.failure_value, limits.max_touchdown_height_m);
     case FailureReason::kRotorRunaway:
       return fmt::format("diverged at t = {:.3f} s: all rotor commands at a limit for {:.3g} s", t,
                          r.failure_value);
@@ -102,6 +107,7 @@ void validate(const SimulationOptions& o) {
   positive(o.limits.max_position_error_m, "max-position-error");
   positive(o.limits.max_tilt_rad, "max-tilt");
   positive(o.limits.max_impact_speed_m_s, "max-impact-speed");
+  positive(o.limits.max_touchdown_height_m, "max-touchdown-height");
   positive(o.limits.max_all_rotors_at_limit_s, "max-runaway-time");
 }
 

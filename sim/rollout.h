@@ -25,6 +25,7 @@ struct FailureLimits {
   double max_position_error_m = 2.0;         // 3-D distance from the reference.
   double max_tilt_rad = 1.3962634015954636;  // 80 degrees between body z and world z.
   double max_impact_speed_m_s = 1.0;       // Touchdown faster than this is a crash (CrazyS plant).
+  double max_touchdown_height_m = 0.1;     // Touchdown with the reference higher: landed.
   double max_all_rotors_at_limit_s = 1.0;  // All four commands clamped this long: runaway.
 };
 
@@ -50,7 +51,17 @@ struct Scenario {
 };
 
 enum class RolloutStatus { kOk, kDiverged, kNonFinite };
-enum class FailureReason { kNone, kPositionError, kTilt, kGroundImpact, kRotorRunaway, kNonFinite };
+// kLanded: the vehicle came down (slowly enough not to crash) while the reference was in the air;
+// sitting on the ground is not flying the trajectory, however small the position error.
+enum class FailureReason {
+  kNone,
+  kPositionError,
+  kTilt,
+  kGroundImpact,
+  kLanded,
+  kRotorRunaway,
+  kNonFinite
+};
 std::string_view to_string(RolloutStatus status);
 std::string_view to_string(FailureReason reason);
 struct RolloutResult {

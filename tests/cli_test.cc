@@ -104,4 +104,20 @@ TEST(Cli, TraceIsWrittenWithItsHeader) {
   EXPECT_EQ(rows, 1 + 1000);  // Header row and one row a control step for 1 s at 1 kHz.
 }
 
+// The header names the command, but not the file it went to, so two runs into two files give
+// the same bytes (and a trace does not change with where it is kept).
+TEST(Cli, TracesOfTheSameFlightInTwoFilesAreByteIdentical) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto first = dir / "quadtune_cli_test_trace_a.csv",
+             second = dir / "quadtune_cli_test_b.csv";
+  const std::string flight = "simulate --hold 0 --waypoints '0,0,0,1; 1,0.1,0,1' --noise-rate 0.01";
+  ASSERT_EQ(quadtune(flight + " --trace " + first.string()).exit_code, 0);
+  ASSERT_EQ(quadtune(flight + " --trace=" + second.string()).exit_code, 0);
+  const std::string a = quadtune::testing::read_file_bytes(first);
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_EQ(a, quadtune::testing::read_file_bytes(second));
+  EXPECT_EQ(a.find("quadtune_cli_test"), std::string::npos);
+  EXPECT_NE(a.find("--noise-rate 0.01"), std::string::npos);
+}
+
 }  // namespace

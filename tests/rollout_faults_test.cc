@@ -76,6 +76,16 @@ std::vector<Flight> faults() {
   flights.push_back(f);
 
   f = {};
+  f.name = "landed: a tenth too heavy, sinks from 0.3 m and touches down gently mid-flight";
+  f.waypoints = {{0.0, {0.0, 0.0, 0.3}}, {5.0, {0.0, 0.0, 0.3}}};
+  f.gains.k[0] = 0.0;  // No z feedback, so the missing thrust is never made up.
+  f.gains.lambda[0] = 0.0;
+  f.mismatch.mass_scale = 1.1;
+  f.status = RolloutStatus::kDiverged;
+  f.reason = FailureReason::kLanded;
+  flights.push_back(f);
+
+  f = {};
   f.name = "rotor_runaway: five times the mass cannot climb, every rotor pinned at its limit";
   f.waypoints = {{0.0, {0.0, 0.0, 0.0}}, {5.0, {0.0, 0.0, 0.3}}};
   f.mismatch.mass_scale = 5.0;

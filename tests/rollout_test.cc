@@ -213,6 +213,24 @@ TEST(Rollout, ReportsGroundImpact) {
   EXPECT_LT(r.metrics.flown_time_s, r.flight_duration_s);
 }
 
+// A gentle touchdown where the reference flies is a failure (landed), with the reference's
+// height as its value; the same touchdown on a reference at ground level is not.
+TEST(Rollout, ReportsLandingWhereTheReferenceFlies) {
+  Flight f = on(PlantKind::kCrazyS);
+  f.trajectory = QuinticTrajectory({{0.0, {0, 0, 0.3}}, {1.0, {0, 0, 0.3}}});
+  f.gains.k[0] = 0.0;  // No z feedback...
+  f.gains.lambda[0] = 0.0;
+  f.scenario.mismatch.mass_scale = 1.1;  // ...and a tenth too heavy: it sinks slowly.
+  f.options.hold_s = 5.0;
+  const RolloutResult r = f.fly();
+  EXPECT_EQ(r.status, RolloutStatus::kDiverged);
+  EXPECT_EQ(r.reason, FailureReason::kLanded) << to_string(r.reason);
+  EXPECT_DOUBLE_EQ(r.failure_value, 0.3);
+  EXPECT_GT(r.failure_time_s, 0.5);               // sqrt(2 * 0.3 m / (0.09 g)) = 0.83 s to fall.
+  f.options.limits.max_touchdown_height_m = 0.5;  // The reference counts as on the ground.
+  EXPECT_EQ(f.fly().status, RolloutStatus::kOk);
+}
+
 TEST(Rollout, ValidatesOptions) {
   SimulationOptions o;
   EXPECT_NO_THROW(validate(o));

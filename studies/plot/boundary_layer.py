@@ -128,18 +128,17 @@ def lowest_cost_b(rows, column, s):
     return L.sig(min(ok, key=lambda r: r["cost"])[column], 2) if ok else "–"
 
 
-def flies_up_to(rows, column, s):
+def flying_widths(rows, column, s):
+    """The narrowest and widest layer the set flies with, as text ("–" if none)."""
     ok = [r[column] for r in rows if r["gains"] == s and r["status"] == "ok"]
-    bad = [r[column] for r in rows if r["gains"] == s and r["status"] != "ok" and r[column] > 1]
-    return (L.sig(max(b for b in ok if not bad or b < min(bad)), 2) if ok else "–",
-            L.sig(min(bad), 2) if bad else "none")
+    return (L.sig(min(ok), 2), L.sig(max(ok), 2)) if ok else ("–", "–")
 
 
 noisy_b1 = [at(rp, "b2+b3", s, 1.0)["chattering"] for s in sets]
 clean_b1 = [at(rp_clean, "b2+b3", s, 1.0)["chattering"] for s in sets]
-nominal_up_to, nominal_fails = flies_up_to(rp, "b2+b3", "nominal_tune")
+tune_rp_narrowest, _ = flying_widths(rp, "b2+b3", "nominal_tune")
+pub_rp_narrowest, _ = flying_widths(rp, "b2+b3", pub := "published")
 z_ok = [r["b1"] for r in z if r["gains"] == "nominal_tune" and r["status"] == "ok"]
-pub = "published"
 L.write_values(out, {
     "clean_chatter_b1": L.span(clean_b1 + [at(z_clean, "b1", s, 1.0)["chattering"] for s in sets],
                                unit=" rad/s²"),
@@ -159,7 +158,7 @@ L.write_values(out, {
     "best_b_z_tune": lowest_cost_b(z, "b1", "nominal_tune"),
     "tune_b2": L.sig(own[("nominal_tune", "roll_pitch")], 2),
     "tune_b1": L.sig(own[("nominal_tune", "z")], 2),
-    "tune_rp_up_to": nominal_up_to,
-    "tune_rp_fails": nominal_fails,
+    "tune_rp_narrowest": tune_rp_narrowest,
+    "pub_rp_narrowest": pub_rp_narrowest,
     "tune_z_min": L.sig(min(z_ok), 2) if z_ok else "–",
 })
