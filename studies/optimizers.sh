@@ -7,8 +7,8 @@
 # best_so_far.csv (every 10 evaluations), final.csv (per run), final_reflown.csv (the sweep),
 # convergence.png, final.png, summary.md. The runs themselves are in
 # runs/studies/optimizers/budget<B>/ and are reused when complete (tune is deterministic).
-#   BUDGET=1000 SEEDS=5: 60 runs, 60000 rollouts, 23 minutes on 2 shared cores (before the
-#   lane-batched simulator); BUDGET=600 for a quicker look.
+#   BUDGET=1000 SEEDS=5: 60 runs, 60000 rollouts, 18 minutes on 2 cores; BUDGET=600 for a
+#   quicker look.
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 

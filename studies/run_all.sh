@@ -2,8 +2,8 @@
 # Regenerates everything under results/: the tuned sets, then every study, then
 # results/README.md. `studies/run_all.sh --fresh` deletes results/ and runs/studies/ first, so
 # nothing is reused (the tunes and the optimiser runs are otherwise skipped when they are up to
-# date for this revision). About an hour on 2 cores from scratch (the tunes ~40 minutes,
-# studies/optimizers.sh ~25), under a minute when the tunes and optimiser runs are reused.
+# date for this revision). About 20 minutes on 2 cores from scratch (the tunes 5 minutes,
+# studies/optimizers.sh 18), under a minute when the tunes and optimiser runs are reused.
 # Building first (when QUADTUNE is not set) keeps the revision stamped into the CSVs that of the
 # tree before any result is rewritten.
 set -euo pipefail

@@ -134,31 +134,33 @@ def flying_widths(rows, column, s):
     return (L.sig(min(ok), 2), L.sig(max(ok), 2)) if ok else ("–", "–")
 
 
-noisy_b1 = [at(rp, "b2+b3", s, 1.0)["chattering"] for s in sets]
-clean_b1 = [at(rp_clean, "b2+b3", s, 1.0)["chattering"] for s in sets]
+def chatter(rows, column, s, b):
+    return at(rows, column, s, b)["chattering"]
+
+
+pub = "published"
 tune_rp_narrowest, _ = flying_widths(rp, "b2+b3", "nominal_tune")
-pub_rp_narrowest, _ = flying_widths(rp, "b2+b3", pub := "published")
-z_ok = [r["b1"] for r in z if r["gains"] == "nominal_tune" and r["status"] == "ok"]
+pub_z_narrowest, _ = flying_widths(z, "b1", pub)
+rad_s2 = " rad/s²"
 L.write_values(out, {
-    "clean_chatter_b1": L.span(clean_b1 + [at(z_clean, "b1", s, 1.0)["chattering"] for s in sets],
-                               unit=" rad/s²"),
-    "clean_switching": L.sig(max(at(rp_clean, "b2+b3", s, 0.01)["chattering"] for s in sets), 2)
-                       + " rad/s²",
-    "noise_factor_b1": L.span([n / c for n, c in zip(noisy_b1, clean_b1)], lambda v: f"{v:.0f}"),
-    "fall_factor": L.span([at(rp, "b2+b3", s, 0.01)["chattering"] / at(rp, "b2+b3", s, 1.0)["chattering"]
-                           for s in sets], lambda v: f"{v:.0f}"),
+    "pub_clean_chatter_b1": L.sig(chatter(rp_clean, "b2+b3", pub, 1.0), 2) + rad_s2,
+    "pub_clean_switching": L.sig(chatter(rp_clean, "b2+b3", pub, 0.01), 2) + rad_s2,
+    "pub_noise_factor_b1": f"{chatter(rp, 'b2+b3', pub, 1.0) / chatter(rp_clean, 'b2+b3', pub, 1.0):.0f}",
+    "pub_fall_factor": f"{chatter(rp, 'b2+b3', pub, 0.01) / chatter(rp, 'b2+b3', pub, 1.0):.0f}",
+    "pub_chatter_b100": L.sig(chatter(rp, "b2+b3", pub, 100.0), 2) + rad_s2,
     "pub_rms_b1": L.mm(at(rp, "b2+b3", pub, 1.0)["rms_position_error_m"]) + " mm",
     "pub_rms_b10": L.mm(at(rp, "b2+b3", pub, 10.0)["rms_position_error_m"]) + " mm",
+    "pub_rms_b100": L.mm(at(rp, "b2+b3", pub, 100.0)["rms_position_error_m"]) + " mm",
     "pub_z_rms_b1": L.mm(at(z, "b1", pub, 1.0)["rms_position_error_m"]) + " mm",
     "pub_z_rms_b10": L.mm(at(z, "b1", pub, 10.0)["rms_position_error_m"]) + " mm",
     "pub_z_rms_b100": L.mm(at(z, "b1", pub, 100.0)["rms_position_error_m"]) + " mm",
+    "pub_z_narrowest": pub_z_narrowest,
     "best_b_rp_pub": lowest_cost_b(rp, "b2+b3", pub),
-    "best_b_rp_tune": lowest_cost_b(rp, "b2+b3", "nominal_tune"),
     "best_b_z_pub": lowest_cost_b(z, "b1", pub),
+    "best_b_rp_tune": lowest_cost_b(rp, "b2+b3", "nominal_tune"),
+    "best_b_rp_tune_clean": lowest_cost_b(rp_clean, "b2+b3", "nominal_tune"),
     "best_b_z_tune": lowest_cost_b(z, "b1", "nominal_tune"),
     "tune_b2": L.sig(own[("nominal_tune", "roll_pitch")], 2),
     "tune_b1": L.sig(own[("nominal_tune", "z")], 2),
     "tune_rp_narrowest": tune_rp_narrowest,
-    "pub_rp_narrowest": pub_rp_narrowest,
-    "tune_z_min": L.sig(min(z_ok), 2) if z_ok else "–",
 })
