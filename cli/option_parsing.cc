@@ -1,6 +1,7 @@
 #include "cli/option_parsing.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -8,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <string_view>
 #include <utility>
 
 #include <fmt/format.h>
@@ -563,8 +565,11 @@ std::string recorded_command(const std::string& command, const std::vector<std::
     for (char& c : shown) {
       if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
     }
-    const bool plain =
-        !shown.empty() && shown.find_first_of(" \t'\";$&|<>*?()`\\") == std::string::npos;
+    // Plain only when no character means anything to the shell.
+    const bool plain = !shown.empty() && std::all_of(shown.begin(), shown.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) ||
+             std::string_view("_@%+=:,./-").find(c) != std::string_view::npos;
+    });
     if (plain) {
       text += " " + shown;
       continue;

@@ -184,7 +184,7 @@ int run_sweep(const CommandContext& context) {
     axes += fmt::format("{}{}{}", axes.empty() ? "" : " x ", a.spec, a.log ? " (log)" : "");
   }
   std::vector<std::string> comments = {
-      fmt::format("command: {}", recorded_command("sweep", context.args, {"--threads"})),
+      fmt::format("command: {}", recorded_command("sweep", context.args, {"--threads", "--out"})),
       fmt::format("revision {}", kGitRevision),
       fmt::format("seed {}, plant {}, gains {}", settings.seed, to_string(flight.scenario.plant),
                   flight.gains_source),

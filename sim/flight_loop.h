@@ -26,6 +26,11 @@ namespace quadtune::detail {
 inline constexpr std::uint64_t kGustStream = 0x67757374;   // "gust"
 inline constexpr std::uint64_t kNoiseStream = 0x6e6f6973;  // "nois"
 
+// How long a vehicle may sit on the ground while its reference is above the touchdown height
+// (FailureLimits::max_touchdown_height_m) before the flight fails as landed: the take-off lag of
+// a slow but sound controller stays well below it.
+inline constexpr double kMaxGroundedS = 1.0;
+
 // Commands wait here `delay` control periods before they reach the motors. Until the first
 // command is that old, the motors get the first one.
 class CommandDelay {
@@ -169,6 +174,7 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, Trace
   };
 
   T all_at_limit_s = T(0.0);
+  T grounded_s = T(0.0);  // Time on the ground while the reference is in the air.
   for (long k = 0; k < control_steps && active_count > 0; ++k) {
     const double t = k * period;
     const MaskOf<T> finite = flight.finite();
@@ -179,8 +185,14 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, Trace
                                  truth.position_m[2] - ref.position_m[2]);
     const T error_norm = norm(position_error);
     const T tilt_cosine = flight.tilt_cosine();
+    // A vehicle that stays on the ground (never took off, or sat down gently) while the
+    // reference flies keeps a bounded error and would pass the other checks.
+    const bool reference_airborne = ref.position_m[2] > limits.max_touchdown_height_m;
+    const MaskOf<T> sitting = reference_airborne ? flight.on_ground() : uniform_mask<T>(false);
+    grounded_s = select(sitting, T(grounded_s + period), T(0.0));
+    const MaskOf<T> grounded = grounded_s > kMaxGroundedS;
     const MaskOf<T> failing = active && (!finite || error_norm > limits.max_position_error_m ||
-                                         tilt_cosine < min_tilt_cosine);
+                                         tilt_cosine < min_tilt_cosine || grounded);
     for (int l = 0; l < kW && any(failing); ++l) {
       if (!lane(failing, l)) continue;
       if (!lane(finite, l)) {
@@ -190,6 +202,8 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, Trace
       } else if (lane(tilt_cosine, l) < min_tilt_cosine) {
         fail(l, RolloutStatus::kDiverged, FailureReason::kTilt, t,
              std::acos(std::clamp(lane(tilt_cosine, l), -1.0, 1.0)), k);
+      } else if (lane(grounded, l)) {
+        fail(l, RolloutStatus::kDiverged, FailureReason::kLanded, t, ref.position_m[2], k);
       }
     }
     if (active_count == 0) break;
@@ -236,19 +250,19 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, Trace
     }
     // A touchdown fails the flight when it is a crash (too fast) or comes where the reference
     // is in the air (the vehicle landed; it would sit there with a bounded error, flying nothing).
-    const bool reference_airborne = ref.position_m[2] > limits.max_touchdown_height_m;
     for (long j = 0; j < substeps; ++j) {
       const GroundContact<T> contact = flight.step(applied, gusts.next());
       if (any(contact.touched_down)) {
         const double touchdown_time = t + (j + 1) * opt.plant_step_s;
+        const double reference_z = shared.trajectory.sample(touchdown_time).position_m[2];
         for (int l = 0; l < kW; ++l) {
           if (!lanes[l].active || !lane(contact.touched_down, l)) continue;
           if (lane(contact.impact_speed_m_s, l) > limits.max_impact_speed_m_s) {
             fail(l, RolloutStatus::kDiverged, FailureReason::kGroundImpact, touchdown_time,
                  lane(contact.impact_speed_m_s, l), k + 1);
-          } else if (reference_airborne) {
-            fail(l, RolloutStatus::kDiverged, FailureReason::kLanded, touchdown_time,
-                 ref.position_m[2], k + 1);
+          } else if (reference_z > limits.max_touchdown_height_m) {
+            fail(l, RolloutStatus::kDiverged, FailureReason::kLanded, touchdown_time, reference_z,
+                 k + 1);
           }
         }
       }

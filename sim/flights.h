@@ -23,6 +23,7 @@ class DesignFlight {
     const typename DesignPlant<T>::Trig& t = trig();
     return t.c[0] * t.c[1];
   }
+  MaskOf<T> on_ground() const { return uniform_mask<T>(false); }  // No ground in eqs (1)-(6).
   MaskOf<T> finite() const {
     using std::isfinite;
     MaskOf<T> ok = uniform_mask<T>(true);
@@ -63,14 +64,15 @@ class CrazySFlight {
       : plant_(shared, lanes, step_s), s_(CrazySPlant<T>::initial_state(start)) {
     using std::sqrt;
     if (start.z() > 0.0) {
-      const T hover = sqrt(lanes.mass_kg * shared.crazys.gravity_m_s2 /
-                           (4.0 * lanes.thrust_coefficient));
+      const T hover =
+          sqrt(lanes.mass_kg * shared.crazys.gravity_m_s2 / (4.0 * lanes.thrust_coefficient));
       s_.rotor_speed_rad_s = Vec4<T>::Constant(hover);
     }
   }
   Measurement<T> measure() const { return CrazySPlant<T>::measure(s_); }
   const Vec4<T>& rotor_speed() const { return s_.rotor_speed_rad_s; }
   T tilt_cosine() const { return CrazySPlant<T>::tilt_cosine(s_); }
+  MaskOf<T> on_ground() const { return s_.on_ground; }
   MaskOf<T> finite() const {
     using std::isfinite;
     MaskOf<T> ok = uniform_mask<T>(true);

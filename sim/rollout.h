@@ -51,7 +51,8 @@ struct Scenario {
 };
 
 enum class RolloutStatus { kOk, kDiverged, kNonFinite };
-// kLanded: the vehicle came down (slowly enough not to crash) while the reference was in the air;
+// kLanded: the vehicle came down (slowly enough not to crash) while the reference was in the air,
+// or sat on the ground for over a second with the reference in the air (it never took off);
 // sitting on the ground is not flying the trajectory, however small the position error.
 enum class FailureReason {
   kNone,

@@ -231,6 +231,21 @@ TEST(Rollout, ReportsLandingWhereTheReferenceFlies) {
   EXPECT_EQ(f.fly().status, RolloutStatus::kOk);
 }
 
+// A vehicle too weak to lift off sits where it started with a bounded error (about 1 m under a
+// 1 m reference): once it has sat for over a second with the reference in the air, it failed.
+TEST(Rollout, ReportsAVehicleThatNeverTakesOff) {
+  Flight f = on(PlantKind::kCrazyS);
+  f.trajectory = QuinticTrajectory({{0.0, {0, 0, 0}}, {2.0, {0, 0, 1}}, {6.0, {0, 0, 1}}});
+  f.scenario.mismatch.mass_scale = 1.4;  // Above full thrust: thrust-to-weight is 1.33.
+  f.options.hold_s = 0.0;
+  f.options.limits.max_all_rotors_at_limit_s = 100.0;  // Not a runaway: a grounded vehicle.
+  const RolloutResult r = f.fly();
+  EXPECT_EQ(r.status, RolloutStatus::kDiverged);
+  EXPECT_EQ(r.reason, FailureReason::kLanded) << to_string(r.reason);
+  EXPECT_GT(r.failure_value, 0.1);  // The reference height when it failed.
+  EXPECT_LT(r.failure_time_s, 3.0);
+}
+
 TEST(Rollout, ValidatesOptions) {
   SimulationOptions o;
   EXPECT_NO_THROW(validate(o));
