@@ -45,6 +45,6 @@ values = {}
 for n in names:
     values[f"{n}_cost"] = f"{summaries[n]['best_cost']:.3f}"
     values[f"{n}_rollouts"] = str(summaries[n]["rollouts"])
-    for g in ("kp", "kd", "k2", "lambda2", "b1", "b2"):
+    for g in ("kp", "kd", "k1", "k2", "lambda2", "b1", "b2"):
         values[f"{n}_{g}"] = L.sig(columns[n][g], 3)
 L.write_values(root, values)
