@@ -5,35 +5,22 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/benchmark_flight.h"
 #include "bench/reference_design_flight.h"
 #include "sim/rollout.h"
 
 namespace quadtune {
 namespace {
 
-struct Flight {
-  VehicleParams model = crazyflie2();
-  Gains gains = published_gains();
-  QuinticTrajectory trajectory = default_trajectory();
-  Scenario scenario;
-  SimulationOptions options;
-  explicit Flight(PlantKind plant) {
-    scenario.plant = plant;
-    options.hold_s = 0.0;
-    if (plant == PlantKind::kDesign) gains.kd = 5.0;
-  }
-  RolloutInputs inputs() const { return {model, gains, trajectory, scenario, options}; }
-};
-
 void BM_Rollout(benchmark::State& state, PlantKind plant) {
-  const Flight flight(plant);
+  const BenchmarkFlight flight(plant);
   const RolloutInputs in = flight.inputs();
   for (auto _ : state) benchmark::DoNotOptimize(fly(in));
-  state.SetItemsProcessed(state.iterations() * 65000);  // Plant steps.
+  state.SetItemsProcessed(state.iterations() * flight.plant_steps());
 }
 
 void BM_BatchRollout(benchmark::State& state, PlantKind plant) {
-  const Flight flight(plant);
+  const BenchmarkFlight flight(plant);
   const RolloutInputs in = flight.inputs();
   std::vector<const RolloutInputs*> inputs(kBatchWidth, &in);
   std::vector<RolloutResult> results(kBatchWidth);
@@ -41,12 +28,13 @@ void BM_BatchRollout(benchmark::State& state, PlantKind plant) {
     fly_batch(inputs.data(), inputs.size(), results.data());
     benchmark::DoNotOptimize(results.data());
   }
-  state.SetItemsProcessed(state.iterations() * 65000 * kBatchWidth);
+  state.SetItemsProcessed(state.iterations() * flight.plant_steps() * kBatchWidth);
 }
 
 void BM_ReferenceDesign(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(reference::fly_design(5.0, 0.0));
-  state.SetItemsProcessed(state.iterations() * 65000);
+  const BenchmarkFlight flight(PlantKind::kDesign);
+  for (auto _ : state) benchmark::DoNotOptimize(reference::fly_design(flight.gains.kd, 0.0));
+  state.SetItemsProcessed(state.iterations() * flight.plant_steps());
 }
 
 BENCHMARK_CAPTURE(BM_Rollout, crazys, PlantKind::kCrazyS)->Unit(benchmark::kMillisecond);

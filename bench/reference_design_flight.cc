@@ -70,8 +70,8 @@ FlightSummary fly_design(double kd, double hold_s) {
     }
     // Controller (seed eqs (10)-(13), outer PD loop).
     const double s1 = (x[8] - v[2]) + lam[0] * ez;
-    const double u1 =
-        m / (std::cos(x[3]) * std::cos(x[4])) * (g + acc[2] - lam[0] * (x[8] - v[2]) - k[0] * sat(s1, b[0]));
+    const double u1 = m / (std::cos(x[3]) * std::cos(x[4])) *
+                      (g + acc[2] - lam[0] * (x[8] - v[2]) - k[0] * sat(s1, b[0]));
     const double fx = m * (-kp * ex - kd * (x[6] - v[0]) + acc[0]);
     const double fy = m * (-kp * ey - kd * (x[7] - v[1]) + acc[1]);
     const double theta_d = std::asin(std::max(-1.0, std::min(1.0, fx / u1)));
@@ -85,19 +85,19 @@ FlightSummary fly_design(double kd, double hold_s) {
                       Iy * k[2] * sat(s3, b[2]);
     const double u4 = -x[9] * x[10] * (Ix - Iy) - Iz * lam[3] * x[11] - Iz * k[3] * sat(s4, b[3]);
     // Allocation (inverse mixer), clamp, then the wrench the rotors really give.
-    const double q[4] = {u1 / (4 * kF) - u2 / (4 * kF * a) - u3 / (4 * kF * a) - u4 / (4 * kM * kF),
-                         u1 / (4 * kF) - u2 / (4 * kF * a) + u3 / (4 * kF * a) + u4 / (4 * kM * kF),
-                         u1 / (4 * kF) + u2 / (4 * kF * a) + u3 / (4 * kF * a) - u4 / (4 * kM * kF),
-                         u1 / (4 * kF) + u2 / (4 * kF * a) - u3 / (4 * kF * a) + u4 / (4 * kM * kF)};
+    const double q[4] = {
+        u1 / (4 * kF) - u2 / (4 * kF * a) - u3 / (4 * kF * a) - u4 / (4 * kM * kF),
+        u1 / (4 * kF) - u2 / (4 * kF * a) + u3 / (4 * kF * a) + u4 / (4 * kM * kF),
+        u1 / (4 * kF) + u2 / (4 * kF * a) + u3 / (4 * kF * a) - u4 / (4 * kM * kF),
+        u1 / (4 * kF) + u2 / (4 * kF * a) - u3 / (4 * kF * a) + u4 / (4 * kM * kF)};
     double w[4], w2[4];
     for (int i = 0; i < 4; ++i) {
       w[i] = std::min(std::sqrt(std::max(q[i], 0.0)), wmax);
       w2[i] = w[i] * w[i];
     }
-    const double u[4] = {kF * (w2[0] + w2[1] + w2[2] + w2[3]),
-                         kF * a * (-w2[0] - w2[1] + w2[2] + w2[3]),
-                         kF * a * (-w2[0] + w2[1] + w2[2] - w2[3]),
-                         kF * kM * (-w2[0] + w2[1] - w2[2] + w2[3])};
+    const double u[4] = {
+        kF * (w2[0] + w2[1] + w2[2] + w2[3]), kF * a * (-w2[0] - w2[1] + w2[2] + w2[3]),
+        kF * a * (-w2[0] + w2[1] + w2[2] - w2[3]), kF * kM * (-w2[0] + w2[1] - w2[2] + w2[3])};
     const double omega = w[0] - w[1] + w[2] - w[3];
     omega_prev = omega;
     // RK4, 1 ms.

@@ -7,6 +7,7 @@
 #include <functional>
 #include <vector>
 
+#include "bench/benchmark_flight.h"
 #include "bench/reference_design_flight.h"
 #include "sim/rollout.h"
 #include "tuner/evaluator.h"
@@ -23,7 +24,8 @@ double median_seconds(int repetitions, const std::function<void()>& work) {
   for (int r = 0; r < repetitions; ++r) {
     const auto start = std::chrono::steady_clock::now();
     work();
-    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    times.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
   std::sort(times.begin(), times.end());
   return times[times.size() / 2];
@@ -56,25 +58,17 @@ double tune_rate(const BenchSettings& s, int threads) {
 
 BenchReport run_benchmarks(const BenchSettings& s) {
   BenchReport report;
-  const VehicleParams model = crazyflie2();
-  const QuinticTrajectory trajectory = default_trajectory();
-  SimulationOptions options;
-  options.hold_s = 0.0;
-  report.plant_steps_per_rollout = std::lround(trajectory.end_time() / options.plant_step_s);
-
   for (const PlantKind plant : {PlantKind::kCrazyS, PlantKind::kDesign}) {
-    Gains gains = published_gains();
-    if (plant == PlantKind::kDesign) gains.kd = 5.0;  // The published kd diverges there.
-    Scenario scenario;
-    scenario.plant = plant;
-    const RolloutInputs in{model, gains, trajectory, scenario, options};
+    const BenchmarkFlight flight(plant);
+    report.plant_steps_per_rollout = flight.plant_steps();
+    const RolloutInputs in = flight.inputs();
     const double scalar = median_seconds(s.repetitions, [&] { fly(in); });
     std::vector<const RolloutInputs*> inputs(s.batch_flights, &in);
     std::vector<RolloutResult> results(s.batch_flights);
-    const double batch = median_seconds(s.repetitions, [&] {
-                           fly_batch(inputs.data(), inputs.size(), results.data());
-                         }) /
-                         s.batch_flights;
+    const double batch =
+        median_seconds(s.repetitions,
+                       [&] { fly_batch(inputs.data(), inputs.size(), results.data()); }) /
+        s.batch_flights;
     const double steps = static_cast<double>(report.plant_steps_per_rollout);
     if (plant == PlantKind::kCrazyS) {
       report.rollout_ms_crazys = 1e3 * batch;
@@ -88,8 +82,9 @@ BenchReport run_benchmarks(const BenchSettings& s) {
       report.steps_per_second_design_scalar = steps / scalar;
     }
   }
+  const double reference_kd = BenchmarkFlight(PlantKind::kDesign).gains.kd;
   report.rollout_ms_design_reference =
-      1e3 * median_seconds(s.repetitions, [] { reference::fly_design(5.0, 0.0); });
+      1e3 * median_seconds(s.repetitions, [&] { reference::fly_design(reference_kd, 0.0); });
   report.tune_evals_per_second_1t = tune_rate(s, 1);
   report.tune_evals_per_second_2t = tune_rate(s, 2);
 

@@ -8,25 +8,25 @@ namespace quadtune {
 
 struct BenchSettings {
   int repetitions = 5;
-  int batch_flights = 16;        // Flights per batch timing (a multiple of the batch width).
-  long tune_evaluations = 160;   // Evaluations of the timed tune (CMA-ES, default scenario).
-  int tune_scenarios = 1;        // Plants per evaluation in the timed tune.
+  int batch_flights = 16;       // Flights per batch timing (a multiple of the batch width).
+  long tune_evaluations = 160;  // Evaluations of the timed tune (CMA-ES, default scenario).
+  int tune_scenarios = 1;       // Plants per evaluation in the timed tune.
 };
 
 struct BenchReport {
   // 65 s flights (the handout's trajectory, no hold), 1 kHz control, 1 ms RK4 steps.
-  double rollout_ms_crazys = 0;          // Amortised, in batches (the tuner's path).
+  double rollout_ms_crazys = 0;  // Amortised, in batches (the tuner's path).
   double rollout_ms_design = 0;
-  double rollout_ms_crazys_scalar = 0;   // One flight at a time.
+  double rollout_ms_crazys_scalar = 0;  // One flight at a time.
   double rollout_ms_design_scalar = 0;
   double rollout_ms_design_reference = 0;  // bench/reference_design_flight.cc.
-  double steps_per_second_crazys = 0;    // Plant steps per second, batches.
+  double steps_per_second_crazys = 0;      // Plant steps per second, batches.
   double steps_per_second_design = 0;
   double steps_per_second_crazys_scalar = 0;
   double steps_per_second_design_scalar = 0;
   double tune_evals_per_second_1t = 0;
   double tune_evals_per_second_2t = 0;
-  double peak_memory_mb = 0;             // Peak resident set of the process.
+  double peak_memory_mb = 0;  // Peak resident set of the process.
   long plant_steps_per_rollout = 0;
 };
 
