@@ -4,18 +4,20 @@
 // results than the scalar ones and differ between ISA levels, so a batch of rollouts could not
 // reproduce a single rollout bit for bit. These are written once as templates from +, -, *, /,
 // sqrt and floor (all exactly rounded by IEEE 754) and select(), so a lane computes exactly what
-// the scalar code computes. Accuracy: within 2 ulp (sin, cos, atan) and 3 ulp (atan2, asin) of
-// the correctly rounded result over the ranges the simulator uses (tests/lane_math_test.cc
-// measures it against libm).
+// the scalar code computes. Accuracy against glibc, worst of 2e6 points over the ranges the
+// simulator uses: sin, cos 1 ulp, asin (on [-1, 1]) and atan2 2 ulp, atan 3 ulp
+// (tests/lane_math_test.cc checks it).
 //
 // sin, cos: reduction to z = x - k pi/2 with pi/2 split in three parts of 33, 33 and 53 bits
 // (Cody and Waite; k pi/2_1 is exact for |k| < 2^20, i.e. |x| < 1.6e6), then fdlibm's degree-13
 // and degree-14 minimax polynomials for sin z and cos z on |z| <= pi/4, and the quadrant k mod 4.
-// atan: |x| > 1 maps to pi/2 - atan(1/|x|); t in [0, 1] is reduced around c in {0, 1/2, 1}
-// with atan t = atan c + atan((t - c) / (1 + t c)), leaving |u| <= 1/4 for the series
-// u - u^3/3 + ... to the u^27 term (remainder below 1e-17 u).
-// atan2: t = min(|x|, |y|) / max(|x|, |y|) in [0, 1], then the octant; asin x =
-// atan2(x, sqrt((1 - x)(1 + x))).
+// atan: |x| > 1 maps to pi/2 - atan(1/|x|); t = n / d in [0, 1] is reduced around c in
+// {0, 1/2, 1} with atan t = atan c + atan(u), u = (t - c) / (1 + t c) = (n - c d) / (d + c n),
+// one division, leaving |u| <= 1/4 for the series u - u^3/3 + ... to the u^27 term (remainder
+// below 1e-17 u). atan2: n / d = min(|x|, |y|) / max(|x|, |y|), then the octant.
+// asin: fdlibm's e_asin.c (Sun Microsystems 1993, freely redistributable): asin x = x + x R(x^2)
+// for |x| < 1/2 with its rational minimax R, and pi/2 - 2 asin(sqrt((1 - |x|) / 2)) above, the
+// same R at z = (1 - |x|) / 2.
 #pragma once
 
 #include <cmath>
@@ -109,24 +111,56 @@ T sin(const T& x) {
   return s;
 }
 
+// The cosine alone: where every lane's x lies in an even quadrant (|x| <= pi/4 among them,
+// the tilt angles of a flight) only the cosine polynomial is needed. The same bits as sincos.
 template <typename T>
 T cos(const T& x) {
-  T s, c;
-  sincos(x, s, c);
-  return c;
+  using std::floor;
+  const T k = floor(x * kTwoOverPi + 0.5);
+  const T q = k - 4.0 * floor(k * 0.25);
+  if (any((q == 1.0) || (q == 3.0))) {
+    T s, c;
+    sincos(x, s, c);
+    return c;
+  }
+  const T z = ((x - k * kHalfPi1) - k * kHalfPi2) - k * kHalfPi3;
+  const T zz = z * z;
+  const T half_zz = 0.5 * zz;
+  const T w = 1.0 - half_zz;
+  const T c = w + (((1.0 - w) - half_zz) + (zz * zz) * detail::cos_tail(zz));
+  return select(q == 2.0, T(-c), c);
 }
 
 namespace detail {
 
-// atan t for t in [0, 1].
+// atan(n / d) for 0 <= n <= d, d > 0.
 template <typename T>
-T atan_unit(const T& t) {
-  const auto near_one = t > 0.75;
-  const auto near_half = (t > 0.25) && !near_one;
-  const T c = select(near_one, T(1.0), select(near_half, T(0.5), T(0.0)));
+T atan_unit(const T& n, const T& d) {
+  const auto near_one = n > 0.75 * d;
+  const auto near_half = (n > 0.25 * d) && !near_one;
   const T atan_c = select(near_one, T(kQuarterPi), select(near_half, T(kAtanHalf), T(0.0)));
-  const T u = (t - c) / (1.0 + t * c);
+  // c d and c n by selection, not product: exact, and 0 (not 0 * inf = NaN) where c = 0.
+  const T cd = select(near_one, d, select(near_half, T(0.5 * d), T(0.0)));
+  const T cn = select(near_one, n, select(near_half, T(0.5 * n), T(0.0)));
+  const T u = (n - cd) / (d + cn);
   return atan_c + (u + u * (u * u) * atan_tail(T(u * u)));
+}
+
+// fdlibm's R(z) = (asin(sqrt z) - sqrt z) / sqrt z for z in [0, 1/4], as z pS(z) / qS(z).
+template <typename T>
+T asin_ratio(const T& z) {
+  T p = 3.47933107596021167570e-05;
+  p = 7.91534994289814532176e-04 + z * p;
+  p = -4.00555345006794114027e-02 + z * p;
+  p = 2.01212532134862925881e-01 + z * p;
+  p = -3.25565818622400915405e-01 + z * p;
+  p = 1.66666666666666657415e-01 + z * p;
+  T q = 7.70381505559019352791e-02;
+  q = -6.88283971605453293030e-01 + z * q;
+  q = 2.02094576023350569471e+00 + z * q;
+  q = -2.40339491173441421878e+00 + z * q;
+  q = 1.0 + z * q;
+  return (z * p) / q;
 }
 
 }  // namespace detail
@@ -137,7 +171,8 @@ T atan(const T& x) {
   using std::copysign;
   const T a = abs(x);
   const auto large = a > 1.0;
-  const T r = detail::atan_unit(select(large, T(1.0 / a), a));
+  // atan(1 / a) = atan_unit(1, a): n and d swap instead of a division.
+  const T r = detail::atan_unit(select(large, T(1.0), a), select(large, a, T(1.0)));
   return copysign(select(large, T(kHalfPi - r), r), x);
 }
 
@@ -149,8 +184,9 @@ T atan2(const T& y, const T& x) {
   const T ax = abs(x), ay = abs(y);
   const auto steep = ay > ax;
   const T num = select(steep, ax, ay), den = select(steep, ay, ax);
-  const T t = select(den == 0.0, T(0.0), T(num / den));
-  T r = detail::atan_unit(t);
+  // atan2(0, 0) = 0: n / d = 0 / 1 there.
+  const auto origin = den == 0.0;
+  T r = detail::atan_unit(select(origin, T(0.0), num), select(origin, T(1.0), den));
   r = select(steep, T(kHalfPi - r), r);
   r = select(x < 0.0 || (x == 0.0 && copysign(T(1.0), x) < 0.0), T(kPi - r), r);
   return copysign(r, y);
@@ -181,11 +217,23 @@ T log(const T& x) {
   return (e * kLn2High + log_m) + e * kLn2Low;
 }
 
-// For |x| <= 1.
+// For |x| <= 1. The square root and the upper range are only computed when some lane needs
+// them; each lane's result is the same either way.
 template <typename T>
 T asin(const T& x) {
+  using std::abs;
+  using std::copysign;
   using std::sqrt;
-  return atan2(x, T(sqrt((1.0 - x) * (1.0 + x))));
+  constexpr double kHalfPiLow = 6.12323399573676603587e-17;  // pi/2 - kHalfPi
+  const T a = abs(x);
+  const auto small = a < 0.5;
+  const T z = select(small, T(x * x), T(0.5 * (1.0 - a)));
+  const T r = detail::asin_ratio(z);
+  const T near_zero = x + x * r;
+  if (all(small)) return near_zero;
+  const T s = sqrt(z);
+  const T near_one = kHalfPi - (2.0 * (s + s * r) - kHalfPiLow);
+  return select(small, near_zero, T(copysign(near_one, x)));
 }
 
 }  // namespace quadtune::math

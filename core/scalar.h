@@ -32,19 +32,22 @@ T clamp(const T& x, double lo, double hi) {
   return select(x < lo, T(lo), select(x > hi, T(hi), x));
 }
 
-// Wraps an angle to (-pi, pi].
+// Wraps an angle to (-pi, pi]. (A multiplication by 1 / 2pi, not a division by 2pi: the
+// quotient only picks the whole number of turns.)
 template <typename T>
 T wrap_angle(const T& angle_rad) {
   using std::ceil;
   constexpr double kTwoPi = 6.283185307179586476925286766559;
+  constexpr double kInverseTwoPi = 0.159154943091895335768883763372514;
   constexpr double kPi = 3.141592653589793238462643383279;
-  return angle_rad - kTwoPi * ceil((angle_rad - kPi) / kTwoPi);
+  return angle_rad - kTwoPi * ceil((angle_rad - kPi) * kInverseTwoPi);
 }
 
-// The boundary-layer saturation of the seed: sat(s / b) = clamp(s / b, -1, 1).
+// The boundary-layer saturation of the seed, sat(s / b) = clamp(s / b, -1, 1), given 1 / b: the
+// controller multiplies by the reciprocal it computed once instead of dividing every period.
 template <typename T, typename B>
-T boundary_layer_sat(const T& s, const B& b) {
-  return clamp(T(s / b), -1.0, 1.0);
+T boundary_layer_sat(const T& s, const B& inverse_b) {
+  return clamp(T(s * inverse_b), -1.0, 1.0);
 }
 
 // |v|^2 and |v| in a fixed order (Eigen's reductions may reorder when they vectorise).

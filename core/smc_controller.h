@@ -11,6 +11,7 @@
 // rotor speeds this controller commanded last, the only rotor information odometry gives.
 #pragma once
 
+#include <array>
 #include <cmath>
 
 #include "core/gains.h"
@@ -30,6 +31,10 @@ struct Measurement {
   Vec3<T> velocity_m_s;
   Vec3<T> euler_rad;         // roll phi, pitch theta, yaw psi.
   Vec3<T> euler_rate_rad_s;  // phi_dot, theta_dot, psi_dot.
+  // cos(phi) cos(theta), when the source has it at hand (a plant, from its own trigonometry or
+  // rotation matrix); otherwise the controller takes it from euler_rad.
+  bool has_tilt_cosine = false;
+  T tilt_cosine = T(0.0);
 };
 
 template <typename T>
@@ -42,11 +47,12 @@ struct ControlOutput {
   MaskOf<T> saturated;    // Some rotor command was clamped at a limit.
 };
 
-// The 14 gains as the laws use them, one set per lane.
+// The 14 gains as the laws use them, one set per lane, with 1 / b.
 template <typename T>
 struct LawGains {
   T kp, kd;
   T k[4], lambda[4], b[4];
+  T inverse_b[4];
 
   // gains[i] for lane i (kLaneCount<T> entries).
   static LawGains gather(const Gains* const* gains) {
@@ -59,6 +65,7 @@ struct LawGains {
         lane(g.k[j], i) = x.k[j];
         lane(g.lambda[j], i) = x.lambda[j];
         lane(g.b[j], i) = x.b[j];
+        lane(g.inverse_b[j], i) = 1.0 / x.b[j];
       }
     }
     return g;
@@ -70,7 +77,16 @@ class SmcController {
  public:
   // `model` is what the controller believes about the vehicle; the plant may differ from it.
   SmcController(const VehicleParams& model, const LawGains<T>& gains)
-      : model_(model), gains_(gains), allocation_(model) {}
+      : model_(model), gains_(gains), allocation_(model) {
+    const double ix = model.inertia_xx_kg_m2, iy = model.inertia_yy_kg_m2,
+                 iz = model.inertia_zz_kg_m2;
+    const double inertia[3] = {ix, iy, iz};
+    for (int i = 0; i < 3; ++i) {
+      inertia_k_[i] = inertia[i] * gains.k[i + 1];
+      inertia_lambda_[i] = inertia[i] * gains.lambda[i + 1];
+    }
+    coupling_ = {-(iy - iz), -(iz - ix), -(ix - iy)};
+  }
   SmcController(const VehicleParams& model, const Gains& gains)
       : SmcController(model, broadcast(gains)) {}
 
@@ -92,12 +108,12 @@ class SmcController {
     const T e_z_dot = y.velocity_m_s[2] - ref.velocity_m_s[2];
     out.surface[0] = e_z_dot + g.lambda[0] * e_z;
     // Guard the division when the vehicle is on its side; the rollout stops long before that.
-    const T tilt_cosine = math::cos(roll) * math::cos(pitch);
+    const T tilt_cosine = y.has_tilt_cosine ? y.tilt_cosine : T(math::cos(roll) * math::cos(pitch));
     const T safe_tilt_cosine = select(tilt_cosine >= 0.0, max_of(tilt_cosine, T(kMinTiltCosine)),
                                       min_of(tilt_cosine, T(-kMinTiltCosine)));
     const T u1 = (m.mass_kg / safe_tilt_cosine) *
                  ((m.gravity_m_s2 + ref.acceleration_m_s2[2]) - g.lambda[0] * e_z_dot -
-                  g.k[0] * boundary_layer_sat(out.surface[0], g.b[0]));
+                  g.k[0] * boundary_layer_sat(out.surface[0], g.inverse_b[0]));
 
     // Outer loop (IV.B): desired horizontal force, then the tilt that points u1 along it.
     const T e_x = y.position_m[0] - ref.position_m[0];
@@ -107,26 +123,25 @@ class SmcController {
     const T force_x = m.mass_kg * ((-g.kp * e_x - g.kd * e_x_dot) + ref.acceleration_m_s2[0]);
     const T force_y = m.mass_kg * ((-g.kp * e_y - g.kd * e_y_dot) + ref.acceleration_m_s2[1]);
     // A non-positive u1 (free fall commanded) cannot tilt anything; asin's argument saturates.
-    const T safe_u1 = max_of(u1, T(kMinThrustN));
-    out.pitch_desired_rad = math::asin(clamp(T(force_x / safe_u1), -1.0, 1.0));
-    out.roll_desired_rad = math::asin(clamp(T(-force_y / safe_u1), -1.0, 1.0));
+    const T inverse_u1 = 1.0 / max_of(u1, T(kMinThrustN));
+    out.pitch_desired_rad = math::asin(clamp(T(force_x * inverse_u1), -1.0, 1.0));
+    out.roll_desired_rad = math::asin(clamp(T(-force_y * inverse_u1), -1.0, 1.0));
 
     // Attitude laws, eqs (11)-(13) in the expanded form of the appendix, eqs (14), (16), (18);
     // (16)'s sign of the Ip term is a typo, eq (12) (and eq (5) it must cancel) have it right.
-    const double ix = m.inertia_xx_kg_m2, iy = m.inertia_yy_kg_m2, iz = m.inertia_zz_kg_m2;
     const double ip = m.rotor_inertia_kg_m2;
     const T omega = last_differential_speed_;
     out.surface[1] = roll_rate + g.lambda[1] * wrap_angle(T(roll - out.roll_desired_rad));
     out.surface[2] = pitch_rate + g.lambda[2] * wrap_angle(T(pitch - out.pitch_desired_rad));
     out.surface[3] = yaw_rate + g.lambda[3] * wrap_angle(yaw);
-    const T u2 = ((-(iy - iz) * pitch_rate * yaw_rate + ip * omega * pitch_rate) -
-                  ix * g.lambda[1] * roll_rate) -
-                 ix * g.k[1] * boundary_layer_sat(out.surface[1], g.b[1]);
-    const T u3 = ((-(iz - ix) * roll_rate * yaw_rate - ip * omega * roll_rate) -
-                  iy * g.lambda[2] * pitch_rate) -
-                 iy * g.k[2] * boundary_layer_sat(out.surface[2], g.b[2]);
-    const T u4 = (-(ix - iy) * roll_rate * pitch_rate - iz * g.lambda[3] * yaw_rate) -
-                 iz * g.k[3] * boundary_layer_sat(out.surface[3], g.b[3]);
+    const T u2 = ((coupling_[0] * pitch_rate * yaw_rate + ip * omega * pitch_rate) -
+                  inertia_lambda_[0] * roll_rate) -
+                 inertia_k_[0] * boundary_layer_sat(out.surface[1], g.inverse_b[1]);
+    const T u3 = ((coupling_[1] * roll_rate * yaw_rate - ip * omega * roll_rate) -
+                  inertia_lambda_[1] * pitch_rate) -
+                 inertia_k_[1] * boundary_layer_sat(out.surface[2], g.inverse_b[2]);
+    const T u4 = (coupling_[2] * roll_rate * pitch_rate - inertia_lambda_[2] * yaw_rate) -
+                 inertia_k_[2] * boundary_layer_sat(out.surface[3], g.inverse_b[3]);
     out.wrench = Vec4<T>(u1, u2, u3, u4);
 
     // Allocation, then the rotor clamp: a negative w^2 becomes 0, w is capped at w_max.
@@ -159,6 +174,10 @@ class SmcController {
   VehicleParams model_;
   LawGains<T> gains_;
   Allocation allocation_;
+  // Products of the model's constants and the gains, once: I k and I lambda of the attitude laws
+  // (Ix, Iy, Iz with k2..k4, lambda2..lambda4) and the coupling -(Iy - Iz), -(Iz - Ix), -(Ix - Iy).
+  T inertia_k_[3], inertia_lambda_[3];
+  std::array<double, 3> coupling_;
   T last_differential_speed_ = T(0.0);
 };
 

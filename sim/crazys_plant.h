@@ -56,7 +56,10 @@ class CrazySPlant {
         motor_(lanes.motor_time_constant_up_s, lanes.motor_time_constant_down_s, step_s,
                shared.vehicle.max_rotor_speed_rad_s),
         a_(shared.vehicle.arm_length_m / std::sqrt(2.0)),
-        mixer_(lanes.thrust_coefficient, lanes.moment_coefficient_m, shared.vehicle.arm_length_m) {}
+        mixer_(lanes.thrust_coefficient, lanes.moment_coefficient_m, shared.vehicle.arm_length_m),
+        inverse_mass_(1.0 / lanes.mass_kg),
+        inverse_inertia_(1.0 / lanes.inertia_xx_kg_m2, 1.0 / lanes.inertia_yy_kg_m2,
+                         1.0 / lanes.inertia_zz_kg_m2) {}
   CrazySPlant(const PlantParams& params, double step_s)
       : CrazySPlant(params, LaneConstants<T>::of(params), step_s) {}
 
@@ -128,7 +131,7 @@ class CrazySPlant {
     const Vec3<T> accel = rotate(r_wb, force_B);
     for (int i = 0; i < 3; ++i) {
       dx[i] = x[3 + i];
-      dx[3 + i] = accel[i] / c_.mass_kg;
+      dx[3 + i] = accel[i] * inverse_mass_;
     }
     dx[5] -= e_.gravity_m_s2;
     // Quaternion kinematics: q_dot = 1/2 q (x) (0, w_B).
@@ -143,7 +146,7 @@ class CrazySPlant {
     Vec3<T> momentum(inertia[0] * wx, inertia[1] * wy, inertia[2] * wz);
     momentum[2] += rotor_inertia_ * differential_rotor_speed(rotor_speed);
     const Vec3<T> gyroscopic = cross(w_B, momentum);
-    for (int i = 0; i < 3; ++i) dx[10 + i] = (torque_B[i] - gyroscopic[i]) / inertia[i];
+    for (int i = 0; i < 3; ++i) dx[10 + i] = (torque_B[i] - gyroscopic[i]) * inverse_inertia_[i];
     return dx;
   }
 
@@ -165,9 +168,10 @@ class CrazySPlant {
                                                       : w.end;
       return derivative(x, speed, wind_W);
     });
-    const T q_norm = sqrt(((next[6] * next[6] + next[7] * next[7]) + next[8] * next[8]) +
-                          next[9] * next[9]);
-    for (int i = 6; i < 10; ++i) next[i] = next[i] / q_norm;
+    const T inverse_q_norm =
+        1.0 /
+        sqrt(((next[6] * next[6] + next[7] * next[7]) + next[8] * next[8]) + next[9] * next[9]);
+    for (int i = 6; i < 10; ++i) next[i] = next[i] * inverse_q_norm;
     for (int i = 0; i < 13; ++i) s.body[i] = select(held, s.body[i], next[i]);
 
     const MaskOf<T> touched = !held && s.body[2] < 0.0;
@@ -182,9 +186,9 @@ class CrazySPlant {
     const T p = s.body[10], q = s.body[11], rr = s.body[12];
     // cos(theta) from R's last row, so the rate map needs no trigonometry.
     const T cos_pitch = sqrt(r(2, 1) * r(2, 1) + r(2, 2) * r(2, 2));
-    const T safe_cos_pitch = max_of(cos_pitch, T(1e-9));
-    const T sin_roll = r(2, 1) / safe_cos_pitch, cos_roll = r(2, 2) / safe_cos_pitch;
-    const T tan_pitch = -r(2, 0) / safe_cos_pitch;
+    const T inverse_cos_pitch = 1.0 / max_of(cos_pitch, T(1e-9));
+    const T sin_roll = r(2, 1) * inverse_cos_pitch, cos_roll = r(2, 2) * inverse_cos_pitch;
+    const T tan_pitch = -r(2, 0) * inverse_cos_pitch;
     const T yz = q * sin_roll + rr * cos_roll;
     Measurement<T> m;
     m.position_m = Vec3<T>(s.body[0], s.body[1], s.body[2]);
@@ -192,7 +196,9 @@ class CrazySPlant {
     m.euler_rad = Vec3<T>(math::atan2(r(2, 1), r(2, 2)), math::atan2(T(-r(2, 0)), cos_pitch),
                           math::atan2(r(1, 0), r(0, 0)));
     m.euler_rate_rad_s =
-        Vec3<T>(p + yz * tan_pitch, q * cos_roll - rr * sin_roll, yz / safe_cos_pitch);
+        Vec3<T>(p + yz * tan_pitch, q * cos_roll - rr * sin_roll, yz * inverse_cos_pitch);
+    m.has_tilt_cosine = true;
+    m.tilt_cosine = r(2, 2);  // cos(phi) cos(theta)
     return m;
   }
 
@@ -227,6 +233,8 @@ class CrazySPlant {
   MotorModel<T> motor_;
   double a_;               // l / sqrt(2) (m)
   BasicMixer<T> mixer_;    // This plant's kF and kM.
+  T inverse_mass_;         // 1 / m, per lane: a product in each RK4 stage, not a division.
+  Vec3<T> inverse_inertia_;  // 1 / Ixx, 1 / Iyy, 1 / Izz
 };
 
 }  // namespace quadtune

@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 
+#include "core/lane_math.h"
 #include "core/lane_random.h"
 #include "core/random.h"
 #include "core/smc_controller.h"
@@ -92,6 +93,13 @@ class OdometryNoiseSource {
         T& v = (*channels[c])[i];
         v = select(on, T(v + sigma_[c] * n[3 * c + i]), v);
       }
+    }
+    // Where the angles moved, the plant's tilt cosine no longer belongs to them. Per lane, so a
+    // lane without attitude noise keeps the plant's value whatever its neighbours draw.
+    const MaskOf<T> tilted = sigma_[2] > 0.0;
+    if (y.has_tilt_cosine && quadtune::any(tilted)) {
+      y.tilt_cosine =
+          select(tilted, T(math::cos(y.euler_rad[0]) * math::cos(y.euler_rad[1])), y.tilt_cosine);
     }
   }
 

@@ -9,48 +9,53 @@
 
 namespace quadtune {
 
+// Per lane: are values[0..n) all finite? Their sum is finite exactly when they are (a NaN or an
+// infinity carries through, inf - inf is NaN) unless finite values overflow it, far beyond any
+// state a flight reaches before its failure limits stop it: one test instead of n.
+template <typename T>
+MaskOf<T> all_finite(const T* values, int n) {
+  using std::isfinite;
+  T sum = values[0];
+  for (int i = 1; i < n; ++i) sum = sum + values[i];
+  return isfinite(sum);
+}
+
 template <typename T>
 class DesignFlight {
  public:
   DesignFlight(const PlantParams& shared, const LaneConstants<T>& lanes, double step_s,
                const Eigen::Vector3d& start)
-      : plant_(shared, lanes), step_s_(step_s), x_(DesignPlant<T>::initial_state(start)) {}
-  Measurement<T> measure() const { return DesignPlant<T>::measure(x_); }
+      : plant_(shared, lanes),
+        step_s_(step_s),
+        x_(DesignPlant<T>::initial_state(start)),
+        trig_(DesignPlant<T>::trig_of(x_)) {}
+  Measurement<T> measure() const {
+    Measurement<T> m = DesignPlant<T>::measure(x_);
+    m.has_tilt_cosine = true;
+    m.tilt_cosine = tilt_cosine();
+    return m;
+  }
   const Vec4<T>& rotor_speed() const { return rotor_speed_; }
-  // The angles' sines and cosines serve the tilt check and then the next step's first RK4
-  // stage: computed once per state.
-  T tilt_cosine() {
-    const typename DesignPlant<T>::Trig& t = trig();
-    return t.c[0] * t.c[1];
-  }
+  T tilt_cosine() const { return trig_.c[0] * trig_.c[1]; }
   MaskOf<T> on_ground() const { return uniform_mask<T>(false); }  // No ground in eqs (1)-(6).
-  MaskOf<T> finite() const {
-    using std::isfinite;
-    MaskOf<T> ok = uniform_mask<T>(true);
-    for (int i = 0; i < 12; ++i) ok = ok && isfinite(x_[i]);
-    return ok;
-  }
+  MaskOf<T> finite() const { return all_finite(x_.data(), 12); }
   GroundContact<T> step(const Vec4<T>& command, const Vec3<T>& /*wind: no aerodynamics*/) {
     rotor_speed_ = command;  // Instant motors.
-    plant_.step(x_, trig(), command, step_s_);
-    trig_valid_ = false;
+    plant_.step(x_, trig_, command, step_s_);
+    // The step carries the angles' sines and cosines along by angle addition; a full sincos
+    // now and then keeps their rounding from accumulating over a long flight.
+    if (++steps_ % kTrigAnchorSteps == 0) trig_ = DesignPlant<T>::trig_of(x_);
     return {uniform_mask<T>(false), T(0.0)};
   }
 
  private:
-  const typename DesignPlant<T>::Trig& trig() {
-    if (!trig_valid_) {
-      trig_ = DesignPlant<T>::trig_of(x_);
-      trig_valid_ = true;
-    }
-    return trig_;
-  }
+  static constexpr long kTrigAnchorSteps = 64;
 
   DesignPlant<T> plant_;
   double step_s_;
   typename DesignPlant<T>::State x_;
-  typename DesignPlant<T>::Trig trig_;
-  bool trig_valid_ = false;
+  typename DesignPlant<T>::Trig trig_;  // Of x_'s angles.
+  long steps_ = 0;
   Vec4<T> rotor_speed_ = Vec4<T>::Constant(T(0.0));
 };
 
@@ -74,11 +79,7 @@ class CrazySFlight {
   T tilt_cosine() const { return CrazySPlant<T>::tilt_cosine(s_); }
   MaskOf<T> on_ground() const { return s_.on_ground; }
   MaskOf<T> finite() const {
-    using std::isfinite;
-    MaskOf<T> ok = uniform_mask<T>(true);
-    for (int i = 0; i < 13; ++i) ok = ok && isfinite(s_.body[i]);
-    for (int i = 0; i < 4; ++i) ok = ok && isfinite(s_.rotor_speed_rad_s[i]);
-    return ok;
+    return all_finite(s_.body.data(), 13) && all_finite(s_.rotor_speed_rad_s.data(), 4);
   }
   GroundContact<T> step(const Vec4<T>& command, const Vec3<T>& wind) {
     return plant_.step(s_, command, wind);

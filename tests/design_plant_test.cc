@@ -1,5 +1,6 @@
 #include "sim/design_plant.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -72,6 +73,46 @@ TEST(DesignPlant, Rk4IsFourthOrder) {
   EXPECT_LT(e1 / e2, 19.0);
   EXPECT_GT(e2 / e3, 13.0);
   EXPECT_LT(e2 / e3, 19.0);
+}
+
+// The step carries the angles' sines and cosines by angle addition (the flight re-anchors them
+// every 64 steps); even 20 000 steps of turning without a re-anchor keep them on the angles.
+TEST(DesignPlant, CarriedTrigonometryStaysOnTheAngles) {
+  const VehicleParams p = crazyflie2();
+  const DesignPlant<double> plant(p);
+  const Eigen::Vector4d speeds(2290.0, 2260.0, 2300.0, 2250.0);
+  State carried = DesignPlant<double>::initial_state({0, 0, 1});
+  carried.segment<3>(9) = Eigen::Vector3d(0.4, -0.3, 0.2);
+  State fresh = carried;
+  DesignPlant<double>::Trig trig = DesignPlant<double>::trig_of(carried);
+  double worst = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    plant.step(carried, trig, speeds, 1e-3);
+    plant.step(fresh, speeds, 1e-3);  // A full sincos at every step.
+    const DesignPlant<double>::Trig exact = DesignPlant<double>::trig_of(carried);
+    for (int i = 0; i < 3; ++i) {
+      worst = std::max({worst, std::abs(trig.s[i] - exact.s[i]), std::abs(trig.c[i] - exact.c[i])});
+    }
+  }
+  EXPECT_LT(worst, 1e-13);
+  EXPECT_GT(std::abs(carried[11]), 1.0);  // It did turn (the yaw rate grew).
+  EXPECT_LT((carried - fresh).norm(), 1e-9 * carried.norm());
+}
+
+// Past 0.02 rad in a step (here 30 rad/s) a lane takes the full sincos of its new angle.
+TEST(DesignPlant, FastTurnsTakeTheFullSincos) {
+  const VehicleParams p = crazyflie2();
+  const DesignPlant<double> plant(p);
+  State x = DesignPlant<double>::initial_state({0, 0, 1});
+  x.segment<3>(9) = Eigen::Vector3d(30.0, 0.001, -30.0);
+  DesignPlant<double>::Trig trig = DesignPlant<double>::trig_of(x);
+  plant.step(x, trig, Eigen::Vector4d::Constant(2280.0), 1e-3);
+  const DesignPlant<double>::Trig exact = DesignPlant<double>::trig_of(x);
+  for (int i : {0, 2}) {
+    EXPECT_EQ(trig.s[i], exact.s[i]) << i;
+    EXPECT_EQ(trig.c[i], exact.c[i]) << i;
+  }
+  EXPECT_NEAR(trig.s[1], exact.s[1], 1e-17);  // A slow angle keeps the series.
 }
 
 }  // namespace

@@ -55,7 +55,8 @@ TEST(LaneMath, ArcTangentsWithinThreeUlp) {
   EXPECT_EQ(math::atan(std::numeric_limits<double>::infinity()), math::kHalfPi);
   auto as = [](double x) { return math::asin(x); };
   auto aas = [](double x) { return std::asin(x); };
-  EXPECT_LE(worst_ulp(as, aas, -0.99, 0.99, 200000, 5), 3.0);
+  EXPECT_LE(worst_ulp(as, aas, -1.0, 1.0, 200000, 5), 2.0);
+  EXPECT_LE(worst_ulp(as, aas, -0.5, 0.5, 200000, 10), 1.0);  // x + x R(x^2) alone.
   EXPECT_NEAR(math::asin(1.0), std::asin(1.0), 1e-16);
   EXPECT_NEAR(math::asin(-1.0), std::asin(-1.0), 1e-16);
 }
@@ -68,7 +69,7 @@ TEST(LaneMath, Atan2CoversEveryQuadrant) {
     const double y = u(engine), x = u(engine);
     worst = std::max(worst, ulp_error(math::atan2(y, x), std::atan2(y, x)));
   }
-  EXPECT_LE(worst, 3.0);
+  EXPECT_LE(worst, 2.0);
   EXPECT_EQ(math::atan2(0.0, 0.0), 0.0);
   EXPECT_EQ(math::atan2(1.0, 0.0), math::kHalfPi);
   EXPECT_EQ(math::atan2(-1.0, 0.0), -math::kHalfPi);
@@ -93,6 +94,11 @@ TEST(LaneMath, LanesComputeExactlyWhatDoublesCompute) {
   const Lanes<4> a2 = math::atan2(s, Lanes<4>(c - 0.3));
   const Lanes<4> as = math::asin(Lanes<4>(s * 0.999));
   const Lanes<4> lg = math::log(Lanes<4>(c * c + 0.01));
+  // Lanes in odd quadrants (here two of the four) take cos's full path, the others its short one.
+  const Lanes<4> cs = math::cos(x);
+  Lanes<4> tilt;
+  for (int i = 0; i < 4; ++i) tilt[i] = -0.7 + 0.45 * i;
+  const Lanes<4> ct = math::cos(tilt);
   for (int i = 0; i < 4; ++i) {
     double si, ci;
     math::sincos(x[i], si, ci);
@@ -101,6 +107,11 @@ TEST(LaneMath, LanesComputeExactlyWhatDoublesCompute) {
     EXPECT_EQ(a2[i], math::atan2(si, ci - 0.3));
     EXPECT_EQ(as[i], math::asin(si * 0.999));
     EXPECT_EQ(lg[i], math::log(ci * ci + 0.01));
+    EXPECT_EQ(cs[i], ci);
+    double st, ctt;
+    math::sincos(tilt[i], st, ctt);
+    EXPECT_EQ(ct[i], ctt);
+    EXPECT_EQ(math::cos(tilt[i]), ctt);
   }
 }
 

@@ -106,7 +106,7 @@ SlidingCheck check_sliding(const DesignPlant<double>::State& start, const Gains&
       const double s = out.surface[i];
       if (std::abs(s) <= gains.b[i]) continue;
       ++result.outside[i];
-      EXPECT_NEAR(s_dot[i], -gains.k[i] * boundary_layer_sat(s, gains.b[i]) + residual[i],
+      EXPECT_NEAR(s_dot[i], -gains.k[i] * boundary_layer_sat(s, 1.0 / gains.b[i]) + residual[i],
                   1e-9 * gains.k[i])
           << "surface " << i + 1 << " at step " << k;
       EXPECT_LE(s * s_dot[i], -gains.k[i] * std::abs(s) + std::abs(s * residual[i]) + 1e-9)
