@@ -16,20 +16,45 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # -fno-math-errno only drops errno updates, so that sqrt and floor compile to vector instructions.
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
 
-# One fixed instruction set for every build, so that one source gives one instruction stream and
-# so the same bits on every machine that runs it. x86-64-v3 (AVX2, 2013 and later) lets a batch
-# of rollouts run four lanes per instruction; set QUADTUNE_ARCH to retarget (e.g. x86-64 for old
-# machines, or "" for the compiler's default).
-set(QUADTUNE_ARCH "x86-64-v3" CACHE STRING "Target for -march (empty: compiler default)")
+# Instruction set. "auto" (the default) takes the build machine's best x86-64 level: x86-64-v4
+# (AVX-512) where the CPU has it, for its 32 vector registers, which hold a batch's state that
+# spills to memory with AVX2's 16 (a rollout runs 15-25 % faster); else x86-64-v3 (AVX2, four
+# lanes per instruction). Set QUADTUNE_ARCH=x86-64-v3 for a binary that runs on any AVX2 machine,
+# or "" for the compiler's default. Every level computes the same bits: no FMA and no
+# vectoriser rewrites (below), and Eigen's own SIMD is off, so that its reductions do not follow
+# the vector width (tests/no_fma_check.cmake and the v3/v4 comparison in the README).
+set(QUADTUNE_ARCH "auto" CACHE STRING "Target for -march: auto, a level such as x86-64-v3, or empty")
+if(QUADTUNE_ARCH STREQUAL "auto")
+  set(QUADTUNE_ARCH "x86-64-v3")
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT CMAKE_CROSSCOMPILING)
+    try_run(cpu_run cpu_compiled ${CMAKE_BINARY_DIR}/cpu_check
+            SOURCES ${PROJECT_SOURCE_DIR}/cmake/cpu_has_x86_64_v4.cc RUN_OUTPUT_VARIABLE cpu_out)
+    if(cpu_compiled AND cpu_run EQUAL 0)
+      set(QUADTUNE_ARCH "x86-64-v4")
+    endif()
+  endif()
+  message(STATUS "quadtune: -march=${QUADTUNE_ARCH} (QUADTUNE_ARCH=auto)")
+endif()
 if(QUADTUNE_ARCH)
   add_compile_options(-march=${QUADTUNE_ARCH})
 endif()
-# No FMA instructions at all: GCC 12's SLP vectoriser emits vfmsubadd for a*b -/+ c*d pairs
-# despite -ffp-contract=off, which made a lone rollout differ in the last bit from the same
-# rollout in a batch (tests/batch_rollout_test.cc caught it).
+# No FMA instructions at all: GCC 12's SLP vectoriser emits vfmaddsub/vfmsubadd for a*b -/+ c*d
+# pairs despite -ffp-contract=off (with AVX-512 even under -mno-fma, whose EVEX forms belong to
+# AVX512F), which made a lone rollout differ in the last bit from the same rollout in a batch
+# (tests/batch_rollout_test.cc caught it). The lane code is vectorised by hand, so the
+# auto-vectorisers are off; tests/no_fma_check.cmake checks the binary.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  add_compile_options(-mno-fma)
+  add_compile_options(-mno-fma -fno-tree-vectorize)
+  # Copies of lane arrays (a state, a trig table) in 32-byte moves, the width they were stored
+  # in: a 64-byte load of two fresh 32-byte stores cannot be forwarded and waits for the cache
+  # (perf showed the design step stalled there). Speed only; the bits are the same.
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag("-mmove-max=256 -mstore-max=256" QUADTUNE_HAS_MOVE_MAX)
+  if(QUADTUNE_HAS_MOVE_MAX)
+    add_compile_options(-mmove-max=256 -mstore-max=256)
+  endif()
 endif()
+add_compile_definitions(EIGEN_DONT_VECTORIZE)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)

@@ -19,24 +19,23 @@ namespace quadtune {
 
 namespace {
 
-double median_seconds(int repetitions, const std::function<void()>& work) {
-  std::vector<double> times;
-  for (int r = 0; r < repetitions; ++r) {
-    const auto start = std::chrono::steady_clock::now();
-    work();
-    times.push_back(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  }
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
+double seconds(const std::function<void()>& work) {
+  const auto start = std::chrono::steady_clock::now();
+  work();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
 }
 
 struct NullObserver : TuneObserver {
   void on_evaluation(long, const Gains&, const Evaluation&) override {}
 };
 
-// Evaluations per second of a CMA-ES tune of the default scenario (odometry noise on CrazyS).
-double tune_rate(const BenchSettings& s, int threads) {
+// Seconds of a CMA-ES tune of the default scenario (odometry noise on CrazyS).
+double tune_seconds(const BenchSettings& s, int threads) {
   TuningProblem problem;
   Scenario base;
   base.disturbances.noise = {0.0005, 0.005, 0.001, 0.005};
@@ -46,47 +45,57 @@ double tune_rate(const BenchSettings& s, int threads) {
   const SearchSpace space(default_gain_bounds(), free, true, published_gains());
   TuneSettings settings;
   settings.budget_rollouts = s.tune_evaluations * s.tune_scenarios;
-  const double seconds = median_seconds(s.repetitions, [&] {
+  return seconds([&] {
     Evaluator evaluator(problem, threads);
     NullObserver observer;
     run_tune(evaluator, space, settings, observer);
   });
-  return static_cast<double>(s.tune_evaluations) / seconds;
 }
 
 }  // namespace
 
 BenchReport run_benchmarks(const BenchSettings& s) {
   BenchReport report;
-  for (const PlantKind plant : {PlantKind::kCrazyS, PlantKind::kDesign}) {
-    const BenchmarkFlight flight(plant);
-    report.plant_steps_per_rollout = flight.plant_steps();
-    const RolloutInputs in = flight.inputs();
-    const double scalar = median_seconds(s.repetitions, [&] { fly(in); });
-    std::vector<const RolloutInputs*> inputs(s.batch_flights, &in);
-    std::vector<RolloutResult> results(s.batch_flights);
-    const double batch =
-        median_seconds(s.repetitions,
-                       [&] { fly_batch(inputs.data(), inputs.size(), results.data()); }) /
-        s.batch_flights;
-    const double steps = static_cast<double>(report.plant_steps_per_rollout);
-    if (plant == PlantKind::kCrazyS) {
-      report.rollout_ms_crazys = 1e3 * batch;
-      report.rollout_ms_crazys_scalar = 1e3 * scalar;
-      report.steps_per_second_crazys = steps / batch;
-      report.steps_per_second_crazys_scalar = steps / scalar;
-    } else {
-      report.rollout_ms_design = 1e3 * batch;
-      report.rollout_ms_design_scalar = 1e3 * scalar;
-      report.steps_per_second_design = steps / batch;
-      report.steps_per_second_design_scalar = steps / scalar;
-    }
+  const BenchmarkFlight crazys(PlantKind::kCrazyS), design(PlantKind::kDesign);
+  const RolloutInputs crazys_in = crazys.inputs(), design_in = design.inputs();
+  std::vector<const RolloutInputs*> crazys_batch(s.batch_flights, &crazys_in);
+  std::vector<const RolloutInputs*> design_batch(s.batch_flights, &design_in);
+  std::vector<RolloutResult> results(s.batch_flights);
+  const double reference_kd = design.gains.kd;
+  // The five flights take turns within each repetition, so that a machine whose speed drifts
+  // (a shared or throttled core) slows them alike and their ratios stay meaningful.
+  const std::function<void()> work[] = {
+      [&] { fly(crazys_in); },
+      [&] { fly_batch(crazys_batch.data(), crazys_batch.size(), results.data()); },
+      [&] { fly(design_in); },
+      [&] { fly_batch(design_batch.data(), design_batch.size(), results.data()); },
+      [&] { reference::fly_design(reference_kd, 0.0); }};
+  std::vector<double> times[5];
+  for (int r = 0; r < s.repetitions; ++r) {
+    for (int w = 0; w < 5; ++w) times[w].push_back(seconds(work[w]));
   }
-  const double reference_kd = BenchmarkFlight(PlantKind::kDesign).gains.kd;
-  report.rollout_ms_design_reference =
-      1e3 * median_seconds(s.repetitions, [&] { reference::fly_design(reference_kd, 0.0); });
-  report.tune_evals_per_second_1t = tune_rate(s, 1);
-  report.tune_evals_per_second_2t = tune_rate(s, 2);
+  const double flights = static_cast<double>(s.batch_flights);
+  report.plant_steps_per_rollout = crazys.plant_steps();
+  const double steps = static_cast<double>(report.plant_steps_per_rollout);
+  const double crazys_scalar = median(times[0]), crazys_batched = median(times[1]) / flights;
+  const double design_scalar = median(times[2]), design_batched = median(times[3]) / flights;
+  report.rollout_ms_crazys = 1e3 * crazys_batched;
+  report.rollout_ms_crazys_scalar = 1e3 * crazys_scalar;
+  report.steps_per_second_crazys = steps / crazys_batched;
+  report.steps_per_second_crazys_scalar = steps / crazys_scalar;
+  report.rollout_ms_design = 1e3 * design_batched;
+  report.rollout_ms_design_scalar = 1e3 * design_scalar;
+  report.steps_per_second_design = steps / design_batched;
+  report.steps_per_second_design_scalar = steps / design_scalar;
+  report.rollout_ms_design_reference = 1e3 * median(times[4]);
+  std::vector<double> one_thread, two_threads;  // Also taking turns.
+  for (int r = 0; r < s.repetitions; ++r) {
+    one_thread.push_back(tune_seconds(s, 1));
+    two_threads.push_back(tune_seconds(s, 2));
+  }
+  const double evaluations = static_cast<double>(s.tune_evaluations);
+  report.tune_evals_per_second_1t = evaluations / median(one_thread);
+  report.tune_evals_per_second_2t = evaluations / median(two_threads);
 
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);

@@ -1,7 +1,9 @@
 // The throughput figures of `quadtune bench`: rollouts and plant steps per second for each
 // plant, alone and in lock-step batches, the straightforward reference beside them, tuner
 // evaluations per second on 1 and 2 threads, peak memory. Every figure is the median of
-// `repetitions` timings on this machine, wall clock, one thread unless said otherwise.
+// `repetitions` timings on this machine, wall clock, one thread unless said otherwise; the
+// timings of one repetition run back to back, so that a drift in the machine's speed touches
+// all of them alike.
 #pragma once
 
 namespace quadtune {

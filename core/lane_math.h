@@ -63,23 +63,24 @@ T cos_tail(const T& zz) {
   return p;
 }
 
-// (atan u - u) / u^3 for |u| <= 1/4: -1/3 + u^2/5 - ... - u^24/27.
+// (atan u - u) / u^3 for |u| <= 1/4: -1/3 + u^2/5 - ... - u^24/27, a polynomial of degree 12
+// in x = u^2 by Estrin's scheme (pairs, then x^2, x^4, x^8): six dependent steps where Horner's
+// takes twenty-four, and the CrazyS odometry's three atan2 sit on the path to the controller.
 template <typename T>
-T atan_tail(const T& uu) {
-  T p = -1.0 / 27.0;
-  p = 1.0 / 25.0 + uu * p;
-  p = -1.0 / 23.0 + uu * p;
-  p = 1.0 / 21.0 + uu * p;
-  p = -1.0 / 19.0 + uu * p;
-  p = 1.0 / 17.0 + uu * p;
-  p = -1.0 / 15.0 + uu * p;
-  p = 1.0 / 13.0 + uu * p;
-  p = -1.0 / 11.0 + uu * p;
-  p = 1.0 / 9.0 + uu * p;
-  p = -1.0 / 7.0 + uu * p;
-  p = 1.0 / 5.0 + uu * p;
-  p = -1.0 / 3.0 + uu * p;
-  return p;
+T atan_tail(const T& x) {
+  const T x2 = x * x;
+  const T x4 = x2 * x2;
+  const T x8 = x4 * x4;
+  const T e0 = -1.0 / 3.0 + x * (1.0 / 5.0);
+  const T e1 = -1.0 / 7.0 + x * (1.0 / 9.0);
+  const T e2 = -1.0 / 11.0 + x * (1.0 / 13.0);
+  const T e3 = -1.0 / 15.0 + x * (1.0 / 17.0);
+  const T e4 = -1.0 / 19.0 + x * (1.0 / 21.0);
+  const T e5 = -1.0 / 23.0 + x * (1.0 / 25.0);
+  const T f0 = e0 + x2 * e1;
+  const T f1 = e2 + x2 * e3;
+  const T f2 = e4 + x2 * e5;
+  return (f0 + x4 * f1) + x8 * (f2 + x4 * (-1.0 / 27.0));
 }
 
 }  // namespace detail
@@ -147,19 +148,18 @@ T atan_unit(const T& n, const T& d) {
 }
 
 // fdlibm's R(z) = (asin(sqrt z) - sqrt z) / sqrt z for z in [0, 1/4], as z pS(z) / qS(z).
+// Estrin's scheme (pairs, then powers z^2 and z^4) instead of Horner's: half the dependent
+// steps, and the controller waits on this for its desired roll and pitch.
 template <typename T>
 T asin_ratio(const T& z) {
-  T p = 3.47933107596021167570e-05;
-  p = 7.91534994289814532176e-04 + z * p;
-  p = -4.00555345006794114027e-02 + z * p;
-  p = 2.01212532134862925881e-01 + z * p;
-  p = -3.25565818622400915405e-01 + z * p;
-  p = 1.66666666666666657415e-01 + z * p;
-  T q = 7.70381505559019352791e-02;
-  q = -6.88283971605453293030e-01 + z * q;
-  q = 2.02094576023350569471e+00 + z * q;
-  q = -2.40339491173441421878e+00 + z * q;
-  q = 1.0 + z * q;
+  const T z2 = z * z;
+  const T z4 = z2 * z2;
+  const T p = ((1.66666666666666657415e-01 + z * -3.25565818622400915405e-01) +
+               z2 * (2.01212532134862925881e-01 + z * -4.00555345006794114027e-02)) +
+              z4 * (7.91534994289814532176e-04 + z * 3.47933107596021167570e-05);
+  const T q = ((1.0 + z * -2.40339491173441421878e+00) +
+               z2 * (2.02094576023350569471e+00 + z * -6.88283971605453293030e-01)) +
+              z4 * 7.70381505559019352791e-02;
   return (z * p) / q;
 }
 
@@ -220,7 +220,7 @@ T log(const T& x) {
 // For |x| <= 1. The square root and the upper range are only computed when some lane needs
 // them; each lane's result is the same either way.
 template <typename T>
-T asin(const T& x) {
+[[gnu::always_inline]] inline T asin(const T& x) {
   using std::abs;
   using std::copysign;
   using std::sqrt;

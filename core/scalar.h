@@ -33,13 +33,17 @@ T clamp(const T& x, double lo, double hi) {
 }
 
 // Wraps an angle to (-pi, pi]. (A multiplication by 1 / 2pi, not a division by 2pi: the
-// quotient only picks the whole number of turns.)
+// quotient only picks the whole number of turns.) Angles within +-3 rad, all of them in a
+// flight, come back as they are, which the formula also gives them: the test is a well-predicted
+// branch, so the controller does not wait on the rounding arithmetic.
 template <typename T>
 T wrap_angle(const T& angle_rad) {
+  using std::abs;
   using std::ceil;
   constexpr double kTwoPi = 6.283185307179586476925286766559;
   constexpr double kInverseTwoPi = 0.159154943091895335768883763372514;
   constexpr double kPi = 3.141592653589793238462643383279;
+  if (all(abs(angle_rad) < 3.0)) return angle_rad;
   return angle_rad - kTwoPi * ceil((angle_rad - kPi) * kInverseTwoPi);
 }
 

@@ -142,10 +142,11 @@ class SmcController {
                  inertia_k_[1] * boundary_layer_sat(out.surface[2], g.inverse_b[2]);
     const T u4 = (coupling_[2] * roll_rate * pitch_rate - inertia_lambda_[2] * yaw_rate) -
                  inertia_k_[2] * boundary_layer_sat(out.surface[3], g.inverse_b[3]);
-    out.wrench = Vec4<T>(u1, u2, u3, u4);
-
-    // Allocation, then the rotor clamp: a negative w^2 becomes 0, w is capped at w_max.
-    const Vec4<T> squared = allocation_.squared_speeds(out.wrench);
+    // Allocation, then the rotor clamp: a negative w^2 becomes 0, w is capped at w_max. (From
+    // the local wrench, not out.wrench: reading back the output just written stalled on
+    // store-to-load forwarding.)
+    const Vec4<T> wrench(u1, u2, u3, u4);
+    const Vec4<T> squared = allocation_.squared_speeds(wrench);
     MaskOf<T> saturated = uniform_mask<T>(false);
     for (int i = 0; i < 4; ++i) {
       const T unclamped = sqrt(max_of(squared[i], T(0.0)));
@@ -155,6 +156,7 @@ class SmcController {
           clamp(unclamped, m.min_rotor_speed_rad_s, m.max_rotor_speed_rad_s);
     }
     out.saturated = saturated;
+    out.wrench = wrench;
     last_differential_speed_ = differential_rotor_speed(out.rotor_speed_command);
     return out;
   }

@@ -26,6 +26,11 @@ QuinticTrajectory::QuinticTrajectory(std::vector<Waypoint> waypoints)
           i, w.time_s, i - 1, waypoints_[i - 1].time_s));
     }
   }
+  for (std::size_t i = 0; i + 1 < waypoints_.size(); ++i) {
+    const Waypoint &a = waypoints_[i], &b = waypoints_[i + 1];
+    segments_.push_back(
+        {a.time_s, 1.0 / (b.time_s - a.time_s), a.position_m, b.position_m - a.position_m});
+  }
 }
 
 ReferencePoint QuinticTrajectory::sample(double t) const {
@@ -39,18 +44,17 @@ ReferencePoint QuinticTrajectory::sample(double t) const {
   const auto after =
       std::upper_bound(waypoints_.begin(), waypoints_.end(), t,
                        [](double time, const Waypoint& w) { return time < w.time_s; });
-  const Waypoint& a = *(after - 1);
-  const Waypoint& b = *after;
-  const double duration = b.time_s - a.time_s;
-  const double s = (t - a.time_s) / duration;
+  const Segment& g = segments_[static_cast<std::size_t>(after - waypoints_.begin()) - 1];
+  const double rate = g.inverse_duration;  // ds/dt
+  const double s = (t - g.start_s) * rate;
   const double s2 = s * s;
   const double s3 = s2 * s;
   // Shape h(s) = 10 s^3 - 15 s^4 + 6 s^5 and its derivatives with respect to s.
   const double h = s3 * (10.0 + s * (-15.0 + 6.0 * s));
   const double dh = s2 * (30.0 + s * (-60.0 + 30.0 * s));
   const double ddh = s * (60.0 + s * (-180.0 + 120.0 * s));
-  const Eigen::Vector3d delta = b.position_m - a.position_m;
-  return {a.position_m + h * delta, (dh / duration) * delta, (ddh / (duration * duration)) * delta};
+  const Eigen::Vector3d& delta = g.displacement_m;
+  return {g.start_m + h * delta, (dh * rate) * delta, (ddh * (rate * rate)) * delta};
 }
 
 QuinticTrajectory default_trajectory() {

@@ -40,7 +40,17 @@ class QuinticTrajectory {
   const std::vector<Waypoint>& waypoints() const { return waypoints_; }
 
  private:
+  // What sample() needs of the segment [a, b], computed once: the rollout loop samples the
+  // reference every control period, and three divisions a sample were a tenth of a batch step.
+  struct Segment {
+    double start_s;
+    double inverse_duration;         // 1 / (t_b - t_a)
+    Eigen::Vector3d start_m;         // p_a
+    Eigen::Vector3d displacement_m;  // p_b - p_a
+  };
+
   std::vector<Waypoint> waypoints_;
+  std::vector<Segment> segments_;  // segments_[i] runs from waypoint i to waypoint i + 1.
 };
 
 // The course handout's five-segment flight: take off to 1 m in 5 s, then a 1 m square at 1 m

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/scalar.h"
+
 namespace quadtune {
 namespace {
 
@@ -84,6 +86,28 @@ TEST(LaneMath, LogarithmWithinTwoUlp) {
   EXPECT_LE(worst_ulp(l, ll, 0.5, 2.0, 200000, 8), 2.0);
   EXPECT_LE(worst_ulp(l, ll, 1.0, 1e300, 200000, 9), 2.0);
   EXPECT_EQ(math::log(1.0), 0.0);
+}
+
+TEST(LaneMath, WrapAngleLandsInTheHalfOpenTurn) {
+  constexpr double kTwoPi = 2.0 * math::kPi;
+  for (double a = -20.0; a <= 20.0; a += 0.0137) {
+    const double w = wrap_angle(a);
+    EXPECT_GT(w, -math::kPi) << a;
+    EXPECT_LE(w, math::kPi) << a;
+    EXPECT_NEAR(std::remainder(w - a, kTwoPi), 0.0, 1e-12) << a;  // Whole turns only.
+    // Inside +-3 the fast path returns the angle, as the formula does.
+    if (std::abs(a) < 3.0) {
+      EXPECT_EQ(w, a);
+    }
+  }
+  EXPECT_NEAR(wrap_angle(3.5), 3.5 - kTwoPi, 1e-15);
+  EXPECT_NEAR(wrap_angle(-3.5), -3.5 + kTwoPi, 1e-15);
+  // One lane past the fast path's range sends all four through the formula: each lane still
+  // gets what it gets alone.
+  Lanes<4> a;
+  for (int i = 0; i < 4; ++i) a[i] = -2.9 + 2.1 * i;  // -2.9, -0.8, 1.3, 3.4
+  const Lanes<4> w = wrap_angle(a);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(w[i], wrap_angle(a[i])) << i;
 }
 
 TEST(LaneMath, LanesComputeExactlyWhatDoublesCompute) {
