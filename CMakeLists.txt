@@ -18,19 +18,19 @@ add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
 
 # Instruction set. "auto" (the default) takes the build machine's best x86-64 level: x86-64-v4
 # (AVX-512) where the CPU has it, for its 32 vector registers, which hold a batch's state that
-# spills to memory with AVX2's 16 (a rollout runs 15-25 % faster); else x86-64-v3 (AVX2, four
-# lanes per instruction). Set QUADTUNE_ARCH=x86-64-v3 for a binary that runs on any AVX2 machine,
-# or "" for the compiler's default. Every level computes the same bits: no FMA and no
-# vectoriser rewrites (below), and Eigen's own SIMD is off, so that its reductions do not follow
-# the vector width (tests/no_fma_check.cmake and the v3/v4 comparison in the README).
+# spills to memory with AVX2's 16; else x86-64-v3 (AVX2, four lanes per instruction); else the
+# compiler's default (also on other processors). Set QUADTUNE_ARCH=x86-64-v3 for a binary that
+# runs on any AVX2 machine, or "" for the compiler's default. Every level computes the same bits
+# (with GCC): no FMA and no auto-vectoriser (below), and Eigen's own SIMD is off, so that its
+# reductions do not follow the vector width (tests/no_fma_check.cmake; README, Build options).
 set(QUADTUNE_ARCH "auto" CACHE STRING "Target for -march: auto, a level such as x86-64-v3, or empty")
 if(QUADTUNE_ARCH STREQUAL "auto")
-  set(QUADTUNE_ARCH "x86-64-v3")
+  set(QUADTUNE_ARCH "")
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT CMAKE_CROSSCOMPILING)
-    try_run(cpu_run cpu_compiled ${CMAKE_BINARY_DIR}/cpu_check
-            SOURCES ${PROJECT_SOURCE_DIR}/cmake/cpu_has_x86_64_v4.cc RUN_OUTPUT_VARIABLE cpu_out)
-    if(cpu_compiled AND cpu_run EQUAL 0)
-      set(QUADTUNE_ARCH "x86-64-v4")
+    try_run(level_run level_compiled ${CMAKE_BINARY_DIR}/x86_64_level
+            ${PROJECT_SOURCE_DIR}/cmake/x86_64_level.cc RUN_OUTPUT_VARIABLE level)
+    if(level_compiled AND level_run EQUAL 0)
+      string(STRIP "${level}" QUADTUNE_ARCH)
     endif()
   endif()
   message(STATUS "quadtune: -march=${QUADTUNE_ARCH} (QUADTUNE_ARCH=auto)")
@@ -41,7 +41,7 @@ endif()
 # No FMA instructions at all: GCC 12's SLP vectoriser emits vfmaddsub/vfmsubadd for a*b -/+ c*d
 # pairs despite -ffp-contract=off (with AVX-512 even under -mno-fma, whose EVEX forms belong to
 # AVX512F), which made a lone rollout differ in the last bit from the same rollout in a batch
-# (tests/batch_rollout_test.cc caught it). The lane code is vectorised by hand, so the
+# (tests/batch_rollout_test.cc caught it). The lane code is vectorised by hand, so GCC's
 # auto-vectorisers are off; tests/no_fma_check.cmake checks the binary.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_compile_options(-mno-fma -fno-tree-vectorize)

@@ -1,12 +1,13 @@
-// Branch-free elementary functions for double and for Lanes<W>: the same code, so the same bits.
+// Elementary functions for double and for Lanes<W>: the same code, so the same bits. Within a
+// lane they are branch-free; a branch on any()/all() only skips a path that no lane takes.
 //
 // Why not libm: glibc's sin, atan2, asin are scalar; its vector variants (libmvec) give other
 // results than the scalar ones and differ between ISA levels, so a batch of rollouts could not
 // reproduce a single rollout bit for bit. These are written once as templates from +, -, *, /,
 // sqrt and floor (all exactly rounded by IEEE 754) and select(), so a lane computes exactly what
-// the scalar code computes. Accuracy against glibc, worst of 2e6 points over the ranges the
-// simulator uses: sin, cos 1 ulp, asin (on [-1, 1]) and atan2 2 ulp, atan 3 ulp
-// (tests/lane_math_test.cc checks it).
+// the scalar code computes. Accuracy against glibc, worst of 2e6 random points over the ranges
+// the simulator uses (measured once): sin, cos 1 ulp, asin (on [-1, 1]) and atan2 2 ulp, atan
+// 3 ulp; tests/lane_math_test.cc checks 2e5 points against these bounds or tighter ones.
 //
 // sin, cos: reduction to z = x - k pi/2 with pi/2 split in three parts of 33, 33 and 53 bits
 // (Cody and Waite; k pi/2_1 is exact for |k| < 2^20, i.e. |x| < 1.6e6), then fdlibm's degree-13
@@ -15,9 +16,11 @@
 // {0, 1/2, 1} with atan t = atan c + atan(u), u = (t - c) / (1 + t c) = (n - c d) / (d + c n),
 // one division, leaving |u| <= 1/4 for the series u - u^3/3 + ... to the u^27 term (remainder
 // below 1e-17 u). atan2: n / d = min(|x|, |y|) / max(|x|, |y|), then the octant.
-// asin: fdlibm's e_asin.c (Sun Microsystems 1993, freely redistributable): asin x = x + x R(x^2)
-// for |x| < 1/2 with its rational minimax R, and pi/2 - 2 asin(sqrt((1 - |x|) / 2)) above, the
-// same R at z = (1 - |x|) / 2.
+// asin: the kernel of fdlibm's e_asin.c (Sun Microsystems 1993, freely redistributable): asin x =
+// x + x R(x^2) for |x| < 1/2 with its rational minimax R (1 ulp), and pi/2 - 2 asin(sqrt z),
+// z = (1 - |x|) / 2, with the same R above. fdlibm splits sqrt z into high and low parts for
+// 1/2 <= |x| < 0.975 to stay under 1 ulp there; without the split this is 2 ulp (the desired
+// tilts of a flight are far below asin 1/2 = 30 degrees, where the first form applies).
 #pragma once
 
 #include <cmath>

@@ -4,11 +4,12 @@
 // fly one rollout; with T = Lanes<W> they fly W rollouts at once, and every operation is a loop
 // over the lanes that the compiler turns into one vector instruction. Both instantiations run
 // the same operations in the same order on each lane (no FMA contraction: -ffp-contract=off;
-// the math functions of core/fast_math.h are branch-free code of their own), so lane i of a
-// batch is bit-identical to the same rollout flown alone.
+// the math functions of core/lane_math.h are code of their own), so lane i of a batch is
+// bit-identical to the same rollout flown alone.
 //
-// Comparisons give a LaneMask; branches on values are select(mask, a, b). The helpers below
-// (select, any, all, lane) have double/bool overloads so that generic code compiles for both.
+// Comparisons give a LaneMask; branches on values are select(mask, a, b). A branch on any() or
+// all() of a mask may skip work that no lane needs, never change what a lane computes. The helpers
+// below (select, any, all, lane) have double/bool overloads so that generic code compiles for both.
 #pragma once
 
 #include <bit>

@@ -2,8 +2,8 @@
 //
 // The hot code is templated on its scalar type T (Drake's convention): T = double flies one
 // rollout, T = Lanes<W> (core/lanes.h) flies W in lock-step. Branches on values are select()
-// and products and reductions are written out, so that both instantiations perform the same
-// operations in the same order and give the same bits.
+// (or skip, on any()/all(), work no lane needs) and products and reductions are written out, so
+// that both instantiations perform the same operations in the same order and give the same bits.
 #pragma once
 
 #include <Eigen/Core>
@@ -33,9 +33,10 @@ T clamp(const T& x, double lo, double hi) {
 }
 
 // Wraps an angle to (-pi, pi]. (A multiplication by 1 / 2pi, not a division by 2pi: the
-// quotient only picks the whole number of turns.) Angles within +-3 rad, all of them in a
-// flight, come back as they are, which the formula also gives them: the test is a well-predicted
-// branch, so the controller does not wait on the rounding arithmetic.
+// quotient only picks the whole number of turns.) When every lane's angle is within +-3 rad (the
+// attitude errors of a flight that has not failed) the result is angle + 0, which is what the
+// formula gives there (+0 included): the test is a well-predicted branch, so the controller does
+// not wait on the rounding arithmetic.
 template <typename T>
 T wrap_angle(const T& angle_rad) {
   using std::abs;
@@ -43,7 +44,7 @@ T wrap_angle(const T& angle_rad) {
   constexpr double kTwoPi = 6.283185307179586476925286766559;
   constexpr double kInverseTwoPi = 0.159154943091895335768883763372514;
   constexpr double kPi = 3.141592653589793238462643383279;
-  if (all(abs(angle_rad) < 3.0)) return angle_rad;
+  if (all(abs(angle_rad) < 3.0)) return angle_rad + 0.0;
   return angle_rad - kTwoPi * ceil((angle_rad - kPi) * kInverseTwoPi);
 }
 

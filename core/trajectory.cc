@@ -25,6 +25,11 @@ QuinticTrajectory::QuinticTrajectory(std::vector<Waypoint> waypoints)
           "increase",
           i, w.time_s, i - 1, waypoints_[i - 1].time_s));
     }
+    if (i > 0 && !std::isfinite(1.0 / (w.time_s - waypoints_[i - 1].time_s))) {
+      throw std::invalid_argument(fmt::format(
+          "waypoint {}: time {} s is too close to waypoint {}'s {} s for a segment between them", i,
+          w.time_s, i - 1, waypoints_[i - 1].time_s));
+    }
   }
   for (std::size_t i = 0; i + 1 < waypoints_.size(); ++i) {
     const Waypoint &a = waypoints_[i], &b = waypoints_[i + 1];

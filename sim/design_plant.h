@@ -93,7 +93,7 @@ class DesignPlant {
   // small delta (h/2 or h times an Euler rate), so their sines and cosines come from the
   // angle-addition formulas with sin(delta) and cos(delta) from short series, instead of three
   // full sincos per stage: the trigonometry was most of the design plant's cost. A lane whose
-  // delta exceeds kSmallAngle (a rate over 20 rad/s) takes the full sincos.
+  // delta exceeds kSmallAngle (at 1 ms steps, a rate over 20 rad/s) takes the full sincos.
   void step(State& x, Trig& trig, const Vec4<T>& rotor_speed, double h) const {
     const Vec4<T> u = mixer_.wrench(Vec4<T>(rotor_speed.cwiseProduct(rotor_speed)));
     const T omega = differential_rotor_speed(rotor_speed);
@@ -182,9 +182,6 @@ class DesignPlant {
     }
     return t;
   }
-
-  // cos(tilt) = cos(phi) cos(theta), the cosine of the angle between body z and world z.
-  static T tilt_cosine(const State& x) { return math::cos(x[3]) * math::cos(x[4]); }
 
  private:
   static constexpr double kSmallAngle = 0.02;  // rad

@@ -1,5 +1,6 @@
 #include "core/lane_math.h"
 
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -100,6 +101,15 @@ TEST(LaneMath, WrapAngleLandsInTheHalfOpenTurn) {
       EXPECT_EQ(w, a);
     }
   }
+  // The fast path (a lone angle) and the formula (the same angle beside one past +-3) agree bit
+  // for bit, -0 included (both give +0).
+  for (double angle : {-0.0, 0.0, -1e-300, 1e-300, -2.9, 2.9, -2.9999999999999996}) {
+    Lanes<4> beside(angle);
+    beside[3] = 3.5;
+    const double fast = wrap_angle(angle), formula = wrap_angle(beside)[0];
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(fast), std::bit_cast<std::uint64_t>(formula)) << angle;
+  }
+  EXPECT_FALSE(std::signbit(wrap_angle(-0.0)));
   EXPECT_NEAR(wrap_angle(3.5), 3.5 - kTwoPi, 1e-15);
   EXPECT_NEAR(wrap_angle(-3.5), -3.5 + kTwoPi, 1e-15);
   // One lane past the fast path's range sends all four through the formula: each lane still

@@ -95,6 +95,8 @@ TEST(Trajectory, RejectsBadWaypoints) {
   EXPECT_THROW(QuinticTrajectory({{0.0, {0, 0, 0}}, {5.0, {1, 0, 0}}, {4.0, {1, 1, 0}}}),
                std::invalid_argument);
   EXPECT_THROW(QuinticTrajectory({{0.0, {0, 0, 0}}, {5.0, {NAN, 0, 0}}}), std::invalid_argument);
+  // A segment so short (a subnormal duration) that 1 / duration overflows.
+  EXPECT_THROW(QuinticTrajectory({{0.0, {0, 0, 0}}, {1e-310, {1, 0, 0}}}), std::invalid_argument);
   try {
     QuinticTrajectory({{0.0, {0, 0, 0}}, {5.0, {1, 0, 0}}, {4.0, {1, 1, 0}}});
   } catch (const std::invalid_argument& e) {
