@@ -129,12 +129,13 @@ class DesignPlant {
       }
       linear_acceleration(shifted(trig, delta, stage_angle), thrust_per_mass, a_k);
       euler_acceleration(w_k, u, omega, alpha_k);
-      const double weight = stage < 2 ? 2.0 : 1.0;
+      // k2 and k3 count twice, k4 once.
+      auto add = [&](T& sum, const T& k) { sum = sum + (stage < 2 ? T(2.0 * k) : k); };
       for (int i = 0; i < 3; ++i) {
-        sum_v[i] = sum_v[i] + (stage < 2 ? T(weight * v_k[i]) : v_k[i]);
-        sum_w[i] = sum_w[i] + (stage < 2 ? T(weight * w_k[i]) : w_k[i]);
-        sum_a[i] = sum_a[i] + (stage < 2 ? T(weight * a_k[i]) : a_k[i]);
-        sum_alpha[i] = sum_alpha[i] + (stage < 2 ? T(weight * alpha_k[i]) : alpha_k[i]);
+        add(sum_v[i], v_k[i]);
+        add(sum_w[i], w_k[i]);
+        add(sum_a[i], a_k[i]);
+        add(sum_alpha[i], alpha_k[i]);
       }
     }
     const double sixth = h / 6.0;
