@@ -14,6 +14,8 @@ add_library(quadtune_cli
   tune_command.cc
   tune_job.cc
   tune_outputs.cc
+  tune_report.cc
+  tune_validation.cc
 )
 target_link_libraries(quadtune_cli PUBLIC quadtune_build_info quadtune_bench quadtune_tuner quadtune_sim
                       Boost::program_options

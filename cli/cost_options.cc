@@ -15,7 +15,8 @@ po::options_description cost_options() {
   const Range weight = Range::closed(0.0, 1e6);
   const Range penalty = Range::closed(0.0, 1e9);
   const Range scale = Range::above(0.0);
-  po::options_description d("Cost J = sum of weight * metric / scale, plus a failure penalty");
+  po::options_description d(
+      "Cost J = sum of weight * metric / scale, plus constraint and failure penalties");
   // clang-format off
   d.add_options()
     ("weight-tracking", number(weight)->default_value(w.tracking), "weight of RMS 3-D error")
@@ -32,6 +33,13 @@ po::options_description cost_options() {
      "weight of chattering")
     ("chattering-scale", number(scale)->default_value(w.chattering_scale_rad_s2),
      "chattering that costs one weight (rad/s^2)")
+    ("max-saturation-fraction", number(Range::closed(0.0, 1.0))->default_value(w.max_saturation_fraction),
+     "a constraint: a flight with a rotor command clamped in more than this share of control "
+     "steps ranks below every flight within it (1: no constraint)")
+    ("constraint-base", number(penalty)->default_value(w.constraint_base),
+     "cost added to a flight that violates a constraint (commanded tilt, saturation)")
+    ("constraint-per-violation", number(penalty)->default_value(w.constraint_per_violation),
+     "cost per share of the flight spent violating a constraint")
     ("failure-base", number(penalty)->default_value(w.failure_base),
      "cost added to a failed flight")
     ("failure-per-unflown", number(penalty)->default_value(w.failure_per_unflown),
@@ -50,6 +58,9 @@ CostWeights read_cost_weights(const po::variables_map& vm) {
   w.saturation_scale = vm["saturation-scale"].as<double>();
   w.chattering = vm["weight-chattering"].as<double>();
   w.chattering_scale_rad_s2 = vm["chattering-scale"].as<double>();
+  w.max_saturation_fraction = vm["max-saturation-fraction"].as<double>();
+  w.constraint_base = vm["constraint-base"].as<double>();
+  w.constraint_per_violation = vm["constraint-per-violation"].as<double>();
   w.failure_base = vm["failure-base"].as<double>();
   w.failure_per_unflown = vm["failure-per-unflown"].as<double>();
   try {

@@ -88,11 +88,8 @@ std::string waypoints_problem(const std::string& text, std::vector<Waypoint>* ou
 
 }  // namespace
 
-OdometryNoise typical_odometry_noise() {
-  return {.position_m = 0.0005, .velocity_m_s = 0.005, .attitude_rad = 0.001, .rate_rad_s = 0.005};
-}
-
-po::options_description flight_options(const OdometryNoise& noise) {
+po::options_description flight_options() {
+  const OdometryNoise noise;
   po::options_description d("Flight");
   const SimulationOptions sim;
   const FailureLimits limits;
@@ -146,6 +143,13 @@ po::options_description flight_options(const OdometryNoise& noise) {
      "RK4 step (s)")
     ("hold", number(Range::closed(0.0, kMaxFlightSeconds))->default_value(sim.hold_s),
      "flight time after the last waypoint (s)")
+    ("max-commanded-tilt", number(Range::open_closed(0.0, 90.0))->default_value(40.0),
+     "commanded-tilt limit (deg), a constraint of the cost: the outer loop may command more in "
+     "at most 1 % of control steps (40: above acos(1 / thrust-to-weight) = 41 deg full thrust "
+     "cannot hold altitude); 90 turns it off")
+    ("max-commanded-tilt-peak", number(Range::open_closed(0.0, 90.0))->default_value(60.0),
+     "commanded-tilt peak (deg), a constraint of the cost: never commanded in any control step; "
+     "90 turns it off")
     ("max-position-error", number(Range::above(0.0))->default_value(limits.max_position_error_m),
      "a flight further than this from the reference has diverged (m)")
     ("max-tilt", number(Range::open_closed(0.0, 90.0))->default_value(limits.max_tilt_rad / kRadPerDeg),
@@ -261,6 +265,13 @@ FlightSetup read_flight_setup(const po::variables_map& vm) {
   o.control_rate_hz = vm["control-rate"].as<double>();
   o.plant_step_s = vm["plant-step"].as<double>();
   o.hold_s = vm["hold"].as<double>();
+  o.max_commanded_tilt_rad = vm["max-commanded-tilt"].as<double>() * kRadPerDeg;
+  o.max_commanded_tilt_peak_rad = vm["max-commanded-tilt-peak"].as<double>() * kRadPerDeg;
+  if (o.max_commanded_tilt_peak_rad < o.max_commanded_tilt_rad) {
+    throw UsageError(fmt::format(
+        "option 'max-commanded-tilt-peak' = {}: must be at least max-commanded-tilt = {} (deg)",
+        vm["max-commanded-tilt-peak"].as<double>(), vm["max-commanded-tilt"].as<double>()));
+  }
   o.limits.max_position_error_m = vm["max-position-error"].as<double>();
   const double max_tilt_deg = vm["max-tilt"].as<double>();
   if (!(max_tilt_deg > 0.0 && max_tilt_deg <= 90.0)) {

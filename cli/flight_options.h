@@ -27,14 +27,9 @@ struct FlightSetup {
 };
 
 // --plant, --gains, --kp ... --b4, --waypoints, --seed, mismatch, disturbances, simulation.
-// `noise_defaults` is the odometry noise a command assumes when none is given: none for
-// simulate, a flying vehicle's for tune.
-po::options_description flight_options(const OdometryNoise& noise_defaults = {});
-
-// The odometry noise of a Crazyflie flying on motion capture and its IMU, used by tune unless
-// told otherwise: position 0.5 mm (motion capture), velocity 5 mm/s, attitude 1 mrad, Euler
-// rates 5 mrad/s (BMI088 gyro noise density 0.014 deg/s/sqrt(Hz) over a 500 Hz band).
-OdometryNoise typical_odometry_noise();
+// The odometry noise defaults to none, as CrazyS's odometry has (the seed's condition); the
+// scenario sets of tune and sweep add sensor noise to the plants they perturb.
+po::options_description flight_options();
 
 // Reads and validates every flight option; throws UsageError naming the offending option.
 FlightSetup read_flight_setup(const po::variables_map& vm);

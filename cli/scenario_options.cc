@@ -31,7 +31,13 @@ po::options_description scenario_set_options() {
     ("perturb-wind", number(Range::closed(0.0, 100.0))->default_value(r.max_wind_m_s),
      "largest steady horizontal wind (m/s)")
     ("perturb-gust", number(Range::closed(0.0, 100.0))->default_value(r.max_gust_intensity_m_s),
-     "largest gust intensity (m/s)");
+     "largest gust intensity (m/s)")
+    ("perturb-control-delay", integer(0, kMaxControlDelaySteps)->default_value(r.max_control_delay_steps),
+     "largest control delay (control periods, uniform from 0; Gazebo's motor plugin lags one "
+     "step)")
+    ("perturb-sensor-noise", number(Range::closed(0.0, 100.0))->default_value(r.sensor_noise),
+     "scale of a Crazyflie's sensor noise (0.5 mm, 5 mm/s, 1 mrad, 5 mrad/s) added to every "
+     "scenario but the nominal one; 0 for none");
   // clang-format on
   return d;
 }
@@ -53,6 +59,8 @@ ScenarioSetOptions read_scenario_set_options(const po::variables_map& vm) {
   r.motor_time_constant = vm["perturb-motor-time-constant"].as<double>();
   r.max_wind_m_s = vm["perturb-wind"].as<double>();
   r.max_gust_intensity_m_s = vm["perturb-gust"].as<double>();
+  r.max_control_delay_steps = vm["perturb-control-delay"].as<int>();
+  r.sensor_noise = vm["perturb-sensor-noise"].as<double>();
   try {
     validate(r);
   } catch (const std::invalid_argument& e) {

@@ -56,11 +56,19 @@ std::string metrics_json(const FlightSetup& setup, const RolloutResult& r, const
       .add("final_rotor_speed_rad_s", m.final_rotor_speed_rad_s)
       .add("chattering", m.chattering_rad_s2)
       .add("control_effort_rad_s", m.control_effort_rad_s)
+      .add("commanded_tilt_p99_deg", m.commanded_tilt_p99_deg)
+      .add("commanded_tilt_max_deg", m.commanded_tilt_max_deg)
+      .add("commanded_tilt_over_limit_fraction", m.commanded_tilt_over_limit_fraction)
+      .add("commanded_tilt_over_peak_fraction", m.commanded_tilt_over_peak_fraction)
+      .add("max_commanded_tilt_deg", setup.options.max_commanded_tilt_rad * 57.29577951308232)
+      .add("max_commanded_tilt_peak_deg",
+           setup.options.max_commanded_tilt_peak_rad * 57.29577951308232)
       .add("cost", cost.total())
       .add("cost_tracking", cost.tracking)
       .add("cost_heading", cost.heading)
       .add("cost_saturation", cost.saturation)
       .add("cost_chattering", cost.chattering)
+      .add("cost_constraint", cost.constraint)
       .add("cost_failure", cost.failure)
       .add("revision", kGitRevision);
   return json.str();
@@ -87,9 +95,18 @@ void print_table(const FlightSetup& setup, const RolloutResult& r, const CostTer
   fmt::print("control effort    {:.4g} rad/s (rms command deviation from hover)\n",
              m.control_effort_rad_s);
   fmt::print(
+      "commanded tilt    p99 {:.1f} deg, max {:.1f} deg; {:.2f} % of steps above the {:.0f} deg "
+      "limit (1 % allowed), {:.2f} % above the {:.0f} deg peak\n",
+      m.commanded_tilt_p99_deg, m.commanded_tilt_max_deg,
+      100.0 * m.commanded_tilt_over_limit_fraction,
+      setup.options.max_commanded_tilt_rad * 57.29577951308232,
+      100.0 * m.commanded_tilt_over_peak_fraction,
+      setup.options.max_commanded_tilt_peak_rad * 57.29577951308232);
+  fmt::print(
       "cost              {:.4g} (tracking {:.3g}, heading {:.3g}, saturation {:.3g}, "
-      "chattering {:.3g}, failure {:.3g})\n",
-      cost.total(), cost.tracking, cost.heading, cost.saturation, cost.chattering, cost.failure);
+      "chattering {:.3g}, constraint {:.3g}, failure {:.3g})\n",
+      cost.total(), cost.tracking, cost.heading, cost.saturation, cost.chattering, cost.constraint,
+      cost.failure);
 }
 
 // Passes rows on until SIGINT or SIGTERM, then ends the flight by throwing: the trace, not yet

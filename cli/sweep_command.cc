@@ -27,8 +27,8 @@ constexpr const char* kDescription =
 Flies every point of the Cartesian product of the --vary axes (the first one outermost, the last
 one changing fastest) and writes one CSV row per point: the varied values, status, every metric,
 every cost term and the 14 gains flown. The other options describe the base flight as in
-simulate and tune, with tune's odometry noise by default; every point meets the same seeded
-noise and gusts, so rows differ only by what was varied. Rows do not depend on --threads.
+simulate and tune (noise-free odometry by default, as CrazyS's); every point meets the same
+seeded noise and gusts, so rows differ only by what was varied. Rows do not depend on --threads.
 
 Axes:
   NAME=lo:hi:n       n values from lo to hi, evenly spaced; geometrically with --log NAME
@@ -43,8 +43,9 @@ NAME is a gain (kp kd k1..k4 lambda1..lambda4 b1..b4) or one of
   noise-position noise-velocity noise-attitude noise-rate control-delay control-rate
   plant-step hold
 
-With --scenarios N > 1 each point is flown on N plants: the point itself and N - 1 perturbed
-copies (as tune draws them from --seed). failed_flights counts the failed ones; status,
+With --scenarios N > 1 each point is flown on N plants as tune draws them from --seed: the point
+itself, the point with a Crazyflie's sensor noise (unless --perturb-sensor-noise 0) and
+perturbed copies (--scenario-stream validation: tune's held-out plants instead). failed_flights counts the failed ones; status,
 failure_reason and failure_time_s are those of the first failed scenario ("ok" if none); the
 metric columns are the mean over the flights --aggregate combines (all N for mean, the costliest
 one for worst, the ceil(alpha N) costliest for cvar); the cost columns are the aggregate, as tune
@@ -78,7 +79,10 @@ po::options_description grid_options() {
      "space this axis geometrically (repeatable, or comma-separated names)")
     ("per-scenario", switch_value(false),
      "a row per point and scenario (each flight alone, with its plant and wind) instead of per "
-     "point");
+     "point")
+    ("scenario-stream", one_of({"training", "validation"})->default_value("training"),
+     "draw the perturbed plants as tune draws its training plants, or its held-out validation "
+     "plants (tune's validation.csv is such a sweep: validation.ini in its folder)");
   // clang-format on
   return d;
 }
@@ -104,7 +108,7 @@ int run_sweep(const CommandContext& context) {
   configurable.add(grid_options())
       .add(scenario_set_options())
       .add(cost_options())
-      .add(flight_options(typical_odometry_noise()));
+      .add(flight_options());
   const po::variables_map vm = parse_arguments(context.args, cli, configurable);
   if (vm.count("help")) {
     std::cout << kDescription << '\n' << cli << '\n' << configurable << '\n';
@@ -148,6 +152,9 @@ int run_sweep(const CommandContext& context) {
   settings.seed = flight.scenario.seed;
   settings.weights = read_cost_weights(vm);
   settings.per_scenario = vm["per-scenario"].as<bool>();
+  settings.stream = vm["scenario-stream"].as<std::string>() == "validation"
+                        ? ScenarioStream::kValidation
+                        : ScenarioStream::kTraining;
   validate_sweep(settings);
 
   const bool design_only =

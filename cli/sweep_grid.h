@@ -77,6 +77,8 @@ class SweepGrid {
   // axis sets) to space geometrically. Throws UsageError: a variable on two axes, a --log name
   // that no axis varies, no axis at all.
   SweepGrid(const std::vector<std::string>& vary, const std::vector<std::string>& log_names);
+  // A grid of axes built by the caller (tune's validation: its best gains against the published).
+  explicit SweepGrid(std::vector<SweepAxis> axes) : axes_(std::move(axes)) {}
 
   const std::vector<SweepAxis>& axes() const { return axes_; }
   // The number of points, the product of the axis sizes (saturates at SIZE_MAX).

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "cli/usage_error.h"
+#include "tuner/evaluator.h"
 
 namespace quadtune {
 
@@ -27,44 +28,12 @@ std::string point_description(const SweepGrid& grid, std::size_t index) {
   return text;
 }
 
-Metrics mean_metrics(const std::vector<RolloutResult>& flights, const std::vector<int>& used) {
-  Metrics m;
-  for (const int s : used) {
-    const Metrics& f = flights[s].metrics;
-    m.rms_position_error_m += f.rms_position_error_m;
-    m.max_position_error_m += f.max_position_error_m;
-    m.rms_axis_error_m += f.rms_axis_error_m;
-    m.rms_attitude_error_rad += f.rms_attitude_error_rad;
-    m.rms_yaw_error_rad += f.rms_yaw_error_rad;
-    m.saturation_fraction += f.saturation_fraction;
-    m.peak_rotor_speed_rad_s += f.peak_rotor_speed_rad_s;
-    m.final_rotor_speed_rad_s += f.final_rotor_speed_rad_s;
-    m.chattering_rad_s2 += f.chattering_rad_s2;
-    m.control_effort_rad_s += f.control_effort_rad_s;
-    m.flown_time_s += f.flown_time_s;
-  }
-  if (used.size() == 1) return m;  // Exactly the flight's values.
-  const double n = static_cast<double>(used.size());
-  m.rms_position_error_m /= n;
-  m.max_position_error_m /= n;
-  m.rms_axis_error_m /= n;
-  m.rms_attitude_error_rad /= n;
-  m.rms_yaw_error_rad /= n;
-  m.saturation_fraction /= n;
-  m.peak_rotor_speed_rad_s /= n;
-  m.final_rotor_speed_rad_s /= n;
-  m.chattering_rad_s2 /= n;
-  m.control_effort_rad_s /= n;
-  m.flown_time_s /= n;
-  return m;
-}
-
 }  // namespace
 
 std::vector<FlightCase> point_flights(const SweepSettings& s, std::size_t index) {
   const SweepPoint p = s.grid.point(index, s.base);
   const std::vector<Scenario> scenarios =
-      make_scenarios(p.scenario, s.scenarios.count, s.seed, s.scenarios.ranges);
+      make_scenarios(p.scenario, s.scenarios.count, s.seed, s.scenarios.ranges, s.stream);
   std::vector<FlightCase> flights;
   flights.reserve(scenarios.size());
   for (const Scenario& scenario : scenarios) flights.push_back({p.gains, scenario, p.options});
@@ -94,38 +63,21 @@ void validate_sweep(const SweepSettings& s) {
   }
 }
 
-std::vector<int> aggregated_scenarios(const std::vector<CostTerms>& per_scenario, Aggregate how,
-                                      double cvar_alpha) {
-  const int n = static_cast<int>(per_scenario.size());
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  if (how == Aggregate::kMean || n == 0) return order;
-  // As aggregate() ranks them: costliest first, ties by index.
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return per_scenario[a].total() > per_scenario[b].total(); });
-  const int used =
-      how == Aggregate::kWorst ? 1 : std::clamp(static_cast<int>(std::ceil(cvar_alpha * n)), 1, n);
-  order.resize(used);
-  return order;
-}
-
 SweepRow combine_point(const Gains& gains, const std::vector<RolloutResult>& flights,
                        const CostWeights& weights, Aggregate how, double cvar_alpha) {
+  const Evaluation e = judge(gains, flights, weights, how, cvar_alpha);
   SweepRow row;
   row.gains = gains;
-  std::vector<CostTerms> per_scenario;
-  per_scenario.reserve(flights.size());
+  row.cost = e.terms;
+  row.metrics = e.metrics;
+  row.failed_flights = e.failed_flights;
   for (const RolloutResult& f : flights) {
-    per_scenario.push_back(cost_terms(f, weights));
     if (f.status == RolloutStatus::kOk) continue;
-    if (row.failed_flights++ == 0) {
-      row.status = f.status;
-      row.reason = f.reason;
-      row.failure_time_s = f.failure_time_s;
-    }
+    row.status = f.status;  // The first failed scenario's.
+    row.reason = f.reason;
+    row.failure_time_s = f.failure_time_s;
+    break;
   }
-  row.cost = aggregate(per_scenario, how, cvar_alpha);
-  row.metrics = mean_metrics(flights, aggregated_scenarios(per_scenario, how, cvar_alpha));
   return row;
 }
 
@@ -172,10 +124,12 @@ std::vector<std::string> sweep_columns(const SweepGrid& grid, bool per_scenario)
   for (const SweepAxis& a : grid.axes()) columns.push_back(a.column);
   if (per_scenario) {
     for (const char* name :
-         {"scenario", "scenario_mass_scale", "scenario_inertia_scale",
+         {"scenario", "scenario_kind", "scenario_mass_scale", "scenario_inertia_scale",
           "scenario_thrust_coefficient_scale", "scenario_moment_coefficient_scale",
           "scenario_motor_time_constant_scale", "scenario_wind_x_m_s", "scenario_wind_y_m_s",
-          "scenario_gust_intensity_m_s", "scenario_seed"}) {
+          "scenario_gust_intensity_m_s", "scenario_control_delay", "scenario_noise_position_m",
+          "scenario_noise_velocity_m_s", "scenario_noise_attitude_rad", "scenario_noise_rate_rad_s",
+          "scenario_seed"}) {
       columns.emplace_back(name);
     }
   }
@@ -196,11 +150,16 @@ std::vector<std::string> sweep_columns(const SweepGrid& grid, bool per_scenario)
                            "final_rotor_speed_rad_s",
                            "chattering",
                            "control_effort_rad_s",
+                           "commanded_tilt_p99_deg",
+                           "commanded_tilt_max_deg",
+                           "commanded_tilt_over_limit_fraction",
+                           "commanded_tilt_over_peak_fraction",
                            "cost",
                            "cost_tracking",
                            "cost_heading",
                            "cost_saturation",
                            "cost_chattering",
+                           "cost_constraint",
                            "cost_failure"}) {
     columns.emplace_back(name);
   }
@@ -224,21 +183,27 @@ std::string sweep_csv(const SweepSettings& s, const std::vector<SweepRow>& rows,
     if (s.per_scenario) {
       const PlantMismatch& pm = r.scenario.mismatch;
       const WindConfig& w = r.scenario.disturbances.wind;
-      out += fmt::format(",{},{},{},{},{},{},{},{},{},{}", r.scenario_index, pm.mass_scale,
-                         pm.inertia_scale, pm.thrust_coefficient_scale, pm.moment_coefficient_scale,
-                         pm.motor_time_constant_scale, w.mean_m_s.x(), w.mean_m_s.y(),
-                         w.gust_intensity_m_s, r.scenario.seed);
+      const OdometryNoise& n = r.scenario.disturbances.noise;
+      out += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", r.scenario_index,
+                         to_string(scenario_kind(r.scenario_index, s.scenarios.ranges)),
+                         pm.mass_scale, pm.inertia_scale, pm.thrust_coefficient_scale,
+                         pm.moment_coefficient_scale, pm.motor_time_constant_scale, w.mean_m_s.x(),
+                         w.mean_m_s.y(), w.gust_intensity_m_s,
+                         r.scenario.disturbances.control_delay_steps, n.position_m, n.velocity_m_s,
+                         n.attitude_rad, n.rate_rad_s, r.scenario.seed);
     }
     // Shortest round-trip formatting: the same doubles always print the same text.
     out += fmt::format(",{},{},{},{},{}", to_string(r.status), to_string(r.reason),
                        r.failure_time_s, r.failed_flights, m.flown_time_s);
-    out += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{}", m.rms_position_error_m,
+    out += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", m.rms_position_error_m,
                        m.max_position_error_m, m.rms_axis_error_m.x(), m.rms_axis_error_m.y(),
                        m.rms_axis_error_m.z(), m.rms_attitude_error_rad, m.rms_yaw_error_rad,
                        m.saturation_fraction, m.peak_rotor_speed_rad_s, m.final_rotor_speed_rad_s,
-                       m.chattering_rad_s2, m.control_effort_rad_s);
-    out += fmt::format(",{},{},{},{},{},{}", r.cost.total(), r.cost.tracking, r.cost.heading,
-                       r.cost.saturation, r.cost.chattering, r.cost.failure);
+                       m.chattering_rad_s2, m.control_effort_rad_s, m.commanded_tilt_p99_deg,
+                       m.commanded_tilt_max_deg, m.commanded_tilt_over_limit_fraction,
+                       m.commanded_tilt_over_peak_fraction);
+    out += fmt::format(",{},{},{},{},{},{},{}", r.cost.total(), r.cost.tracking, r.cost.heading,
+                       r.cost.saturation, r.cost.chattering, r.cost.constraint, r.cost.failure);
     for (const double g : r.gains.to_array()) out += fmt::format(",{}", g);
     out += "\n";
   }

@@ -43,6 +43,7 @@ struct SweepSettings {
   std::uint64_t seed = 0;  // Run seed: the perturbed plants and their random streams.
   CostWeights weights;
   bool per_scenario = false;  // A row per flight instead of per point.
+  ScenarioStream stream = ScenarioStream::kTraining;  // Which plants the scenario set draws.
 };
 
 struct SweepRow {
@@ -64,11 +65,6 @@ std::vector<FlightCase> point_flights(const SweepSettings& settings, std::size_t
 // Throws UsageError for a sweep above kMaxSweepFlights or for the first point that is not a valid
 // flight, naming the point's values and what is wrong.
 void validate_sweep(const SweepSettings& settings);
-
-// The scenarios the aggregate combines, in the order aggregate() uses them: all (index order) for
-// mean, the costliest for worst, the ceil(alpha n) costliest for cvar (ties to the lower index).
-std::vector<int> aggregated_scenarios(const std::vector<CostTerms>& per_scenario, Aggregate how,
-                                      double cvar_alpha);
 
 // One point's row from its flights in scenario order.
 SweepRow combine_point(const Gains& gains, const std::vector<RolloutResult>& flights,

@@ -38,6 +38,8 @@
 #include "cli/stop_signal.h"
 #include "cli/tune_job.h"
 #include "cli/tune_outputs.h"
+#include "cli/tune_report.h"
+#include "cli/tune_validation.h"
 #include "cli/usage_error.h"
 #include "core/atomic_file.h"
 #include "core/build_info.h"
@@ -48,8 +50,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kOutputFiles[] = {"history.csv", "best_gains.ini", "summary.json",
-                                        "config.ini", "scenario.ini"};
+constexpr const char* kOutputFiles[] = {"history.csv",    "best_gains.ini", "summary.json",
+                                        "config.ini",     "scenario.ini",   "validation.csv",
+                                        "validation.ini"};
 constexpr const char* kWriteCheck = ".quadtune-write-check";
 
 // Writes history rows as they come, checkpoints every few seconds once it is past the replayed
@@ -120,18 +123,6 @@ class TuneRecorder : public TuneObserver {
   bool interactive_;
   std::chrono::steady_clock::time_point start_, last_checkpoint_, last_progress_;
 };
-
-std::string terms_json(const Evaluation& e) {
-  JsonObject o;
-  o.add("cost", e.cost)
-      .add("tracking", e.terms.tracking)
-      .add("heading", e.terms.heading)
-      .add("saturation", e.terms.saturation)
-      .add("chattering", e.terms.chattering)
-      .add("failure", e.terms.failure)
-      .add("failed_flights", e.failed_flights);
-  return o.str(false);
-}
 
 std::string gains_json(const Gains& g) {
   JsonObject o;
@@ -326,14 +317,15 @@ int run_tune(const CommandContext& context) {
   if (!resuming) {
     // A new run: what an earlier run left in the folder must not pass for this run's results.
     std::error_code ec;
-    fs::remove(dir + "summary.json", ec);
-    fs::remove(dir + "best_gains.ini", ec);
+    for (const char* file : {"summary.json", "best_gains.ini", "validation.csv", "validation.ini"}) {
+      fs::remove(dir + file, ec);
+    }
   }
   write_file_atomically(dir + "config.ini", "# quadtune tune options\n" + config);
   // The flight options and cost weights alone: simulate --config scenario.ini re-flies the
   // nominal scenario and prices it as the tune did.
   po::options_description refly;
-  refly.add(flight_options(typical_odometry_noise())).add(cost_options());
+  refly.add(flight_options()).add(cost_options());
   write_file_atomically(dir + "scenario.ini",
                         "# flight options of this tune: quadtune simulate --config scenario.ini\n" +
                             format_config(vm, refly, {"gains"}));
@@ -352,6 +344,7 @@ int run_tune(const CommandContext& context) {
 
   enum class State { kRunning, kInterrupted, kComplete };
   std::optional<TuneOutcome> outcome;
+  std::optional<Validation> validation;
   const TuneRecorder* recorder_ptr = nullptr;
   auto write_outputs = [&](State state) {
     history.checkpoint();
@@ -383,8 +376,8 @@ int run_tune(const CommandContext& context) {
         .add("best_cost", best.cost)
         .add("published_cost", published.cost)
         .add("improvement", 1.0 - best.cost / published.cost)
-        .add_raw("best", terms_json(best))
-        .add_raw("published", terms_json(published))
+        .add_raw("best", evaluation_json(best))
+        .add_raw("published", evaluation_json(published))
         .add_raw("best_gains", gains_json(best.gains))
         .add("start_gains", job.flight.gains_source)
         .add("searched", fmt::format("{}", fmt::join(space.coordinate_names(), ",")));
@@ -393,6 +386,7 @@ int run_tune(const CommandContext& context) {
           .add("optimizer_detail", outcome->search.detail)
           .add("polished", outcome->polish.has_value() && outcome->polish->improved);
       if (outcome->polish) s.add("polish_report", outcome->polish->report);
+      if (validation) s.add_raw("validation", validation_json(*validation));
     } else if (state == State::kInterrupted) {
       s.add("stop_reason", "interrupted").add("signal", signal_name(stop_signal()));
     }
@@ -416,21 +410,36 @@ int run_tune(const CommandContext& context) {
     recorder.finish();
   }
   const bool complete = outcome.has_value() && !outcome->stopped_early;
+  const Evaluation& best = recorder.best();
+  if (complete && std::isfinite(best.cost)) {
+    // The held-out validation, written before the summary that vouches for it.
+    validation = run_validation(job, best.gains, job.threads);
+    std::vector<std::string> comments = {
+        "quadtune tune validation: the best and the published gains on the held-out plants",
+        fmt::format("revision {}", kGitRevision),
+        "re-fly: quadtune sweep --config validation.ini --out check.csv (in this folder)"};
+    write_file_atomically(dir + "validation.csv", validation_csv(*validation, comments));
+    write_file_atomically(dir + "validation.ini", validation_config(vm, *validation));
+  }
   write_outputs(complete ? State::kComplete : State::kInterrupted);
 
-  const Evaluation& best = recorder.best();
   fmt::print("{} on {} ({} scenario{}): {} evaluations, {} rollouts{}\n", job.settings.algorithm,
              to_string(job.flight.scenario.plant), scenarios, scenarios > 1 ? "s" : "",
              history.rows(), history.rows() * scenarios, complete ? "" : " (interrupted)");
   fmt::print(
-      "best cost {:.5g} (tracking {:.4g}, heading {:.4g}, saturation {:.4g}, chattering "
-      "{:.4g}, failure {:.4g})\n",
+      "best cost {:.5g} on the training plants (tracking {:.4g}, heading {:.4g}, saturation "
+      "{:.4g}, chattering {:.4g}, constraint {:.4g}, failure {:.4g})\n",
       best.cost, best.terms.tracking, best.terms.heading, best.terms.saturation,
-      best.terms.chattering, best.terms.failure);
+      best.terms.chattering, best.terms.constraint, best.terms.failure);
   fmt::print("published set cost {:.5g}: {:.1f} % lower\n", published.cost,
              100.0 * (1.0 - best.cost / published.cost));
-  fmt::print("wrote {0}history.csv, {0}summary.json{1}\n", dir,
-             std::isfinite(best.cost) ? fmt::format(", {}best_gains.ini", dir) : "");
+  if (std::isfinite(best.cost)) {
+    fmt::print("{}", tune_report(best, published, static_cast<int>(scenarios),
+                                 validation ? &*validation : nullptr));
+  }
+  fmt::print("wrote {0}history.csv, {0}summary.json{1}{2}\n", dir,
+             std::isfinite(best.cost) ? fmt::format(", {}best_gains.ini", dir) : "",
+             validation ? fmt::format(", {0}validation.csv, {0}validation.ini", dir) : "");
   const int signal = stop_signal();
   if (signal != 0) {
     if (complete) {

@@ -117,7 +117,10 @@ po::options_description search_options() {
     ("polish-share", number(Range::open(0.0, 1.0))->default_value(t.polish_share),
      "share of the budget kept for the polish")
     ("polish-step", number(Range::open(0.0, 0.5))->default_value(t.polish_settings.step),
-     "finite-difference step of the polish in log-bounds coordinates");
+     "finite-difference step of the polish in log-bounds coordinates")
+    ("validation-plants", integer(0, kMaxScenarios)->default_value(16),
+     "held-out plants (drawn like the training plants, from a stream training never uses) on "
+     "which the best and the published gains are flown after the search");
   // clang-format on
   return d;
 }
@@ -127,7 +130,7 @@ po::options_description tune_configurable_options() {
   d.add(search_options())
       .add(scenario_set_options())
       .add(cost_options())
-      .add(flight_options(typical_odometry_noise()));
+      .add(flight_options());
   return d;
 }
 
@@ -180,6 +183,8 @@ TuneJob read_job(const po::variables_map& vm) {
 
   const ScenarioSetOptions scenarios = read_scenario_set_options(vm);
   job.scenario_count = scenarios.count;
+  job.scenario_set = scenarios;
+  job.validation_plants = vm["validation-plants"].as<int>();
   const long polish_rollouts =
       t.polish ? static_cast<long>(std::floor(t.polish_share * t.budget_rollouts)) : 0;
   const long search_evaluations = (t.budget_rollouts - polish_rollouts) / job.scenario_count;

@@ -6,6 +6,7 @@
 
 #include "cli/flight_options.h"
 #include "cli/option_parsing.h"
+#include "cli/scenario_options.h"
 #include "tuner/search_space.h"
 #include "tuner/tune.h"
 
@@ -31,6 +32,8 @@ struct TuneJob {
   std::array<bool, kGainCount> free{};
   bool ties = true;
   int scenario_count = 1;
+  ScenarioSetOptions scenario_set;  // The training set's options; validation draws alike.
+  int validation_plants = 16;       // Held-out perturbed plants flown after the search.
   std::string out;
   int threads = 1;
   double checkpoint_seconds = 5.0;

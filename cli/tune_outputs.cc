@@ -16,7 +16,36 @@ namespace quadtune {
 
 namespace {
 
-constexpr int kHistoryColumns = 8 + kGainCount;
+// The columns of a history row between the index and the gains, each a field of the evaluation:
+// one list for the header, the writer and the reader.
+struct HistoryColumn {
+  const char* name;
+  double& (*field)(Evaluation&);
+};
+constexpr HistoryColumn kEvaluationColumns[] = {
+    {"cost", [](Evaluation& e) -> double& { return e.cost; }},
+    {"tracking", [](Evaluation& e) -> double& { return e.terms.tracking; }},
+    {"heading", [](Evaluation& e) -> double& { return e.terms.heading; }},
+    {"saturation", [](Evaluation& e) -> double& { return e.terms.saturation; }},
+    {"chattering", [](Evaluation& e) -> double& { return e.terms.chattering; }},
+    {"constraint", [](Evaluation& e) -> double& { return e.terms.constraint; }},
+    {"failure", [](Evaluation& e) -> double& { return e.terms.failure; }},
+    {"rms_position_error_m", [](Evaluation& e) -> double& { return e.metrics.rms_position_error_m; }},
+    {"rms_error_z_m", [](Evaluation& e) -> double& { return e.metrics.rms_axis_error_m.z(); }},
+    {"saturation_fraction", [](Evaluation& e) -> double& { return e.metrics.saturation_fraction; }},
+    {"chattering_rad_s2", [](Evaluation& e) -> double& { return e.metrics.chattering_rad_s2; }},
+    {"commanded_tilt_p99_deg",
+     [](Evaluation& e) -> double& { return e.metrics.commanded_tilt_p99_deg; }},
+    {"commanded_tilt_max_deg",
+     [](Evaluation& e) -> double& { return e.metrics.commanded_tilt_max_deg; }},
+    {"commanded_tilt_over_limit_fraction",
+     [](Evaluation& e) -> double& { return e.metrics.commanded_tilt_over_limit_fraction; }},
+    {"commanded_tilt_over_peak_fraction",
+     [](Evaluation& e) -> double& { return e.metrics.commanded_tilt_over_peak_fraction; }},
+};
+constexpr int kEvaluationColumnCount = std::size(kEvaluationColumns);
+// index, the evaluation's columns, failed_flights, violating_flights, the gains.
+constexpr int kHistoryColumns = 1 + kEvaluationColumnCount + 2 + kGainCount;
 
 template <typename T>
 bool parse_field(const std::string& text, T& value) {
@@ -28,7 +57,9 @@ bool parse_field(const std::string& text, T& value) {
 }  // namespace
 
 std::string history_header_row() {
-  std::string row = "index,cost,tracking,heading,saturation,chattering,failure,failed_flights";
+  std::string row = "index";
+  for (const HistoryColumn& c : kEvaluationColumns) row += fmt::format(",{}", c.name);
+  row += ",failed_flights,violating_flights";
   for (const std::string_view name : gain_names()) row += fmt::format(",{}", name);
   return row + "\n";
 }
@@ -54,10 +85,12 @@ bool HistoryWriter::rows_due() const {
   return pending_.size() >= std::max(kMinimum, written_bytes_ / 32);
 }
 
-void HistoryWriter::add(long index, const Evaluation& e) {
+void HistoryWriter::add(long index, const Evaluation& evaluation) {
   auto out = std::back_inserter(pending_);
-  fmt::format_to(out, "{},{},{},{},{},{},{},{}", index, e.cost, e.terms.tracking, e.terms.heading,
-                 e.terms.saturation, e.terms.chattering, e.terms.failure, e.failed_flights);
+  Evaluation e = evaluation;  // The column accessors take a mutable evaluation.
+  fmt::format_to(out, "{}", index);
+  for (const HistoryColumn& c : kEvaluationColumns) fmt::format_to(out, ",{}", c.field(e));
+  fmt::format_to(out, ",{},{}", e.failed_flights, e.violating_flights);
   for (const double g : e.gains.to_array()) fmt::format_to(out, ",{}", g);
   pending_ += '\n';
   ++rows_;
@@ -111,12 +144,12 @@ HistoryLog read_history(const std::string& path) {
     long index = -1;
     Evaluation e;
     std::array<double, kGainCount> gains{};
-    bool ok = parse_field(fields[0], index) && parse_field(fields[1], e.cost) &&
-              parse_field(fields[2], e.terms.tracking) && parse_field(fields[3], e.terms.heading) &&
-              parse_field(fields[4], e.terms.saturation) &&
-              parse_field(fields[5], e.terms.chattering) &&
-              parse_field(fields[6], e.terms.failure) && parse_field(fields[7], e.failed_flights);
-    for (int i = 0; ok && i < kGainCount; ++i) ok = parse_field(fields[8 + i], gains[i]);
+    bool ok = parse_field(fields[0], index);
+    int f = 1;
+    for (const HistoryColumn& c : kEvaluationColumns) ok = ok && parse_field(fields[f++], c.field(e));
+    ok = ok && parse_field(fields[f++], e.failed_flights);
+    ok = ok && parse_field(fields[f++], e.violating_flights);
+    for (int i = 0; ok && i < kGainCount; ++i) ok = parse_field(fields[f + i], gains[i]);
     if (!ok) throw std::runtime_error(fmt::format("{}: a field is not a number", at));
     if (index != static_cast<long>(log.rows.size())) {
       throw std::runtime_error(

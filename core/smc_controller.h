@@ -43,6 +43,9 @@ struct ControlOutput {
   Vec4<T> rotor_speed_command;  // Allocated, clamped to [w_min, w_max] (rad/s).
   T roll_desired_rad;
   T pitch_desired_rad;
+  // sin^2 of the tilt the desired roll and pitch command (what an optimiser can pin at the
+  // asin clamp, 90 deg); the metrics grade it against the commanded-tilt limit.
+  T commanded_tilt_sin2;
   Vec4<T> surface;        // s1 (z), s2 (roll), s3 (pitch), s4 (yaw).
   MaskOf<T> saturated;    // Some rotor command was clamped at a limit.
 };
@@ -86,6 +89,7 @@ class SmcController {
       inertia_lambda_[i] = inertia[i] * gains.lambda[i + 1];
     }
     coupling_ = {-(iy - iz), -(iz - ix), -(ix - iy)};
+    min_tilt_thrust_ = 0.5 * model.mass_kg * model.gravity_m_s2;
   }
   SmcController(const VehicleParams& model, const Gains& gains)
       : SmcController(model, broadcast(gains)) {}
@@ -122,10 +126,22 @@ class SmcController {
     const T e_y_dot = y.velocity_m_s[1] - ref.velocity_m_s[1];
     const T force_x = m.mass_kg * ((-g.kp * e_x - g.kd * e_x_dot) + ref.acceleration_m_s2[0]);
     const T force_y = m.mass_kg * ((-g.kp * e_y - g.kd * e_y_dot) + ref.acceleration_m_s2[1]);
-    // A non-positive u1 (free fall commanded) cannot tilt anything; asin's argument saturates.
-    const T inverse_u1 = 1.0 / max_of(u1, T(kMinThrustN));
-    out.pitch_desired_rad = math::asin(clamp(T(force_x * inverse_u1), -1.0, 1.0));
-    out.roll_desired_rad = math::asin(clamp(T(-force_y * inverse_u1), -1.0, 1.0));
+    // The seed's formula has no answer where the z law asks for no thrust (u1 <= 0, free fall
+    // commanded), and near it any micrometre of x/y error saturates asin at +-90 deg (dividing by
+    // a tiny guard did exactly that). Below half the model's weight in thrust the tilt is
+    // computed as if u1 were half the weight: continuous in u1, bounded by the force asked for,
+    // the seed's law wherever the vehicle is flying (u1 stays near the weight: it never falls
+    // below 0.95 m g on the default flight).
+    const T inverse_u1 = 1.0 / max_of(u1, T(min_tilt_thrust_));
+    const T sin_pitch_desired = clamp(T(force_x * inverse_u1), -1.0, 1.0);
+    const T sin_roll_desired = clamp(T(-force_y * inverse_u1), -1.0, 1.0);
+    out.pitch_desired_rad = math::asin(sin_pitch_desired);
+    out.roll_desired_rad = math::asin(sin_roll_desired);
+    // sin^2 of the commanded tilt (body z from world z at the desired roll and pitch):
+    // 1 - cos^2(phi_d) cos^2(theta_d), from the sines at hand.
+    const T sin2_roll = sin_roll_desired * sin_roll_desired;
+    const T sin2_pitch = sin_pitch_desired * sin_pitch_desired;
+    out.commanded_tilt_sin2 = (sin2_roll + sin2_pitch) - sin2_roll * sin2_pitch;
 
     // Attitude laws, eqs (11)-(13) in the expanded form of the appendix, eqs (14), (16), (18);
     // (16)'s sign of the Ip term is a typo, eq (12) (and eq (5) it must cancel) have it right.
@@ -165,7 +181,6 @@ class SmcController {
 
  private:
   static constexpr double kMinTiltCosine = 1e-6;
-  static constexpr double kMinThrustN = 1e-9;
 
   static LawGains<T> broadcast(const Gains& gains) {
     const Gains* each[kLaneCount<T>];
@@ -180,6 +195,7 @@ class SmcController {
   // (Ix, Iy, Iz with k2..k4, lambda2..lambda4) and the coupling -(Iy - Iz), -(Iz - Ix), -(Ix - Iy).
   T inertia_k_[3], inertia_lambda_[3];
   std::array<double, 3> coupling_;
+  double min_tilt_thrust_;  // The least u1 the outer loop divides by: half the weight (N).
   T last_differential_speed_ = T(0.0);
 };
 

@@ -32,6 +32,21 @@ struct OdometryNoise {
   }
 };
 
+// The sensor noise of a flying Crazyflie as its odometry sees it: position 0.5 mm (motion
+// capture), velocity 5 mm/s, attitude 1 mrad, Euler rates 5 mrad/s (the gyro's noise density,
+// 0.01 deg/s/sqrt(Hz) on the MPU-9250 of the Crazyflie 2.0 and 0.014 on the BMI088 of the 2.1,
+// over a 500 Hz band). Gazebo's CrazyS odometry has none: the seed flew noise-free.
+inline OdometryNoise crazyflie_sensor_noise() {
+  return {.position_m = 0.0005, .velocity_m_s = 0.005, .attitude_rad = 0.001, .rate_rad_s = 0.005};
+}
+
+// a and b added as independent noises: sigma = sqrt(sigma_a^2 + (scale sigma_b)^2) per channel.
+inline OdometryNoise combined_noise(const OdometryNoise& a, const OdometryNoise& b, double scale) {
+  auto add = [scale](double x, double y) { return std::hypot(x, scale * y); };
+  return {add(a.position_m, b.position_m), add(a.velocity_m_s, b.velocity_m_s),
+          add(a.attitude_rad, b.attitude_rad), add(a.rate_rad_s, b.rate_rad_s)};
+}
+
 struct Disturbances {
   WindConfig wind;
   OdometryNoise noise;

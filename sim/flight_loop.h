@@ -157,7 +157,8 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, Trace
   Flight<T> flight(plant[0], LaneConstants<T>::gather(plant_ptr), opt.plant_step_s,
                    shared.trajectory.sample(0.0).position_m);
   SmcController<T> controller(shared.model, LawGains<T>::gather(gains_ptr));
-  MetricsAccumulator<T> metrics(final_window_start, hover_rotor_speed(shared.model));
+  MetricsAccumulator<T> metrics(final_window_start, hover_rotor_speed(shared.model),
+                                 opt.max_commanded_tilt_rad, opt.max_commanded_tilt_peak_rad);
   const double min_tilt_cosine = std::cos(limits.max_tilt_rad);
   const double min_speed = shared.model.min_rotor_speed_rad_s;
   const double max_speed = shared.model.max_rotor_speed_rad_s;
@@ -224,7 +225,8 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, Trace
                                  wrap_angle(T(truth.euler_rad[1] - out.pitch_desired_rad)),
                                  wrap_angle(truth.euler_rad[2]));
     const Vec4<T>& rotor_speed = flight.rotor_speed();
-    metrics.add(t, position_error, attitude_error, command, rotor_speed, out.saturated, active);
+    metrics.add(t, position_error, attitude_error, command, rotor_speed, out.saturated,
+                out.commanded_tilt_sin2, active);
     if constexpr (kW == 1) {
       if (trace != nullptr) {
         trace->record({t, truth.position_m, truth.euler_rad, truth.velocity_m_s,

@@ -2,7 +2,10 @@
 // instant (not from the noisy odometry), over the part of the flight that was flown.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 
 #include <Eigen/Core>
 
@@ -28,23 +31,78 @@ struct Metrics {
   double chattering_rad_s2 = 0.0;
   // Control effort: RMS deviation of the rotor speed commands from the hover speed (rad/s).
   double control_effort_rad_s = 0.0;
+  // The tilt the outer loop commands (body z from world z at the desired roll and pitch), over
+  // the control steps: its 99th percentile (rounded up to the histogram's resolution, at most
+  // 0.06 deg at 40 deg), its maximum, and the shares of steps above the commanded-tilt limit and
+  // peak (SimulationOptions::max_commanded_tilt_rad, _peak_rad). An outer loop whose requests
+  // exceed what the vehicle can follow is a tilt command pinned at a limit, not tracking.
+  double commanded_tilt_p99_deg = 0.0;
+  double commanded_tilt_max_deg = 0.0;
+  double commanded_tilt_over_limit_fraction = 0.0;
+  double commanded_tilt_over_peak_fraction = 0.0;
   double flown_time_s = 0.0;
 };
+
+// A histogram of sin^2 of the commanded tilt per lane, for its percentiles without storing the
+// flight: uniform bins in sin^2, which are finest (in degrees) around 45 deg, where limits lie.
+template <int Lanes>
+class TiltHistogram {
+ public:
+  static constexpr int kBins = 1024;
+
+  void add(int lane_index, double sin2) {
+    const int bin = static_cast<int>(sin2 * kBins);
+    ++counts_[lane_index][std::clamp(bin, 0, kBins - 1)];
+  }
+  // The smallest bin edge (as sin^2) below which at least `share` of the lane's samples lie,
+  // or 0 without samples.
+  double quantile_sin2(int lane_index, double share) const {
+    long total = 0;
+    for (const std::uint32_t c : counts_[lane_index]) total += c;
+    if (total == 0) return 0.0;
+    const long needed = static_cast<long>(std::ceil(share * static_cast<double>(total) - 1e-9));
+    long seen = 0;
+    for (int bin = 0; bin < kBins; ++bin) {
+      seen += counts_[lane_index][bin];
+      if (seen >= needed) return static_cast<double>(bin + 1) / kBins;
+    }
+    return 1.0;
+  }
+
+ private:
+  std::array<std::array<std::uint32_t, kBins>, Lanes> counts_{};
+};
+
+// Degrees of a tilt from sin^2 of it.
+inline double tilt_deg_of_sin2(double sin2) {
+  return std::asin(std::sqrt(std::clamp(sin2, 0.0, 1.0))) * 57.29577951308232;
+}
 
 // Accumulates Metrics sample by sample, for one rollout (T = double) or for lanes of rollouts,
 // each lane only while `active`. No allocation; sums in a fixed order.
 template <typename T>
 class MetricsAccumulator {
  public:
-  // Samples at or after `final_window_start_s` count toward the final rotor speed.
-  MetricsAccumulator(double final_window_start_s, double hover_speed_rad_s)
-      : final_window_start_s_(final_window_start_s), hover_speed_(hover_speed_rad_s) {}
+  // Samples at or after `final_window_start_s` count toward the final rotor speed; a commanded
+  // tilt above `tilt_limit_rad` (`tilt_peak_rad`) counts toward the over-limit (-peak) share.
+  MetricsAccumulator(double final_window_start_s, double hover_speed_rad_s, double tilt_limit_rad,
+                     double tilt_peak_rad)
+      : final_window_start_s_(final_window_start_s),
+        hover_speed_(hover_speed_rad_s),
+        tilt_limit_sin2_(std::sin(tilt_limit_rad) * std::sin(tilt_limit_rad)),
+        tilt_peak_sin2_(std::sin(tilt_peak_rad) * std::sin(tilt_peak_rad)) {}
 
   void add(double time_s, const Vec3<T>& position_error_m, const Vec3<T>& attitude_error_rad,
            const Vec4<T>& rotor_command_rad_s, const Vec4<T>& rotor_speed_rad_s,
-           const MaskOf<T>& saturated, const MaskOf<T>& active) {
+           const MaskOf<T>& saturated, const T& commanded_tilt_sin2, const MaskOf<T>& active) {
     using std::abs;
     auto accumulate = [&](T& sum, const T& x) { sum = select(active, T(sum + x), sum); };
+    max_tilt_sin2_ = select(active, max_of(max_tilt_sin2_, commanded_tilt_sin2), max_tilt_sin2_);
+    accumulate(over_tilt_steps_, select(commanded_tilt_sin2 > tilt_limit_sin2_, T(1.0), T(0.0)));
+    accumulate(over_peak_steps_, select(commanded_tilt_sin2 > tilt_peak_sin2_, T(1.0), T(0.0)));
+    for (int l = 0; l < kLaneCount<T>; ++l) {
+      if (lane(active, l)) tilt_histogram_.add(l, lane(commanded_tilt_sin2, l));
+    }
     for (int i = 0; i < 3; ++i) accumulate(sum_sq_axis_[i], position_error_m[i] * position_error_m[i]);
     const T err2 = squared_norm(position_error_m);
     max_err2_ = select(active, max_of(max_err2_, err2), max_err2_);
@@ -98,12 +156,20 @@ class MetricsAccumulator {
     m.final_rotor_speed_rad_s = final_samples > 0.0 ? at(final_speed_sum_) / final_samples : 0.0;
     m.chattering_rad_s2 = flown_time_s > 0.0 ? at(variation_) / (4.0 * flown_time_s) : 0.0;
     m.control_effort_rad_s = std::sqrt(at(effort_sum_sq_) / (4.0 * n));
+    const double max_tilt_sin2 = at(max_tilt_sin2_);
+    m.commanded_tilt_max_deg = tilt_deg_of_sin2(max_tilt_sin2);
+    m.commanded_tilt_p99_deg = tilt_deg_of_sin2(
+        std::min(tilt_histogram_.quantile_sin2(lane_index, 0.99), max_tilt_sin2));
+    m.commanded_tilt_over_limit_fraction = at(over_tilt_steps_) / n;
+    m.commanded_tilt_over_peak_fraction = at(over_peak_steps_) / n;
     return m;
   }
 
  private:
   double final_window_start_s_;
   double hover_speed_;
+  double tilt_limit_sin2_;
+  double tilt_peak_sin2_;
   bool started_ = false;
   T samples_ = T(0.0);
   T sum_sq_axis_[3] = {T(0.0), T(0.0), T(0.0)};
@@ -117,6 +183,10 @@ class MetricsAccumulator {
   T effort_sum_sq_ = T(0.0);
   T final_speed_sum_ = T(0.0);
   T final_samples_ = T(0.0);
+  T max_tilt_sin2_ = T(0.0);
+  T over_tilt_steps_ = T(0.0);
+  T over_peak_steps_ = T(0.0);
+  TiltHistogram<kLaneCount<T>> tilt_histogram_;
 };
 
 }  // namespace quadtune

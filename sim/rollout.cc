@@ -104,6 +104,16 @@ void validate(const SimulationOptions& o) {
         "choose a control rate and plant step with an integer ratio",
         o.plant_step_s, period, ratio));
   }
+  if (!(o.max_commanded_tilt_rad > 0.0 && o.max_commanded_tilt_rad <= M_PI / 2)) {
+    throw std::invalid_argument(fmt::format("max-commanded-tilt = {} deg: must be in (0, 90] deg",
+                                            o.max_commanded_tilt_rad * 180 / M_PI));
+  }
+  if (!(o.max_commanded_tilt_peak_rad >= o.max_commanded_tilt_rad &&
+        o.max_commanded_tilt_peak_rad <= M_PI / 2)) {
+    throw std::invalid_argument(fmt::format(
+        "max-commanded-tilt-peak = {} deg: must be in [max-commanded-tilt, 90] = [{}, 90] deg",
+        o.max_commanded_tilt_peak_rad * 180 / M_PI, o.max_commanded_tilt_rad * 180 / M_PI));
+  }
   positive(o.limits.max_position_error_m, "max-position-error");
   positive(o.limits.max_tilt_rad, "max-tilt");
   positive(o.limits.max_impact_speed_m_s, "max-impact-speed");

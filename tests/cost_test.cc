@@ -57,6 +57,73 @@ TEST(Cost, FailuresRankByHowFarTheyGot) {
   EXPECT_GT(middle, late);
 }
 
+TEST(Cost, ConstraintsRankEveryViolationBelowEveryFlightWithinThem) {
+  const CostWeights w;
+  const double worst_ok = cost_terms(ok_flight(1e9, 1e9, 1.0, 1e12), w).total();
+  RolloutResult barely = ok_flight(0.001, 0.001, 0.0, 1.0);
+  barely.metrics.commanded_tilt_over_peak_fraction = 1e-5;  // One step in 100,000 above the peak.
+  const CostTerms t = cost_terms(barely, w);
+  EXPECT_DOUBLE_EQ(t.constraint, w.constraint_base + w.constraint_per_violation * 1e-5);
+  // Above the limit in 1 % of the steps is allowed (the 99th percentile is within it); beyond,
+  // the excess is graded as a share of what is left.
+  RolloutResult allowed = ok_flight(0.001, 0.001, 0.0, 1.0);
+  allowed.metrics.commanded_tilt_over_limit_fraction = kCommandedTiltAllowance;
+  EXPECT_EQ(cost_terms(allowed, w).constraint, 0.0);
+  allowed.metrics.commanded_tilt_over_limit_fraction = 0.505;
+  EXPECT_DOUBLE_EQ(cost_terms(allowed, w).constraint,
+                   w.constraint_base + w.constraint_per_violation * 0.495 / 0.99);
+  EXPECT_GT(t.total(), worst_ok);
+  // Graded: more of the flight above the limit costs more.
+  RolloutResult more = barely;
+  more.metrics.commanded_tilt_over_limit_fraction = 0.5;
+  EXPECT_GT(cost_terms(more, w).total(), t.total());
+  // The worst violation (every step over both limits) is the most a flown flight costs, and
+  // still below the latest failure.
+  RolloutResult worst_violation = ok_flight(1e9, 1e9, 1.0, 1e12);
+  worst_violation.metrics.commanded_tilt_over_limit_fraction = 1.0;
+  worst_violation.metrics.commanded_tilt_over_peak_fraction = 1.0;
+  CostWeights saturating = w;
+  saturating.max_saturation_fraction = 0.0;
+  saturating.saturation_scale = 0.01;  // So that full saturation reaches the term's cap.
+  EXPECT_DOUBLE_EQ(cost_terms(worst_violation, saturating).total(), max_flown_cost(saturating));
+  EXPECT_GT(cost_terms(failed_at(69.9), saturating).total(), max_flown_cost(saturating));
+}
+
+TEST(Cost, SaturationLimitIsAConstraintOnlyWhenAskedFor) {
+  CostWeights w;
+  const RolloutResult r = ok_flight(0.05, 0.01, 0.3, 10.0);
+  EXPECT_EQ(cost_terms(r, w).constraint, 0.0);  // Default: no saturation limit.
+  w.max_saturation_fraction = 0.2;
+  // (0.3 - 0.2) / (1 - 0.2) of the way from the limit to every step saturated.
+  EXPECT_DOUBLE_EQ(cost_terms(r, w).constraint,
+                   w.constraint_base + w.constraint_per_violation * (0.1 / 0.8));
+  w.max_saturation_fraction = 0.3;
+  EXPECT_EQ(cost_terms(r, w).constraint, 0.0);  // At the limit is within it.
+}
+
+TEST(Cost, FailedFlightsCarryNoConstraintTerm) {
+  RolloutResult r = failed_at(30.0);
+  r.metrics.commanded_tilt_over_limit_fraction = 0.9;
+  EXPECT_EQ(cost_terms(r, CostWeights{}).constraint, 0.0);
+}
+
+TEST(Cost, PenaltiesMustKeepTheRanking) {
+  CostWeights w;
+  w.constraint_base = kPerformanceCap - 1;
+  EXPECT_THROW(validate(w), std::invalid_argument);
+  w = CostWeights{};
+  w.failure_base = max_flown_cost(w) - 1;
+  try {
+    validate(w);
+    ADD_FAILURE() << "a failure base below a flown flight's cost was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("failure-base"), std::string::npos) << e.what();
+  }
+  w = CostWeights{};
+  w.max_saturation_fraction = 1.5;
+  EXPECT_THROW(validate(w), std::invalid_argument);
+}
+
 TEST(Cost, NothingNonFiniteSurvives) {
   const CostWeights w;
   RolloutResult r = failed_at(10.0);

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -55,8 +56,13 @@ std::string comparable_summary(const fs::path& dir) {
   return out;
 }
 
+const std::vector<std::string> kRunFiles = {"history.csv",    "best_gains.ini", "config.ini",
+                                            "scenario.ini",   "validation.csv", "validation.ini",
+                                            "summary.json"};
+
 void expect_same_run(const fs::path& expected, const fs::path& actual) {
-  for (const char* name : {"history.csv", "best_gains.ini", "config.ini", "scenario.ini"}) {
+  for (const std::string& name : kRunFiles) {
+    if (name == "summary.json") continue;
     const std::string a = read(expected / name), b = read(actual / name);
     EXPECT_FALSE(a.empty()) << name;
     EXPECT_TRUE(a == b) << name << " differs between " << expected << " and " << actual;
@@ -65,8 +71,7 @@ void expect_same_run(const fs::path& expected, const fs::path& actual) {
   // Nothing else is left behind (no temporary files of a killed run).
   for (const auto& entry : fs::directory_iterator(actual)) {
     const std::string name = entry.path().filename().string();
-    EXPECT_TRUE(name == "history.csv" || name == "best_gains.ini" || name == "config.ini" ||
-                name == "scenario.ini" || name == "summary.json")
+    EXPECT_TRUE(std::find(kRunFiles.begin(), kRunFiles.end(), name) != kRunFiles.end())
         << "left behind: " << name;
   }
 }

@@ -2,8 +2,10 @@
 // determinism and the failure statuses.
 #include "sim/rollout.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -73,6 +75,66 @@ TEST(Rollout, PublishedSetFliesTheCrazySPlant) {
   near(m.chattering_rad_s2, 31.3799, "chattering");
   near(m.control_effort_rad_s, 196.106, "control_effort_rad_s");
   EXPECT_NEAR(m.peak_rotor_speed_rad_s, 2618.0, 1e-9);  // The rotors meet their limit (seed VI.B).
+}
+
+// The commanded-tilt metrics agree with the trace's desired angles: the maximum exactly, the
+// share over a limit exactly, the 99th percentile within the histogram's resolution.
+TEST(Rollout, CommandedTiltMetricsMatchTheTrace) {
+  struct Tilts : TraceSink {
+    std::vector<double> deg;
+    void record(const TraceRow& row) override {
+      const double c = std::cos(row.desired_euler_rad[0]) * std::cos(row.desired_euler_rad[1]);
+      deg.push_back(std::acos(std::min(c, 1.0)) * 180.0 / M_PI);
+    }
+  };
+  Flight f = on(PlantKind::kCrazyS);
+  f.options.max_commanded_tilt_rad = 30.0 * M_PI / 180.0;
+  f.options.max_commanded_tilt_peak_rad = 35.0 * M_PI / 180.0;
+  Tilts tilts;
+  const RolloutResult r = f.fly(&tilts);
+  ASSERT_EQ(r.status, RolloutStatus::kOk);
+  std::vector<double> sorted = tilts.deg;
+  std::sort(sorted.begin(), sorted.end());
+  const double n = static_cast<double>(sorted.size());
+  const double p99 = sorted[static_cast<std::size_t>(std::ceil(0.99 * n)) - 1];
+  const Metrics& m = r.metrics;
+  EXPECT_NEAR(m.commanded_tilt_max_deg, sorted.back(), 1e-6);
+  EXPECT_GE(m.commanded_tilt_p99_deg, p99 - 1e-6);
+  // One bin of sin^2 (1 / 1024) in degrees at this angle.
+  const double bin_deg = (1.0 / 1024) / std::sin(2 * p99 * M_PI / 180.0) * 180.0 / M_PI;
+  EXPECT_LE(m.commanded_tilt_p99_deg, p99 + bin_deg);
+  const double over = std::count_if(sorted.begin(), sorted.end(), [](double d) { return d > 30.0; });
+  EXPECT_DOUBLE_EQ(m.commanded_tilt_over_limit_fraction, over / n);
+  const double over_peak =
+      std::count_if(sorted.begin(), sorted.end(), [](double d) { return d > 35.0; });
+  EXPECT_DOUBLE_EQ(m.commanded_tilt_over_peak_fraction, over_peak / n);
+  EXPECT_GT(over_peak, 0.0);
+  // The published set stays below the default limit of 40 deg on the default flight.
+  EXPECT_NEAR(m.commanded_tilt_max_deg, 39.3, 0.1);
+  EXPECT_GT(m.commanded_tilt_over_limit_fraction, 0.0);  // But not below 30.
+}
+
+// The waypoints of a steep descent make the z law ask for no thrust (u1 < 0) while the x error is
+// a few micrometres: the outer loop now commands next to no tilt there, where dividing by a
+// guard commanded +-90 deg and tipped the vehicle by 0.13 rad.
+TEST(Rollout, NoThrustDoesNotTipTheVehicle) {
+  Flight f = on(PlantKind::kCrazyS);
+  f.trajectory = QuinticTrajectory({{0.0, {0, 0, 1}}, {0.5, {0.001, 0, 0.5}}});
+  struct Worst : TraceSink {
+    double tilt_command = 0.0, tilt = 0.0;
+    int no_thrust_steps = 0;
+    void record(const TraceRow& row) override {
+      if (row.wrench[0] <= 0.0) ++no_thrust_steps;
+      tilt_command = std::max({tilt_command, std::abs(row.desired_euler_rad[0]),
+                               std::abs(row.desired_euler_rad[1])});
+      tilt = std::max({tilt, std::abs(row.euler_rad[0]), std::abs(row.euler_rad[1])});
+    }
+  } worst;
+  f.fly(&worst);
+  EXPECT_GT(worst.no_thrust_steps, 100);
+  // Before: +-1.5708 rad commanded, 0.13 rad flown; what is left is the millimetre of x travel.
+  EXPECT_LT(worst.tilt_command, 0.05);
+  EXPECT_LT(worst.tilt, 0.03);
 }
 
 // With drag, rolling moment and motor lag off and Gazebo's gravity replaced by the model's, the

@@ -59,6 +59,59 @@ TEST(SmcController, RotorCommandsAreClamped) {
   EXPECT_EQ(low.rotor_speed_command.minCoeff(), 0.0);
 }
 
+// Where the z law asks for no thrust (u1 <= 0) the seed's asin(F / u1) has no answer, and near
+// it a micrometre of x/y error saturates asin at 90 deg. Below half the weight in thrust the
+// outer loop divides by half the weight: continuous in u1, small for small errors, and the
+// seed's formula above.
+TEST(SmcController, LowThrustKeepsTheTiltCommandBounded) {
+  const VehicleParams model = crazyflie2();
+  const double half_weight = 0.5 * model.mass_kg * model.gravity_m_s2;
+  const double kp = published_gains().kp;
+  // Far above the reference and climbing: u1 < 0; a micrometre behind it in x.
+  Measurement<double> y = at_rest({-1e-6, 0, 5});
+  y.velocity_m_s.z() = 5;
+  SmcController<double> falling(model, published_gains());
+  const ControlOutput<double> out = falling.update(y, hover_at({0, 0, 1}));
+  ASSERT_LT(out.wrench[0], 0.0);
+  EXPECT_NEAR(out.pitch_desired_rad, std::asin(model.mass_kg * kp * 1e-6 / half_weight), 1e-15);
+  EXPECT_LT(out.pitch_desired_rad, 1e-4);
+  // Continuous through zero thrust: just above and just below u1 = 0 command the same tilt.
+  auto pitch_at_height = [&](double z) {
+    SmcController<double> c(model, published_gains());
+    Measurement<double> m = at_rest({-0.01, 0, z});
+    return c.update(m, hover_at({0, 0, 1})).pitch_desired_rad;
+  };
+  // u1 = m (g - k1 sat(s1 / b1)) with s1 = lambda1 e_z crosses 0 where k1 sat = g: the published
+  // k1 = 15 saturates for e_z above b1 / lambda1, so scan the heights around the crossing.
+  double previous = pitch_at_height(1.0);
+  for (double z = 1.0; z < 1.2; z += 0.001) {
+    const double p = pitch_at_height(z);
+    EXPECT_LT(std::abs(p - previous), 0.01) << "z " << z;
+    previous = p;
+  }
+  // Where thrust is above half the weight the law is the seed's asin(F / u1).
+  SmcController<double> flying(model, published_gains());
+  const ControlOutput<double> normal = flying.update(at_rest({-0.01, 0, 1}), hover_at({0, 0, 1}));
+  EXPECT_NEAR(normal.pitch_desired_rad,
+              std::asin(model.mass_kg * kp * 0.01 / normal.wrench[0]), 1e-15);
+}
+
+// sin^2 of the commanded tilt is 1 - cos^2(phi_d) cos^2(theta_d).
+TEST(SmcController, ReportsTheCommandedTilt) {
+  const VehicleParams model = crazyflie2();
+  SmcController<double> controller(model, published_gains());
+  const ControlOutput<double> out =
+      controller.update(at_rest({-0.03, 0.02, 1}), hover_at({0, 0, 1}));
+  const double c = std::cos(out.roll_desired_rad) * std::cos(out.pitch_desired_rad);
+  EXPECT_NEAR(out.commanded_tilt_sin2, 1.0 - c * c, 1e-15);
+  EXPECT_GT(out.commanded_tilt_sin2, 0.0);
+  // Pinned at the clamp: a huge kp commands 90 deg (sin^2 = 1).
+  Gains g = published_gains();
+  g.kp = 1e6;
+  SmcController<double> pinned(model, g);
+  EXPECT_EQ(pinned.update(at_rest({-0.03, 0, 1}), hover_at({0, 0, 1})).commanded_tilt_sin2, 1.0);
+}
+
 TEST(SmcController, AnglesWrapIntoTheSurface) {
   const VehicleParams model = crazyflie2();
   SmcController<double> controller(model, published_gains());

@@ -22,7 +22,7 @@ namespace {
 // A 3 s flight (a 0.5 m step in x at hover height) keeps the flown tests fast.
 SweepPoint short_flight_base() {
   SweepPoint p{published_gains(), {}, {}};
-  p.scenario.disturbances.noise = typical_odometry_noise();
+  p.scenario.disturbances.noise = crazyflie_sensor_noise();
   p.options.hold_s = 1.0;
   return p;
 }
@@ -166,7 +166,8 @@ TEST(SweepTable, InvalidPointsAndOversizedSweepsAreRefusedBeforeFlying) {
 }
 
 TEST(SweepTable, AggregatedScenariosMatchTheTunersAggregate) {
-  std::vector<CostTerms> per = {{1, 0, 0, 0, 0}, {3, 0, 0, 0, 0}, {2, 0, 0, 0, 0}, {3, 1, 0, 0, 0}};
+  std::vector<CostTerms> per = {{1, 0, 0, 0, 0, 0}, {3, 0, 0, 0, 0, 0}, {2, 0, 0, 0, 0, 0},
+                                {3, 1, 0, 0, 0, 0}};
   EXPECT_EQ(aggregated_scenarios(per, Aggregate::kMean, 0.25), (std::vector<int>{0, 1, 2, 3}));
   EXPECT_EQ(aggregated_scenarios(per, Aggregate::kWorst, 0.25), (std::vector<int>{3}));
   EXPECT_EQ(aggregated_scenarios(per, Aggregate::kCvar, 0.5), (std::vector<int>{3, 1}));
@@ -174,7 +175,8 @@ TEST(SweepTable, AggregatedScenariosMatchTheTunersAggregate) {
     const std::vector<int> used = aggregated_scenarios(per, how, 0.5);
     double sum = 0;
     for (const int s : used) sum += per[s].total();
-    EXPECT_DOUBLE_EQ(aggregate(per, how, 0.5).total(), sum / used.size()) << to_string(how);
+    EXPECT_DOUBLE_EQ(aggregate(per, how, 0.5, CostWeights{}).total(), sum / used.size())
+        << to_string(how);
   }
 }
 
@@ -240,7 +242,7 @@ TEST(SweepTable, PerScenarioRowsAreTheSingleFlights) {
     EXPECT_DOUBLE_EQ(points[p].cost.total(), sum / 3);  // The mean of its flights.
   }
   const std::string csv = sweep_csv(s, flights, {});
-  EXPECT_EQ(csv.rfind("point,kd,scenario,scenario_mass_scale,", 0), 0u) << csv;
+  EXPECT_EQ(csv.rfind("point,kd,scenario,scenario_kind,scenario_mass_scale,", 0), 0u) << csv;
   EXPECT_NE(csv.find("\n1,2,2,"), std::string::npos) << csv;  // Point 1, kd 2, scenario 2.
 }
 
@@ -289,7 +291,7 @@ TEST(SweepCli, WritesTheSameCsvOnOneAndTwoThreads) {
   EXPECT_NE(first.find("\n# regenerate: by hand\n"), std::string::npos);
   EXPECT_NE(first.find("\npoint,kd,b2+b3,status,failure_reason,"), std::string::npos);
   EXPECT_NE(first.find(",cost,cost_tracking,cost_heading,cost_saturation,cost_chattering,"
-                       "cost_failure,gain_kp,"),
+                       "cost_constraint,cost_failure,gain_kp,"),
             std::string::npos);
   EXPECT_NE(first.find("\n3,4,1,ok,none,"), std::string::npos) << first;
 }

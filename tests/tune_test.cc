@@ -20,7 +20,7 @@ struct Recorder : TuneObserver {
 TuningProblem default_problem(int scenarios) {
   TuningProblem p;
   Scenario base;
-  base.disturbances.noise = typical_odometry_noise();
+  base.disturbances.noise = crazyflie_sensor_noise();
   p.scenarios = make_scenarios(base, scenarios, 1, {});
   return p;
 }
@@ -29,6 +29,36 @@ SearchSpace full_space() {
   std::array<bool, kGainCount> free;
   free.fill(true);
   return SearchSpace(default_gain_bounds(), free, true, published_gains());
+}
+
+// The gains the default tune found before the commanded-tilt constraint: kp = 385 and a wide
+// roll/pitch boundary layer (b2 = 33.9) turn the outer loop into a bang-bang tilt command pinned
+// at the asin clamp (90 deg in 54 % of control steps) that the soft inner loop filters. It tracks
+// better than the published set, and must rank below it.
+Gains pinned_at_the_asin_clamp() {
+  Gains g;
+  g.kp = 384.9669395462196;
+  g.kd = 0.5592968751789982;
+  g.k = {4.123003201526992, 95.18640911945818, 95.18640911945818, 7.481089816704828};
+  g.lambda = {4.228919620442744, 29.130154071958042, 29.130154071958042, 15.379800895111583};
+  g.b = {0.9752275103854399, 33.851479109379696, 33.851479109379696, 0.4866232695887401};
+  return g;
+}
+
+TEST(Tune, ACandidatePinnedAtTheAsinClampRanksBelowASaneOne) {
+  TuningProblem problem;
+  problem.scenarios = {Scenario{}};  // The nominal CrazyS plant as the seed flew it.
+  Evaluator evaluator(problem, 2);
+  const std::vector<Evaluation> e =
+      evaluator.evaluate({pinned_at_the_asin_clamp(), published_gains()}, 0);
+  const Evaluation &pinned = e[0], &sane = e[1];
+  ASSERT_EQ(pinned.failed_flights, 0);
+  EXPECT_LT(pinned.metrics.rms_position_error_m, sane.metrics.rms_position_error_m);
+  EXPECT_LT(pinned.terms.performance(), sane.terms.performance());
+  EXPECT_GT(pinned.metrics.commanded_tilt_over_limit_fraction, 0.5);
+  EXPECT_EQ(pinned.violating_flights, 1);
+  EXPECT_EQ(sane.violating_flights, 0);
+  EXPECT_GT(pinned.cost, sane.cost);
 }
 
 TEST(Tune, AFewHundredRolloutsBeatThePublishedSet) {
@@ -41,7 +71,7 @@ TEST(Tune, AFewHundredRolloutsBeatThePublishedSet) {
   const TuneOutcome out = run_tune(evaluator, full_space(), settings, recorder);
   EXPECT_EQ(out.rollouts, 300);
   EXPECT_EQ(recorder.evaluations.size(), 300u);
-  EXPECT_LT(out.best.cost, 0.7 * published) << "published " << published;
+  EXPECT_LT(out.best.cost, 0.8 * published) << "published " << published;
   EXPECT_EQ(out.best.failed_flights, 0);
 }
 

@@ -33,12 +33,35 @@ void validate(const CostWeights& w) {
   weight(w.heading, "weight-heading");
   weight(w.saturation, "weight-saturation");
   weight(w.chattering, "weight-chattering");
+  weight(w.constraint_base, "constraint-base");
+  weight(w.constraint_per_violation, "constraint-per-violation");
   weight(w.failure_base, "failure-base");
   weight(w.failure_per_unflown, "failure-per-unflown");
+  if (!(w.max_saturation_fraction >= 0.0 && w.max_saturation_fraction <= 1.0)) {
+    throw std::invalid_argument(fmt::format("max-saturation-fraction = {}: must be in [0, 1]",
+                                            w.max_saturation_fraction));
+  }
   scale(w.tracking_scale_m, "tracking-scale");
   scale(w.heading_scale_rad, "heading-scale");
   scale(w.saturation_scale, "saturation-scale");
   scale(w.chattering_scale_rad_s2, "chattering-scale");
+  if (w.constraint_base < kPerformanceCap) {
+    throw std::invalid_argument(fmt::format(
+        "constraint-base = {}: must be at least {} (every performance term at its cap of {}), so "
+        "that a flight violating a constraint never costs less than one within them",
+        w.constraint_base, kPerformanceCap, kTermCap));
+  }
+  if (w.failure_base < max_flown_cost(w)) {
+    throw std::invalid_argument(fmt::format(
+        "failure-base = {}: must be at least {} (constraint-base + {} x constraint-per-violation "
+        "+ every performance term at its cap), so that a failed flight never costs less than a "
+        "flown one",
+        w.failure_base, max_flown_cost(w), kMaxViolation));
+  }
+}
+
+double max_flown_cost(const CostWeights& w) {
+  return kPerformanceCap + w.constraint_base + kMaxViolation * w.constraint_per_violation;
 }
 
 CostTerms cost_terms(const RolloutResult& r, const CostWeights& w) {
@@ -48,7 +71,25 @@ CostTerms cost_terms(const RolloutResult& r, const CostWeights& w) {
   t.heading = capped(w.heading * m.rms_yaw_error_rad / w.heading_scale_rad);
   t.saturation = capped(w.saturation * m.saturation_fraction / w.saturation_scale);
   t.chattering = capped(w.chattering * m.chattering_rad_s2 / w.chattering_scale_rad_s2);
-  if (r.status != RolloutStatus::kOk) {
+  const double tilt_violation =
+      std::max(0.0, m.commanded_tilt_over_limit_fraction - kCommandedTiltAllowance) /
+          (1.0 - kCommandedTiltAllowance) +
+      std::clamp(m.commanded_tilt_over_peak_fraction, 0.0, 1.0);
+  const double saturation_violation =
+      m.saturation_fraction > w.max_saturation_fraction
+          ? (m.saturation_fraction - w.max_saturation_fraction) / (1.0 - w.max_saturation_fraction)
+          : 0.0;
+  // A NaN metric (a broken flight) counts as the largest violation.
+  const double violation = std::isfinite(tilt_violation + saturation_violation)
+                               ? tilt_violation + saturation_violation
+                               : kMaxViolation;
+  // A failed flight ranks among failures by how far it flew; what it commanded on the way does
+  // not change that.
+  const bool failed = r.status != RolloutStatus::kOk;
+  if (!failed && violation > 0.0) {
+    t.constraint = w.constraint_base + w.constraint_per_violation * violation;
+  }
+  if (failed) {
     const double flown = r.flight_duration_s > 0.0 ? m.flown_time_s / r.flight_duration_s : 0.0;
     const double unflown = std::isfinite(flown) ? std::clamp(1.0 - flown, 0.0, 1.0) : 1.0;
     t.failure = w.failure_base + w.failure_per_unflown * unflown;

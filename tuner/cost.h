@@ -4,17 +4,26 @@
 //     + w_head   * rms_yaw_error / heading_scale
 //     + w_sat    * saturation_fraction / saturation_scale
 //     + w_chat   * chattering / chattering_scale
-//     + failure
+//     + constraint + failure
 // The reference is a position and a heading (psi_d = 0), so tracking has two terms: without the
 // heading term a search happily lets the yaw wander by a radian, since the outer loop still
-// finds the position through the rotated tilt. Each scale is what the published set scores on
-// the default tuning scenario (CrazyS, odometry noise, motor lag), rounded: 0.08 m, 0.05 rad,
-// 0.15, 2e4 rad/s^2; so with unit weights the published set costs about one per term, a middle
-// point from which the search can trade tracking for saturation and chattering in either
-// direction. A term is capped at kTermCap, so an ok flight never costs more than 4 kTermCap;
-// a failed flight costs failure_base (above that) plus failure_per_unflown times the
-// share of the flight it did not fly, plus its capped terms: failures rank below every
-// successful flight and among themselves by how far they got. Nothing non-finite survives.
+// finds the position through the rotated tilt. Each performance term is capped at kTermCap, so
+// a flight that is flown and meets the constraints costs at most kPerformanceCap.
+//
+// Constraints close what an optimiser would otherwise exploit: an outer loop that commands tilts
+// the vehicle cannot follow (SimulationOptions::max_commanded_tilt_rad, exceeded in at most
+// kCommandedTiltAllowance of the control steps, and max_commanded_tilt_peak_rad, never) and,
+// when asked for, rotors at their limits too much of the time (max_saturation_fraction). A
+// flight that violates one costs constraint_base (above every flight that does not) plus
+// constraint_per_violation times how far it violates: the share of control steps above the tilt
+// limit beyond the allowance (as a share of what is left up to 1), the share above the peak, and
+// the saturation above its limit as a share of what is left up to 1. A
+// failed flight costs failure_base (above every flown flight, violating or not) plus
+// failure_per_unflown times the share of the flight it did not fly, with no constraint term.
+// So the ranking is
+// lexicographic: flown and within the constraints, then flown but violating (by how far), then
+// failed (by how far it got), with the performance terms deciding within each class. Nothing
+// non-finite survives.
 #pragma once
 
 #include "sim/rollout.h"
@@ -22,7 +31,16 @@
 namespace quadtune {
 
 inline constexpr double kTermCap = 20.0;
+inline constexpr int kPerformanceTerms = 4;  // Tracking, heading, saturation, chattering.
+inline constexpr double kPerformanceCap = kPerformanceTerms * kTermCap;
+// The share of control steps the commanded tilt may exceed its limit (the 99th percentile).
+inline constexpr double kCommandedTiltAllowance = 0.01;
+// The most a flight can violate the constraints: the tilt limit, the tilt peak and the
+// saturation limit, each at most 1.
+inline constexpr double kMaxViolation = 3.0;
 
+// Weights, scales and constraints of the cost (defaults: the published set costs about one per
+// performance term on the nominal flight).
 struct CostWeights {
   double tracking = 1.0;
   double tracking_scale_m = 0.08;
@@ -32,12 +50,23 @@ struct CostWeights {
   double saturation_scale = 0.15;
   double chattering = 1.0;
   double chattering_scale_rad_s2 = 2e4;
-  double failure_base = 100.0;
+  // A flight with a rotor command clamped in more than this share of control steps violates a
+  // constraint; 1 (the default) never does.
+  double max_saturation_fraction = 1.0;
+  double constraint_base = 100.0;
+  double constraint_per_violation = 100.0;
+  double failure_base = 1000.0;
   double failure_per_unflown = 100.0;
 };
 
-// Throws std::invalid_argument naming the weight unless weights are finite and >= 0 and scales
-// finite and > 0.
+// The most a flight that is not failed can cost under these weights: every performance term at
+// its cap and the constraints violated all the time. failure_base must lie above it, and
+// constraint_base above kPerformanceCap, for the ranking to hold.
+double max_flown_cost(const CostWeights& weights);
+
+// Throws std::invalid_argument naming the weight unless weights are finite and >= 0, scales
+// finite and > 0, max_saturation_fraction in [0, 1], constraint_base >= kPerformanceCap and
+// failure_base >= max_flown_cost (so the ranking above holds).
 void validate(const CostWeights& weights);
 
 struct CostTerms {
@@ -45,8 +74,10 @@ struct CostTerms {
   double heading = 0.0;
   double saturation = 0.0;
   double chattering = 0.0;
-  double failure = 0.0;
-  double total() const { return tracking + heading + saturation + chattering + failure; }
+  double constraint = 0.0;  // 0, or constraint_base plus the graded violation.
+  double failure = 0.0;     // 0, or failure_base plus the graded unflown share.
+  double performance() const { return tracking + heading + saturation + chattering; }
+  double total() const { return performance() + constraint + failure; }
 };
 
 CostTerms cost_terms(const RolloutResult& result, const CostWeights& weights);

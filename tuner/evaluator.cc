@@ -66,18 +66,67 @@ std::vector<RolloutResult> Evaluator::fly_batch(const std::vector<Gains>& candid
   return results;
 }
 
-Evaluation Evaluator::combine(const Gains& gains, const RolloutResult* flights) const {
-  const int n_scenarios = static_cast<int>(problem_.scenarios.size());
-  std::vector<CostTerms> per_scenario(n_scenarios);
+Metrics mean_metrics(std::span<const RolloutResult> flights, const std::vector<int>& used) {
+  if (used.size() == 1) return flights[used.front()].metrics;  // Exactly the flight's values.
+  Metrics m;
+  for (const int s : used) {
+    const Metrics& f = flights[s].metrics;
+    m.rms_position_error_m += f.rms_position_error_m;
+    m.max_position_error_m += f.max_position_error_m;
+    m.rms_axis_error_m += f.rms_axis_error_m;
+    m.rms_attitude_error_rad += f.rms_attitude_error_rad;
+    m.rms_yaw_error_rad += f.rms_yaw_error_rad;
+    m.saturation_fraction += f.saturation_fraction;
+    m.peak_rotor_speed_rad_s += f.peak_rotor_speed_rad_s;
+    m.final_rotor_speed_rad_s += f.final_rotor_speed_rad_s;
+    m.chattering_rad_s2 += f.chattering_rad_s2;
+    m.control_effort_rad_s += f.control_effort_rad_s;
+    m.commanded_tilt_p99_deg += f.commanded_tilt_p99_deg;
+    m.commanded_tilt_max_deg += f.commanded_tilt_max_deg;
+    m.commanded_tilt_over_limit_fraction += f.commanded_tilt_over_limit_fraction;
+    m.commanded_tilt_over_peak_fraction += f.commanded_tilt_over_peak_fraction;
+    m.flown_time_s += f.flown_time_s;
+  }
+  if (used.empty()) return m;
+  const double n = static_cast<double>(used.size());
+  m.rms_position_error_m /= n;
+  m.max_position_error_m /= n;
+  m.rms_axis_error_m /= n;
+  m.rms_attitude_error_rad /= n;
+  m.rms_yaw_error_rad /= n;
+  m.saturation_fraction /= n;
+  m.peak_rotor_speed_rad_s /= n;
+  m.final_rotor_speed_rad_s /= n;
+  m.chattering_rad_s2 /= n;
+  m.control_effort_rad_s /= n;
+  m.commanded_tilt_p99_deg /= n;
+  m.commanded_tilt_max_deg /= n;
+  m.commanded_tilt_over_limit_fraction /= n;
+  m.commanded_tilt_over_peak_fraction /= n;
+  m.flown_time_s /= n;
+  return m;
+}
+
+Evaluation judge(const Gains& gains, std::span<const RolloutResult> flights,
+                 const CostWeights& weights, Aggregate how, double cvar_alpha) {
+  std::vector<CostTerms> per_scenario(flights.size());
   Evaluation e;
   e.gains = gains;
-  for (int s = 0; s < n_scenarios; ++s) {
-    per_scenario[s] = cost_terms(flights[s], problem_.weights);
-    e.failed_flights += flights[s].status != RolloutStatus::kOk;
+  for (std::size_t s = 0; s < flights.size(); ++s) {
+    per_scenario[s] = cost_terms(flights[s], weights);
+    const bool failed = flights[s].status != RolloutStatus::kOk;
+    e.failed_flights += failed;
+    e.violating_flights += !failed && per_scenario[s].constraint > 0.0;
   }
-  e.terms = aggregate(per_scenario, problem_.aggregate, problem_.cvar_alpha);
+  e.terms = aggregate(per_scenario, how, cvar_alpha, weights);
   e.cost = e.terms.total();
+  e.metrics = mean_metrics(flights, aggregated_scenarios(per_scenario, how, cvar_alpha));
   return e;
+}
+
+Evaluation Evaluator::combine(const Gains& gains, const RolloutResult* flights) const {
+  return judge(gains, {flights, problem_.scenarios.size()}, problem_.weights, problem_.aggregate,
+               problem_.cvar_alpha);
 }
 
 std::vector<Evaluation> Evaluator::evaluate(const std::vector<Gains>& candidates,

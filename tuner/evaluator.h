@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "core/gains.h"
@@ -40,9 +41,21 @@ struct TuningProblem {
 struct Evaluation {
   double cost = 0.0;  // terms.total()
   Gains gains{};
-  CostTerms terms;         // Aggregated over the scenarios.
-  int failed_flights = 0;  // Scenarios on which the flight did not end ok.
+  CostTerms terms;  // Aggregated over the scenarios.
+  // The mean of each metric over the flights the aggregate combines (all of them for the mean,
+  // the costliest for the worst, ...): what the cost was computed from, in physical units.
+  Metrics metrics;
+  int failed_flights = 0;     // Scenarios on which the flight did not end ok.
+  int violating_flights = 0;  // Scenarios on which a flown flight violated a constraint.
 };
+
+// Combines one candidate's flights (in scenario order) into its evaluation: the per-flight costs
+// aggregated as aggregate() does, and the mean metrics of the flights it combined.
+Evaluation judge(const Gains& gains, std::span<const RolloutResult> flights,
+                 const CostWeights& weights, Aggregate how, double cvar_alpha);
+
+// The mean of each metric over flights[used[0]], flights[used[1]], ... (one flight: its values).
+Metrics mean_metrics(std::span<const RolloutResult> flights, const std::vector<int>& used);
 
 // A placeholder worse than every evaluation: infinite cost.
 inline Evaluation unevaluated() {

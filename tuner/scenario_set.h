@@ -1,5 +1,5 @@
-// The plants a tune flies each candidate on: the nominal one, or N perturbed ones drawn
-// deterministically from the run seed, and how their costs are combined.
+// The plants a tune flies each candidate on: the nominal one, or N drawn deterministically from
+// the run seed, and how their costs are combined.
 #pragma once
 
 #include <cstdint>
@@ -11,7 +11,8 @@
 
 namespace quadtune {
 
-// Half-widths of the uniform draws around nominal (relative), and the wind and gust ranges.
+// Half-widths of the uniform draws around nominal (relative), the wind and gust ranges, the
+// control delay and the sensor noise of every scenario but the nominal one.
 struct PerturbationRanges {
   double mass = 0.2;  // mass x U(1 - 0.2, 1 + 0.2)
   double inertia = 0.2;
@@ -20,24 +21,51 @@ struct PerturbationRanges {
   double motor_time_constant = 0.5;
   double max_wind_m_s = 0.05;  // Horizontal, uniform in speed and direction.
   double max_gust_intensity_m_s = 0.02;
+  // Control periods of delay, uniform in 0..max: Gazebo's RotorS motor plugin takes thrust from
+  // the rotor speed of the step before, one step of delay that the plant here does not model.
+  int max_control_delay_steps = 1;
+  // Scale of crazyflie_sensor_noise() added (in quadrature) to the odometry noise of every
+  // scenario but the nominal one: a real vehicle's sensors, which the seed's Gazebo lacked.
+  double sensor_noise = 1.0;
 };
 
 void validate(const PerturbationRanges& ranges);
 
-// Scenario 0 is `base` itself (the nominal plant with the base's noise and seed); scenarios
-// 1..n-1 perturb copies of it, each drawn from its own stream (run seed, scenario index), and
-// get random-stream seeds of their own for gusts and noise.
+// Independent draws for training and for held-out validation: the same run seed gives two sets
+// of plants that share nothing but the nominal one.
+enum class ScenarioStream { kTraining, kValidation };
+const char* to_string(ScenarioStream stream);
+
+enum class ScenarioKind { kNominal, kNominalWithSensorNoise, kPerturbed };
+const char* to_string(ScenarioKind kind);
+
+// Scenario 0 is `base` itself (the nominal plant with the base's noise and seed). With sensor
+// noise on and count > 1, scenario 1 is the nominal plant with the sensor noise added. Every
+// further scenario perturbs a copy of `base` within `ranges`, with sensor noise, each drawn from
+// its own stream (run seed, stream, scenario index); every scenario but 0 gets random-stream
+// seeds of its own for gusts and noise.
 std::vector<Scenario> make_scenarios(const Scenario& base, int count, std::uint64_t run_seed,
-                                     const PerturbationRanges& ranges);
+                                     const PerturbationRanges& ranges,
+                                     ScenarioStream stream = ScenarioStream::kTraining);
+// What make_scenarios made scenario `index` of a set with these ranges.
+ScenarioKind scenario_kind(int index, const PerturbationRanges& ranges);
 
 enum class Aggregate { kMean, kWorst, kCvar };
 // "mean", "worst", "cvar"; throws std::invalid_argument otherwise.
 Aggregate parse_aggregate(const std::string& name);
 const char* to_string(Aggregate aggregate);
 
-// Combines per-scenario costs in index order (so the result does not depend on which thread
-// flew what): the mean, the worst, or CVaR_alpha, the mean of the worst ceil(alpha n) costs.
-// Terms are combined the same way, over the same scenarios.
-CostTerms aggregate(const std::vector<CostTerms>& per_scenario, Aggregate how, double cvar_alpha);
+// The scenarios an aggregate combines: all in index order for the mean, else the costliest
+// first (ties by index): one for the worst, ceil(alpha n) for CVaR_alpha.
+std::vector<int> aggregated_scenarios(const std::vector<CostTerms>& per_scenario, Aggregate how,
+                                      double cvar_alpha);
+
+// Combines per-scenario costs over aggregated_scenarios(), in that order (so the result does not
+// depend on which thread flew what): the mean, the worst, or CVaR_alpha, the mean of the worst
+// ceil(alpha n). Performance terms are averaged; the constraint and failure penalties keep
+// their base once and average their graded parts (see aggregate's comment), which is why the
+// weights are needed.
+CostTerms aggregate(const std::vector<CostTerms>& per_scenario, Aggregate how, double cvar_alpha,
+                    const CostWeights& weights);
 
 }  // namespace quadtune

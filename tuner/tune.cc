@@ -38,6 +38,7 @@ std::string evaluation_difference(const Evaluation& flown, const Evaluation& log
       {{"heading", flown.terms.heading}, {"", logged.terms.heading}},
       {{"saturation", flown.terms.saturation}, {"", logged.terms.saturation}},
       {{"chattering", flown.terms.chattering}, {"", logged.terms.chattering}},
+      {{"constraint", flown.terms.constraint}, {"", logged.terms.constraint}},
       {{"failure", flown.terms.failure}, {"", logged.terms.failure}},
   };
   for (const auto& f : fields) {

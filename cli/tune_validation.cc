@@ -1,0 +1,193 @@
+#include "cli/tune_validation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "cli/cost_options.h"
+#include "cli/flight_options.h"
+#include "cli/json.h"
+#include "cli/scenario_options.h"
+
+namespace quadtune {
+
+namespace {
+
+// The share of the plants both sets fly on which the best tracks better, for "better": the
+// tune's own promise; below kWorseShare it tracks worse on most of them.
+constexpr double kBetterShare = 0.8;
+constexpr double kWorseShare = 0.5;
+
+double median(std::vector<double> values) {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+bool flew(const SweepRow& row) { return row.status == RolloutStatus::kOk; }
+
+ValidationSummary summarise(const Validation& v) {
+  ValidationSummary s;
+  std::vector<double> rms_best, rms_published, ratio, sat_best, sat_published, chat_best,
+      chat_published;
+  for (int k = 0; k < v.scenarios; ++k) {
+    if (v.kind(k) != ScenarioKind::kPerturbed) continue;
+    ++s.plants;
+    const SweepRow &b = v.best(k), &p = v.published(k);
+    if (flew(b)) {
+      ++s.flown_best;
+      rms_best.push_back(b.metrics.rms_position_error_m);
+      sat_best.push_back(b.metrics.saturation_fraction);
+      chat_best.push_back(b.metrics.chattering_rad_s2);
+      s.commanded_tilt_p99_best_max_deg =
+          std::max(s.commanded_tilt_p99_best_max_deg, b.metrics.commanded_tilt_p99_deg);
+    }
+    if (flew(p)) {
+      ++s.flown_published;
+      rms_published.push_back(p.metrics.rms_position_error_m);
+      sat_published.push_back(p.metrics.saturation_fraction);
+      chat_published.push_back(p.metrics.chattering_rad_s2);
+    }
+    if (flew(b) && flew(p)) {
+      ++s.both_flown;
+      s.best_lower_rms += b.metrics.rms_position_error_m < p.metrics.rms_position_error_m;
+      ratio.push_back(b.metrics.rms_position_error_m / p.metrics.rms_position_error_m);
+    }
+  }
+  s.dominates_share = s.both_flown > 0 ? static_cast<double>(s.best_lower_rms) / s.both_flown
+                                       : std::numeric_limits<double>::quiet_NaN();
+  s.rms_best_median_m = median(rms_best);
+  s.rms_published_median_m = median(rms_published);
+  s.rms_ratio_median = median(ratio);
+  s.saturation_best_median = median(sat_best);
+  s.saturation_published_median = median(sat_published);
+  s.chattering_best_median = median(chat_best);
+  s.chattering_published_median = median(chat_published);
+  // No held-out plant both fly: the plants flown decide alone.
+  const double share = s.both_flown > 0 ? s.dominates_share : 1.0;
+  if (s.flown_best < s.flown_published || share < kWorseShare) {
+    s.verdict = ValidationSummary::Verdict::kWorse;
+  } else if (share >= kBetterShare) {
+    s.verdict = ValidationSummary::Verdict::kBetter;
+  } else {
+    s.verdict = ValidationSummary::Verdict::kMixed;
+  }
+  return s;
+}
+
+std::string flight_json(const SweepRow& r) {
+  const Metrics& m = r.metrics;
+  JsonObject o;
+  o.add("status", to_string(r.status))
+      .add("rms_position_error_m", m.rms_position_error_m)
+      .add("rms_error_z_m", m.rms_axis_error_m.z())
+      .add("saturation_fraction", m.saturation_fraction)
+      .add("chattering", m.chattering_rad_s2)
+      .add("commanded_tilt_p99_deg", m.commanded_tilt_p99_deg)
+      .add("commanded_tilt_max_deg", m.commanded_tilt_max_deg)
+      .add("cost", r.cost.total());
+  return o.str(false);
+}
+
+}  // namespace
+
+ScenarioKind Validation::kind(int scenario) const {
+  return scenario_kind(scenario, settings.scenarios.ranges);
+}
+
+Validation run_validation(const TuneJob& job, const Gains& best, int threads) {
+  Validation v;
+  SweepSettings& s = v.settings;
+  SweepAxis gains;
+  gains.kind = SweepAxis::Kind::kGains;
+  gains.spec = "gains=best=best_gains.ini,published";
+  gains.column = "gains";
+  gains.labels = {"best", "published"};
+  gains.gain_sets = {best, published_gains()};
+  s.grid = SweepGrid(std::vector<SweepAxis>{gains});
+  s.base = {job.flight.gains, job.flight.scenario, job.flight.options};
+  s.common = {job.flight.model, *job.flight.trajectory, job.flight.crazys};
+  s.scenarios = job.scenario_set;
+  // The nominal plant, the nominal plant with sensor noise when there is any, then the held-out
+  // plants.
+  const int nominal = job.scenario_set.ranges.sensor_noise > 0.0 ? 2 : 1;
+  v.scenarios = nominal + job.validation_plants;
+  s.scenarios.count = v.scenarios;
+  s.seed = job.settings.seed;
+  s.weights = job.problem.weights;
+  s.per_scenario = true;
+  s.stream = ScenarioStream::kValidation;
+  v.rows = fly_sweep(s, threads);
+  v.summary = summarise(v);
+  return v;
+}
+
+std::string validation_csv(const Validation& v, const std::vector<std::string>& comment_lines) {
+  return sweep_csv(v.settings, v.rows, comment_lines);
+}
+
+std::string validation_config(const po::variables_map& vm, const Validation& v) {
+  po::options_description flight;
+  flight.add(scenario_set_options()).add(cost_options()).add(flight_options());
+  return "# the sweep behind validation.csv: cd into this folder, then\n"
+         "#   quadtune sweep --config validation.ini --out check.csv\n" +
+         format_config(vm, flight, {"gains", "scenarios"}) +
+         fmt::format(
+             "scenarios = {}\nscenario-stream = validation\nper-scenario = true\n"
+             "vary = {}\n",
+             v.scenarios, v.settings.grid.axes().front().spec);
+}
+
+std::string validation_json(const Validation& v) {
+  const ValidationSummary& s = v.summary;
+  JsonObject o;
+  o.add("plants", s.plants)
+      .add("flown_best", s.flown_best)
+      .add("flown_published", s.flown_published)
+      .add("both_flown", s.both_flown)
+      .add("rms_best_median_m", s.rms_best_median_m)
+      .add("rms_published_median_m", s.rms_published_median_m)
+      .add("rms_ratio_median", s.rms_ratio_median)
+      .add("saturation_best_median", s.saturation_best_median)
+      .add("saturation_published_median", s.saturation_published_median)
+      .add("chattering_best_median", s.chattering_best_median)
+      .add("chattering_published_median", s.chattering_published_median)
+      .add("commanded_tilt_p99_best_max_deg", s.commanded_tilt_p99_best_max_deg)
+      .add("dominates_share", s.dominates_share)
+      .add("verdict", s.verdict == ValidationSummary::Verdict::kBetter  ? "better"
+                      : s.verdict == ValidationSummary::Verdict::kWorse ? "worse"
+                                                                        : "mixed")
+      .add("verdict_text", validation_verdict(s));
+  for (int k = 0; k < v.scenarios; ++k) {
+    if (v.kind(k) == ScenarioKind::kPerturbed) continue;
+    JsonObject pair;
+    pair.add_raw("best", flight_json(v.best(k))).add_raw("published", flight_json(v.published(k)));
+    o.add_raw(to_string(v.kind(k)), pair.str(false));
+  }
+  return o.str(false);
+}
+
+std::string validation_verdict(const ValidationSummary& s) {
+  if (s.plants == 0) return "no held-out plants (--validation-plants 0)";
+  const char* word = s.verdict == ValidationSummary::Verdict::kBetter  ? "better than"
+                     : s.verdict == ValidationSummary::Verdict::kWorse ? "WORSE than"
+                                                                       : "mixed against";
+  std::string text = fmt::format(
+      "on {} held-out plants the tuned gains are {} the published set: they fly {} (published "
+      "{})",
+      s.plants, word, s.flown_best, s.flown_published);
+  if (s.both_flown > 0) {
+    text += fmt::format(
+        ", track better on {} of the {} both fly ({:.0f} %); median RMS {:.1f} mm against {:.1f} "
+        "mm, saturation {:.1f} % against {:.1f} %",
+        s.best_lower_rms, s.both_flown, 100.0 * s.dominates_share, 1e3 * s.rms_best_median_m,
+        1e3 * s.rms_published_median_m, 100.0 * s.saturation_best_median,
+        100.0 * s.saturation_published_median);
+  }
+  return text;
+}
+
+}  // namespace quadtune

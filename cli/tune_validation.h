@@ -1,0 +1,67 @@
+// Held-out validation of a tune: its best gains and the published set flown on plants the search
+// never saw, so that a lower cost on the training plants cannot hide gains that only fit them.
+//
+// The validation set is tune's scenario set drawn from the validation stream
+// (tuner/scenario_set.h): the nominal plant as trained, the nominal plant with a Crazyflie's sensor
+// noise (unless
+// --perturb-sensor-noise 0) and --validation-plants perturbed plants within the training ranges,
+// with their own gusts and noise. It is flown as a sweep (cli/sweep_table.h) over the gains axis
+// best, published with a row per flight, so validation.csv is exactly what
+//   cd DIR && quadtune sweep --config validation.ini --out check.csv
+// writes, and anyone can re-fly it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "cli/option_parsing.h"
+#include "cli/sweep_table.h"
+#include "cli/tune_job.h"
+
+namespace quadtune {
+
+// Figures over the held-out perturbed plants (not the nominal ones). A median is over the plants
+// a set flies (NaN when it flies none); dominates_share is over the plants both fly.
+struct ValidationSummary {
+  int plants = 0;
+  int flown_best = 0;
+  int flown_published = 0;
+  int both_flown = 0;
+  int best_lower_rms = 0;  // Of the plants both fly, those where the best tracks better.
+  double dominates_share = 0.0;
+  double rms_best_median_m = 0.0;
+  double rms_published_median_m = 0.0;
+  double rms_ratio_median = 0.0;  // Median over the plants both fly of best RMS / published RMS.
+  double saturation_best_median = 0.0;
+  double saturation_published_median = 0.0;
+  double chattering_best_median = 0.0;
+  double chattering_published_median = 0.0;
+  double commanded_tilt_p99_best_max_deg = 0.0;  // The largest over the plants the best flies.
+  enum class Verdict { kBetter, kMixed, kWorse } verdict = Verdict::kMixed;
+};
+
+struct Validation {
+  SweepSettings settings;
+  std::vector<SweepRow> rows;  // Best on every scenario, then published on every scenario.
+  int scenarios = 0;           // Per gain set: the nominal plant(s), then the held-out ones.
+  ValidationSummary summary;
+
+  const SweepRow& best(int scenario) const { return rows[scenario]; }
+  const SweepRow& published(int scenario) const { return rows[scenarios + scenario]; }
+  ScenarioKind kind(int scenario) const;
+};
+
+// Flies the validation of `best` for `job` on `threads` threads.
+Validation run_validation(const TuneJob& job, const Gains& best, int threads);
+
+// validation.csv: the sweep table, under `comment_lines`.
+std::string validation_csv(const Validation& validation,
+                           const std::vector<std::string>& comment_lines);
+// validation.ini: the sweep options that re-fly validation.csv from the tune's folder.
+std::string validation_config(const po::variables_map& vm, const Validation& validation);
+// The summary.json object.
+std::string validation_json(const Validation& validation);
+// One line for people: the verdict in words, with the figures behind it.
+std::string validation_verdict(const ValidationSummary& summary);
+
+}  // namespace quadtune
