@@ -145,7 +145,7 @@ po::options_description flight_options() {
      "flight time after the last waypoint (s)")
     ("max-commanded-tilt", number(Range::open_closed(0.0, 90.0))->default_value(40.0),
      "commanded-tilt limit (deg), a constraint of the cost: the outer loop may command more in "
-     "at most 1 % of control steps (40: above acos(1 / thrust-to-weight) = 41 deg full thrust "
+     "at most 0.5 % of control steps (40: above acos(1 / thrust-to-weight) = 41 deg full thrust "
      "cannot hold altitude); 90 turns it off")
     ("max-commanded-tilt-peak", number(Range::open_closed(0.0, 90.0))->default_value(60.0),
      "commanded-tilt peak (deg), a constraint of the cost: never commanded in any control step; "

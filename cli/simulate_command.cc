@@ -96,7 +96,7 @@ void print_table(const FlightSetup& setup, const RolloutResult& r, const CostTer
              m.control_effort_rad_s);
   fmt::print(
       "commanded tilt    p99 {:.1f} deg, max {:.1f} deg; {:.2f} % of steps above the {:.0f} deg "
-      "limit (1 % allowed), {:.2f} % above the {:.0f} deg peak\n",
+      "limit (0.5 % allowed), {:.2f} % above the {:.0f} deg peak\n",
       m.commanded_tilt_p99_deg, m.commanded_tilt_max_deg,
       100.0 * m.commanded_tilt_over_limit_fraction,
       setup.options.max_commanded_tilt_rad * 57.29577951308232,

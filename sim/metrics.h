@@ -32,8 +32,8 @@ struct Metrics {
   // Control effort: RMS deviation of the rotor speed commands from the hover speed (rad/s).
   double control_effort_rad_s = 0.0;
   // The tilt the outer loop commands (body z from world z at the desired roll and pitch), over
-  // the control steps: its 99th percentile (rounded up to the histogram's resolution, at most
-  // 0.06 deg at 40 deg), its maximum, and the shares of steps above the commanded-tilt limit and
+  // the control steps: its 99th percentile (to the histogram's resolution, 0.06 deg at 40 deg),
+  // its maximum, and the shares of steps above the commanded-tilt limit and
   // peak (SimulationOptions::max_commanded_tilt_rad, _peak_rad). An outer loop whose requests
   // exceed what the vehicle can follow is a tilt command pinned at a limit, not tracking.
   double commanded_tilt_p99_deg = 0.0;
@@ -54,8 +54,9 @@ class TiltHistogram {
     const int bin = static_cast<int>(sin2 * kBins);
     ++counts_[lane_index][std::clamp(bin, 0, kBins - 1)];
   }
-  // The smallest bin edge (as sin^2) below which at least `share` of the lane's samples lie,
-  // or 0 without samples.
+  // The `share` quantile of the lane's samples (as sin^2; the nearest-rank sample,
+  // ceil(share n)), placed within its bin by linear interpolation of the count, or 0 without
+  // samples.
   double quantile_sin2(int lane_index, double share) const {
     long total = 0;
     for (const std::uint32_t c : counts_[lane_index]) total += c;
@@ -63,8 +64,12 @@ class TiltHistogram {
     const long needed = static_cast<long>(std::ceil(share * static_cast<double>(total) - 1e-9));
     long seen = 0;
     for (int bin = 0; bin < kBins; ++bin) {
-      seen += counts_[lane_index][bin];
-      if (seen >= needed) return static_cast<double>(bin + 1) / kBins;
+      const long in_bin = counts_[lane_index][bin];
+      if (seen + in_bin >= needed) {
+        const double within = static_cast<double>(needed - seen) / static_cast<double>(in_bin);
+        return (bin + within) / kBins;
+      }
+      seen += in_bin;
     }
     return 1.0;
   }

@@ -36,11 +36,11 @@ struct SimulationOptions {
   double hold_s = 5.0;  // Flown after the last waypoint.
   // The commanded-tilt limits the metrics grade against (Metrics::commanded_tilt_*), which the
   // tuner's cost treats as constraints: the outer loop's tilt command may exceed the limit in at
-  // most 1 % of control steps (its 99th percentile is within it) and the peak in none.
+  // most 0.5 % of control steps (so its 99th percentile is within it) and the peak in none.
   // 40 deg: the thrust-to-weight ratio of 1.33 at full rotor speed holds altitude only up to
   // acos(1 / 1.33) = 41 deg of tilt, with nothing left for attitude control, so a command beyond
   // it asks for what the vehicle cannot do. (The published set commands at most 39.3 deg on the
-  // default flight, and up to 42 deg with sensor noise: the 1 % lets noise through.) 60 deg: at
+  // default flight, and up to 42 deg with sensor noise.) 60 deg: at
   // full thrust the vehicle then falls at a third of g.
   double max_commanded_tilt_rad = 0.6981317007977318;       // 40 deg.
   double max_commanded_tilt_peak_rad = 1.0471975511965976;  // 60 deg.

@@ -64,14 +64,14 @@ TEST(Cost, ConstraintsRankEveryViolationBelowEveryFlightWithinThem) {
   barely.metrics.commanded_tilt_over_peak_fraction = 1e-5;  // One step in 100,000 above the peak.
   const CostTerms t = cost_terms(barely, w);
   EXPECT_DOUBLE_EQ(t.constraint, w.constraint_base + w.constraint_per_violation * 1e-5);
-  // Above the limit in 1 % of the steps is allowed (the 99th percentile is within it); beyond,
-  // the excess is graded as a share of what is left.
+  // Above the limit in 0.5 % of the steps is allowed (the 99th percentile is within it);
+  // beyond, the excess is graded as a share of what is left.
   RolloutResult allowed = ok_flight(0.001, 0.001, 0.0, 1.0);
   allowed.metrics.commanded_tilt_over_limit_fraction = kCommandedTiltAllowance;
   EXPECT_EQ(cost_terms(allowed, w).constraint, 0.0);
   allowed.metrics.commanded_tilt_over_limit_fraction = 0.505;
   EXPECT_DOUBLE_EQ(cost_terms(allowed, w).constraint,
-                   w.constraint_base + w.constraint_per_violation * 0.495 / 0.99);
+                   w.constraint_base + w.constraint_per_violation * 0.5 / 0.995);
   EXPECT_GT(t.total(), worst_ok);
   // Graded: more of the flight above the limit costs more.
   RolloutResult more = barely;

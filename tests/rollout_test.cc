@@ -99,10 +99,9 @@ TEST(Rollout, CommandedTiltMetricsMatchTheTrace) {
   const double p99 = sorted[static_cast<std::size_t>(std::ceil(0.99 * n)) - 1];
   const Metrics& m = r.metrics;
   EXPECT_NEAR(m.commanded_tilt_max_deg, sorted.back(), 1e-6);
-  EXPECT_GE(m.commanded_tilt_p99_deg, p99 - 1e-6);
-  // One bin of sin^2 (1 / 1024) in degrees at this angle.
+  // Within one bin of sin^2 (1 / 1024), in degrees at this angle.
   const double bin_deg = (1.0 / 1024) / std::sin(2 * p99 * M_PI / 180.0) * 180.0 / M_PI;
-  EXPECT_LE(m.commanded_tilt_p99_deg, p99 + bin_deg);
+  EXPECT_NEAR(m.commanded_tilt_p99_deg, p99, bin_deg);
   const double over = std::count_if(sorted.begin(), sorted.end(), [](double d) { return d > 30.0; });
   EXPECT_DOUBLE_EQ(m.commanded_tilt_over_limit_fraction, over / n);
   const double over_peak =

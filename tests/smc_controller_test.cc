@@ -112,6 +112,59 @@ TEST(SmcController, ReportsTheCommandedTilt) {
   EXPECT_EQ(pinned.update(at_rest({-0.03, 0, 1}), hover_at({0, 0, 1})).commanded_tilt_sin2, 1.0);
 }
 
+// The clamps an optimiser could pin, and why each is or is not a loophole (README, "What the
+// cost cannot be gamed by"). The asin clamp is closed by the commanded-tilt constraint
+// (tests/tune_test.cc) and the u1 guard by the half-weight floor (above). The tilt-cosine guard
+// of the z law cannot bind in a flight that is still flying: it acts beyond 89.9999 deg of tilt,
+// and the rollout has failed at --max-tilt (80 deg by default, at most 90) long before.
+TEST(SmcController, TheTiltCosineGuardBindsOnlyOnItsSide) {
+  const VehicleParams model = crazyflie2();
+  SmcController<double> controller(model, published_gains());
+  Measurement<double> y = at_rest({0, 0, 1});
+  y.euler_rad = {1.3962634015954636, 0, 0};  // 80 deg of roll: the default failure limit.
+  const ControlOutput<double> tilted = controller.update(y, hover_at({0, 0, 1}));
+  // u1 = m g / cos(80 deg): the guard is far away and the law is the seed's.
+  EXPECT_NEAR(tilted.wrench[0], model.mass_kg * model.gravity_m_s2 / std::cos(1.3962634015954636),
+              1e-12);
+  EXPECT_GT(std::cos(89.999 * M_PI / 180), 1e-6);
+}
+
+// The rotor clamp at zero is no loophole: a command clamped at 0 rad/s is saturation, which the
+// cost prices (and --max-saturation-fraction can forbid), exactly as one at the top.
+TEST(SmcController, ARotorClampedAtZeroCountsAsSaturated) {
+  const VehicleParams model = crazyflie2();
+  SmcController<double> controller(model, published_gains());
+  // 5 cm above the reference (the z law asks for half the weight) and rolling at 12 rad/s: the
+  // roll law's torque needs w^2 < 0 on one side.
+  Measurement<double> y = at_rest({0, 0, 1.05});
+  y.euler_rate_rad_s = {12, 0, 0};
+  const ControlOutput<double> out = controller.update(y, hover_at({0, 0, 1}));
+  ASSERT_EQ(out.rotor_speed_command.minCoeff(), 0.0);
+  EXPECT_LT(out.rotor_speed_command.maxCoeff(), model.max_rotor_speed_rad_s);
+  EXPECT_TRUE(out.saturated);
+}
+
+// A boundary layer wider than any surface value makes the law linear, s_dot = -(k / b) s: no
+// loophole either, since the seed's law is linear inside its layer by design and the cost
+// judges the flight, not the law. What a very wide layer gives up is the sliding-mode
+// robustness outside it, which held-out validation measures. Inside the layer the switching
+// term is exactly linear in s:
+TEST(SmcController, InsideAWideBoundaryLayerTheLawIsLinear) {
+  const VehicleParams model = crazyflie2();
+  Gains wide = published_gains();
+  wide.b = {1e3, 1e3, 1e3, 1e3};
+  auto u2_for_roll = [&](double roll) {
+    SmcController<double> c(model, wide);
+    Measurement<double> y = at_rest({0, 0, 1});
+    y.euler_rad = {roll, 0, 0};
+    return c.update(y, hover_at({0, 0, 1})).wrench[1];
+  };
+  // s2 = lambda2 roll here; u2 = -Ix k2 sat(s2 / b2) = -Ix k2 lambda2 roll / b2.
+  const double expected = -model.inertia_xx_kg_m2 * wide.k[1] * wide.lambda[1] * 0.1 / wide.b[1];
+  EXPECT_NEAR(u2_for_roll(0.1), expected, 1e-15);
+  EXPECT_NEAR(u2_for_roll(0.2), 2 * expected, 1e-15);
+}
+
 TEST(SmcController, AnglesWrapIntoTheSurface) {
   const VehicleParams model = crazyflie2();
   SmcController<double> controller(model, published_gains());

@@ -33,8 +33,10 @@ namespace quadtune {
 inline constexpr double kTermCap = 20.0;
 inline constexpr int kPerformanceTerms = 4;  // Tracking, heading, saturation, chattering.
 inline constexpr double kPerformanceCap = kPerformanceTerms * kTermCap;
-// The share of control steps the commanded tilt may exceed its limit (the 99th percentile).
-inline constexpr double kCommandedTiltAllowance = 0.01;
+// The share of control steps the commanded tilt may exceed its limit: 0.5 %, so that a flight
+// within the constraint has its 99th percentile within the limit with a margin that no
+// quantile convention or histogram resolution can erase (an optimiser settles on the boundary).
+inline constexpr double kCommandedTiltAllowance = 0.005;
 // The most a flight can violate the constraints: the tilt limit, the tilt peak and the
 // saturation limit, each at most 1.
 inline constexpr double kMaxViolation = 3.0;
