@@ -1,5 +1,6 @@
 add_library(quadtune_cli
   bench_command.cc
+  commands.cc
   cost_options.cc
   flight_options.cc
   json.cc

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include <fmt/format.h>
+#include <fmt/ostream.h>
 
 #include "bench/throughput.h"
 #include "cli/commands.h"
@@ -31,9 +32,10 @@ int run_bench(const CommandContext& context) {
   // clang-format on
   const po::variables_map vm = parse_arguments(context.args, cli, options);
   if (vm.count("help")) {
-    std::cout << "usage: quadtune bench [options]\n\nTimes rollouts and tuning on this machine.\n\n"
-              << cli << '\n'
-              << options << '\n';
+    *context.out
+        << "usage: quadtune bench [options]\n\nTimes rollouts and tuning on this machine.\n\n"
+        << cli << '\n'
+        << options << '\n';
     return 0;
   }
   BenchSettings s;
@@ -64,23 +66,26 @@ int run_bench(const CommandContext& context) {
         .add("batch_width", static_cast<std::int64_t>(kBatchWidth))
         .add("repetitions", s.repetitions)
         .add("revision", kGitRevision);
-    std::cout << json.str() << '\n';
+    *context.out << json.str() << '\n';
     return 0;
   }
-  fmt::print("65 s flights, 1 kHz control, 1 ms RK4; median of {} timings, one thread\n",
+  fmt::print(*context.out,
+             "65 s flights, 1 kHz control, 1 ms RK4; median of {} timings, one thread\n",
              s.repetitions);
-  fmt::print("  crazys  batch {:7.2f} ms ({:5.1f} M steps/s)   alone {:7.2f} ms   {:.0f}x Gazebo\n",
+  fmt::print(*context.out,
+             "  crazys  batch {:7.2f} ms ({:5.1f} M steps/s)   alone {:7.2f} ms   {:.0f}x Gazebo\n",
              r.rollout_ms_crazys, r.steps_per_second_crazys / 1e6, r.rollout_ms_crazys_scalar,
              gazebo_ms / r.rollout_ms_crazys);
-  fmt::print(
-      "  design  batch {:7.2f} ms ({:5.1f} M steps/s)   alone {:7.2f} ms   reference "
-      "{:.2f} ms\n",
-      r.rollout_ms_design, r.steps_per_second_design / 1e6, r.rollout_ms_design_scalar,
-      r.rollout_ms_design_reference);
-  fmt::print("tune ({} scenario{}): {:.1f} evaluations/s on 1 thread, {:.1f} on 2 ({:.2f}x)\n",
+  fmt::print(*context.out,
+             "  design  batch {:7.2f} ms ({:5.1f} M steps/s)   alone {:7.2f} ms   reference "
+             "{:.2f} ms\n",
+             r.rollout_ms_design, r.steps_per_second_design / 1e6, r.rollout_ms_design_scalar,
+             r.rollout_ms_design_reference);
+  fmt::print(*context.out,
+             "tune ({} scenario{}): {:.1f} evaluations/s on 1 thread, {:.1f} on 2 ({:.2f}x)\n",
              s.tune_scenarios, s.tune_scenarios > 1 ? "s" : "", r.tune_evals_per_second_1t,
              r.tune_evals_per_second_2t, r.tune_evals_per_second_2t / r.tune_evals_per_second_1t);
-  fmt::print("peak memory {:.1f} MB\n", r.peak_memory_mb);
+  fmt::print(*context.out, "peak memory {:.1f} MB\n", r.peak_memory_mb);
   return 0;
 }
 

@@ -39,15 +39,11 @@ int main(int argc, char** argv) {
     fmt::print("quadtune {} ({})\n", kVersion, kGitRevision);
     return 0;
   }
-  const CommandContext context{{words.begin() + 1, words.end()}, command_line};
+  CommandContext context;
+  context.args.assign(words.begin() + 1, words.end());
+  context.command_line = command_line;
   try {
-    if (words[0] == "simulate") return run_simulate(context);
-    if (words[0] == "tune") return run_tune(context);
-    if (words[0] == "optbench") return run_optbench(context);
-    if (words[0] == "sweep") return run_sweep(context);
-    if (words[0] == "bench") return run_bench(context);
-    throw UsageError(fmt::format(
-        "unknown command '{}'; commands: tune, simulate, optbench, sweep, bench", words[0]));
+    return run_command(words[0], context);
   } catch (const UsageError& e) {
     fmt::print(stderr, "quadtune {}: error: {}\n", one_line(words[0]), one_line(e.what()));
     return 2;

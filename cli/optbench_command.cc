@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <fmt/ostream.h>
 #include <fmt/ranges.h>
 
 #include "cli/commands.h"
@@ -45,11 +46,11 @@ int run_optbench(const CommandContext& context) {
   // clang-format on
   const po::variables_map vm = parse_arguments(context.args, cli, options);
   if (vm.count("help")) {
-    std::cout << "usage: quadtune optbench [options]\n\n"
-                 "Runs an optimiser from --seeds starts on a benchmark function in [-5, 5]^dim\n"
-                 "and reports the evaluations it needed to reach the target.\n\n"
-              << cli << '\n'
-              << options << '\n';
+    *context.out << "usage: quadtune optbench [options]\n\n"
+                    "Runs an optimiser from --seeds starts on a benchmark function in [-5, 5]^dim\n"
+                    "and reports the evaluations it needed to reach the target.\n\n"
+                 << cli << '\n'
+                 << options << '\n';
     return 0;
   }
   OptbenchConfig config;
@@ -94,17 +95,19 @@ int run_optbench(const CommandContext& context) {
         .add("min_evaluations", r.min_evaluations)
         .add("max_evaluations", r.max_evaluations)
         .add("success_rate", r.success_rate);
-    std::cout << json.str() << '\n';
+    *context.out << json.str() << '\n';
     return 0;
   }
-  fmt::print("{} on {}-D {}, target {:g}, {} seeds, budget {} evaluations per run\n",
+  fmt::print(*context.out, "{} on {}-D {}, target {:g}, {} seeds, budget {} evaluations per run\n",
              config.algorithm, config.dimension, to_string(config.function), config.target,
              config.seeds, config.budget());
   for (const OptbenchRun& run : r.runs) {
-    fmt::print("  seed {:>4}  {:<7}  {:>8} evaluations  best {:.3e}  ({})\n", run.seed,
-               run.success ? "reached" : "missed", run.evaluations, run.best_cost, run.stop);
+    fmt::print(*context.out, "  seed {:>4}  {:<7}  {:>8} evaluations  best {:.3e}  ({})\n",
+               run.seed, run.success ? "reached" : "missed", run.evaluations, run.best_cost,
+               run.stop);
   }
-  fmt::print("evaluations to target: median {}, min {}, max {}; success rate {:.0f} %\n",
+  fmt::print(*context.out,
+             "evaluations to target: median {}, min {}, max {}; success rate {:.0f} %\n",
              r.median_evaluations, r.min_evaluations, r.max_evaluations, 100.0 * r.success_rate);
   return 0;
 }

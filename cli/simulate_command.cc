@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <fmt/ostream.h>
 
 #include "cli/commands.h"
 #include "cli/cost_options.h"
@@ -66,30 +67,33 @@ std::string metrics_json(const FlightSetup& setup, const RolloutResult& r, const
   return json.str();
 }
 
-void print_table(const FlightSetup& setup, const RolloutResult& r, const CostTerms& cost) {
+void print_table(std::ostream& out, const FlightSetup& setup, const RolloutResult& r,
+                 const CostTerms& cost) {
   const Metrics& m = r.metrics;
-  fmt::print("plant {}, gains {}, seed {}\n", to_string(setup.scenario.plant), setup.gains_source,
-             setup.scenario.seed);
-  fmt::print("status            {} ({})\n", to_string(r.status), describe(r, setup.options.limits));
-  fmt::print("flown             {:.3f} of {:.3f} s\n", m.flown_time_s, r.flight_duration_s);
-  fmt::print("position error    rms {:.4g} m, max {:.4g} m\n", m.rms_position_error_m,
+  fmt::print(out, "plant {}, gains {}, seed {}\n", to_string(setup.scenario.plant),
+             setup.gains_source, setup.scenario.seed);
+  fmt::print(out, "status            {} ({})\n", to_string(r.status),
+             describe(r, setup.options.limits));
+  fmt::print(out, "flown             {:.3f} of {:.3f} s\n", m.flown_time_s, r.flight_duration_s);
+  fmt::print(out, "position error    rms {:.4g} m, max {:.4g} m\n", m.rms_position_error_m,
              m.max_position_error_m);
-  fmt::print("  per axis rms    x {:.4g} m, y {:.4g} m, z {:.4g} m\n", m.rms_axis_error_m.x(),
+  fmt::print(out, "  per axis rms    x {:.4g} m, y {:.4g} m, z {:.4g} m\n", m.rms_axis_error_m.x(),
              m.rms_axis_error_m.y(), m.rms_axis_error_m.z());
-  fmt::print("attitude error    rms {:.4g} rad, yaw {:.4g} rad\n", m.rms_attitude_error_rad,
+  fmt::print(out, "attitude error    rms {:.4g} rad, yaw {:.4g} rad\n", m.rms_attitude_error_rad,
              m.rms_yaw_error_rad);
-  fmt::print("saturation        {:.2f} % of control steps\n", 100.0 * m.saturation_fraction);
-  fmt::print("rotor speed       peak {:.1f} rad/s, final hold {:.1f} rad/s (limit {:.0f})\n",
+  fmt::print(out, "saturation        {:.2f} % of control steps\n", 100.0 * m.saturation_fraction);
+  fmt::print(out, "rotor speed       peak {:.1f} rad/s, final hold {:.1f} rad/s (limit {:.0f})\n",
              m.peak_rotor_speed_rad_s, m.final_rotor_speed_rad_s,
              setup.model.max_rotor_speed_rad_s);
-  fmt::print("chattering        {:.4g} rad/s^2 (rotor command variation per second)\n",
+  fmt::print(out, "chattering        {:.4g} rad/s^2 (rotor command variation per second)\n",
              m.chattering_rad_s2);
-  fmt::print("control effort    {:.4g} rad/s (rms command deviation from hover)\n",
+  fmt::print(out, "control effort    {:.4g} rad/s (rms command deviation from hover)\n",
              m.control_effort_rad_s);
-  fmt::print(
-      "cost              {:.4g} (tracking {:.3g}, heading {:.3g}, saturation {:.3g}, "
-      "chattering {:.3g}, failure {:.3g})\n",
-      cost.total(), cost.tracking, cost.heading, cost.saturation, cost.chattering, cost.failure);
+  fmt::print(out,
+             "cost              {:.4g} (tracking {:.3g}, heading {:.3g}, saturation {:.3g}, "
+             "chattering {:.3g}, failure {:.3g})\n",
+             cost.total(), cost.tracking, cost.heading, cost.saturation, cost.chattering,
+             cost.failure);
 }
 
 // Passes rows on until SIGINT or SIGTERM, then ends the flight by throwing: the trace, not yet
@@ -115,9 +119,9 @@ int run_simulate(const CommandContext& context) {
   flight.add(flight_options()).add(cost_options());
   const po::variables_map vm = parse_arguments(context.args, cli, flight);
   if (vm.count("help")) {
-    std::cout << "usage: quadtune simulate [options]\n\nFlies the seed's controller once.\n\n"
-              << cli << '\n'
-              << flight << '\n';
+    *context.out << "usage: quadtune simulate [options]\n\nFlies the seed's controller once.\n\n"
+                 << cli << '\n'
+                 << flight << '\n';
     return 0;
   }
   const FlightSetup setup = read_flight_setup(vm);
@@ -152,7 +156,7 @@ int run_simulate(const CommandContext& context) {
       result = fly(inputs, &sink);
     } catch (const InterruptibleTrace::Interrupted&) {
       file.reset();  // Removes the temporary file.
-      fmt::print(stderr, "quadtune simulate: stopped by {}; {} was not written\n",
+      fmt::print(*context.err, "quadtune simulate: stopped by {}; {} was not written\n",
                  signal_name(stop_signal()), path);
       return 128 + stop_signal();
     }
@@ -163,9 +167,9 @@ int run_simulate(const CommandContext& context) {
 
   const CostTerms cost = cost_terms(result, weights);
   if (vm.count("json")) {
-    std::cout << metrics_json(setup, result, cost) << '\n';
+    *context.out << metrics_json(setup, result, cost) << '\n';
   } else {
-    print_table(setup, result, cost);
+    print_table(*context.out, setup, result, cost);
   }
   return 0;
 }

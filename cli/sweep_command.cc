@@ -1,11 +1,12 @@
 // quadtune sweep: fly a grid over gains, gain sets, plants, plant mismatch, disturbances and
 // simulation options, and write a CSV row per point with its status, metrics and cost terms.
-#include <unistd.h>
 
 #include <filesystem>
 #include <iostream>
+#include <limits>
 
 #include <fmt/format.h>
+#include <fmt/ostream.h>
 
 #include "cli/commands.h"
 #include "cli/cost_options.h"
@@ -107,7 +108,7 @@ int run_sweep(const CommandContext& context) {
       .add(flight_options(typical_odometry_noise()));
   const po::variables_map vm = parse_arguments(context.args, cli, configurable);
   if (vm.count("help")) {
-    std::cout << kDescription << '\n' << cli << '\n' << configurable << '\n';
+    *context.out << kDescription << '\n' << cli << '\n' << configurable << '\n';
     return 0;
   }
   if (vm.count("out") == 0) throw UsageError("option 'out' is required: --out FILE.csv");
@@ -155,7 +156,8 @@ int run_sweep(const CommandContext& context) {
   for (const SweepAxis& axis : settings.grid.axes()) {
     for (const SweepVariable* v : axis.variables) {
       if (design_only && v->crazys_only) {
-        fmt::print(stderr, "quadtune sweep: note: {} has no effect on the design plant\n", v->name);
+        fmt::print(*context.err, "quadtune sweep: note: {} has no effect on the design plant\n",
+                   v->name);
       }
     }
   }
@@ -172,11 +174,15 @@ int run_sweep(const CommandContext& context) {
 
   const std::size_t points = settings.grid.size();
   const int scenarios = settings.scenarios.count;
-  const bool interactive = ::isatty(STDERR_FILENO) != 0;
+  const bool interactive = context.shows_progress_line();
   const std::vector<SweepRow> rows = fly_sweep(settings, threads, [&](std::size_t done) {
-    if (interactive) fmt::print(stderr, "\r  {:>6}/{} points", done, points);
+    if (context.progress) {
+      context.progress({static_cast<long>(done), static_cast<long>(points),
+                        std::numeric_limits<double>::quiet_NaN()});
+    }
+    if (interactive) fmt::print(*context.err, "\r  {:>6}/{} points", done, points);
   });
-  if (interactive) fmt::print(stderr, "\n");
+  if (interactive) fmt::print(*context.err, "\n");
 
   // Everything the rows depend on, and nothing else (no thread count, no time).
   std::string axes;
@@ -208,8 +214,8 @@ int run_sweep(const CommandContext& context) {
     if (rows[i].cost.total() < rows[best].cost.total()) best = i;
     failed += rows[i].failed_flights;
   }
-  fmt::print("swept {} points x {} scenario{} = {} flights; {} failed\n", points, scenarios,
-             scenarios > 1 ? "s" : "", points * scenarios, failed);
+  fmt::print(*context.out, "swept {} points x {} scenario{} = {} flights; {} failed\n", points,
+             scenarios, scenarios > 1 ? "s" : "", points * scenarios, failed);
   const std::size_t best_point = settings.per_scenario ? best / scenarios : best;
   std::string best_values;
   const std::vector<std::size_t> c = settings.grid.coordinates(best_point);
@@ -218,8 +224,8 @@ int run_sweep(const CommandContext& context) {
                                settings.grid.axes()[a].labels[c[a]]);
   }
   if (settings.per_scenario) best_values += fmt::format(", scenario {}", rows[best].scenario_index);
-  fmt::print("lowest cost {:.5g} at point {} ({})\nwrote {}\n", rows[best].cost.total(), best_point,
-             best_values, out);
+  fmt::print(*context.out, "lowest cost {:.5g} at point {} ({})\nwrote {}\n",
+             rows[best].cost.total(), best_point, best_values, out);
   return 0;
 }
 

@@ -18,7 +18,6 @@
 // the same history.csv, best_gains.ini, config.ini and scenario.ini, and a summary.json that
 // differs only in wall_time_s and threads.
 #include <signal.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
@@ -30,6 +29,7 @@
 #include <optional>
 
 #include <fmt/format.h>
+#include <fmt/ostream.h>
 #include <fmt/ranges.h>
 
 #include "cli/commands.h"
@@ -53,17 +53,19 @@ constexpr const char* kOutputFiles[] = {"history.csv", "best_gains.ini", "summar
 constexpr const char* kWriteCheck = ".quadtune-write-check";
 
 // Writes history rows as they come, checkpoints every few seconds once it is past the replayed
-// part, shows progress on a terminal, and keeps the best evaluation of the whole history.
+// part, reports progress (to the context's callback, or on a terminal), and keeps the best
+// evaluation of the whole history.
 class TuneRecorder : public TuneObserver {
  public:
   TuneRecorder(HistoryWriter& history, const std::vector<Evaluation>& replayed, long planned,
-               const TuneJob& job, std::function<void()> checkpoint)
+               const TuneJob& job, std::function<void()> checkpoint, const CommandContext& context)
       : history_(history),
         planned_(planned),
         checkpoint_interval_(job.checkpoint_seconds),
         interrupt_after_(job.interrupt_after),
         checkpoint_(std::move(checkpoint)),
-        interactive_(::isatty(STDERR_FILENO) != 0),
+        context_(context),
+        interactive_(context.shows_progress_line()),
         start_(std::chrono::steady_clock::now()),
         last_checkpoint_(start_),
         last_progress_(start_) {
@@ -94,11 +96,12 @@ class TuneRecorder : public TuneObserver {
       checkpoint_();
       last_checkpoint_ = now;
     }
+    if (context_.progress) context_.progress({evaluations, planned_, best_.cost});
     if (interactive_ && now - last_progress_ > std::chrono::milliseconds(200)) {
       const double elapsed = std::chrono::duration<double>(now - start_).count();
       const double eta = evaluations > 0 ? elapsed * (planned_ - evaluations) / evaluations : 0.0;
-      fmt::print(stderr, "\r  {:>6}/{} evaluations  best cost {:.5g}  ETA {:.0f} s   ", evaluations,
-                 planned_, best_.cost, std::max(eta, 0.0));
+      fmt::print(*context_.err, "\r  {:>6}/{} evaluations  best cost {:.5g}  ETA {:.0f} s   ",
+                 evaluations, planned_, best_.cost, std::max(eta, 0.0));
       last_progress_ = now;
     }
   }
@@ -106,7 +109,7 @@ class TuneRecorder : public TuneObserver {
   const Evaluation& best() const { return best_; }
 
   void finish() const {
-    if (interactive_) fmt::print(stderr, "\n");
+    if (interactive_) fmt::print(*context_.err, "\n");
   }
 
  private:
@@ -115,6 +118,7 @@ class TuneRecorder : public TuneObserver {
   double checkpoint_interval_;
   long interrupt_after_;
   std::function<void()> checkpoint_;
+  const CommandContext& context_;
   Evaluation best_ = unevaluated();
   long seen_ = 0;
   bool interactive_;
@@ -230,7 +234,7 @@ int run_tune(const CommandContext& context) {
   const po::options_description configurable = tune_configurable_options();
   po::variables_map vm = parse_arguments(context.args, cli_all, configurable);
   if (vm.count("help")) {
-    std::cout << kHelp << cli << '\n' << configurable << '\n';
+    *context.out << kHelp << cli << '\n' << configurable << '\n';
     return 0;
   }
 
@@ -314,13 +318,13 @@ int run_tune(const CommandContext& context) {
     const long rows = static_cast<long>(log.rows.size());
     if (summary.find("\"status\": \"complete\"") != std::string::npos &&
         summary_number(summary, "evaluations") == rows && fs::exists(dir + "best_gains.ini")) {
-      fmt::print(stderr,
+      fmt::print(*context.err,
                  "quadtune tune: {} holds a complete run ({} evaluations): nothing to resume\n",
                  job.out, rows);
       return 0;
     }
-    fmt::print(stderr, "quadtune tune: resuming {} from {} evaluations in its history\n", job.out,
-               rows);
+    fmt::print(*context.err, "quadtune tune: resuming {} from {} evaluations in its history\n",
+               job.out, rows);
   }
 
   if (!resuming) {
@@ -403,7 +407,8 @@ int run_tune(const CommandContext& context) {
     write_file_atomically(dir + "summary.json", s.str() + "\n");
   };
 
-  TuneRecorder recorder(history, log.rows, planned, job, [&] { write_outputs(State::kRunning); });
+  TuneRecorder recorder(
+      history, log.rows, planned, job, [&] { write_outputs(State::kRunning); }, context);
   recorder_ptr = &recorder;
   if (stop_signal() == 0) {
     job.settings.stop_requested = [] { return stop_signal() != 0; };
@@ -419,25 +424,27 @@ int run_tune(const CommandContext& context) {
   write_outputs(complete ? State::kComplete : State::kInterrupted);
 
   const Evaluation& best = recorder.best();
-  fmt::print("{} on {} ({} scenario{}): {} evaluations, {} rollouts{}\n", job.settings.algorithm,
-             to_string(job.flight.scenario.plant), scenarios, scenarios > 1 ? "s" : "",
-             history.rows(), history.rows() * scenarios, complete ? "" : " (interrupted)");
-  fmt::print(
-      "best cost {:.5g} (tracking {:.4g}, heading {:.4g}, saturation {:.4g}, chattering "
-      "{:.4g}, failure {:.4g})\n",
-      best.cost, best.terms.tracking, best.terms.heading, best.terms.saturation,
-      best.terms.chattering, best.terms.failure);
-  fmt::print("published set cost {:.5g}: {:.1f} % lower\n", published.cost,
+  fmt::print(*context.out, "{} on {} ({} scenario{}): {} evaluations, {} rollouts{}\n",
+             job.settings.algorithm, to_string(job.flight.scenario.plant), scenarios,
+             scenarios > 1 ? "s" : "", history.rows(), history.rows() * scenarios,
+             complete ? "" : " (interrupted)");
+  fmt::print(*context.out,
+             "best cost {:.5g} (tracking {:.4g}, heading {:.4g}, saturation {:.4g}, chattering "
+             "{:.4g}, failure {:.4g})\n",
+             best.cost, best.terms.tracking, best.terms.heading, best.terms.saturation,
+             best.terms.chattering, best.terms.failure);
+  fmt::print(*context.out, "published set cost {:.5g}: {:.1f} % lower\n", published.cost,
              100.0 * (1.0 - best.cost / published.cost));
-  fmt::print("wrote {0}history.csv, {0}summary.json{1}\n", dir,
+  fmt::print(*context.out, "wrote {0}history.csv, {0}summary.json{1}\n", dir,
              std::isfinite(best.cost) ? fmt::format(", {}best_gains.ini", dir) : "");
   const int signal = stop_signal();
   if (signal != 0) {
     if (complete) {
-      fmt::print(stderr, "quadtune tune: {} received after the run had finished; {} is complete\n",
+      fmt::print(*context.err,
+                 "quadtune tune: {} received after the run had finished; {} is complete\n",
                  signal_name(signal), job.out);
     } else {
-      fmt::print(stderr,
+      fmt::print(*context.err,
                  "quadtune tune: stopped by {} after {} evaluations, every file complete; "
                  "continue with: quadtune tune --resume {}\n",
                  signal_name(signal), history.rows(), job.out);

@@ -1,0 +1,25 @@
+#include "cli/commands.h"
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include "cli/usage_error.h"
+
+namespace quadtune {
+
+bool CommandContext::shows_progress_line() const {
+  return !progress && err == &std::cerr && ::isatty(STDERR_FILENO) != 0;
+}
+
+int run_command(const std::string& name, const CommandContext& context) {
+  if (name == "simulate") return run_simulate(context);
+  if (name == "tune") return run_tune(context);
+  if (name == "optbench") return run_optbench(context);
+  if (name == "sweep") return run_sweep(context);
+  if (name == "bench") return run_bench(context);
+  throw UsageError(
+      fmt::format("unknown command '{}'; commands: tune, simulate, optbench, sweep, bench", name));
+}
+
+}  // namespace quadtune
