@@ -63,6 +63,15 @@ find_package(NLopt REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
+# Python runs the tests of the exports, the module and the examples. Debian's /usr/bin/python3
+# first when it is there: Debian installs numpy, matplotlib and PyYAML (scripts/setup.sh) for that
+# interpreter only, while a python3 earlier on PATH (pyenv, a virtualenv) may lack them, and the
+# module must be built for the interpreter that imports it. Set Python3_EXECUTABLE for another.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter")
+endif()
+find_package(Python3 COMPONENTS Interpreter)
+
 # Executables land at build/ so the README's commands are short.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

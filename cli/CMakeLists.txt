@@ -2,7 +2,9 @@ add_library(quadtune_cli
   bench_command.cc
   commands.cc
   cost_options.cc
+  export_command.cc
   flight_options.cc
+  gains_export.cc
   json.cc
   option_parsing.cc
   optbench_command.cc

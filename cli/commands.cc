@@ -18,8 +18,9 @@ int run_command(const std::string& name, const CommandContext& context) {
   if (name == "optbench") return run_optbench(context);
   if (name == "sweep") return run_sweep(context);
   if (name == "bench") return run_bench(context);
-  throw UsageError(
-      fmt::format("unknown command '{}'; commands: tune, simulate, optbench, sweep, bench", name));
+  if (name == "export") return run_export(context);
+  throw UsageError(fmt::format(
+      "unknown command '{}'; commands: tune, simulate, optbench, sweep, bench, export", name));
 }
 
 }  // namespace quadtune

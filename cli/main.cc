@@ -20,6 +20,7 @@ commands:
   optbench   evaluations an optimiser needs on sphere, ellipsoid or rosenbrock
   sweep      fly a grid over gains, plants and disturbances into a CSV table
   bench      time rollouts and tuning on this machine
+  export     write gains as a ROS parameter file, Python constants, JSON or C++
 
 Exit codes: 0 success, 1 failure at run time, 2 usage error.
 )";

@@ -51,3 +51,12 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_OBJDUMP)
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/no_fma_check.cmake)
   endforeach()
 endif()
+
+# Python's own readers (/usr/bin/python3, see the top CMakeLists.txt) and the C++ compiler read
+# each export format back (-B: no __pycache__ in the source tree).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME python.export COMMAND ${Python3_EXECUTABLE} -B -m unittest test_export
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.export PROPERTIES ENVIRONMENT
+    "QUADTUNE_BINARY=$<TARGET_FILE:quadtune>;QUADTUNE_CXX=${CMAKE_CXX_COMPILER};QUADTUNE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,152 @@
+"""quadtune export: every format parses back to the same 14 doubles, bit for bit, and bad input
+is a usage error naming the option.
+
+YAML and the Python constants are read by this interpreter (PyYAML reads YAML 1.1 as rosparam
+does: a number without a '.' is an int, and with an exponent but no '.' a string), JSON by its
+json module, and the C++ header is compiled into a program that prints each field in hex.
+"""
+import json
+import math
+import os
+import struct
+import subprocess
+import tempfile
+import unittest
+
+import yaml
+
+BINARY = os.environ["QUADTUNE_BINARY"]
+CXX = os.environ["QUADTUNE_CXX"]
+SOURCE_DIR = os.environ["QUADTUNE_SOURCE_DIR"]
+
+NAMES = ["kp", "kd", "k1", "k2", "k3", "k4", "lambda1", "lambda2", "lambda3", "lambda4",
+         "b1", "b2", "b3", "b4"]
+
+# Values whose shortest forms need every rule of the literal: no '.', exponents of both signs,
+# the smallest subnormal and normal numbers, the largest double, a signed zero, 17 digits.
+AWKWARD = {
+    "kp": "0.1", "kd": "0.3333333333333333", "k1": "5e-324", "k2": "1.7976931348623157e308",
+    "k3": "123456789012345678", "k4": "-0", "lambda1": "2.2250738585072014e-308",
+    "lambda2": "1e22", "lambda3": "9007199254740993", "lambda4": "100", "b1": "1e-300",
+    "b2": "0.9", "b3": "3.141592653589793", "b4": "6.02214076e23",
+}
+
+
+def bits(value):
+    return struct.pack("<d", value)
+
+
+def run(*args):
+    return subprocess.run([BINARY, *args], capture_output=True, text=True, check=False)
+
+
+class ExportRoundTrip(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.TemporaryDirectory()
+        self.addCleanup(self.dir.cleanup)
+        self.gains_file = os.path.join(self.dir.name, "awkward.ini")
+        with open(self.gains_file, "w") as f:
+            f.writelines(f"{name} = {value}\n" for name, value in AWKWARD.items())
+        self.expected = {name: float(value) for name, value in AWKWARD.items()}
+
+    def export(self, fmt, *extra):
+        result = run("export", "--gains", self.gains_file, "--format", fmt, *extra)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        return result.stdout
+
+    def assert_same_bits(self, values):
+        self.assertEqual(list(values), NAMES)  # All 14, in index order, nothing else.
+        for name in NAMES:
+            self.assertIsInstance(values[name], float, name)
+            self.assertEqual(bits(values[name]), bits(self.expected[name]), name)
+
+    def test_ros_yaml_is_one_node_with_the_14_gains(self):
+        document = yaml.safe_load(self.export("ros-yaml"))
+        self.assertEqual(list(document), ["smc_controller"])
+        self.assert_same_bits(document["smc_controller"])
+        named = yaml.safe_load(self.export("ros-yaml", "--name", "crazyflie_smc"))
+        self.assertEqual(list(named), ["crazyflie_smc"])
+
+    def test_python_constants(self):
+        namespace = {}
+        exec(compile(self.export("python"), "gains.py", "exec"), {}, namespace)
+        self.assert_same_bits(namespace)
+
+    def test_json(self):
+        self.assert_same_bits(json.loads(self.export("json")))
+
+    def test_cpp_header_compiles_to_the_same_bits(self):
+        header = os.path.join(self.dir.name, "exported_gains.h")
+        self.export("cpp", "--name", "kAwkward", "--out", header)
+        program = os.path.join(self.dir.name, "print_gains.cc")
+        with open(program, "w") as f:
+            f.write('#include <cstdio>\n#include "exported_gains.h"\n'
+                    "static_assert(kAwkward.kd > 0.0);  // A constant expression.\n"
+                    "int main() {\n"
+                    "  const quadtune::Gains& g = kAwkward;\n"
+                    '  std::printf("%a\\n%a\\n", g.kp, g.kd);\n'
+                    '  for (double v : g.k) std::printf("%a\\n", v);\n'
+                    '  for (double v : g.lambda) std::printf("%a\\n", v);\n'
+                    '  for (double v : g.b) std::printf("%a\\n", v);\n'
+                    "}\n")
+        executable = os.path.join(self.dir.name, "print_gains")
+        subprocess.run([CXX, "-std=c++20", "-Wall", "-Werror", "-I", SOURCE_DIR, "-I",
+                        self.dir.name, program, "-o", executable], check=True)
+        printed = subprocess.run([executable], capture_output=True, text=True,
+                                 check=True).stdout.split()
+        self.assert_same_bits(dict(zip(NAMES, map(float.fromhex, printed))))
+
+    def test_out_writes_the_same_text_as_stdout(self):
+        path = os.path.join(self.dir.name, "gains.yaml")
+        self.export("ros-yaml", "--out", path)
+        with open(path) as f:
+            self.assertEqual(f.read(), self.export("ros-yaml"))
+
+    def test_public_sets_by_name(self):
+        published = json.loads(run("export", "--format", "json").stdout)
+        self.assertEqual(published["kp"], 40.0)
+        self.assertEqual(published["b4"], 1.0)
+        other = json.loads(run("export", "--gains", "public_95_6", "--format", "json").stdout)
+        self.assertEqual(other["kp"], 95.0)
+        self.assertTrue(math.isclose(other["b1"], 0.9))
+
+
+class ExportErrors(unittest.TestCase):
+    """Exit 2 and one line that names the option and what is allowed."""
+
+    def expect_usage_error(self, args, *pieces):
+        result = run("export", *args)
+        self.assertEqual(result.returncode, 2, args)
+        self.assertEqual(result.stdout, "")
+        self.assertEqual(result.stderr.count("\n"), 1, result.stderr)
+        self.assertTrue(result.stderr.startswith("quadtune export: error: "), result.stderr)
+        for piece in pieces:
+            self.assertIn(piece, result.stderr)
+
+    def test_bad_input(self):
+        with tempfile.TemporaryDirectory() as scratch:
+            partial = os.path.join(scratch, "partial.ini")
+            with open(partial, "w") as f:
+                f.write("kp = 1\n")
+            self.expect_usage_error([], "option 'format' is required", "ros-yaml|python|json|cpp")
+            self.expect_usage_error(["--format", "xml"], "option 'format' = 'xml'",
+                                    "'ros-yaml', 'python', 'json' or 'cpp'")
+            self.expect_usage_error(["--format", "json", "--gains", "nope"],
+                                    "option 'gains' = 'nope'", "public set (published,",
+                                    "does not exist")
+            self.expect_usage_error(["--format", "json", "--gains", partial],
+                                    "option 'gains'", "lacks kd")
+            self.expect_usage_error(["--format", "cpp", "--name", "1st"], "option 'name' = '1st'",
+                                    "a letter, then letters, digits or '_'")
+            self.expect_usage_error(["--format", "json", "--name", "x"],
+                                    "option 'name' with --format json", "ros-yaml", "cpp")
+            self.expect_usage_error(["--format", "json", "--out", scratch], "option 'out'",
+                                    "is a folder", "a file name in a writable folder")
+            self.expect_usage_error(["--format", "json", "--out", scratch + "/no/such/x.json"],
+                                    "option 'out'", "a file name in a writable folder")
+            self.expect_usage_error(["--format", "json", "--formt", "cpp"],
+                                    "unknown option 'formt'", "did you mean 'format'")
+
+
+if __name__ == "__main__":
+    unittest.main()
