@@ -70,7 +70,38 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter")
 endif()
-find_package(Python3 COMPONENTS Interpreter)
+find_package(Python3 COMPONENTS Interpreter OPTIONAL_COMPONENTS Development.Module)
+
+# The Python module (python/): ON, OFF, or AUTO (the default): built when pybind11 and Python's
+# development files are found.
+set(QUADTUNE_PYTHON "AUTO" CACHE STRING "Build the Python module: ON, OFF or AUTO")
+set_property(CACHE QUADTUNE_PYTHON PROPERTY STRINGS ON OFF AUTO)
+string(TOUPPER "${QUADTUNE_PYTHON}" quadtune_python_choice)
+if(NOT quadtune_python_choice MATCHES "^(ON|OFF|AUTO|TRUE|FALSE|YES|NO|1|0)$")
+  message(FATAL_ERROR "QUADTUNE_PYTHON=${QUADTUNE_PYTHON}: must be ON, OFF or AUTO")
+endif()
+set(quadtune_build_python OFF)
+if(quadtune_python_choice STREQUAL "AUTO" OR quadtune_python_choice)
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND AND Python3_Development.Module_FOUND)
+    set(quadtune_build_python ON)
+  elseif(quadtune_python_choice STREQUAL "AUTO")
+    message(STATUS "quadtune: no Python module (QUADTUNE_PYTHON=AUTO; needs pybind11-dev and "
+                   "python3-dev)")
+  else()
+    message(FATAL_ERROR "QUADTUNE_PYTHON=${QUADTUNE_PYTHON}: the Python module needs pybind11 "
+                        "(pybind11-dev) and Python's development files (python3-dev)")
+  endif()
+endif()
+# The module is a shared library that links the static libraries, so they are position
+# independent; without semantic interposition (meaningless for static libraries) GCC inlines and
+# calls their functions as it would without -fPIC.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-fno-semantic-interposition QUADTUNE_HAS_NO_INTERPOSITION)
+if(QUADTUNE_HAS_NO_INTERPOSITION)
+  add_compile_options(-fno-semantic-interposition)
+endif()
 
 # Executables land at build/ so the README's commands are short.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
@@ -80,6 +111,9 @@ add_subdirectory(sim)
 add_subdirectory(tuner)
 add_subdirectory(bench)
 add_subdirectory(cli)
+if(quadtune_build_python)
+  add_subdirectory(python)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

@@ -175,8 +175,9 @@ std::string text_problem(const std::string& token) {
 // Rewrites Boost's messages into one line that names the option, the value and what is allowed.
 [[noreturn]] void rethrow_as_usage(const po::error& e, const po::options_description& description) {
   if (const auto* unknown = dynamic_cast<const po::unknown_option*>(&e)) {
-    throw UsageError(
-        unknown_message("unknown option", bare(unknown->get_option_name()), description));
+    std::string name = bare(unknown->get_option_name());
+    name = name.substr(0, name.find('='));  // Boost keeps the value of --name=value.
+    throw UsageError(unknown_message("unknown option", name, description));
   }
   if (const auto* bad = dynamic_cast<const BadValue*>(&e)) {
     throw UsageError(fmt::format("option '{}' = {}: {}", bare(bad->get_option_name()),

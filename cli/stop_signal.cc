@@ -30,6 +30,12 @@ void install_stop_handlers() {
 
 int stop_signal() { return g_first_signal.load(); }
 
+bool stop_handlers_active() {
+  struct sigaction current {};
+  sigaction(SIGINT, nullptr, &current);
+  return current.sa_handler == on_stop_signal;
+}
+
 const char* signal_name(int signal) {
   switch (signal) {
     case SIGINT:

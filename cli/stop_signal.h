@@ -9,6 +9,9 @@ namespace quadtune {
 void install_stop_handlers();
 // The first signal received since install_stop_handlers(), or 0.
 int stop_signal();
+// Whether SIGINT is handled by install_stop_handlers()'s handler now (an in-process caller that
+// saved and restores its own handlers asks it to tell a stoppable command from the others).
+bool stop_handlers_active();
 // "SIGINT", "SIGTERM", or "signal N".
 const char* signal_name(int signal);
 

@@ -60,3 +60,11 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties(python.export PROPERTIES ENVIRONMENT
     "QUADTUNE_BINARY=$<TARGET_FILE:quadtune>;QUADTUNE_CXX=${CMAKE_CXX_COMPILER};QUADTUNE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+
+# The Python module against the binary, run from the build tree's package.
+if(TARGET _quadtune)
+  add_test(NAME python.module COMMAND ${Python3_EXECUTABLE} -B -m unittest test_module
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.module PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;QUADTUNE_BINARY=$<TARGET_FILE:quadtune>")
+endif()

@@ -1,0 +1,189 @@
+"""quadtune from Python: fly, sweep and tune the seed's sliding-mode controller in-process.
+
+Every function builds the argument vector the `quadtune` command line would parse and runs the
+same command function (no copy of its options lives here), so results are the CLI's bit for bit:
+
+    simulate(plant="design", kd=5, noise_position=1e-3)
+        is  quadtune simulate --plant=design --kd=5 --noise-position=0.001 --json
+
+Options are the CLI's with underscores for dashes; True gives a switch alone (`polish=True` is
+`--polish`), False gives `--name=false`, a list or tuple repeats the option (`vary=[...]`), None
+leaves it out, and floats are passed in their shortest round-trip form. Usage errors raise
+ValueError and failures at run time RuntimeError, each with the CLI's message.
+"""
+
+import csv
+import json
+import os
+import re
+import signal
+import sys
+import tempfile
+
+from . import _quadtune
+
+__version__ = _quadtune.version
+revision = _quadtune.revision
+
+__all__ = ["simulate", "sweep", "tune", "gain_sets", "gain_names", "read_gains", "write_gains",
+           "read_trace", "arguments"]
+
+
+def _word(value):
+    if isinstance(value, float):
+        return float.__repr__(value)  # Shortest round trip, also for numpy's float64.
+    if isinstance(value, os.PathLike):
+        return os.fspath(value)
+    return str(value)
+
+
+def arguments(**options):
+    """The command-line words for `options`, as the functions below pass them."""
+    words = []
+    for name, value in options.items():
+        if value is None:
+            continue
+        flag = "--" + name.replace("_", "-")
+        if isinstance(value, bool):
+            words.append(flag if value else flag + "=false")
+        elif isinstance(value, (list, tuple)):
+            words.extend(f"{flag}={_word(item)}" for item in value)
+        else:
+            words.append(f"{flag}={_word(value)}")
+    return words
+
+
+def _gain_options(gains):
+    """A dict of the 14 gains as the per-gain options (which win over --gains); else --gains."""
+    if isinstance(gains, dict):
+        missing = [name for name in gain_names() if name not in gains]
+        if missing:
+            raise ValueError(f"the gains lack {', '.join(missing)}: give all 14")
+        return dict(gains)
+    return {"gains": gains}
+
+
+def _run(command, words, progress=None):
+    """Runs a command; returns its stdout. Passes its stderr notes on to sys.stderr."""
+    code, out, err, callback_error = _quadtune.run(command, words, progress)
+    out, err = out.decode(), err.decode()
+    lines = err.splitlines()
+    if code == 0:
+        sys.stderr.write(err)
+        return out
+    # A stopped command's last line says why and what it left.
+    message = lines[-1] if lines else f"quadtune {command}: stopped"
+    sys.stderr.write("".join(line + "\n" for line in lines[:-1]))
+    if callback_error is not None:
+        raise callback_error
+    if code == 128 + signal.SIGINT:
+        raise KeyboardInterrupt(message)
+    if code > 128:  # Another signal: let the process's own disposition of it act, as in the CLI.
+        signal.raise_signal(code - 128)
+    raise RuntimeError(message)
+
+
+def read_trace(path):
+    """A trace CSV written by simulate --trace, as a dict of column -> 1-D float64 array."""
+    return _quadtune.read_trace(os.fspath(path))
+
+
+def simulate(plant=None, gains=None, *, trace=False, **options):
+    """Flies once; returns the dict of `quadtune simulate --json`.
+
+    plant: "crazys" or "design" (None: the CLI's default, crazys). gains: "published", a gains
+    file, or a dict of the 14 gains (None: the CLI's default, published); left out unless given,
+    so that a config= file can set them as on the command line. trace: True, or a file name to
+    keep the CSV there, adds "trace": {column: float64 array} to the result.
+    """
+    words = arguments(plant=plant, **(_gain_options(gains) if gains is not None else {}),
+                      **options)
+    with tempfile.TemporaryDirectory(prefix="quadtune-") as scratch:
+        trace_path = None
+        if trace is not False and trace is not None:
+            trace_path = os.path.join(scratch, "trace.csv") if trace is True else os.fspath(trace)
+            words += arguments(trace=trace_path)
+        result = json.loads(_run("simulate", words + ["--json"]))
+        if trace_path is not None:
+            result["trace"] = read_trace(trace_path)
+    return result
+
+
+_INTEGER = re.compile(r"[-+]?[0-9]+\Z")
+
+
+def _number(text):
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+def _typed_columns(rows):
+    """Each column as int if every value is an integer, else float if every value is a number,
+    else text (as pandas reads a CSV)."""
+    if not rows:
+        return rows
+    for name in rows[0]:
+        values = [row[name] for row in rows]
+        if all(_INTEGER.match(v) for v in values):
+            convert = int
+        elif all(_number(v) is not None for v in values):
+            convert = float
+        else:
+            continue
+        for row in rows:
+            row[name] = convert(row[name])
+    return rows
+
+
+def read_sweep(path):
+    """A sweep CSV as a list of dicts, one per row, below its comment lines."""
+    with open(path, newline="") as f:
+        lines = [line for line in f if not line.startswith("#")]
+    return _typed_columns([dict(row) for row in csv.DictReader(lines)])
+
+
+def sweep(*, out=None, progress=None, **options):
+    """Flies a grid (`vary=["kd=0.5:20:9", ...]`); returns its rows as dicts, as `quadtune sweep`
+    writes them, and keeps the CSV at `out` when given. progress(points_done, points, nan) is
+    called after each batch; an exception from it (or Ctrl-C) abandons the sweep."""
+    with tempfile.TemporaryDirectory(prefix="quadtune-") as scratch:
+        path = os.fspath(out) if out is not None else os.path.join(scratch, "sweep.csv")
+        _run("sweep", arguments(out=path, **options), progress)
+        return read_sweep(path)
+
+
+def tune(*, progress=None, **options):
+    """Tunes; returns the run's summary.json as a dict (best_gains among its keys).
+
+    progress(evaluations, planned, best_cost) is called after each batch. Ctrl-C (SIGINT), or an
+    exception raised by progress, stops the run as the CLI's SIGINT does: the batch in flight
+    finishes, every file in the output folder is complete, and the exception (KeyboardInterrupt
+    for Ctrl-C) is raised. tune(resume=DIR) then continues it to the files of an uninterrupted
+    run.
+    """
+    folder = options.get("resume") or options.get("out") or _quadtune.tune_default_out()
+    _run("tune", arguments(**options), progress)
+    with open(os.path.join(os.fspath(folder), "summary.json")) as f:
+        return json.load(f)
+
+
+def gain_names():
+    """The 14 gain names in index order: kp, kd, k1..k4, lambda1..lambda4, b1..b4."""
+    return _quadtune.gain_names()
+
+
+def gain_sets():
+    """The named gain sets (published and the other public sets): name -> dict of 14 gains."""
+    return _quadtune.gain_sets()
+
+
+def read_gains(path):
+    """A gains file (as tune's best_gains.ini) as a dict of the 14 gains."""
+    return _quadtune.read_gains(os.fspath(path))
+
+
+def write_gains(path, gains, comments=()):
+    """Writes a dict of the 14 gains as a gains file (atomically), readable by --gains."""
+    _quadtune.write_gains(os.fspath(path), dict(gains), list(comments))
