@@ -15,6 +15,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # differs between scalar and vector code and between target ISAs. Never -ffast-math.
 # -fno-math-errno only drops errno updates, so that sqrt and floor compile to vector instructions.
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
+set(QUADTUNE_DETERMINISM_FLAGS -ffp-contract=off)  # Also for code built on the installed headers.
 
 # Instruction set. "auto" (the default) takes the build machine's best x86-64 level: x86-64-v4
 # (AVX-512) where the CPU has it, for its 32 vector registers, which hold a batch's state that
@@ -45,6 +46,7 @@ endif()
 # auto-vectorisers are off; tests/no_fma_check.cmake checks the binary.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_compile_options(-mno-fma -fno-tree-vectorize)
+  list(APPEND QUADTUNE_DETERMINISM_FLAGS -mno-fma -fno-tree-vectorize)
   # Copies of lane arrays (a state, a trig table) in 32-byte moves, the width they were stored
   # in: a 64-byte load of two fresh 32-byte stores cannot be forwarded and waits for the cache
   # (perf showed the design step stalled there). Speed only; the bits are the same.
@@ -103,6 +105,10 @@ if(QUADTUNE_HAS_NO_INTERPOSITION)
   add_compile_options(-fno-semantic-interposition)
 endif()
 
+include(GNUInstallDirs)
+set(QUADTUNE_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/quadtune)
+set(QUADTUNE_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/quadtune)
+
 # Executables land at build/ so the README's commands are short.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
@@ -114,6 +120,8 @@ add_subdirectory(cli)
 if(quadtune_build_python)
   add_subdirectory(python)
 endif()
+
+include(cmake/install.cmake)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -5,8 +5,15 @@ add_library(quadtune_core
   trajectory.cc
   vehicle.cc
 )
-target_include_directories(quadtune_core PUBLIC ${PROJECT_SOURCE_DIR})
+# Installed headers keep their folder: #include "core/gains.h" from include/quadtune.
+target_include_directories(quadtune_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                $<INSTALL_INTERFACE:${QUADTUNE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(quadtune_core PUBLIC Eigen3::Eigen fmt::fmt)
+# Code built against the installed headers instantiates the simulator's templates itself: with the
+# library's floating-point flags it computes the same bits, and Eigen's settings must match the
+# library's for their types to agree (the build sets these for every target already).
+target_compile_definitions(quadtune_core INTERFACE $<INSTALL_INTERFACE:EIGEN_DONT_VECTORIZE>)
+target_compile_options(quadtune_core INTERFACE $<INSTALL_INTERFACE:${QUADTUNE_DETERMINISM_FLAGS}>)
 
 # The revision the binary was built from, written at every build (cmake/write_build_info.cmake).
 set(build_info_source ${PROJECT_BINARY_DIR}/revision/build_info.cc)

@@ -8,3 +8,11 @@ target_link_libraries(_quadtune PRIVATE quadtune_cli)
 target_include_directories(_quadtune PRIVATE ${PROJECT_SOURCE_DIR})
 set_target_properties(_quadtune PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${QUADTUNE_PYTHON_PACKAGE_DIR})
 configure_file(quadtune/__init__.py ${QUADTUNE_PYTHON_PACKAGE_DIR}/__init__.py COPYONLY)
+
+# Installed as P/lib/pythonX.Y/site-packages/quadtune, the layout of Python's own prefix scheme:
+# PYTHONPATH=P/lib/python3.11/site-packages imports it.
+set(QUADTUNE_PYTHON_INSTALL_DIR
+    "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
+    CACHE STRING "Where under the prefix the Python package goes")
+install(TARGETS _quadtune LIBRARY DESTINATION ${QUADTUNE_PYTHON_INSTALL_DIR}/quadtune)
+install(FILES quadtune/__init__.py DESTINATION ${QUADTUNE_PYTHON_INSTALL_DIR}/quadtune)

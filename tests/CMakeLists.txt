@@ -68,3 +68,14 @@ if(TARGET _quadtune)
   set_tests_properties(python.module PROPERTIES ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;QUADTUNE_BINARY=$<TARGET_FILE:quadtune>")
 endif()
+
+# Install into a temporary prefix, then build and run a project of its own against it.
+set(install_test_python)
+if(TARGET _quadtune)
+  set(install_test_python -DPYTHON=${Python3_EXECUTABLE} -DPYTHON_DIR=${QUADTUNE_PYTHON_INSTALL_DIR})
+endif()
+add_test(NAME install.consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test -DCONFIG=$<CONFIG>
+                 -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                 ${install_test_python} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)

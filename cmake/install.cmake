@@ -1,0 +1,31 @@
+# cmake --install build --prefix P: the quadtune binary (bin/), the libraries core, sim and tuner
+# (lib/) with their headers as they are included ("core/gains.h", under include/quadtune/, so
+# that generic folder names stay out of P/include), the Python module (python/CMakeLists.txt) and
+# a CMake package, so that another project's
+#   find_package(quadtune 0.1 REQUIRED)
+#   target_link_libraries(app PRIVATE quadtune::sim)
+# compiles and links against them, their dependencies found by quadtuneConfig.cmake.
+include(CMakePackageConfigHelpers)
+
+foreach(library core sim tuner)
+  set_target_properties(quadtune_${library} PROPERTIES EXPORT_NAME ${library})
+  add_library(quadtune::${library} ALIAS quadtune_${library})
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${library}/
+          DESTINATION ${QUADTUNE_INSTALL_INCLUDEDIR}/${library}
+          FILES_MATCHING PATTERN "*.h"
+          PATTERN "build_info.h" EXCLUDE)  # The CLI's revision stamp, not a library's.
+endforeach()
+install(TARGETS quadtune RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS quadtune_core quadtune_sim quadtune_tuner EXPORT quadtuneTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(EXPORT quadtuneTargets NAMESPACE quadtune:: DESTINATION ${QUADTUNE_INSTALL_CMAKEDIR})
+
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/quadtuneConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/quadtuneConfig.cmake
+                              INSTALL_DESTINATION ${QUADTUNE_INSTALL_CMAKEDIR})
+# 0.x: a minor version may change the interface.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/quadtuneConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/quadtuneConfig.cmake
+              ${PROJECT_BINARY_DIR}/quadtuneConfigVersion.cmake
+        DESTINATION ${QUADTUNE_INSTALL_CMAKEDIR})

@@ -1,0 +1,12 @@
+# A project of its own that uses an installed quadtune:
+#   cmake -S examples/consumer -B build-consumer -DCMAKE_PREFIX_PATH=P && cmake --build build-consumer
+cmake_minimum_required(VERSION 3.22)
+project(quadtune_consumer LANGUAGES CXX)
+
+find_package(quadtune 0.1 REQUIRED)
+
+add_executable(fly_published fly_published.cc)
+target_compile_features(fly_published PRIVATE cxx_std_20)
+# quadtune::sim flies; quadtune::tuner prices the flight as tune does (and links NLopt, Ceres and
+# OpenMP through the package).
+target_link_libraries(fly_published PRIVATE quadtune::sim quadtune::tuner)

@@ -1,0 +1,24 @@
+// Flies the seed's published gains on the CrazyS plant through the installed library and prints
+// the status, the RMS position error and the cost as `quadtune simulate --json` names them; exits
+// 0 when the flight is ok.
+#include <fmt/format.h>
+
+#include "core/gains.h"
+#include "core/trajectory.h"
+#include "core/vehicle.h"
+#include "sim/rollout.h"
+#include "tuner/cost.h"
+
+int main() {
+  using namespace quadtune;
+  const VehicleParams model = crazyflie2();
+  const Gains gains = published_gains();
+  const QuinticTrajectory trajectory = default_trajectory();
+  const Scenario scenario;  // CrazyS, no mismatch, wind or noise, seed 0.
+  const SimulationOptions options;
+  const RolloutResult result = fly({model, gains, trajectory, scenario, options});
+  const CostTerms cost = cost_terms(result, CostWeights{});  // tune's default weights.
+  fmt::print("\"status\": \"{}\"\n\"rms_position_error_m\": {}\n\"cost\": {}\n",
+             to_string(result.status), result.metrics.rms_position_error_m, cost.total());
+  return result.status == RolloutStatus::kOk ? 0 : 1;
+}
