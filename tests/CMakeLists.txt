@@ -61,12 +61,15 @@ if(Python3_Interpreter_FOUND)
     "QUADTUNE_BINARY=$<TARGET_FILE:quadtune>;QUADTUNE_CXX=${CMAKE_CXX_COMPILER};QUADTUNE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
 
-# The Python module against the binary, run from the build tree's package.
+# The Python module against the binary, and the example that uses it (matplotlib), run from the
+# build tree's package.
 if(TARGET _quadtune)
-  add_test(NAME python.module COMMAND ${Python3_EXECUTABLE} -B -m unittest test_module
-           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(python.module PROPERTIES ENVIRONMENT
-    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;QUADTUNE_BINARY=$<TARGET_FILE:quadtune>")
+  foreach(suite module example)
+    add_test(NAME python.${suite} COMMAND ${Python3_EXECUTABLE} -B -m unittest test_${suite}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.${suite} PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;QUADTUNE_BINARY=$<TARGET_FILE:quadtune>;QUADTUNE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
 endif()
 
 # Install into a temporary prefix, then build and run a project of its own against it.
