@@ -25,8 +25,8 @@ from . import _quadtune
 __version__ = _quadtune.version
 revision = _quadtune.revision
 
-__all__ = ["simulate", "sweep", "tune", "gain_sets", "gain_names", "read_gains", "write_gains",
-           "read_trace", "arguments"]
+__all__ = ["simulate", "sweep", "tune", "run", "gain_sets", "gain_names", "read_gains",
+           "write_gains", "read_trace", "read_sweep", "arguments"]
 
 
 def _word(value):
@@ -81,6 +81,12 @@ def _run(command, words, progress=None):
     if code > 128:  # Another signal: let the process's own disposition of it act, as in the CLI.
         signal.raise_signal(code - 128)
     raise RuntimeError(message)
+
+
+def run(command, *, progress=None, **options):
+    """Any quadtune command (`run("export", format="json")`, `run("optbench", dim=2, json=True)`);
+    returns what it prints on stdout."""
+    return _run(command, arguments(**options), progress)
 
 
 def read_trace(path):

@@ -314,6 +314,15 @@ class Gains(Scratch):
         self.assertIn("lacks kd", str(raised.exception))
 
 
+class AnyCommand(unittest.TestCase):
+    def test_run_returns_the_cli_stdout(self):
+        self.assertEqual(quadtune.run("export", format="ros-yaml", gains="public_90_10"),
+                         cli("export", "--format", "ros-yaml", "--gains", "public_90_10").stdout)
+        with self.assertRaises(ValueError) as raised:
+            quadtune.run("fly")
+        self.assertIn("unknown command 'fly'", str(raised.exception))
+
+
 class Arguments(unittest.TestCase):
     def test_words(self):
         self.assertEqual(
