@@ -51,3 +51,34 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_OBJDUMP)
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/no_fma_check.cmake)
   endforeach()
 endif()
+
+# Python's own readers (/usr/bin/python3, see the top CMakeLists.txt) and the C++ compiler read
+# each export format back (-B: no __pycache__ in the source tree).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME python.export COMMAND ${Python3_EXECUTABLE} -B -m unittest test_export
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.export PROPERTIES ENVIRONMENT
+    "QUADTUNE_BINARY=$<TARGET_FILE:quadtune>;QUADTUNE_CXX=${CMAKE_CXX_COMPILER};QUADTUNE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
+
+# The Python module against the binary, and the example that uses it (matplotlib), run from the
+# build tree's package.
+if(TARGET _quadtune)
+  foreach(suite module example)
+    add_test(NAME python.${suite} COMMAND ${Python3_EXECUTABLE} -B -m unittest test_${suite}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.${suite} PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;QUADTUNE_BINARY=$<TARGET_FILE:quadtune>;QUADTUNE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()
+
+# Install into a temporary prefix, then build and run a project of its own against it.
+set(install_test_python)
+if(TARGET _quadtune)
+  set(install_test_python -DPYTHON=${Python3_EXECUTABLE} -DPYTHON_DIR=${QUADTUNE_PYTHON_INSTALL_DIR})
+endif()
+add_test(NAME install.consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test -DCONFIG=$<CONFIG>
+                 -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                 ${install_test_python} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
