@@ -74,6 +74,41 @@ TEST_P(EveryNloptAlgorithm, HonoursBudgetAndBoundsAndMakesProgress) {
   EXPECT_LT(r.best_cost - 1.0, 0.25 * start_excess) << r.detail;
 }
 
+TEST_P(EveryNloptAlgorithm, UsesItsBudgetOrSaysTruthfullyWhyNot) {
+  // The minimiser lies on a bound, so PRAXIS (whose out-of-bounds proposals NLopt counts toward
+  // maxeval without evaluating them) would end short of the budget if nothing spent the rest.
+  for (const long budget : {100L, 300L, 1000L}) {
+    SCOPED_TRACE(testing::Message() << "budget " << budget);
+    NloptOptimizer optimizer(GetParam());
+    Recorder recorder;
+    const OptimizerResult r =
+        optimizer.minimize(recorder.objective(), kStart, kBox, settings_with(budget));
+    EXPECT_EQ(r.evaluations, static_cast<long>(recorder.points.size()));
+    if (r.stop_reason == StopReason::kBudget) {
+      EXPECT_EQ(r.evaluations, budget) << r.detail;
+    } else {
+      // Short of the budget only by the algorithm's own convergence test, never by NLopt's count.
+      EXPECT_EQ(r.stop_reason, StopReason::kConverged) << r.detail;
+      EXPECT_LT(r.evaluations, budget);
+      EXPECT_EQ(r.detail.find("MAXEVAL_REACHED"), std::string::npos) << r.detail;
+    }
+  }
+}
+
+TEST(NloptOptimizer, PraxisSpendsTheBudgetItsOutOfBoundsProposalsTook) {
+  Recorder recorder;
+  const OptimizerResult r =
+      NloptOptimizer("praxis").minimize(recorder.objective(), kStart, kBox, settings_with(300));
+  EXPECT_EQ(r.stop_reason, StopReason::kBudget) << r.detail;
+  EXPECT_EQ(recorder.points.size(), 300u);
+  EXPECT_NE(r.detail.find("proposals outside the bounds counted by NLopt"), std::string::npos)
+      << r.detail;
+  EXPECT_NE(r.detail.find("restarted"), std::string::npos) << r.detail;
+  // The restarts go on from the best point, so they do not lose ground: the excess over the
+  // constrained minimum ends below the 0.0102 of the first 177 evaluations alone.
+  EXPECT_LT(r.best_cost - 1.0, 1e-3);
+}
+
 TEST_P(EveryNloptAlgorithm, BudgetIsAHardCapEvenBelowTheInitialPopulation) {
   // 7 points is less than CRS2's, ISRES's and ESCH's initial population and less than BOBYQA's
   // 2n + 1 interpolation points: the wrapper has to cut NLopt off.

@@ -156,9 +156,6 @@ OptimizerResult NloptOptimizer::minimize(const BatchObjective& objective,
   NloptHandle opt = create(algorithm, n);
   check(nlopt_set_lower_bounds(opt.get(), bounds.lower.data()), "lower bounds");
   check(nlopt_set_upper_bounds(opt.get(), bounds.upper.data()), "upper bounds");
-  check(nlopt_set_maxeval(opt.get(),
-                          static_cast<int>(std::min<long>(settings.max_evaluations, INT_MAX))),
-        "maxeval");
   if (std::isfinite(settings.target_value)) {
     check(nlopt_set_stopval(opt.get(), settings.target_value), "stopval");
   }
@@ -176,23 +173,65 @@ OptimizerResult NloptOptimizer::minimize(const BatchObjective& objective,
   Run run{opt.get(), ledger, bounds, nullptr, std::nullopt, false, 0, {start}, {}};
   check(nlopt_set_min_objective(opt.get(), &objective_callback, &run), "objective");
 
+  // NLopt counts toward maxeval every point its algorithm asks for, also those its bound wrapper
+  // answers with +inf without calling us (PRAXIS's proposals outside the box), so it can report
+  // MAXEVAL_REACHED with part of our budget unspent. Then it starts again from the best point
+  // with what is left, until the budget is used or the algorithm stops for a reason of its own.
   std::vector<double> x(start.data(), start.data() + start.size());
-  double nlopt_best = HUGE_VAL;
-  nlopt_srand(static_cast<unsigned long>(derive_seed({settings.seed, kNloptStream})));
-  const nlopt_result result = nlopt_optimize(opt.get(), x.data(), &nlopt_best);
-  if (run.error) std::rethrow_exception(run.error);
+  nlopt_result result = NLOPT_FAILURE;
+  int restarts = 0;
+  long unevaluated = 0;  // Points NLopt counted that never reached the objective.
+  bool restart_evaluated_nothing = false;
+  for (;;) {
+    const long before = ledger.evaluations();
+    check(
+        nlopt_set_maxeval(opt.get(), static_cast<int>(std::min<long>(ledger.remaining(), INT_MAX))),
+        "maxeval");
+    // Restart 0 keeps the run's own stream; restart k a stream of its own.
+    nlopt_srand(static_cast<unsigned long>(
+        restarts == 0
+            ? derive_seed({settings.seed, kNloptStream})
+            : derive_seed({settings.seed, kNloptStream, static_cast<std::uint64_t>(restarts)})));
+    double nlopt_best = HUGE_VAL;
+    result = nlopt_optimize(opt.get(), x.data(), &nlopt_best);
+    if (run.error) std::rethrow_exception(run.error);
+    const long evaluated = ledger.evaluations() - before;
+    unevaluated += std::max(0L, static_cast<long>(nlopt_get_numevals(opt.get())) - evaluated);
+    if (result != NLOPT_MAXEVAL_REACHED || ledger.remaining() <= 0 || run.stopped_by_wrapper ||
+        run.non_finite_proposal || ledger.target_reached()) {
+      break;
+    }
+    if (restarts > 0 && evaluated == 0) {
+      restart_evaluated_nothing = true;
+      break;
+    }
+    ++restarts;
+    x.assign(ledger.best_point().data(), ledger.best_point().data() + ledger.best_point().size());
+  }
 
   std::string detail = fmt::format("NLopt {}", nlopt_result_to_string(result));
   if (run.clamped > 0) detail += fmt::format(", {} points clamped into the bounds", run.clamped);
   if (run.non_finite_proposal) detail += ", stopped on a non-finite proposal";
+  if (unevaluated > 0) {
+    detail += fmt::format(", {} proposals outside the bounds counted by NLopt but not evaluated",
+                          unevaluated);
+  }
+  if (restarts > 0) {
+    detail += fmt::format(", restarted {} time{} from the best point with the budget left",
+                          restarts, restarts > 1 ? "s" : "");
+  }
+  if (restart_evaluated_nothing) {
+    detail += fmt::format(
+        ", stopped: the last restart proposed only points outside the bounds ({} of the budget "
+        "unused)",
+        ledger.remaining());
+  }
   if (ledger.target_reached()) return ledger.result(StopReason::kTarget, detail);
   if (run.stopped_by_wrapper == StopReason::kStopRequested) {
     return ledger.result(StopReason::kStopRequested, detail);
   }
   if (run.non_finite_proposal) return ledger.result(StopReason::kConverged, detail);
-  if (ledger.remaining() <= 0 || result == NLOPT_MAXEVAL_REACHED) {
-    return ledger.result(StopReason::kBudget, detail);
-  }
+  if (ledger.remaining() <= 0) return ledger.result(StopReason::kBudget, detail);
   if (result == NLOPT_INVALID_ARGS) {
     throw std::invalid_argument(fmt::format("NLopt {} rejected the problem: {}", name_, detail));
   }

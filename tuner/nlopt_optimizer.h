@@ -23,14 +23,19 @@
 // exception from the objective is caught in the callback, NLopt is stopped with
 // nlopt_force_stop, and the exception is rethrown after nlopt_optimize has returned. The
 // wrapper enforces the budget itself too: NLopt's maxeval is set, but CRS2 asks for points past
-// it. It polls stop_requested before every evaluation. A point NLopt proposes outside the bounds is
-// clamped into them before evaluation and counted in the result's detail (none of these algorithms
-// is expected to do so; PRAXIS enforces bounds by returning +inf without calling us). A non-finite
-// proposal (PRAXIS can break down into NaN next to a bound) is not evaluated; the run ends there as
-// kConverged. NLopt's result codes are stop reasons, not errors, except NLOPT_INVALID_ARGS
-// (std::invalid_argument) and NLOPT_OUT_OF_MEMORY (std::bad_alloc); NLOPT_FAILURE and
-// NLOPT_ROUNDOFF_LIMITED end the run as kConverged with the code in the detail, keeping the best
-// point.
+// it. NLopt counts toward maxeval the points its bound wrapper answers with +inf without calling
+// us (PRAXIS's proposals outside the box), so it can stop with MAXEVAL_REACHED short of the budget:
+// then the wrapper restarts the algorithm from the best point with the budget left (restart k
+// seeded with derive_seed({seed, kNloptStream, k})), until the budget is used or the algorithm
+// ends for a reason of its own; the detail says how many proposals NLopt counted without an
+// evaluation and how many restarts there were. It polls stop_requested before every evaluation. A
+// point NLopt proposes outside the bounds is clamped into them before evaluation and counted in the
+// result's detail (none of these algorithms is expected to do so; PRAXIS enforces bounds by
+// returning +inf without calling us). A non-finite proposal (PRAXIS can break down into NaN next to
+// a bound) is not evaluated; the run ends there as kConverged. NLopt's result codes are stop
+// reasons, not errors, except NLOPT_INVALID_ARGS (std::invalid_argument) and NLOPT_OUT_OF_MEMORY
+// (std::bad_alloc); NLOPT_FAILURE and NLOPT_ROUNDOFF_LIMITED end the run as kConverged with the
+// code in the detail, keeping the best point.
 //
 // NLopt's random generator is global: nlopt_srand(derive_seed({seed, kNloptStream})) is called
 // before every run, so a run is reproducible. The generator's state is thread-local in Debian's
