@@ -478,6 +478,45 @@ TEST(CmaesOptimizer, IpopRestartsWithDoubledPopulationOnRastrigin) {
   EXPECT_GT((recorder.points[first_of_run1] - Eigen::VectorXd::Constant(5, 4.0)).norm(), 1.0);
 }
 
+TEST(CmaesOptimizer, RestartMeansAreUniformInTheBoxNotInTheUnitBox) {
+  // A constant cost ends every run by tolfun after two generations, so each restart costs
+  // 2 lambda points; growth 1 keeps lambda fixed. The box is neither [0, 1]^n nor centred on 0,
+  // so a mean drawn in [0, 1]^n and read as a point of the box would pile up on its lower face.
+  CmaesOptions options;
+  options.max_restarts = 60;
+  options.population_growth = 1;
+  CmaesOptimizer cmaes(options);
+  const Box box{Eigen::Vector3d(10.0, -7.0, -1000.0), Eigen::Vector3d(30.0, -3.0, 1000.0)};
+  const BatchObjective flat = [](const std::vector<Eigen::VectorXd>& points,
+                                 std::vector<double>& costs) {
+    std::fill(costs.begin(), costs.begin() + static_cast<long>(points.size()), 1.0);
+  };
+  OptimizerSettings settings;
+  settings.max_evaluations = 100000;
+  cmaes.minimize(flat, Eigen::Vector3d(20.0, -5.0, 0.0), box, settings);
+  const std::vector<CmaesRunRecord>& log = cmaes.run_log();
+  ASSERT_EQ(log.size(), 61u);
+  EXPECT_EQ(log[0].start_mean, Eigen::Vector3d(20.0, -5.0, 0.0));
+  for (int i = 0; i < 3; ++i) {
+    SCOPED_TRACE(testing::Message() << "coordinate " << i);
+    const double width = box.upper[i] - box.lower[i];
+    double lowest = kInf, highest = -kInf, sum = 0.0;
+    for (std::size_t r = 1; r < log.size(); ++r) {
+      const double s = (log[r].start_mean[i] - box.lower[i]) / width;  // In [0, 1].
+      ASSERT_GE(s, 0.0);
+      ASSERT_LE(s, 1.0);
+      lowest = std::min(lowest, s);
+      highest = std::max(highest, s);
+      sum += s;
+    }
+    // 60 uniform draws: the extremes lie within 10 % of the faces unless p = 2 * 0.9^60 = 0.4 %,
+    // and the mean within 0.15 of 1/2 (more than 4 standard deviations, 0.037).
+    EXPECT_LT(lowest, 0.1);
+    EXPECT_GT(highest, 0.9);
+    EXPECT_NEAR(sum / 60.0, 0.5, 0.15);
+  }
+}
+
 TEST(CmaesOptimizer, MaxRestartsEndsTheRunAsConverged) {
   CmaesOptions options;
   options.max_restarts = 0;

@@ -420,8 +420,6 @@ OptimizerResult CmaesOptimizer::minimize(const BatchObjective& objective,
   run_log_.clear();
   EvaluationLedger ledger(objective, bounds, settings, start);
   const PeriodicBoxTransform transform(bounds);
-  const Box unit_box{Eigen::VectorXd::Zero(bounds.dimension()),
-                     Eigen::VectorXd::Ones(bounds.dimension())};
   RandomEngine restart_engine(derive_seed({settings.seed, kRestartStream}));
   const int n = bounds.dimension();
 
@@ -447,7 +445,8 @@ OptimizerResult CmaesOptimizer::minimize(const BatchObjective& objective,
         settings.initial_step_fraction,
         derive_seed({settings.seed, kSampleStream, static_cast<std::uint64_t>(restart)}),
         options_.termination);
-    run_log_.push_back({restart, lambda, 0, 0, kInf, CmaesCriterion::kNone});
+    run_log_.push_back(
+        {restart, lambda, transform.to_box(genotype_mean), 0, 0, kInf, CmaesCriterion::kNone});
     CmaesRunRecord& run = run_log_.back();
 
     while (state.criterion() == CmaesCriterion::kNone) {
@@ -474,7 +473,8 @@ OptimizerResult CmaesOptimizer::minimize(const BatchObjective& objective,
     constexpr long kMaxPopulation = 1L << 16;
     lambda = static_cast<int>(
         std::min(static_cast<long>(lambda) * options_.population_growth, kMaxPopulation));
-    genotype_mean = transform.to_genotype(sample_uniform(unit_box, restart_engine));
+    // A point of the box itself (to_genotype reads its argument as one), not of the unit box.
+    genotype_mean = transform.to_genotype(sample_uniform(bounds, restart_engine));
   }
 }
 

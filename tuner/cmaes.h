@@ -250,6 +250,7 @@ struct CmaesOptions {
 struct CmaesRunRecord {
   int restart = 0;  // 0 for the first run.
   int lambda = 0;
+  Eigen::VectorXd start_mean;  // Where the run's mean started, a point of the box.
   long generations = 0;
   long evaluations = 0;                              // Points evaluated in this run.
   double best_cost = 0.0;                            // Best cost seen in this run.
