@@ -33,7 +33,8 @@ po::options_description cost_options() {
     ("chattering-scale", number(scale)->default_value(w.chattering_scale_rad_s2),
      "chattering that costs one weight (rad/s^2)")
     ("failure-base", number(penalty)->default_value(w.failure_base),
-     "cost added to a failed flight")
+     fmt::format("cost added to a failed flight; at least {:g}, the most a finished flight "
+                 "costs", kMaxFinishedFlightCost).c_str())
     ("failure-per-unflown", number(penalty)->default_value(w.failure_per_unflown),
      "cost per share of the flight a failure did not fly");
   // clang-format on

@@ -1,6 +1,7 @@
 #include "tuner/cost.h"
 
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -43,9 +44,44 @@ TEST(Cost, TermsAreMetricsOverTheirScales) {
 TEST(Cost, EveryFailureCostsMoreThanAnyFinishedFlight) {
   const CostWeights w;
   const double worst_ok = cost_terms(ok_flight(1e9, 1e9, 1.0, 1e12), w).total();
-  EXPECT_LE(worst_ok, 4 * kTermCap);
+  EXPECT_LE(worst_ok, kMaxFinishedFlightCost);
   const double late_failure = cost_terms(failed_at(69.9), w).total();
   EXPECT_GT(late_failure, worst_ok);
+}
+
+TEST(Cost, TheMostAFinishedFlightCostsIsEveryCappedTermAtTheCap) {
+  // The bound is what cost_terms gives the worst finished flight, not a number of its own.
+  CostWeights heavy;
+  heavy.tracking = heavy.heading = heavy.saturation = heavy.chattering = 1e6;
+  EXPECT_EQ(cost_terms(ok_flight(1e9, 1e9, 1.0, 1e12), heavy).total(), kMaxFinishedFlightCost);
+  EXPECT_EQ(kMaxFinishedFlightCost,
+            kTermCap * static_cast<double>(CostTerms{}.capped_terms().size()));
+  // total() is the capped terms plus failure, bit for bit the sum in declaration order.
+  const CostTerms t{0.1, 0.2, 0.3, 0.4, 100.5};
+  EXPECT_EQ(t.total(), 0.1 + 0.2 + 0.3 + 0.4 + 100.5);
+}
+
+TEST(Cost, ValidationRejectsAFailureBaseBelowTheMostAFinishedFlightCosts) {
+  // With base 0 a failed flight could cost less than a finished one (2.97 against 4.18).
+  CostWeights w;
+  w.failure_base = 0.0;
+  w.failure_per_unflown = 0.0;
+  try {
+    validate(w);
+    FAIL() << "failure-base 0 accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("failure-base = 0: must be >= 80"), std::string::npos) << message;
+    EXPECT_NE(message.find("4 terms capped at 20"), std::string::npos) << message;
+    EXPECT_NE(message.find("every failed flight costs more"), std::string::npos) << message;
+  }
+  w.failure_base = std::nextafter(kMaxFinishedFlightCost, 0.0);
+  EXPECT_THROW(validate(w), std::invalid_argument);
+  // At the bound a failure that flew almost everything still ranks below every finished flight.
+  w.failure_base = kMaxFinishedFlightCost;
+  EXPECT_NO_THROW(validate(w));
+  EXPECT_GE(cost_terms(failed_at(69.999), w).total(),
+            cost_terms(ok_flight(1e9, 1e9, 1.0, 1e12), w).total());
 }
 
 TEST(Cost, FailuresRankByHowFarTheyGot) {

@@ -39,6 +39,13 @@ void validate(const CostWeights& w) {
   scale(w.heading_scale_rad, "heading-scale");
   scale(w.saturation_scale, "saturation-scale");
   scale(w.chattering_scale_rad_s2, "chattering-scale");
+  if (w.failure_base < kMaxFinishedFlightCost) {
+    const int terms = static_cast<int>(CostTerms{}.capped_terms().size());
+    throw std::invalid_argument(fmt::format(
+        "failure-base = {}: must be >= {} ({} terms capped at {} each, the most a finished flight "
+        "can cost), so that every failed flight costs more than every finished one",
+        w.failure_base, kMaxFinishedFlightCost, terms, kTermCap));
+  }
 }
 
 CostTerms cost_terms(const RolloutResult& r, const CostWeights& w) {

@@ -11,11 +11,15 @@
 // the default tuning scenario (CrazyS, odometry noise, motor lag), rounded: 0.08 m, 0.05 rad,
 // 0.15, 2e4 rad/s^2; so with unit weights the published set costs about one per term, a middle
 // point from which the search can trade tracking for saturation and chattering in either
-// direction. A term is capped at kTermCap, so an ok flight never costs more than 4 kTermCap;
-// a failed flight costs failure_base (above that) plus failure_per_unflown times the
-// share of the flight it did not fly, plus its capped terms: failures rank below every
-// successful flight and among themselves by how far they got. Nothing non-finite survives.
+// direction. A term is capped at kTermCap, so an ok flight never costs more than
+// kMaxFinishedFlightCost (kTermCap times the number of capped terms); a failed flight costs
+// failure_base (validated to be at least that) plus failure_per_unflown times the share of the
+// flight it did not fly, plus its capped terms: failures rank below every successful flight and
+// among themselves by how far they got. Nothing non-finite survives.
 #pragma once
+
+#include <array>
+#include <tuple>
 
 #include "sim/rollout.h"
 
@@ -36,18 +40,33 @@ struct CostWeights {
   double failure_per_unflown = 100.0;
 };
 
-// Throws std::invalid_argument naming the weight unless weights are finite and >= 0 and scales
-// finite and > 0.
-void validate(const CostWeights& weights);
-
 struct CostTerms {
   double tracking = 0.0;
   double heading = 0.0;
   double saturation = 0.0;
   double chattering = 0.0;
   double failure = 0.0;
-  double total() const { return tracking + heading + saturation + chattering + failure; }
+  // Every term but failure: each is capped at kTermCap.
+  std::array<double, 4> capped_terms() const { return {tracking, heading, saturation, chattering}; }
+  double total() const {
+    double sum = 0.0;
+    for (const double term : capped_terms()) sum += term;
+    return sum + failure;
+  }
 };
+// A term added to CostTerms must join capped_terms() (or be priced in the bound below).
+static_assert(sizeof(CostTerms) ==
+                  (std::tuple_size_v<decltype(CostTerms{}.capped_terms())> + 1) * sizeof(double),
+              "every cost term but failure belongs to capped_terms()");
+
+// The most a finished flight can cost: every capped term at the cap.
+inline constexpr double kMaxFinishedFlightCost =
+    kTermCap * static_cast<double>(std::tuple_size_v<decltype(CostTerms{}.capped_terms())>);
+
+// Throws std::invalid_argument naming the weight unless weights are finite and >= 0, scales
+// finite and > 0, and failure_base >= kMaxFinishedFlightCost (so that every failed flight costs
+// more than every finished one).
+void validate(const CostWeights& weights);
 
 CostTerms cost_terms(const RolloutResult& result, const CostWeights& weights);
 
