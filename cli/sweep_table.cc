@@ -103,8 +103,7 @@ std::vector<int> aggregated_scenarios(const std::vector<CostTerms>& per_scenario
   // As aggregate() ranks them: costliest first, ties by index.
   std::stable_sort(order.begin(), order.end(),
                    [&](int a, int b) { return per_scenario[a].total() > per_scenario[b].total(); });
-  const int used =
-      how == Aggregate::kWorst ? 1 : std::clamp(static_cast<int>(std::ceil(cvar_alpha * n)), 1, n);
+  const int used = how == Aggregate::kWorst ? 1 : cvar_count(cvar_alpha, n);
   order.resize(used);
   return order;
 }

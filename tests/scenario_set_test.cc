@@ -1,5 +1,10 @@
 #include "tuner/scenario_set.h"
 
+#include <algorithm>
+#include <cstdlib>
+#include <string>
+
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 namespace quadtune {
@@ -60,6 +65,29 @@ TEST(ScenarioSet, AggregatesMeanWorstAndCvar) {
                    aggregate(costs, Aggregate::kMean, 0.25).total());
   EXPECT_EQ(parse_aggregate("worst"), Aggregate::kWorst);
   EXPECT_THROW(parse_aggregate("median"), std::invalid_argument);
+}
+
+TEST(ScenarioSet, CvarCountIsTheExactCeilingOfAlphaTimesN) {
+  // alpha as the user writes it, "0.01" ... "0.99", parsed to the nearest double; the exact
+  // ceil(k n / 100) in integers. Plain std::ceil(alpha * n) gets 27 of these pairs wrong
+  // (0.07 x 100 = 7.000000000000001 averages 8 scenarios).
+  for (int k = 1; k <= 99; ++k) {
+    const std::string text = fmt::format("0.{:02d}", k);
+    const double alpha = std::strtod(text.c_str(), nullptr);
+    for (int n = 1; n <= 200; ++n) {
+      const int exact = std::max(1, (k * n + 99) / 100);
+      ASSERT_EQ(cvar_count(alpha, n), exact) << "alpha " << text << ", n " << n;
+    }
+  }
+  EXPECT_EQ(cvar_count(1.0, 7), 7);
+  EXPECT_EQ(cvar_count(1e-6, 7), 1);
+  EXPECT_EQ(cvar_count(0.0700001, 100), 8);  // Above 7 by more than rounding: 8.
+}
+
+TEST(ScenarioSet, CvarAveragesCvarCountScenarios) {
+  std::vector<CostTerms> costs(100);
+  for (int i = 0; i < 100; ++i) costs[i].tracking = i;  // The costliest 7 are 93..99.
+  EXPECT_DOUBLE_EQ(aggregate(costs, Aggregate::kCvar, 0.07).total(), 96.0);
 }
 
 }  // namespace

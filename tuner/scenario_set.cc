@@ -85,6 +85,11 @@ const char* to_string(Aggregate a) {
   return "unknown";
 }
 
+int cvar_count(double alpha, int n) {
+  const double count = std::ceil(alpha * n - 1e-9 * n);
+  return std::clamp(static_cast<int>(count), 1, std::max(n, 1));
+}
+
 CostTerms aggregate(const std::vector<CostTerms>& per_scenario, Aggregate how, double alpha) {
   const int n = static_cast<int>(per_scenario.size());
   if (n == 0) return {};
@@ -95,7 +100,7 @@ CostTerms aggregate(const std::vector<CostTerms>& per_scenario, Aggregate how, d
                    [&](int a, int b) { return per_scenario[a].total() > per_scenario[b].total(); });
   int used = n;
   if (how == Aggregate::kWorst) used = 1;
-  if (how == Aggregate::kCvar) used = std::clamp(static_cast<int>(std::ceil(alpha * n)), 1, n);
+  if (how == Aggregate::kCvar) used = cvar_count(alpha, n);
   if (how == Aggregate::kMean) std::iota(order.begin(), order.end(), 0);  // Sum in index order.
   CostTerms sum;
   for (int k = 0; k < used; ++k) {

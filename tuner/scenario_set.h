@@ -35,9 +35,15 @@ enum class Aggregate { kMean, kWorst, kCvar };
 Aggregate parse_aggregate(const std::string& name);
 const char* to_string(Aggregate aggregate);
 
+// The number of costliest scenarios CVaR_alpha averages: ceil(alpha n), at least 1 and at most
+// n, with alpha n taken as the product of the decimal alpha the user wrote. In doubles alpha n
+// can land a few ulp above an integer (0.07 x 100 = 7.000000000000001), which would average one
+// scenario too many; so a product within 1e-9 n above an integer counts as that integer.
+int cvar_count(double alpha, int n);
+
 // Combines per-scenario costs in index order (so the result does not depend on which thread
-// flew what): the mean, the worst, or CVaR_alpha, the mean of the worst ceil(alpha n) costs.
-// Terms are combined the same way, over the same scenarios.
+// flew what): the mean, the worst, or CVaR_alpha, the mean of the worst cvar_count(alpha, n)
+// costs. Terms are combined the same way, over the same scenarios.
 CostTerms aggregate(const std::vector<CostTerms>& per_scenario, Aggregate how, double cvar_alpha);
 
 }  // namespace quadtune
