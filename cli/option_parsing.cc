@@ -385,9 +385,11 @@ std::uint64_t parse_unsigned(const std::string& text, const std::string& option)
 
 void parse_config_text(const std::string& text, const std::string& where,
                        const po::options_description& description, po::variables_map& vm,
-                       const po::options_description* command_line_only) {
+                       const po::options_description* command_line_only,
+                       ConfigKeyPlaces* earlier_files) {
   po::parsed_options parsed(&description);
   std::map<std::string, int> first_line;  // Of each single-valued key.
+  ConfigKeyPlaces places;                 // Of every key, for the files read after this one.
   std::size_t start = 0;
   // A UTF-8 byte order mark, as some editors write, is not part of the first key.
   if (text.rfind("\xEF\xBB\xBF", 0) == 0) start = 3;
@@ -443,6 +445,16 @@ void parse_config_text(const std::string& text, const std::string& where,
       }
       throw UsageError(unknown_message(at + ": unknown key", key, description));
     }
+    // Values from two files would not combine: the first file's would win unseen.
+    if (earlier_files != nullptr) {
+      if (const auto earlier = earlier_files->find(key); earlier != earlier_files->end()) {
+        throw UsageError(fmt::format(
+            "{}: key '{}' is set again (first in {}): set each key in one config file only, or "
+            "on the command line, which wins over the files",
+            at, key, earlier->second));
+      }
+      places.emplace(key, at);
+    }
     if (!is_list(*option)) {
       const auto [it, first] = first_line.emplace(key, number);
       if (!first) {
@@ -475,11 +487,13 @@ void parse_config_text(const std::string& text, const std::string& where,
       throw UsageError(fmt::format("{}: {}", where, u.what()));
     }
   }
+  if (earlier_files != nullptr) earlier_files->insert(places.begin(), places.end());
 }
 
 void parse_config_file(const std::string& path, const po::options_description& description,
                        po::variables_map& vm, const std::string& kind,
-                       const po::options_description* command_line_only) {
+                       const po::options_description* command_line_only,
+                       ConfigKeyPlaces* earlier_files) {
   const std::string where = fmt::format("{} {}", kind, quote(path));
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
@@ -504,7 +518,7 @@ void parse_config_file(const std::string& path, const po::options_description& d
     throw UsageError(
         fmt::format("{} is larger than {} bytes: not a config file", where, kMaxConfigFileBytes));
   }
-  parse_config_text(contents, where, description, vm, command_line_only);
+  parse_config_text(contents, where, description, vm, command_line_only, earlier_files);
 }
 
 po::variables_map parse_arguments(const std::vector<std::string>& args,
@@ -524,8 +538,9 @@ po::variables_map parse_arguments(const std::vector<std::string>& args,
     rethrow_as_usage(e, all);
   }
   if (vm.count("config") != 0) {
+    ConfigKeyPlaces places;
     for (const std::string& path : vm["config"].as<std::vector<std::string>>()) {
-      parse_config_file(path, configurable, vm, "config file", &cli_only);
+      parse_config_file(path, configurable, vm, "config file", &cli_only, &places);
     }
   }
   try {

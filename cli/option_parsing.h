@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -71,24 +72,31 @@ po::typed_value<std::string>* unsigned_text();
 po::typed_value<std::vector<std::string>>* text_list(ValueCheck<std::string> check = nullptr);
 
 // Parses `args` (without the program and subcommand names) against `cli_only` + `configurable`,
-// then every --config file against `configurable`. Throws UsageError for an unknown option, a
-// bad value, an option given twice, a positional argument or a bad config file.
+// then every --config file against `configurable`, in order. Throws UsageError for an unknown
+// option, a bad value, an option given twice, a positional argument, a bad config file or a key
+// set in two config files (the message names both files and lines).
 po::variables_map parse_arguments(const std::vector<std::string>& args,
                                   const po::options_description& cli_only,
                                   const po::options_description& configurable);
+
+// Where each key of the config files read so far was set, as "config file 'a.ini' line 2".
+using ConfigKeyPlaces = std::map<std::string, std::string>;
 
 // Parses an INI file against `description` into `vm` (keys already in `vm` win; their values in
 // the file are still checked). Throws UsageError naming the file (as `kind`, e.g. "gains file")
 // and the line: a missing, unreadable or oversized file, a folder, binary bytes, a line that is
 // not "key = value", a section header, an unknown or repeated key, a bad value. Keys of
-// `command_line_only`, when given, are named as such.
+// `command_line_only`, when given, are named as such. With `earlier_files`, a key that an earlier
+// file set is an error naming both places, and the file's own keys are added to it.
 void parse_config_file(const std::string& path, const po::options_description& description,
                        po::variables_map& vm, const std::string& kind = "config file",
-                       const po::options_description* command_line_only = nullptr);
+                       const po::options_description* command_line_only = nullptr,
+                       ConfigKeyPlaces* earlier_files = nullptr);
 // The same on text already in memory; `where` names it in messages ("config file 'x.ini'").
 void parse_config_text(const std::string& text, const std::string& where,
                        const po::options_description& description, po::variables_map& vm,
-                       const po::options_description* command_line_only = nullptr);
+                       const po::options_description* command_line_only = nullptr,
+                       ConfigKeyPlaces* earlier_files = nullptr);
 
 // "quadtune COMMAND ARGS..." for a file header, with the options in `dropped` and their values
 // left out (a file must not depend on its own name or on the thread count), each word quoted

@@ -25,7 +25,7 @@ po::options_description simulate_cli_options() {
   // clang-format off
   d.add_options()
     ("help,h", "show this help")
-    ("config", text_list(), "INI file with any flight option (repeatable)")
+    ("config", text_list(), "INI file with any flight option (repeatable; a key in one file only)")
     ("trace", text(), "write a per-control-step CSV trace to this file")
     ("json", "print one JSON object instead of a table");
   // clang-format on

@@ -57,7 +57,7 @@ po::options_description sweep_cli_options() {
   // clang-format off
   d.add_options()
     ("help,h", "show this help")
-    ("config", text_list(), "INI file with any sweep option (repeatable)")
+    ("config", text_list(), "INI file with any sweep option (repeatable; a key in one file only)")
     ("out", text(), "the CSV file to write (required)")
     ("comment", text_list(),
      "a line for the CSV's comment header, e.g. how to regenerate it (repeatable)")

@@ -62,7 +62,7 @@ po::options_description tune_cli_options() {
   // clang-format off
   d.add_options()
     ("help,h", "show this help")
-    ("config", text_list(), "INI file with any tune option (repeatable)")
+    ("config", text_list(), "INI file with any tune option (repeatable; a key in one file only)")
     ("out", text()->default_value("runs/tune"), "output folder")
     ("threads", integer(1, kMaxThreads)->default_value(default_thread_count()),
      "threads flying rollouts (results do not depend on it)")

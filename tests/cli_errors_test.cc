@@ -160,6 +160,10 @@ TEST(CliErrors, BadConfigAndGainsFilesNameTheFileAndTheLine) {
   const std::string empty_value = file("empty_value.ini", "kd =\n");
   const std::string twice = file("twice.ini", "kd = 5\nplant = design\nkd = 6\n");
   const std::string section = file("section.ini", "[flight]\nkd = 5\n");
+  const std::string wind_1 = file("wind_1.ini", "wind-x = 0.1\n");
+  const std::string wind_2 = file("wind_2.ini", "plant = design\nwind-x = 0.2\n");
+  const std::string bounds_1 = file("bounds_1.ini", "bounds = kd=0.5:20\n");
+  const std::string bounds_2 = file("bounds_2.ini", "bounds = kp=1:100\n");
   const std::string no_key = file("no_key.ini", "= 5\n");
   const std::string huge = file("huge.ini", std::string(2 << 20, '#'));
   const std::string bad_gain = file("bad_gain.ini", "kp = 40\nkd = -1\n");
@@ -173,6 +177,11 @@ TEST(CliErrors, BadConfigAndGainsFilesNameTheFileAndTheLine) {
       {"simulate --config " + no_equals, {"line 2", "'kd 5'", "not a 'key = value' line"}},
       {"simulate --config " + empty_value, {"line 1", "key 'kd' = ''", "finite number"}},
       {"simulate --config " + twice, {"line 3", "key 'kd' is given again (first on line 1)"}},
+      {"simulate --config " + wind_1 + " --config " + wind_2,
+       {"config file '" + wind_2 + "' line 2: key 'wind-x' is set again",
+        "(first in config file '" + wind_1 + "' line 1)", "one config file only"}},
+      {"tune --config " + bounds_1 + " --config " + bounds_2,
+       {"config file '" + bounds_2 + "' line 1: key 'bounds' is set again"}},
       {"simulate --config " + section, {"line 1", "section header"}},
       {"simulate --config " + no_key, {"line 1", "no key before '='"}},
       {"simulate --config " + huge, {"larger than 1048576 bytes"}},

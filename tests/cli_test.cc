@@ -49,6 +49,17 @@ TEST(Cli, ConfigFileTakesTheCommandLineKeys) {
   EXPECT_NE(overridden.out.find("\"status\": \"diverged\""), std::string::npos) << overridden.out;
 }
 
+TEST(Cli, SeveralConfigFilesEachAddTheirKeys) {
+  const std::string plant = temp_file("plant.ini", "plant = design\n");
+  const std::string gain = temp_file("gain.ini", "kd = 5\n");
+  const CommandResult from_files =
+      quadtune("simulate --json --config " + plant + " --config " + gain);
+  const CommandResult from_options = quadtune("simulate --json --plant design --kd 5");
+  ASSERT_EQ(from_files.exit_code, 0) << from_files.out;
+  EXPECT_EQ(from_files.out.substr(from_files.out.find("\"rms")),
+            from_options.out.substr(from_options.out.find("\"rms")));
+}
+
 TEST(Cli, GainsFileRoundTrip) {
   const std::string gains =
       temp_file("gains.ini",
