@@ -390,9 +390,8 @@ int run_tune(const CommandContext& context) {
         .add("searched", fmt::format("{}", fmt::join(space.coordinate_names(), ",")));
     if (state == State::kComplete) {
       s.add("stop_reason", to_string(outcome->search.stop_reason))
-          .add("optimizer_detail", outcome->search.detail)
-          .add("polished", outcome->polish.has_value() && outcome->polish->improved);
-      if (outcome->polish) s.add("polish_report", outcome->polish->report);
+          .add("optimizer_detail", outcome->search.detail);
+      if (outcome->polish) s.add_raw("polish", polish_json(*outcome->polish));
     } else if (state == State::kInterrupted) {
       s.add("stop_reason", "interrupted").add("signal", signal_name(stop_signal()));
     }
@@ -429,6 +428,7 @@ int run_tune(const CommandContext& context) {
       best.terms.chattering, best.terms.failure);
   fmt::print("published set cost {:.5g}: {:.1f} % lower\n", published.cost,
              100.0 * (1.0 - best.cost / published.cost));
+  if (complete && outcome->polish) fmt::print("{}\n", polish_summary_line(*outcome->polish));
   fmt::print("wrote {0}history.csv, {0}summary.json{1}\n", dir,
              std::isfinite(best.cost) ? fmt::format(", {}best_gains.ini", dir) : "");
   const int signal = stop_signal();

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "cli/json.h"
 #include "core/atomic_file.h"
 
 namespace quadtune {
@@ -31,6 +32,23 @@ std::string history_header_row() {
   std::string row = "index,cost,tracking,heading,saturation,chattering,failure,failed_flights";
   for (const std::string_view name : gain_names()) row += fmt::format(",{}", name);
   return row + "\n";
+}
+
+std::string polish_json(const PolishResult& p) {
+  JsonObject o;
+  o.add("ran", p.ran)
+      .add("improved", p.improved)
+      .add("iterations", p.iterations)
+      .add("accepted_steps", p.successful_steps)
+      .add("termination", p.termination)
+      .add("message", p.message)
+      .add("rollouts", static_cast<std::int64_t>(p.rollouts))
+      .add("cost_before", p.cost_before)
+      .add("cost_after", p.cost_after);
+  if (p.ran) {
+    o.add("ceres_initial_cost", p.ceres_initial_cost).add("ceres_final_cost", p.ceres_final_cost);
+  }
+  return o.str(false);
 }
 
 HistoryWriter::HistoryWriter(std::string path, const std::vector<std::string>& comment_lines)

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "tuner/evaluator.h"
+#include "tuner/polish.h"
 
 namespace quadtune {
 
@@ -48,6 +49,10 @@ class HistoryWriter {
 };
 
 std::string history_header_row();
+
+// summary.json's "polish" object: whether Ceres ran, its iterations, termination and message (from
+// its Solver::Summary), the rollouts it flew and J before and after.
+std::string polish_json(const PolishResult& polish);
 
 // A history read back: its comment lines (without "# ") and its rows as evaluations, bit for bit
 // what was written (numbers are written in their shortest round-trip form).

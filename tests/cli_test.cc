@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -58,6 +59,49 @@ TEST(Cli, SeveralConfigFilesEachAddTheirKeys) {
   ASSERT_EQ(from_files.exit_code, 0) << from_files.out;
   EXPECT_EQ(from_files.out.substr(from_files.out.find("\"rms")),
             from_options.out.substr(from_options.out.find("\"rms")));
+}
+
+// A 3 s flight on the design plant and three searched gains: a tune in a fraction of a second.
+std::string short_tune(const std::string& options, const std::string& out) {
+  const std::string dir = (std::filesystem::temp_directory_path() / out).string();
+  std::filesystem::remove_all(dir);
+  return "tune --plant design --hold 2 --waypoints '0,0,0,0; 1,0,0,0.3' --free kp,kd,k1 " +
+         options + " --out " + dir;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+TEST(Cli, TuneReportsWhatThePolishDidInTheSummaryAndOnStdout) {
+  const CommandResult r =
+      quadtune(short_tune("--budget 100 --polish --polish-share 0.5", "quadtune_cli_polish"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("polish: Ceres Levenberg-Marquardt, "), std::string::npos) << r.out;
+  const std::string summary =
+      read_text((std::filesystem::temp_directory_path() / "quadtune_cli_polish/summary.json"));
+  for (const char* key : {"\"polish\": {\"ran\":true,", "\"iterations\":", "\"accepted_steps\":",
+                          "\"termination\":\"", "\"message\":\"",
+                          "\"cost_before\":", "\"cost_after\":", "\"ceres_initial_cost\":"}) {
+    EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
+  }
+  EXPECT_EQ(summary.find("\"polished\""), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("\"termination\":\"FAILURE\""), std::string::npos) << summary;
+
+  const CommandResult skipped =
+      quadtune(short_tune("--budget 100 --polish --polish-share 0.1", "quadtune_cli_no_polish"));
+  ASSERT_EQ(skipped.exit_code, 0) << skipped.out;
+  EXPECT_NE(skipped.out.find("polish: skipped, the polish budget of 10 rollouts is less than a "
+                             "Jacobian and one step (14 rollouts)"),
+            std::string::npos)
+      << skipped.out;
+  const std::string none =
+      read_text((std::filesystem::temp_directory_path() / "quadtune_cli_no_polish/summary.json"));
+  EXPECT_NE(none.find("\"polish\": {\"ran\":false,\"improved\":false,\"iterations\":0"),
+            std::string::npos)
+      << none;
+  EXPECT_NE(none.find("\"termination\":\"SKIPPED\""), std::string::npos) << none;
 }
 
 TEST(Cli, GainsFileRoundTrip) {

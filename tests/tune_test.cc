@@ -96,6 +96,101 @@ TEST(Tune, PolishHonoursItsShareAndNeverWorsens) {
   EXPECT_EQ(out.best.cost, best);
 }
 
+// A 6 s flight (a 1 m climb and a step aside, then a 2 s hold) and three searched gains: the
+// polish's batches are small and quick, with a Jacobian of 2 n + 1 = 7 flights.
+TuningProblem short_problem() {
+  TuningProblem p = default_problem(1);
+  p.trajectory =
+      QuinticTrajectory({{0.0, {0.0, 0.0, 0.0}}, {2.0, {0.0, 0.0, 1.0}}, {4.0, {0.5, 0.0, 1.0}}});
+  p.options.hold_s = 2.0;
+  return p;
+}
+constexpr long kShortJacobian = 7;
+
+SearchSpace outer_loop_space() {
+  std::array<bool, kGainCount> free{};
+  free[gain_index("kp")] = free[gain_index("kd")] = free[gain_index("k1")] = true;
+  return SearchSpace(default_gain_bounds(), free, true, published_gains());
+}
+
+// Records when progress is reported: the evaluations so far at each call.
+struct ProgressRecorder : Recorder {
+  std::vector<long> progress;
+  void on_progress(long evaluations, const Evaluation&) override {
+    progress.push_back(evaluations);
+  }
+};
+
+// A tune of the short problem with a polish of `share` of `budget`.
+TuneOutcome short_polished_tune(long budget, double share, TuneObserver& observer) {
+  const TuningProblem problem = short_problem();
+  Evaluator evaluator(problem, 2);
+  TuneSettings settings;
+  settings.budget_rollouts = budget;
+  settings.polish = true;
+  settings.polish_share = share;
+  return run_tune(evaluator, outer_loop_space(), settings, observer);
+}
+
+TEST(Tune, ThePolishReportsProgressAfterEveryBatchSoThatCheckpointsGoOn) {
+  ProgressRecorder recorder;
+  // 100 search evaluations, 100 polish flights.
+  const TuneOutcome out = short_polished_tune(200, 0.5, recorder);
+  ASSERT_TRUE(out.polish.has_value());
+  ASSERT_TRUE(out.polish->ran);
+  std::vector<long> polish_progress;
+  for (long evaluations : recorder.progress) {
+    if (evaluations > 100) polish_progress.push_back(evaluations);
+  }
+  // A report after each of the polish's batches: no batch is larger than one Jacobian, so the
+  // rows a checkpoint has to wait for stay bounded.
+  ASSERT_GE(polish_progress.size(), 5u);
+  long previous = 100;
+  for (long evaluations : polish_progress) {
+    EXPECT_GE(evaluations, previous);
+    EXPECT_LE(evaluations - previous, kShortJacobian);
+    previous = evaluations;
+  }
+  EXPECT_EQ(recorder.progress.back(), out.evaluations);
+}
+
+TEST(Tune, ThePolishSpendsItsBudgetOnIterationsAndSaysWhatCeresDid) {
+  Recorder recorder;
+  const TuneOutcome out = short_polished_tune(200, 0.5, recorder);
+  ASSERT_TRUE(out.polish.has_value());
+  const PolishResult& p = *out.polish;
+  ASSERT_TRUE(p.ran);
+  constexpr long kJacobian = kShortJacobian;
+  // The budget ends the polish between iterations, never inside one (Ceres' FAILURE), and each
+  // iteration after the first Jacobian costs at most a Jacobian: no line search spends it.
+  EXPECT_NE(p.termination, "FAILURE") << p.message;
+  EXPECT_LE(p.rollouts, 100);
+  if (p.termination == "USER_SUCCESS") {
+    EXPECT_GT(p.rollouts + kJacobian, 100) << p.message;
+  }
+  EXPECT_GE(p.iterations, (p.rollouts - kJacobian) / kJacobian) << p.report;
+  EXPECT_GE(p.iterations, p.successful_steps);
+  EXPECT_EQ(p.cost_before, out.search.best_cost);
+  EXPECT_EQ(p.cost_after, out.best.cost);
+  EXPECT_EQ(p.improved, p.cost_after < p.cost_before);
+  EXPECT_GT(p.ceres_initial_cost, 0.0);
+  EXPECT_LE(p.ceres_final_cost, p.ceres_initial_cost);
+  EXPECT_FALSE(p.message.empty());
+}
+
+TEST(Tune, APolishBudgetBelowAJacobianAndAStepIsSkippedAndSaysSo) {
+  Recorder recorder;
+  const TuneOutcome out = short_polished_tune(100, 0.13, recorder);  // 13 flights < 2 x 7.
+  ASSERT_TRUE(out.polish.has_value());
+  EXPECT_FALSE(out.polish->ran);
+  EXPECT_EQ(out.polish->termination, "SKIPPED");
+  EXPECT_EQ(out.polish->rollouts, 0);
+  EXPECT_NE(out.polish->message.find("less than a Jacobian and one step (14 rollouts)"),
+            std::string::npos)
+      << out.polish->message;
+  EXPECT_EQ(polish_summary_line(*out.polish).rfind("polish: skipped, ", 0), 0u);
+}
+
 TEST(Tune, RejectsABudgetBelowOneEvaluation) {
   const TuningProblem problem = default_problem(4);
   Evaluator evaluator(problem, 1);

@@ -1,13 +1,13 @@
 #include "tuner/tune.h"
 
-#include "tuner/cmaes.h"
-
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
 
 #include <fmt/format.h>
+
+#include "tuner/cmaes.h"
 
 namespace quadtune {
 
@@ -152,6 +152,10 @@ TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneS
     ps.max_rollouts = settings.budget_rollouts - search_rollouts;
     std::string mismatch;
     ps.stop_requested = [&] { return !mismatch.empty() || stop_requested(); };
+    // Progress and checkpoints go on through the polish, batch by batch, as in the search.
+    ps.on_progress = [&](long evaluations, const Evaluation& best) {
+      observer.on_progress(evaluations, best);
+    };
     const EvaluationRecorder recorder = [&](long index, const Evaluation& e) {
       if (index < replay_size && mismatch.empty()) {
         const std::string difference = evaluation_difference(e, replay[index]);
