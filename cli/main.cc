@@ -17,7 +17,7 @@ constexpr const char* kUsage = R"(usage: quadtune <command> [options]
 commands:
   tune       search the gains for the lowest cost (the default run tunes the CrazyS plant)
   simulate   fly the controller once and print its metrics
-  optbench   evaluations an optimiser needs on sphere, ellipsoid or rosenbrock
+  optbench   evaluations an optimiser needs on sphere, ellipsoid, rosenbrock or rastrigin
   sweep      fly a grid over gains, plants and disturbances into a CSV table
   bench      time rollouts and tuning on this machine
 

@@ -10,8 +10,10 @@
 #include <fstream>
 #include <map>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 
+#include <boost/lexical_cast.hpp>
 #include <fmt/format.h>
 #include <omp.h>
 
@@ -105,6 +107,22 @@ class CheckedValue : public po::typed_value<T>, public DescribedValue {
   }
   const std::string& allowed() const override { return allowed_; }
 
+  // --help's "arg (=0.15)": Boost writes a double default with 17 digits (0.14999999999999999);
+  // this shows its shortest text that reads back to the same double.
+  std::string name() const override {
+    std::string text = po::typed_value<T>::name();
+    if constexpr (std::is_floating_point_v<T>) {
+      boost::any value;
+      if (this->apply_default(value)) {
+        const T v = boost::any_cast<T>(value);
+        const std::string boost_text = "(=" + boost::lexical_cast<std::string>(v) + ")";
+        const auto at = text.rfind(boost_text);
+        if (at != std::string::npos) text.replace(at, boost_text.size(), fmt::format("(={})", v));
+      }
+    }
+    return text;
+  }
+
  private:
   ValueCheck<T> check_;
   std::string allowed_;
@@ -175,8 +193,14 @@ std::string text_problem(const std::string& token) {
 // Rewrites Boost's messages into one line that names the option, the value and what is allowed.
 [[noreturn]] void rethrow_as_usage(const po::error& e, const po::options_description& description) {
   if (const auto* unknown = dynamic_cast<const po::unknown_option*>(&e)) {
-    throw UsageError(
-        unknown_message("unknown option", bare(unknown->get_option_name()), description));
+    const std::string given = unknown->get_option_name();
+    const std::string name = bare(given);
+    // "-kd" for "--kd": the word is right, the dashes are not.
+    if (given.rfind("--", 0) != 0 && description.find_nothrow(name, false) != nullptr) {
+      throw UsageError(
+          fmt::format("unknown option '{}': long options take two dashes, as --{}", given, name));
+    }
+    throw UsageError(unknown_message("unknown option", name, description));
   }
   if (const auto* bad = dynamic_cast<const BadValue*>(&e)) {
     throw UsageError(fmt::format("option '{}' = {}: {}", bare(bad->get_option_name()),

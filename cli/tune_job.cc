@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
+#include <string_view>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -46,13 +48,28 @@ std::string bound_problem(const std::string& entry) {
   return "";
 }
 
+// "" for 'all' or a comma list of gains; else what is wrong, naming the first entry that is not
+// a gain and the gain nearest to it.
 std::string free_problem(const std::string& list) {
-  try {
-    parse_free_gains(list);
-  } catch (const std::invalid_argument&) {
-    return "must be 'all' or a comma list of gains (kp, kd, k1..k4, lambda1..lambda4, b1..b4)";
+  constexpr const char* kAllowed =
+      "must be 'all' or a comma list of gains (kp, kd, k1..k4, lambda1..lambda4, b1..b4)";
+  if (list == "all") return "";
+  po::options_description gains;
+  for (const std::string_view name : gain_names())
+    gains.add_options()(std::string(name).c_str(), "");
+  std::stringstream in(list);
+  bool any = false;
+  for (std::string entry; std::getline(in, entry, ',');) {
+    if (entry.empty()) return fmt::format("an entry is empty; {}", kAllowed);
+    if (gain_index(entry) < 0) {
+      const std::string nearest = nearest_option(entry, gains);
+      return fmt::format("entry '{}' is not a gain{}; {}", entry,
+                         nearest.empty() ? "" : fmt::format(" (did you mean '{}'?)", nearest),
+                         kAllowed);
+    }
+    any = true;
   }
-  return "";
+  return any ? "" : kAllowed;
 }
 
 }  // namespace

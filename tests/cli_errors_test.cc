@@ -65,6 +65,7 @@ TEST(CliErrors, UnknownOptionsAndKeysSuggestTheNearest) {
   const std::string cli_key = file("cli_key.ini", "out = somewhere\n");
   expect_usage_errors({
       {"simulate --lamda1 3", {"unknown option 'lamda1'", "did you mean 'lambda1'"}},
+      {"simulate -kd 5", {"unknown option '-kd': long options take two dashes, as --kd"}},
       {"tune --budjet 5", {"unknown option 'budjet'", "did you mean 'budget'"}},
       {"simulate --zzzzzz 1", {"unknown option 'zzzzzz'", "see --help"}},
       {"simulate --config " + config, {"line 2", "unknown key 'kdd'", "did you mean 'kd'"}},
@@ -87,6 +88,9 @@ TEST(CliErrors, WrongTypesNameTheOptionTheValueAndTheType) {
       {"tune --aggregate median", {"option 'aggregate' = 'median'", "'mean', 'worst' or 'cvar'"}},
       {"tune --noise-streams fresh", {"option 'noise-streams' = 'fresh'", "'per-candidate'"}},
       {"tune --free kp,kz", {"option 'free' = 'kp,kz'", "comma list of gains"}},
+      {"tune --free kp,kdd",
+       {"option 'free' = 'kp,kdd'", "entry 'kdd' is not a gain (did you mean 'kd'?)"}},
+      {"tune --free kp,,kd", {"option 'free' = 'kp,,kd'", "an entry is empty"}},
       {"optbench --function bowl", {"option 'function' = 'bowl'", "'rosenbrock'"}},
   });
 }

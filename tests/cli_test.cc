@@ -21,6 +21,30 @@ std::string temp_file(const std::string& name, const std::string& contents) {
   return path.string();
 }
 
+TEST(Cli, TopLevelHelpNamesEveryOptbenchFunction) {
+  const CommandResult r = quadtune("--help");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  for (const char* f : {"sphere", "ellipsoid", "rosenbrock", "rastrigin"}) {
+    EXPECT_NE(r.out.find(f), std::string::npos) << f << "\n" << r.out;
+  }
+}
+
+TEST(Cli, HelpShowsDefaultsInTheirShortestForm) {
+  for (const char* command : {"tune", "simulate", "sweep", "optbench", "bench"}) {
+    const CommandResult r = quadtune(std::string(command) + " --help");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    // Boost's own text of 0.15 is 0.14999999999999999: no default needs 12 digits.
+    for (std::size_t at = r.out.find("(="); at != std::string::npos;
+         at = r.out.find("(=", at + 1)) {
+      const std::string shown = r.out.substr(at, r.out.find(')', at) - at + 1);
+      EXPECT_LT(shown.size(), 14u) << command << ": " << shown;
+    }
+  }
+  const std::string tune = quadtune("tune --help").out;
+  EXPECT_NE(tune.find("--initial-step arg (=0.15)"), std::string::npos) << tune;
+  EXPECT_NE(tune.find("--noise-position arg (=0.0005)"), std::string::npos) << tune;
+}
+
 TEST(Cli, SimulateJsonHasTheDocumentedKeys) {
   const CommandResult r = quadtune("simulate --plant design --kd 5 --json");
   ASSERT_EQ(r.exit_code, 0) << r.out;
