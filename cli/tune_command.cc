@@ -428,9 +428,20 @@ int run_tune(const CommandContext& context) {
       best.terms.chattering, best.terms.failure);
   fmt::print("published set cost {:.5g}: {:.1f} % lower\n", published.cost,
              100.0 * (1.0 - best.cost / published.cost));
+  if (complete) {
+    const OptimizerResult& search = outcome->search;
+    fmt::print("search stopped: {} ({}) after {} of {} rollouts\n", to_string(search.stop_reason),
+               search.detail, search.evaluations * scenarios, job.settings.budget_rollouts);
+  }
   if (complete && outcome->polish) fmt::print("{}\n", polish_summary_line(*outcome->polish));
-  fmt::print("wrote {0}history.csv, {0}summary.json{1}\n", dir,
-             std::isfinite(best.cost) ? fmt::format(", {}best_gains.ini", dir) : "");
+  std::vector<std::string> written;
+  for (const char* file : kOutputFiles) {
+    // best_gains.ini only once something was evaluated.
+    if (std::string(file) != "best_gains.ini" || std::isfinite(best.cost)) {
+      written.push_back(dir + file);
+    }
+  }
+  fmt::print("wrote {}\n", fmt::join(written, ", "));
   const int signal = stop_signal();
   if (signal != 0) {
     if (complete) {

@@ -128,6 +128,26 @@ TEST(Cli, TuneReportsWhatThePolishDidInTheSummaryAndOnStdout) {
   EXPECT_NE(none.find("\"termination\":\"SKIPPED\""), std::string::npos) << none;
 }
 
+TEST(Cli, TuneSaysWhyTheSearchStoppedAndNamesEveryFileItWrote) {
+  // BOBYQA converges on three gains long before 2000 rollouts.
+  const CommandResult r =
+      quadtune(short_tune("--algo bobyqa --budget 2000", "quadtune_cli_stop_reason"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("search stopped: converged (NLopt "), std::string::npos) << r.out;
+  const auto at = r.out.find("search stopped:");
+  ASSERT_NE(at, std::string::npos);
+  const std::string line = r.out.substr(at, r.out.find('\n', at) - at);
+  EXPECT_NE(line.find(" of 2000 rollouts"), std::string::npos) << line;
+  EXPECT_EQ(line.find("after 2000 of"), std::string::npos) << line;
+  const std::string wrote = r.out.substr(r.out.find("wrote "));
+  for (const char* file :
+       {"history.csv", "best_gains.ini", "summary.json", "config.ini", "scenario.ini"}) {
+    EXPECT_NE(wrote.find(std::string("quadtune_cli_stop_reason/") + file), std::string::npos)
+        << file << "\n"
+        << wrote;
+  }
+}
+
 TEST(Cli, GainsFileRoundTrip) {
   const std::string gains =
       temp_file("gains.ini",
