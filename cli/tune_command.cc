@@ -176,6 +176,25 @@ void prepare_output_folder(const std::string& out) {
   fs::remove(out + "/" + kWriteCheck, ec);
 }
 
+// A new run in a folder that holds another one would replace it: only with --overwrite, so that
+// nothing computed is lost by accident. Throws UsageError naming the folder and the way out.
+void refuse_to_replace_a_run(const std::string& out, bool overwrite) {
+  if (overwrite) return;
+  bool holds_a_run = false;
+  for (const char* file : kOutputFiles) holds_a_run = holds_a_run || fs::exists(out + "/" + file);
+  if (!holds_a_run) return;
+  if (read_text(out + "/summary.json").find("\"status\": \"complete\"") != std::string::npos) {
+    throw UsageError(fmt::format(
+        "option 'out' = {}: the folder holds a finished run; give --overwrite to replace it, or "
+        "another --out",
+        quote(out)));
+  }
+  throw UsageError(fmt::format(
+      "option 'out' = {}: the folder holds an unfinished run; continue it with quadtune tune "
+      "--resume {}, or give --overwrite to start again",
+      quote(out), out));
+}
+
 // Temporary files that a killed run left beside its outputs (core/atomic_file.h names them
 // "<file>.tmp-<pid>").
 void remove_stale_temporaries(const std::string& dir) {
@@ -275,6 +294,7 @@ int run_tune(const CommandContext& context) {
 
   TuneJob job = read_job(vm);
   const SearchSpace space = make_search_space(job);
+  if (!resuming) refuse_to_replace_a_run(job.out, vm["overwrite"].as<bool>());
   prepare_output_folder(job.out);
   const std::string dir = job.out + "/";
   // Options that do not change the result (--out, --threads) stay out of the files, so that runs

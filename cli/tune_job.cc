@@ -85,7 +85,9 @@ po::options_description tune_cli_options() {
      "threads flying rollouts (results do not depend on it)")
     ("resume", text(),
      "continue the interrupted run in this folder with the options of its config.ini (only "
-     "--threads may be given besides)");
+     "--threads may be given besides)")
+    ("overwrite", switch_value(false),
+     "replace the run already in --out (without it a folder that holds a run is refused)");
   // clang-format on
   return d;
 }

@@ -11,8 +11,8 @@
 
 namespace quadtune {
 
-// --help, --config, --out, --threads, --resume: options that never change the result and so stay
-// out of config.ini.
+// --help, --config, --out, --threads, --resume, --overwrite: options that never change the result
+// and so stay out of config.ini.
 po::options_description tune_cli_options();
 // Options for tests only, left out of --help: --checkpoint-seconds S (default 5; 0 checkpoints
 // after every batch) and --test-interrupt-after N (the process sends itself SIGINT once N

@@ -233,6 +233,31 @@ TEST_F(Resume, AnEditedHistoryIsARunTimeErrorNamingTheEvaluation) {
   }
 }
 
+TEST_F(Resume, ANewRunRefusesAFolderThatHoldsARunUnlessTold) {
+  const fs::path finished = folder("finished"), unfinished = folder("unfinished");
+  const std::string options = "--budget 40";
+  ASSERT_EQ(quadtune(tune(options, finished)).exit_code, 0);
+  const std::string history = read(finished / "history.csv");
+  const CommandResult again = quadtune(tune(options, finished));
+  EXPECT_EQ(again.exit_code, 2) << again.out;
+  EXPECT_NE(again.out.find("'" + finished.string() + "': the folder holds a finished run"),
+            std::string::npos)
+      << again.out;
+  EXPECT_NE(again.out.find("--overwrite"), std::string::npos) << again.out;
+  EXPECT_EQ(read(finished / "history.csv"), history);  // Untouched.
+  EXPECT_EQ(quadtune(tune("--budget 30", finished) + " --overwrite").exit_code, 0);
+  EXPECT_EQ(history_rows(finished), 30);
+
+  ASSERT_EQ(quadtune(tune(options, unfinished) + " --test-interrupt-after 20").exit_code, 130);
+  const CommandResult onto = quadtune(tune(options, unfinished));
+  EXPECT_EQ(onto.exit_code, 2) << onto.out;
+  EXPECT_NE(onto.out.find("holds an unfinished run; continue it with quadtune tune --resume"),
+            std::string::npos)
+      << onto.out;
+  EXPECT_EQ(quadtune("tune --resume " + shell_quote(unfinished.string())).exit_code, 0);
+  EXPECT_EQ(history_rows(unfinished), 40);
+}
+
 // SIGTERM (twice) from outside at a moment the test does not choose: once the first
 // checkpoint is on disk.
 TEST_F(Resume, SigtermFromOutsideAtAnyMoment) {
