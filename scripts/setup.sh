@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs quadtune's dependencies from Debian's packages, then configures and builds it (Release)
 # into build/. Works as root (CI) and through sudo for an ordinary user; installs nothing that is
-# already there. Usage: scripts/setup.sh [--studies]   (--studies adds gnuplot, matplotlib
+# already there. Usage: scripts/setup.sh [--studies]   (--studies adds numpy, matplotlib
 # and the cmaes library of studies/optbench_reference.py)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 packages=(build-essential cmake git pkg-config libeigen3-dev libnlopt-dev libnlopt-cxx-dev
           libceres-dev libboost-program-options-dev libfmt-dev libgtest-dev libbenchmark-dev)
 if [[ "${1:-}" == "--studies" ]]; then
-  packages+=(gnuplot-nox python3-numpy python3-matplotlib python3-cmaes)
+  packages+=(python3-numpy python3-matplotlib python3-cmaes)
 fi
 
 missing=()
