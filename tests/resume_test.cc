@@ -205,6 +205,21 @@ TEST_F(Resume, AnEditedHistoryIsARunTimeErrorNamingTheEvaluation) {
     EXPECT_EQ(r.exit_code, 1) << r.out;
     EXPECT_NE(r.out.find("evaluation 5 asks for b4"), std::string::npos) << r.out;
   }
+  // The cost of evaluation 5 changed: CMA-ES, answered with it, asks for other points a
+  // generation later; the message names the row that is wrong, not the request.
+  {
+    std::stringstream in(original);
+    std::string out;
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("5,", 0) == 0) line = "5,12345" + line.substr(line.find(',', 2));
+      out += line + "\n";
+    }
+    std::ofstream(run / "history.csv", std::ios::trunc) << out;
+    const CommandResult r = quadtune("tune --resume " + shell_quote(run.string()));
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_NE(r.out.find("evaluation 5 flown again gives cost "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("where the log holds 12345"), std::string::npos) << r.out;
+  }
   // The cost of the last row changed: flying it again tells.
   {
     std::stringstream in(original);

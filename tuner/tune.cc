@@ -1,9 +1,11 @@
 #include "tuner/tune.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -48,6 +50,28 @@ std::string evaluation_difference(const Evaluation& flown, const Evaluation& log
   if (flown.failed_flights != logged.failed_flights) {
     return fmt::format("{} failed flights where the log holds {}", flown.failed_flights,
                        logged.failed_flights);
+  }
+  return "";
+}
+
+// The first of the logged evaluations before `end` that does not fly again to what the log holds,
+// as "evaluation I flown again gives ...", or "" if they all do. A request that differs from the
+// log follows from an earlier row whose cost the log holds wrong (the optimiser was answered with
+// it), so that row, not the request, is what to name.
+std::string first_differing_row(Evaluator& evaluator, std::span<const Evaluation> replay,
+                                long end) {
+  constexpr long kBatch = 64;
+  for (long begin = 0; begin < end; begin += kBatch) {
+    std::vector<Gains> gains;
+    for (long i = begin; i < std::min(end, begin + kBatch); ++i) gains.push_back(replay[i].gains);
+    const std::vector<Evaluation> flown = evaluator.evaluate(gains, begin);
+    for (std::size_t k = 0; k < flown.size(); ++k) {
+      const long index = begin + static_cast<long>(k);
+      const std::string difference = evaluation_difference(flown[k], replay[index]);
+      if (!difference.empty()) {
+        return fmt::format("evaluation {} flown again gives {}", index, difference);
+      }
+    }
   }
   return "";
 }
@@ -113,8 +137,9 @@ TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneS
       const long index = next_index + logged;
       const std::string difference = gains_difference(gains[logged], replay[index].gains);
       if (!difference.empty()) {
-        throw ReplayMismatch(
-            fmt::format("evaluation {} asks for {}: {}", index, difference, kReplayAdvice));
+        std::string row = first_differing_row(evaluator, replay, index);
+        if (row.empty()) row = fmt::format("evaluation {} asks for {}", index, difference);
+        throw ReplayMismatch(fmt::format("{}: {}", row, kReplayAdvice));
       }
       ++logged;
     }
