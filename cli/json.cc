@@ -78,4 +78,11 @@ std::string JsonObject::str(bool pretty) const {
   return out;
 }
 
+std::string gains_json(const Gains& gains) {
+  JsonObject o;
+  const auto values = gains.to_array();
+  for (int i = 0; i < kGainCount; ++i) o.add(gain_names()[i], values[i]);
+  return o.str(false);
+}
+
 }  // namespace quadtune

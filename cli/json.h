@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/gains.h"
+
 namespace quadtune {
 
 class JsonObject {
@@ -33,6 +35,8 @@ class JsonObject {
 };
 
 std::string json_quote(std::string_view text);
+// {"kp": ..., "kd": ..., ..., "b4": ...} on one line: the 14 gains by name.
+std::string gains_json(const Gains& gains);
 std::string json_number(double value);
 
 }  // namespace quadtune

@@ -40,7 +40,8 @@ std::string metrics_json(const FlightSetup& setup, const RolloutResult& r, const
       .add("failure_time_s", r.failure_time_s)
       .add("description", describe(r, setup.options.limits))
       .add("plant", to_string(setup.scenario.plant))
-      .add("gains", setup.gains_source)
+      .add("gains_source", setup.gains_source)
+      .add_raw("gains", gains_json(setup.gains))
       .add("seed", setup.scenario.seed)
       .add("flight_duration_s", r.flight_duration_s)
       .add("flown_time_s", m.flown_time_s)
@@ -66,10 +67,21 @@ std::string metrics_json(const FlightSetup& setup, const RolloutResult& r, const
   return json.str();
 }
 
+// "kp 40, kd 1, k1 15, ..., b4 1": the 14 gains flown, each in its shortest round-trip form.
+std::string gains_text(const Gains& gains) {
+  std::string text;
+  const auto values = gains.to_array();
+  for (int i = 0; i < kGainCount; ++i) {
+    text += fmt::format("{}{} {}", i == 0 ? "" : ", ", gain_names()[i], values[i]);
+  }
+  return text;
+}
+
 void print_table(const FlightSetup& setup, const RolloutResult& r, const CostTerms& cost) {
   const Metrics& m = r.metrics;
   fmt::print("plant {}, gains {}, seed {}\n", to_string(setup.scenario.plant), setup.gains_source,
              setup.scenario.seed);
+  fmt::print("gains flown       {}\n", gains_text(setup.gains));
   fmt::print("status            {} ({})\n", to_string(r.status), describe(r, setup.options.limits));
   fmt::print("flown             {:.3f} of {:.3f} s\n", m.flown_time_s, r.flight_duration_s);
   fmt::print("position error    rms {:.4g} m, max {:.4g} m\n", m.rms_position_error_m,
@@ -146,6 +158,7 @@ int run_simulate(const CommandContext& context) {
         {fmt::format("quadtune trace: {}", recorded_command("simulate", context.args, {"--trace"})),
          fmt::format("plant {}, gains {}, seed {}", to_string(setup.scenario.plant),
                      setup.gains_source, setup.scenario.seed),
+         fmt::format("gains flown {}", gains_text(setup.gains)),
          fmt::format("revision {}", kGitRevision)});
     InterruptibleTrace sink(writer);
     try {

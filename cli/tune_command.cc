@@ -133,13 +133,6 @@ std::string terms_json(const Evaluation& e) {
   return o.str(false);
 }
 
-std::string gains_json(const Gains& g) {
-  JsonObject o;
-  const auto values = g.to_array();
-  for (int i = 0; i < kGainCount; ++i) o.add(gain_names()[i], values[i]);
-  return o.str(false);
-}
-
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
   for (std::size_t start = 0, end; start < text.size(); start = end + 1) {

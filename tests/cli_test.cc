@@ -56,6 +56,31 @@ TEST(Cli, SimulateJsonHasTheDocumentedKeys) {
   EXPECT_NE(r.out.find("\"status\": \"ok\""), std::string::npos) << r.out;
 }
 
+TEST(Cli, SimulateShowsTheFourteenGainsItFlew) {
+  const std::string gains =
+      "kp 40, kd 5, k1 15, k2 100, k3 100, k4 10, lambda1 7, lambda2 15, "
+      "lambda3 15, lambda4 5, b1 1, b2 1, b3 0.25, b4 1";
+  const std::string options = "simulate --plant design --hold 0 --kd 5 --b3 0.25";
+  const CommandResult table = quadtune(options);
+  ASSERT_EQ(table.exit_code, 0) << table.out;
+  EXPECT_NE(table.out.find("gains flown       " + gains + "\n"), std::string::npos) << table.out;
+  const CommandResult json = quadtune(options + " --json");
+  ASSERT_EQ(json.exit_code, 0) << json.out;
+  EXPECT_NE(json.out.find("\"gains\": {\"kp\":40,\"kd\":5,\"k1\":15,\"k2\":100,\"k3\":100,"
+                          "\"k4\":10,\"lambda1\":7,\"lambda2\":15,\"lambda3\":15,\"lambda4\":5,"
+                          "\"b1\":1,\"b2\":1,\"b3\":0.25,\"b4\":1}"),
+            std::string::npos)
+      << json.out;
+  EXPECT_NE(json.out.find("\"gains_source\": \"published + options\""), std::string::npos)
+      << json.out;
+  const std::string trace = temp_file("gains_trace.csv", "");
+  ASSERT_EQ(quadtune(options + " --trace " + trace).exit_code, 0);
+  std::ifstream in(trace);
+  std::string header;
+  for (std::string line; std::getline(in, line) && line.rfind("#", 0) == 0;) header += line + "\n";
+  EXPECT_NE(header.find("# gains flown " + gains + "\n"), std::string::npos) << header;
+}
+
 TEST(Cli, PublishedSetDivergesOnDesignWithAStatusNotAnError) {
   const CommandResult r = quadtune("simulate --plant design --gains published --json");
   EXPECT_EQ(r.exit_code, 0) << r.out;
