@@ -43,6 +43,11 @@ target_compile_definitions(memory_test PRIVATE QUADTUNE_BINARY="$<TARGET_FILE:qu
 add_dependencies(memory_test quadtune)
 quadtune_test(lane_random_test quadtune_sim)
 quadtune_test(reference_design_test quadtune_bench)
+# The seed's figures for any trace (scripts/plot_trace.py); skipped without matplotlib.
+add_test(NAME PlotTrace.DrawsTheSeedsFiguresFromATraceAlone
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_trace_check.sh $<TARGET_FILE:quadtune>
+                 ${PROJECT_SOURCE_DIR}/scripts/plot_trace.py)
+set_tests_properties(PlotTrace.DrawsTheSeedsFiguresFromATraceAlone PROPERTIES SKIP_RETURN_CODE 77)
 # No fused multiply-add anywhere in the simulator, whatever QUADTUNE_ARCH is.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_OBJDUMP)
   foreach(target quadtune batch_rollout_test)
