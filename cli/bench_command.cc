@@ -67,8 +67,10 @@ int run_bench(const CommandContext& context) {
     std::cout << json.str() << '\n';
     return 0;
   }
-  fmt::print("65 s flights, 1 kHz control, 1 ms RK4; median of {} timings, one thread\n",
-             s.repetitions);
+  fmt::print(
+      "65 s flights (the handout's trajectory, without the 5 s hold of simulate and tune), 1 kHz "
+      "control, 1 ms RK4; median of {} timings, one thread\n",
+      s.repetitions);
   fmt::print("  crazys  batch {:7.2f} ms ({:5.1f} M steps/s)   alone {:7.2f} ms   {:.0f}x Gazebo\n",
              r.rollout_ms_crazys, r.steps_per_second_crazys / 1e6, r.rollout_ms_crazys_scalar,
              gazebo_ms / r.rollout_ms_crazys);
