@@ -70,7 +70,8 @@ int run_bench(const CommandContext& context) {
     return 0;
   }
   fmt::print(*context.out,
-             "65 s flights, 1 kHz control, 1 ms RK4; median of {} timings, one thread\n",
+             "65 s flights (the handout's trajectory, without the 5 s hold of simulate and "
+             "tune), 1 kHz control, 1 ms RK4; median of {} timings, one thread\n",
              s.repetitions);
   fmt::print(*context.out,
              "  crazys  batch {:7.2f} ms ({:5.1f} M steps/s)   alone {:7.2f} ms   {:.0f}x Gazebo\n",

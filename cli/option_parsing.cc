@@ -10,8 +10,10 @@
 #include <fstream>
 #include <map>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 
+#include <boost/lexical_cast.hpp>
 #include <fmt/format.h>
 #include <omp.h>
 
@@ -105,6 +107,22 @@ class CheckedValue : public po::typed_value<T>, public DescribedValue {
   }
   const std::string& allowed() const override { return allowed_; }
 
+  // --help's "arg (=0.15)": Boost writes a double default with 17 digits (0.14999999999999999);
+  // this shows its shortest text that reads back to the same double.
+  std::string name() const override {
+    std::string text = po::typed_value<T>::name();
+    if constexpr (std::is_floating_point_v<T>) {
+      boost::any value;
+      if (this->apply_default(value)) {
+        const T v = boost::any_cast<T>(value);
+        const std::string boost_text = "(=" + boost::lexical_cast<std::string>(v) + ")";
+        const auto at = text.rfind(boost_text);
+        if (at != std::string::npos) text.replace(at, boost_text.size(), fmt::format("(={})", v));
+      }
+    }
+    return text;
+  }
+
  private:
   ValueCheck<T> check_;
   std::string allowed_;
@@ -175,8 +193,14 @@ std::string text_problem(const std::string& token) {
 // Rewrites Boost's messages into one line that names the option, the value and what is allowed.
 [[noreturn]] void rethrow_as_usage(const po::error& e, const po::options_description& description) {
   if (const auto* unknown = dynamic_cast<const po::unknown_option*>(&e)) {
-    std::string name = bare(unknown->get_option_name());
+    const std::string given = unknown->get_option_name();
+    std::string name = bare(given);
     name = name.substr(0, name.find('='));  // Boost keeps the value of --name=value.
+    // "-kd" for "--kd": the word is right, the dashes are not.
+    if (given.rfind("--", 0) != 0 && description.find_nothrow(name, false) != nullptr) {
+      throw UsageError(
+          fmt::format("unknown option '{}': long options take two dashes, as --{}", given, name));
+    }
     throw UsageError(unknown_message("unknown option", name, description));
   }
   if (const auto* bad = dynamic_cast<const BadValue*>(&e)) {
@@ -386,9 +410,11 @@ std::uint64_t parse_unsigned(const std::string& text, const std::string& option)
 
 void parse_config_text(const std::string& text, const std::string& where,
                        const po::options_description& description, po::variables_map& vm,
-                       const po::options_description* command_line_only) {
+                       const po::options_description* command_line_only,
+                       ConfigKeyPlaces* earlier_files) {
   po::parsed_options parsed(&description);
   std::map<std::string, int> first_line;  // Of each single-valued key.
+  ConfigKeyPlaces places;                 // Of every key, for the files read after this one.
   std::size_t start = 0;
   // A UTF-8 byte order mark, as some editors write, is not part of the first key.
   if (text.rfind("\xEF\xBB\xBF", 0) == 0) start = 3;
@@ -444,6 +470,16 @@ void parse_config_text(const std::string& text, const std::string& where,
       }
       throw UsageError(unknown_message(at + ": unknown key", key, description));
     }
+    // Values from two files would not combine: the first file's would win unseen.
+    if (earlier_files != nullptr) {
+      if (const auto earlier = earlier_files->find(key); earlier != earlier_files->end()) {
+        throw UsageError(fmt::format(
+            "{}: key '{}' is set again (first in {}): set each key in one config file only, or "
+            "on the command line, which wins over the files",
+            at, key, earlier->second));
+      }
+      places.emplace(key, at);
+    }
     if (!is_list(*option)) {
       const auto [it, first] = first_line.emplace(key, number);
       if (!first) {
@@ -476,11 +512,13 @@ void parse_config_text(const std::string& text, const std::string& where,
       throw UsageError(fmt::format("{}: {}", where, u.what()));
     }
   }
+  if (earlier_files != nullptr) earlier_files->insert(places.begin(), places.end());
 }
 
 void parse_config_file(const std::string& path, const po::options_description& description,
                        po::variables_map& vm, const std::string& kind,
-                       const po::options_description* command_line_only) {
+                       const po::options_description* command_line_only,
+                       ConfigKeyPlaces* earlier_files) {
   const std::string where = fmt::format("{} {}", kind, quote(path));
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
@@ -505,7 +543,7 @@ void parse_config_file(const std::string& path, const po::options_description& d
     throw UsageError(
         fmt::format("{} is larger than {} bytes: not a config file", where, kMaxConfigFileBytes));
   }
-  parse_config_text(contents, where, description, vm, command_line_only);
+  parse_config_text(contents, where, description, vm, command_line_only, earlier_files);
 }
 
 po::variables_map parse_arguments(const std::vector<std::string>& args,
@@ -525,8 +563,9 @@ po::variables_map parse_arguments(const std::vector<std::string>& args,
     rethrow_as_usage(e, all);
   }
   if (vm.count("config") != 0) {
+    ConfigKeyPlaces places;
     for (const std::string& path : vm["config"].as<std::vector<std::string>>()) {
-      parse_config_file(path, configurable, vm, "config file", &cli_only);
+      parse_config_file(path, configurable, vm, "config file", &cli_only, &places);
     }
   }
   try {

@@ -128,13 +128,6 @@ class TuneRecorder : public TuneObserver {
   std::chrono::steady_clock::time_point start_, last_checkpoint_, last_progress_;
 };
 
-std::string gains_json(const Gains& g) {
-  JsonObject o;
-  const auto values = g.to_array();
-  for (int i = 0; i < kGainCount; ++i) o.add(gain_names()[i], values[i]);
-  return o.str(false);
-}
-
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
   for (std::size_t start = 0, end; start < text.size(); start = end + 1) {
@@ -169,6 +162,25 @@ void prepare_output_folder(const std::string& out) {
         quote(out), e.what()));
   }
   fs::remove(out + "/" + kWriteCheck, ec);
+}
+
+// A new run in a folder that holds another one would replace it: only with --overwrite, so that
+// nothing computed is lost by accident. Throws UsageError naming the folder and the way out.
+void refuse_to_replace_a_run(const std::string& out, bool overwrite) {
+  if (overwrite) return;
+  bool holds_a_run = false;
+  for (const char* file : kOutputFiles) holds_a_run = holds_a_run || fs::exists(out + "/" + file);
+  if (!holds_a_run) return;
+  if (read_text(out + "/summary.json").find("\"status\": \"complete\"") != std::string::npos) {
+    throw UsageError(fmt::format(
+        "option 'out' = {}: the folder holds a finished run; give --overwrite to replace it, or "
+        "another --out",
+        quote(out)));
+  }
+  throw UsageError(fmt::format(
+      "option 'out' = {}: the folder holds an unfinished run; continue it with quadtune tune "
+      "--resume {}, or give --overwrite to start again",
+      quote(out), out));
 }
 
 // Temporary files that a killed run left beside its outputs (core/atomic_file.h names them
@@ -270,6 +282,7 @@ int run_tune(const CommandContext& context) {
 
   TuneJob job = read_job(vm);
   const SearchSpace space = make_search_space(job);
+  if (!resuming) refuse_to_replace_a_run(job.out, vm["overwrite"].as<bool>());
   prepare_output_folder(job.out);
   const std::string dir = job.out + "/";
   // Options that do not change the result (--out, --threads) stay out of the files, so that runs
@@ -387,9 +400,8 @@ int run_tune(const CommandContext& context) {
         .add("searched", fmt::format("{}", fmt::join(space.coordinate_names(), ",")));
     if (state == State::kComplete) {
       s.add("stop_reason", to_string(outcome->search.stop_reason))
-          .add("optimizer_detail", outcome->search.detail)
-          .add("polished", outcome->polish.has_value() && outcome->polish->improved);
-      if (outcome->polish) s.add("polish_report", outcome->polish->report);
+          .add("optimizer_detail", outcome->search.detail);
+      if (outcome->polish) s.add_raw("polish", polish_json(*outcome->polish));
       if (validation) s.add_raw("validation", validation_json(*validation));
     } else if (state == State::kInterrupted) {
       s.add("stop_reason", "interrupted").add("signal", signal_name(stop_signal()));
@@ -440,13 +452,25 @@ int run_tune(const CommandContext& context) {
              best.terms.chattering, best.terms.constraint, best.terms.failure);
   fmt::print(out, "published set cost {:.5g}: {:.1f} % lower\n", published.cost,
              100.0 * (1.0 - best.cost / published.cost));
+  if (complete) {
+    const OptimizerResult& search = outcome->search;
+    fmt::print(out, "search stopped: {} ({}) after {} of {} rollouts\n",
+               to_string(search.stop_reason), search.detail, search.evaluations * scenarios,
+               job.settings.budget_rollouts);
+  }
+  if (complete && outcome->polish) fmt::print(out, "{}\n", polish_summary_line(*outcome->polish));
   if (std::isfinite(best.cost)) {
     fmt::print(out, "{}", tune_report(best, published, static_cast<int>(scenarios),
                                       validation ? &*validation : nullptr));
   }
-  fmt::print(out, "wrote {0}history.csv, {0}summary.json{1}{2}\n", dir,
-             std::isfinite(best.cost) ? fmt::format(", {}best_gains.ini", dir) : "",
-             validation ? fmt::format(", {0}validation.csv, {0}validation.ini", dir) : "");
+  std::vector<std::string> written;
+  for (const std::string file : kOutputFiles) {
+    // best_gains.ini once something was evaluated, the validation once it was flown.
+    if (file == "best_gains.ini" && !std::isfinite(best.cost)) continue;
+    if (file.rfind("validation.", 0) == 0 && !validation) continue;
+    written.push_back(dir + file);
+  }
+  fmt::print(out, "wrote {}\n", fmt::join(written, ", "));
   const int signal = stop_signal();
   if (signal != 0) {
     if (complete) {

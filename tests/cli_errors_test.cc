@@ -65,6 +65,7 @@ TEST(CliErrors, UnknownOptionsAndKeysSuggestTheNearest) {
   const std::string cli_key = file("cli_key.ini", "out = somewhere\n");
   expect_usage_errors({
       {"simulate --lamda1 3", {"unknown option 'lamda1'", "did you mean 'lambda1'"}},
+      {"simulate -kd 5", {"unknown option '-kd': long options take two dashes, as --kd"}},
       {"tune --budjet 5", {"unknown option 'budjet'", "did you mean 'budget'"}},
       {"simulate --zzzzzz 1", {"unknown option 'zzzzzz'", "see --help"}},
       {"simulate --config " + config, {"line 2", "unknown key 'kdd'", "did you mean 'kd'"}},
@@ -87,6 +88,9 @@ TEST(CliErrors, WrongTypesNameTheOptionTheValueAndTheType) {
       {"tune --aggregate median", {"option 'aggregate' = 'median'", "'mean', 'worst' or 'cvar'"}},
       {"tune --noise-streams fresh", {"option 'noise-streams' = 'fresh'", "'per-candidate'"}},
       {"tune --free kp,kz", {"option 'free' = 'kp,kz'", "comma list of gains"}},
+      {"tune --free kp,kdd",
+       {"option 'free' = 'kp,kdd'", "entry 'kdd' is not a gain (did you mean 'kd'?)"}},
+      {"tune --free kp,,kd", {"option 'free' = 'kp,,kd'", "an entry is empty"}},
       {"optbench --function bowl", {"option 'function' = 'bowl'", "'rosenbrock'"}},
   });
 }
@@ -140,6 +144,12 @@ TEST(CliErrors, OutOfRangeValuesSayWhatIsAllowed) {
       {"tune --scenarios 4 --polish --polish-share 0.5 --budget 6",
        {"option 'budget' = 6", "polish share"}},
       {"tune --polish-share 1", {"option 'polish-share' = '1'", "(0, 1)"}},
+      {"tune --failure-base 0 --failure-per-unflown 0",
+       {"option failure-base = 0", "must be at least 480", "never costs less than a flown one"}},
+      {"simulate --failure-base 479.5", {"option failure-base = 479.5", "must be at least 480"}},
+      {"simulate --constraint-base 79", {"option constraint-base = 79", "must be at least 80"}},
+      {"simulate --max-commanded-tilt 50 --max-commanded-tilt-peak 45",
+       {"option 'max-commanded-tilt-peak' = 45", "at least max-commanded-tilt = 50"}},
       {"optbench --dim 100000000", {"option 'dim' = '100000000'", "[1, 1000]"}},
       {"optbench --function rosenbrock --dim 1", {"option 'dim' = 1", "rosenbrock"}},
       {"optbench --max-evaluations -1", {"option 'max-evaluations' = '-1'", "[0, 1000000000]"}},
@@ -157,6 +167,10 @@ TEST(CliErrors, BadConfigAndGainsFilesNameTheFileAndTheLine) {
   const std::string empty_value = file("empty_value.ini", "kd =\n");
   const std::string twice = file("twice.ini", "kd = 5\nplant = design\nkd = 6\n");
   const std::string section = file("section.ini", "[flight]\nkd = 5\n");
+  const std::string wind_1 = file("wind_1.ini", "wind-x = 0.1\n");
+  const std::string wind_2 = file("wind_2.ini", "plant = design\nwind-x = 0.2\n");
+  const std::string bounds_1 = file("bounds_1.ini", "bounds = kd=0.5:20\n");
+  const std::string bounds_2 = file("bounds_2.ini", "bounds = kp=1:100\n");
   const std::string no_key = file("no_key.ini", "= 5\n");
   const std::string huge = file("huge.ini", std::string(2 << 20, '#'));
   const std::string bad_gain = file("bad_gain.ini", "kp = 40\nkd = -1\n");
@@ -170,6 +184,11 @@ TEST(CliErrors, BadConfigAndGainsFilesNameTheFileAndTheLine) {
       {"simulate --config " + no_equals, {"line 2", "'kd 5'", "not a 'key = value' line"}},
       {"simulate --config " + empty_value, {"line 1", "key 'kd' = ''", "finite number"}},
       {"simulate --config " + twice, {"line 3", "key 'kd' is given again (first on line 1)"}},
+      {"simulate --config " + wind_1 + " --config " + wind_2,
+       {"config file '" + wind_2 + "' line 2: key 'wind-x' is set again",
+        "(first in config file '" + wind_1 + "' line 1)", "one config file only"}},
+      {"tune --config " + bounds_1 + " --config " + bounds_2,
+       {"config file '" + bounds_2 + "' line 1: key 'bounds' is set again"}},
       {"simulate --config " + section, {"line 1", "section header"}},
       {"simulate --config " + no_key, {"line 1", "no key before '='"}},
       {"simulate --config " + huge, {"larger than 1048576 bytes"}},

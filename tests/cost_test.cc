@@ -1,6 +1,7 @@
 #include "tuner/cost.h"
 
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -43,9 +44,47 @@ TEST(Cost, TermsAreMetricsOverTheirScales) {
 TEST(Cost, EveryFailureCostsMoreThanAnyFinishedFlight) {
   const CostWeights w;
   const double worst_ok = cost_terms(ok_flight(1e9, 1e9, 1.0, 1e12), w).total();
-  EXPECT_LE(worst_ok, 4 * kTermCap);
+  EXPECT_LE(worst_ok, kPerformanceCap);
   const double late_failure = cost_terms(failed_at(69.9), w).total();
   EXPECT_GT(late_failure, worst_ok);
+  EXPECT_GT(late_failure, max_flown_cost(w));
+}
+
+TEST(Cost, TheMostAFlightWithinTheConstraintsCostsIsEveryCappedTermAtTheCap) {
+  // The bound is what cost_terms gives the worst such flight, not a number of its own.
+  CostWeights heavy;
+  heavy.tracking = heavy.heading = heavy.saturation = heavy.chattering = 1e6;
+  EXPECT_EQ(cost_terms(ok_flight(1e9, 1e9, 1.0, 1e12), heavy).total(), kPerformanceCap);
+  EXPECT_EQ(kPerformanceCap, kTermCap * static_cast<double>(CostTerms{}.capped_terms().size()));
+  // total() is the capped terms, then the penalties, bit for bit in declaration order.
+  const CostTerms t{0.1, 0.2, 0.3, 0.4, 120.25, 1000.5};
+  EXPECT_EQ(t.total(), ((0.1 + 0.2 + 0.3 + 0.4) + 120.25) + 1000.5);
+}
+
+TEST(Cost, ValidationRejectsAFailureBaseBelowTheMostAFlownFlightCosts) {
+  // With base 0 a failed flight could cost less than a finished one (2.97 against 4.18).
+  CostWeights w;
+  w.failure_base = 0.0;
+  w.failure_per_unflown = 0.0;
+  try {
+    validate(w);
+    FAIL() << "failure-base 0 accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string message = e.what();
+    // 4 capped terms at 20, the constraint base 100 and three violations of up to 100.
+    EXPECT_NE(message.find("failure-base = 0: must be at least 480"), std::string::npos)
+        << message;
+    EXPECT_NE(message.find("never costs less than a flown one"), std::string::npos) << message;
+  }
+  w.failure_base = std::nextafter(max_flown_cost(w), 0.0);
+  EXPECT_THROW(validate(w), std::invalid_argument);
+  // At the bound a failure that flew almost everything still ranks below every flown flight.
+  w.failure_base = max_flown_cost(w);
+  EXPECT_NO_THROW(validate(w));
+  RolloutResult worst_flown = ok_flight(1e9, 1e9, 1.0, 1e12);
+  worst_flown.metrics.commanded_tilt_over_limit_fraction = 1.0;
+  worst_flown.metrics.commanded_tilt_over_peak_fraction = 1.0;
+  EXPECT_GE(cost_terms(failed_at(69.999), w).total(), cost_terms(worst_flown, w).total());
 }
 
 TEST(Cost, FailuresRankByHowFarTheyGot) {

@@ -123,7 +123,7 @@ TEST_F(Resume, BobyqaResumesToTheFilesOfTheUninterruptedRun) {
 
 TEST_F(Resume, APolishInterruptedHalfwayResumes) {
   // 70 search evaluations, then the polish: stopped inside it.
-  interrupt_and_resume("--budget 100 --polish --polish-share 0.3 --free kp,kd,k1", 80, "polish");
+  interrupt_and_resume("--budget 100 --polish --polish-share 0.3 --free kp,kd,k1", 73, "polish");
 }
 
 TEST_F(Resume, PerCandidateNoiseOnSeveralScenariosResumes) {
@@ -210,6 +210,21 @@ TEST_F(Resume, AnEditedHistoryIsARunTimeErrorNamingTheEvaluation) {
     EXPECT_EQ(r.exit_code, 1) << r.out;
     EXPECT_NE(r.out.find("evaluation 5 asks for b4"), std::string::npos) << r.out;
   }
+  // The cost of evaluation 5 changed: CMA-ES, answered with it, asks for other points a
+  // generation later; the message names the row that is wrong, not the request.
+  {
+    std::stringstream in(original);
+    std::string out;
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("5,", 0) == 0) line = "5,12345" + line.substr(line.find(',', 2));
+      out += line + "\n";
+    }
+    std::ofstream(run / "history.csv", std::ios::trunc) << out;
+    const CommandResult r = quadtune("tune --resume " + shell_quote(run.string()));
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_NE(r.out.find("evaluation 5 flown again gives cost "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("where the log holds 12345"), std::string::npos) << r.out;
+  }
   // The cost of the last row changed: flying it again tells.
   {
     std::stringstream in(original);
@@ -236,6 +251,31 @@ TEST_F(Resume, AnEditedHistoryIsARunTimeErrorNamingTheEvaluation) {
     EXPECT_NE(r.out.find("other options"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("budget = 151"), std::string::npos) << r.out;
   }
+}
+
+TEST_F(Resume, ANewRunRefusesAFolderThatHoldsARunUnlessTold) {
+  const fs::path finished = folder("finished"), unfinished = folder("unfinished");
+  const std::string options = "--budget 40";
+  ASSERT_EQ(quadtune(tune(options, finished)).exit_code, 0);
+  const std::string history = read(finished / "history.csv");
+  const CommandResult again = quadtune(tune(options, finished));
+  EXPECT_EQ(again.exit_code, 2) << again.out;
+  EXPECT_NE(again.out.find("'" + finished.string() + "': the folder holds a finished run"),
+            std::string::npos)
+      << again.out;
+  EXPECT_NE(again.out.find("--overwrite"), std::string::npos) << again.out;
+  EXPECT_EQ(read(finished / "history.csv"), history);  // Untouched.
+  EXPECT_EQ(quadtune(tune("--budget 30", finished) + " --overwrite").exit_code, 0);
+  EXPECT_EQ(history_rows(finished), 30);
+
+  ASSERT_EQ(quadtune(tune(options, unfinished) + " --test-interrupt-after 20").exit_code, 130);
+  const CommandResult onto = quadtune(tune(options, unfinished));
+  EXPECT_EQ(onto.exit_code, 2) << onto.out;
+  EXPECT_NE(onto.out.find("holds an unfinished run; continue it with quadtune tune --resume"),
+            std::string::npos)
+      << onto.out;
+  EXPECT_EQ(quadtune("tune --resume " + shell_quote(unfinished.string())).exit_code, 0);
+  EXPECT_EQ(history_rows(unfinished), 40);
 }
 
 // SIGTERM (twice) from outside at a moment the test does not choose: once the first

@@ -26,13 +26,14 @@
 // non-finite survives.
 #pragma once
 
+#include <array>
+#include <tuple>
+
 #include "sim/rollout.h"
 
 namespace quadtune {
 
 inline constexpr double kTermCap = 20.0;
-inline constexpr int kPerformanceTerms = 4;  // Tracking, heading, saturation, chattering.
-inline constexpr double kPerformanceCap = kPerformanceTerms * kTermCap;
 // The share of control steps the commanded tilt may exceed its limit: 0.5 %, so that a flight
 // within the constraint has its 99th percentile within the limit with a margin that no
 // quantile convention or histogram resolution can erase (an optimiser settles on the boundary).
@@ -78,9 +79,23 @@ struct CostTerms {
   double chattering = 0.0;
   double constraint = 0.0;  // 0, or constraint_base plus the graded violation.
   double failure = 0.0;     // 0, or failure_base plus the graded unflown share.
-  double performance() const { return tracking + heading + saturation + chattering; }
+  // The performance terms: each is capped at kTermCap (the polish fits them as residuals).
+  std::array<double, 4> capped_terms() const { return {tracking, heading, saturation, chattering}; }
+  double performance() const {
+    double sum = 0.0;
+    for (const double term : capped_terms()) sum += term;
+    return sum;
+  }
   double total() const { return performance() + constraint + failure; }
 };
+// A term added to CostTerms must join capped_terms() or be a penalty priced in max_flown_cost.
+// The most the performance terms of a flight can cost: each at the cap.
+inline constexpr double kPerformanceCap =
+    kTermCap * static_cast<double>(std::tuple_size_v<decltype(CostTerms{}.capped_terms())>);
+
+static_assert(sizeof(CostTerms) ==
+                  (std::tuple_size_v<decltype(CostTerms{}.capped_terms())> + 2) * sizeof(double),
+              "every cost term but the constraint and failure penalties belongs to capped_terms()");
 
 CostTerms cost_terms(const RolloutResult& result, const CostWeights& weights);
 

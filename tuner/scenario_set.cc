@@ -124,6 +124,11 @@ const char* to_string(Aggregate a) {
   return "unknown";
 }
 
+int cvar_count(double alpha, int n) {
+  const double count = std::ceil(alpha * n - 1e-9 * n);
+  return std::clamp(static_cast<int>(count), 1, std::max(n, 1));
+}
+
 std::vector<int> aggregated_scenarios(const std::vector<CostTerms>& per_scenario, Aggregate how,
                                       double alpha) {
   const int n = static_cast<int>(per_scenario.size());
@@ -134,7 +139,7 @@ std::vector<int> aggregated_scenarios(const std::vector<CostTerms>& per_scenario
   std::stable_sort(order.begin(), order.end(),
                    [&](int a, int b) { return per_scenario[a].total() > per_scenario[b].total(); });
   const int used =
-      how == Aggregate::kWorst ? 1 : std::clamp(static_cast<int>(std::ceil(alpha * n)), 1, n);
+      how == Aggregate::kWorst ? 1 : cvar_count(alpha, n);
   order.resize(used);
   return order;
 }

@@ -55,14 +55,20 @@ enum class Aggregate { kMean, kWorst, kCvar };
 Aggregate parse_aggregate(const std::string& name);
 const char* to_string(Aggregate aggregate);
 
+// The number of costliest scenarios CVaR_alpha averages: ceil(alpha n), at least 1 and at most
+// n, with alpha n taken as the product of the decimal alpha the user wrote. In doubles alpha n
+// can land a few ulp above an integer (0.07 x 100 = 7.000000000000001), which would average one
+// scenario too many; so a product within 1e-9 n above an integer counts as that integer.
+int cvar_count(double alpha, int n);
+
 // The scenarios an aggregate combines: all in index order for the mean, else the costliest
-// first (ties by index): one for the worst, ceil(alpha n) for CVaR_alpha.
+// first (ties by index): one for the worst, cvar_count(alpha, n) for CVaR_alpha.
 std::vector<int> aggregated_scenarios(const std::vector<CostTerms>& per_scenario, Aggregate how,
                                       double cvar_alpha);
 
 // Combines per-scenario costs over aggregated_scenarios(), in that order (so the result does not
 // depend on which thread flew what): the mean, the worst, or CVaR_alpha, the mean of the worst
-// ceil(alpha n). Performance terms are averaged; the constraint and failure penalties keep
+// cvar_count(alpha, n). Performance terms are averaged; the constraint and failure penalties keep
 // their base once and average their graded parts (see aggregate's comment), which is why the
 // weights are needed.
 CostTerms aggregate(const std::vector<CostTerms>& per_scenario, Aggregate how, double cvar_alpha,

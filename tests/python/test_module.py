@@ -64,7 +64,7 @@ class Simulate(Scratch):
         result = self.assert_same_as_cli([])
         self.assertEqual(result["status"], "ok")
         self.assertEqual(result["plant"], "crazys")
-        self.assertEqual(result["gains"], "published")
+        self.assertEqual(result["gains_source"], "published")
 
     def test_options_with_underscores_numbers_and_seeds(self):
         self.assert_same_as_cli(
@@ -95,7 +95,7 @@ class Simulate(Scratch):
         tuned = dict(quadtune.gain_sets()["published"], kd=5.0)
         result = self.assert_same_as_cli(["--plant", "design", "--kd", "5"] + SHORT_CLI,
                                          plant="design", gains=tuned, **SHORT)
-        self.assertEqual(result["gains"], "published + options")
+        self.assertEqual(result["gains_source"], "published + options")
 
     def test_trace_as_arrays_equals_the_cli_trace(self):
         cli_trace = self.path("cli_trace.csv")
