@@ -16,6 +16,7 @@
 #include "core/atomic_file.h"
 #include "core/build_info.h"
 #include "sim/trace_csv.h"
+#include "tuner/evaluator.h"
 
 namespace quadtune {
 
@@ -195,7 +196,7 @@ int run_simulate(const CommandContext& context) {
     result = fly(inputs);
   }
 
-  const CostTerms cost = cost_terms(result, weights);
+  const CostTerms cost = judge(setup.gains, {&result, 1}, weights, Aggregate::kMean, 1.0).terms;
   if (vm.count("json")) {
     *context.out << metrics_json(setup, result, cost) << '\n';
   } else {

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tuner/evaluator.h"
+
 namespace quadtune {
 namespace {
 
@@ -124,20 +126,43 @@ TEST(Cost, ConstraintsRankEveryViolationBelowEveryFlightWithinThem) {
   CostWeights saturating = w;
   saturating.max_saturation_fraction = 0.0;
   saturating.saturation_scale = 0.01;  // So that full saturation reaches the term's cap.
-  EXPECT_DOUBLE_EQ(cost_terms(worst_violation, saturating).total(), max_flown_cost(saturating));
+  EXPECT_DOUBLE_EQ(
+      judge(published_gains(), {&worst_violation, 1}, saturating, Aggregate::kMean, 1.0).cost,
+      max_flown_cost(saturating));
   EXPECT_GT(cost_terms(failed_at(69.9), saturating).total(), max_flown_cost(saturating));
 }
 
-TEST(Cost, SaturationLimitIsAConstraintOnlyWhenAskedFor) {
+TEST(Cost, SaturationViolationIsTheShareAboveTheLimit) {
   CostWeights w;
-  const RolloutResult r = ok_flight(0.05, 0.01, 0.3, 10.0);
-  EXPECT_EQ(cost_terms(r, w).constraint, 0.0);  // Default: no saturation limit.
+  EXPECT_EQ(saturation_violation(0.3, w), 0.0);  // Default: no saturation limit.
   w.max_saturation_fraction = 0.2;
   // (0.3 - 0.2) / (1 - 0.2) of the way from the limit to every step saturated.
-  EXPECT_DOUBLE_EQ(cost_terms(r, w).constraint,
-                   w.constraint_base + w.constraint_per_violation * (0.1 / 0.8));
-  w.max_saturation_fraction = 0.3;
-  EXPECT_EQ(cost_terms(r, w).constraint, 0.0);  // At the limit is within it.
+  EXPECT_DOUBLE_EQ(saturation_violation(0.3, w), 0.1 / 0.8);
+  EXPECT_EQ(saturation_violation(0.2, w), 0.0);  // At the limit is within it.
+  EXPECT_EQ(saturation_violation(std::nan(""), w), 1.0);
+  // cost_terms prices the tilt of one flight; the saturation is judged on a candidate's flights.
+  EXPECT_EQ(cost_terms(ok_flight(0.05, 0.01, 0.3, 10.0), w).constraint, 0.0);
+}
+
+// The saturation limit bounds the mean over a candidate's flights: a heavy plant of a set may
+// saturate more than the limit when the set as a whole does not.
+TEST(Cost, JudgeAppliesTheSaturationLimitToTheMeanOfTheFlights) {
+  CostWeights w;
+  w.max_saturation_fraction = 0.25;
+  const std::vector<RolloutResult> flights = {ok_flight(0.05, 0.01, 0.1, 10.0),
+                                              ok_flight(0.05, 0.01, 0.3, 10.0)};
+  const Gains g = published_gains();
+  EXPECT_EQ(judge(g, flights, w, Aggregate::kMean, 1.0).terms.constraint, 0.0);
+  EXPECT_EQ(judge(g, flights, w, Aggregate::kMean, 1.0).violating_flights, 0);
+  w.max_saturation_fraction = 0.15;
+  const Evaluation over = judge(g, flights, w, Aggregate::kMean, 1.0);
+  EXPECT_DOUBLE_EQ(over.terms.constraint,
+                   w.constraint_base + w.constraint_per_violation * (0.05 / 0.85));
+  EXPECT_EQ(over.cost, over.terms.total());
+  // One flight alone: its own saturation; the worst of the two: the heavier one's.
+  EXPECT_EQ(judge(g, {&flights[0], 1}, w, Aggregate::kMean, 1.0).terms.constraint, 0.0);
+  EXPECT_DOUBLE_EQ(judge(g, flights, w, Aggregate::kWorst, 1.0).terms.constraint,
+                   w.constraint_base + w.constraint_per_violation * (0.15 / 0.85));
 }
 
 TEST(Cost, FailedFlightsCarryNoConstraintTerm) {

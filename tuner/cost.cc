@@ -60,6 +60,14 @@ void validate(const CostWeights& w) {
   }
 }
 
+double saturation_violation(double saturation_fraction, const CostWeights& w) {
+  if (!(saturation_fraction <= w.max_saturation_fraction)) {
+    if (!std::isfinite(saturation_fraction)) return 1.0;
+    return (saturation_fraction - w.max_saturation_fraction) / (1.0 - w.max_saturation_fraction);
+  }
+  return 0.0;
+}
+
 double max_flown_cost(const CostWeights& w) {
   return kPerformanceCap + w.constraint_base + kMaxViolation * w.constraint_per_violation;
 }
@@ -75,14 +83,8 @@ CostTerms cost_terms(const RolloutResult& r, const CostWeights& w) {
       std::max(0.0, m.commanded_tilt_over_limit_fraction - kCommandedTiltAllowance) /
           (1.0 - kCommandedTiltAllowance) +
       std::clamp(m.commanded_tilt_over_peak_fraction, 0.0, 1.0);
-  const double saturation_violation =
-      m.saturation_fraction > w.max_saturation_fraction
-          ? (m.saturation_fraction - w.max_saturation_fraction) / (1.0 - w.max_saturation_fraction)
-          : 0.0;
   // A NaN metric (a broken flight) counts as the largest violation.
-  const double violation = std::isfinite(tilt_violation + saturation_violation)
-                               ? tilt_violation + saturation_violation
-                               : kMaxViolation;
+  const double violation = std::isfinite(tilt_violation) ? tilt_violation : kMaxViolation;
   // A failed flight ranks among failures by how far it flew; what it commanded on the way does
   // not change that.
   const bool failed = r.status != RolloutStatus::kOk;

@@ -13,11 +13,14 @@
 // Constraints close what an optimiser would otherwise exploit: an outer loop that commands tilts
 // the vehicle cannot follow (SimulationOptions::max_commanded_tilt_rad, exceeded in at most
 // kCommandedTiltAllowance of the control steps, and max_commanded_tilt_peak_rad, never) and,
-// when asked for, rotors at their limits too much of the time (max_saturation_fraction). A
-// flight that violates one costs constraint_base (above every flight that does not) plus
-// constraint_per_violation times how far it violates: the share of control steps above the tilt
-// limit beyond the allowance (as a share of what is left up to 1), the share above the peak, and
-// the saturation above its limit as a share of what is left up to 1. A
+// when asked for, rotors at their limits too much of the time (max_saturation_fraction, on the
+// mean saturation of a candidate's flights: judge() in tuner/evaluator.h; a heavier plant of a
+// set may saturate more than the limit as long as the set does not). A flight that violates one
+// costs constraint_base (above every flight that does not) plus constraint_per_violation times
+// how far it violates: the share of control steps above the tilt limit beyond the allowance (as
+// a share of what is left up to 1), the share above the peak, and the saturation above its limit
+// as a share of what is left up to 1. cost_terms() prices one flight's tilt; judge() adds the
+// saturation constraint on the flights it combines. A
 // failed flight costs failure_base (above every flown flight, violating or not) plus
 // failure_per_unflown times the share of the flight it did not fly, with no constraint term.
 // So the ranking is
@@ -61,6 +64,10 @@ struct CostWeights {
   double failure_base = 1000.0;
   double failure_per_unflown = 100.0;
 };
+
+// How far a saturation fraction (a flight's, or the mean of a candidate's flights) lies above
+// max_saturation_fraction, as a share of what is left up to 1; 0 within it.
+double saturation_violation(double saturation_fraction, const CostWeights& weights);
 
 // The most a flight that is not failed can cost under these weights: every performance term at
 // its cap and the constraints violated all the time. failure_base must lie above it, and

@@ -119,8 +119,15 @@ Evaluation judge(const Gains& gains, std::span<const RolloutResult> flights,
     e.violating_flights += !failed && per_scenario[s].constraint > 0.0;
   }
   e.terms = aggregate(per_scenario, how, cvar_alpha, weights);
-  e.cost = e.terms.total();
   e.metrics = mean_metrics(flights, aggregated_scenarios(per_scenario, how, cvar_alpha));
+  // The saturation constraint bounds the mean saturation of the flights combined, so that a
+  // heavy plant of a set may saturate more than a light one (a failure outranks it).
+  const double saturation = saturation_violation(e.metrics.saturation_fraction, weights);
+  if (saturation > 0.0 && e.terms.failure == 0.0) {
+    e.terms.constraint = (e.terms.constraint > 0.0 ? e.terms.constraint : weights.constraint_base) +
+                         weights.constraint_per_violation * saturation;
+  }
+  e.cost = e.terms.total();
   return e;
 }
 

@@ -50,7 +50,8 @@ struct Evaluation {
 };
 
 // Combines one candidate's flights (in scenario order) into its evaluation: the per-flight costs
-// aggregated as aggregate() does, and the mean metrics of the flights it combined.
+// aggregated as aggregate() does, the mean metrics of the flights it combined, and the saturation
+// constraint on their mean saturation (tuner/cost.h).
 Evaluation judge(const Gains& gains, std::span<const RolloutResult> flights,
                  const CostWeights& weights, Aggregate how, double cvar_alpha);
 

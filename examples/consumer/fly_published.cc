@@ -8,6 +8,7 @@
 #include "core/vehicle.h"
 #include "sim/rollout.h"
 #include "tuner/cost.h"
+#include "tuner/evaluator.h"
 
 int main() {
   using namespace quadtune;
@@ -17,7 +18,8 @@ int main() {
   const Scenario scenario;  // CrazyS, no mismatch, wind or noise, seed 0.
   const SimulationOptions options;
   const RolloutResult result = fly({model, gains, trajectory, scenario, options});
-  const CostTerms cost = cost_terms(result, CostWeights{});  // tune's default weights.
+  // Priced as tune prices one flight, with its default weights and constraints.
+  const CostTerms cost = judge(gains, {&result, 1}, CostWeights{}, Aggregate::kMean, 1.0).terms;
   fmt::print("\"status\": \"{}\"\n\"rms_position_error_m\": {}\n\"cost\": {}\n",
              to_string(result.status), result.metrics.rms_position_error_m, cost.total());
   return result.status == RolloutStatus::kOk ? 0 : 1;
