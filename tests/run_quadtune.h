@@ -20,11 +20,14 @@ struct CommandResult {
 
 enum class Captured { kStdoutAndStderr, kStderrOnly };
 
-// `args` are shell words after the program name (quote them as the shell needs).
+// `args` are shell words after the program name (quote them as the shell needs); `cwd`, when
+// given, is the folder the command runs in.
 inline CommandResult run_quadtune(const std::string& args,
-                                  Captured captured = Captured::kStdoutAndStderr) {
+                                  Captured captured = Captured::kStdoutAndStderr,
+                                  const std::filesystem::path& cwd = {}) {
   const char* redirect = captured == Captured::kStderrOnly ? " 2>&1 >/dev/null" : " 2>&1";
-  const std::string command = std::string(QUADTUNE_BINARY) + " " + args + redirect;
+  const std::string in = cwd.empty() ? "" : "cd '" + cwd.string() + "' && ";
+  const std::string command = in + std::string(QUADTUNE_BINARY) + " " + args + redirect;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return {};
   std::string out;

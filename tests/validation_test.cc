@@ -1,0 +1,120 @@
+// The held-out validation of a tune, through the binary: it is the sweep validation.ini
+// describes, its plants are not the training plants, and a short run of the default tune keeps
+// the commanded-tilt constraint.
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/run_quadtune.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using quadtune::testing::CommandResult;
+using quadtune::testing::read_file_bytes;
+using quadtune::testing::run_quadtune;
+
+fs::path fresh_folder(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "quadtune_validation_test" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir.parent_path());
+  return dir;
+}
+
+// The rows of a CSV without its comment lines.
+std::vector<std::string> data_lines(const fs::path& path) {
+  std::stringstream in(read_file_bytes(path));
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line[0] != '#') lines.push_back(line);
+  }
+  return lines;
+}
+
+// The number after "key": in a JSON text (the first occurrence after `from`), or -1.
+double json_number(const std::string& json, const std::string& key, std::size_t from = 0) {
+  const std::string tag = "\"" + key + "\":";
+  const std::size_t at = json.find(tag, from);
+  if (at == std::string::npos) return -1.0;
+  try {
+    return std::stod(json.substr(at + tag.size()));  // stod skips the space after the colon.
+  } catch (const std::exception&) {
+    return -1.0;
+  }
+}
+
+class Validation : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fresh_folder("tune");
+    const CommandResult r = run_quadtune(
+        "tune --budget 240 --scenarios 3 --validation-plants 4 --seed 7 --out " + dir_.string());
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    out_ = r.out;
+  }
+  static fs::path dir_;
+  static std::string out_;
+};
+fs::path Validation::dir_;
+std::string Validation::out_;
+
+TEST_F(Validation, IsTheSweepItsConfigDescribes) {
+  const fs::path check = dir_ / "check.csv";
+  const CommandResult r = run_quadtune("sweep --config validation.ini --out check.csv",
+                                       quadtune::testing::Captured::kStdoutAndStderr, dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const std::vector<std::string> validation = data_lines(dir_ / "validation.csv");
+  // The best and the published set on the nominal plant, the nominal plant with sensor noise
+  // and the four held-out plants: a header and 12 rows.
+  ASSERT_EQ(validation.size(), 13u);
+  EXPECT_EQ(validation, data_lines(check));
+  fs::remove(check);
+}
+
+TEST_F(Validation, FliesPlantsTheTrainingNeverSaw) {
+  // The training plants of the same seed, as sweep draws them.
+  const fs::path training = dir_.parent_path() / "training.csv";
+  const CommandResult r =
+      run_quadtune("sweep --vary gains=published --scenarios 6 --per-scenario --seed 7 --out " +
+                   training.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const std::vector<std::string> train = data_lines(training),
+                                 held_out = data_lines(dir_ / "validation.csv");
+  // scenario_mass_scale is the 5th column: the perturbed plants share none.
+  auto mass = [](const std::string& row) {
+    std::stringstream fields(row);
+    std::string field;
+    for (int i = 0; i < 5; ++i) std::getline(fields, field, ',');
+    return field;
+  };
+  for (std::size_t i = 3; i < held_out.size(); ++i) {
+    for (std::size_t j = 3; j < train.size(); ++j) EXPECT_NE(mass(held_out[i]), mass(train[j]));
+  }
+}
+
+TEST_F(Validation, ReportsItsVerdictAndTheDefaultKeepsTheTiltConstraint) {
+  const std::string summary = read_file_bytes(dir_ / "summary.json");
+  const std::size_t validation = summary.find("\"validation\"");
+  ASSERT_NE(validation, std::string::npos) << summary;
+  for (const char* key :
+       {"plants", "flown_best", "flown_published", "rms_best_median_m", "rms_published_median_m",
+        "saturation_best_median", "saturation_published_median", "dominates_share"}) {
+    EXPECT_GE(json_number(summary, key, validation), 0.0) << key;
+  }
+  EXPECT_EQ(json_number(summary, "plants", validation), 4.0);
+  EXPECT_NE(out_.find("validation: on 4 held-out plants the tuned gains are"), std::string::npos)
+      << out_;
+  // The best candidate's flights keep the commanded tilt within 40 deg in all but 0.5 % of the
+  // control steps, and never above 60 deg.
+  const std::size_t best = summary.find("\"best\"");
+  EXPECT_LE(json_number(summary, "commanded_tilt_over_limit_fraction", best), 0.005);
+  EXPECT_EQ(json_number(summary, "commanded_tilt_over_peak_fraction", best), 0.0);
+  const std::size_t nominal = summary.find("\"nominal\"", validation);
+  EXPECT_LT(json_number(summary, "commanded_tilt_p99_deg", nominal), 40.0);
+  EXPECT_LT(json_number(summary, "commanded_tilt_max_deg", nominal), 60.0);
+}
+
+}  // namespace
