@@ -41,8 +41,11 @@ po::options_description cost_options() {
     ("constraint-per-violation", number(penalty)->default_value(w.constraint_per_violation),
      "cost per share of the flight spent violating a constraint")
     ("failure-base", number(penalty)->default_value(w.failure_base),
-     "cost added to a failed flight; at least the most a flown one can cost (every capped term "
-     "at its cap plus constraint-base and 3 x constraint-per-violation: 480 by default)")
+     fmt::format("cost added to a failed flight; at least the most a flown one can cost (every "
+                 "metric at its cap, plus constraint-base and 3 x constraint-per-violation: {:g} "
+                 "with the default weights)",
+                 max_flown_cost(w))
+         .c_str())
     ("failure-per-unflown", number(penalty)->default_value(w.failure_per_unflown),
      "cost per share of the flight a failure did not fly");
   // clang-format on

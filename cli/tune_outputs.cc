@@ -31,10 +31,22 @@ constexpr HistoryColumn kEvaluationColumns[] = {
     {"chattering", [](Evaluation& e) -> double& { return e.terms.chattering; }},
     {"constraint", [](Evaluation& e) -> double& { return e.terms.constraint; }},
     {"failure", [](Evaluation& e) -> double& { return e.terms.failure; }},
+    // Every metric, so that a replayed evaluation is the evaluation flown, bit for bit.
     {"rms_position_error_m", [](Evaluation& e) -> double& { return e.metrics.rms_position_error_m; }},
+    {"max_position_error_m", [](Evaluation& e) -> double& { return e.metrics.max_position_error_m; }},
+    {"rms_error_x_m", [](Evaluation& e) -> double& { return e.metrics.rms_axis_error_m.x(); }},
+    {"rms_error_y_m", [](Evaluation& e) -> double& { return e.metrics.rms_axis_error_m.y(); }},
     {"rms_error_z_m", [](Evaluation& e) -> double& { return e.metrics.rms_axis_error_m.z(); }},
+    {"rms_attitude_error_rad",
+     [](Evaluation& e) -> double& { return e.metrics.rms_attitude_error_rad; }},
+    {"rms_yaw_error_rad", [](Evaluation& e) -> double& { return e.metrics.rms_yaw_error_rad; }},
     {"saturation_fraction", [](Evaluation& e) -> double& { return e.metrics.saturation_fraction; }},
+    {"peak_rotor_speed_rad_s",
+     [](Evaluation& e) -> double& { return e.metrics.peak_rotor_speed_rad_s; }},
+    {"final_rotor_speed_rad_s",
+     [](Evaluation& e) -> double& { return e.metrics.final_rotor_speed_rad_s; }},
     {"chattering_rad_s2", [](Evaluation& e) -> double& { return e.metrics.chattering_rad_s2; }},
+    {"control_effort_rad_s", [](Evaluation& e) -> double& { return e.metrics.control_effort_rad_s; }},
     {"commanded_tilt_p99_deg",
      [](Evaluation& e) -> double& { return e.metrics.commanded_tilt_p99_deg; }},
     {"commanded_tilt_max_deg",
@@ -43,6 +55,7 @@ constexpr HistoryColumn kEvaluationColumns[] = {
      [](Evaluation& e) -> double& { return e.metrics.commanded_tilt_over_limit_fraction; }},
     {"commanded_tilt_over_peak_fraction",
      [](Evaluation& e) -> double& { return e.metrics.commanded_tilt_over_peak_fraction; }},
+    {"flown_time_s", [](Evaluation& e) -> double& { return e.metrics.flown_time_s; }},
 };
 constexpr int kEvaluationColumnCount = std::size(kEvaluationColumns);
 // index, the evaluation's columns, failed_flights, violating_flights, the gains.

@@ -29,15 +29,15 @@ RolloutResult failed_at(double time_s) {
   return r;
 }
 
-TEST(Cost, TermsAreMetricsOverTheirScales) {
-  const CostWeights w;
+TEST(Cost, TermsAreWeightsTimesMetricsOverTheirScales) {
+  const CostWeights w;  // Tracking 8, heading 1, saturation 4, chattering 1.
   const CostTerms t = cost_terms(ok_flight(0.08, 0.05, 0.15, 2e4), w);
-  EXPECT_DOUBLE_EQ(t.tracking, 1.0);
+  EXPECT_DOUBLE_EQ(t.tracking, 8.0);
   EXPECT_DOUBLE_EQ(t.heading, 1.0);
-  EXPECT_DOUBLE_EQ(t.saturation, 1.0);
+  EXPECT_DOUBLE_EQ(t.saturation, 4.0);
   EXPECT_DOUBLE_EQ(t.chattering, 1.0);
   EXPECT_EQ(t.failure, 0.0);
-  EXPECT_DOUBLE_EQ(t.total(), 4.0);
+  EXPECT_DOUBLE_EQ(t.total(), 14.0);
   CostWeights heavy = w;
   heavy.chattering = 3.0;
   EXPECT_DOUBLE_EQ(cost_terms(ok_flight(0.08, 0.05, 0.15, 2e4), heavy).chattering, 3.0);
@@ -46,7 +46,7 @@ TEST(Cost, TermsAreMetricsOverTheirScales) {
 TEST(Cost, EveryFailureCostsMoreThanAnyFinishedFlight) {
   const CostWeights w;
   const double worst_ok = cost_terms(ok_flight(1e9, 1e9, 1.0, 1e12), w).total();
-  EXPECT_LE(worst_ok, kPerformanceCap);
+  EXPECT_LE(worst_ok, performance_cap(w));
   const double late_failure = cost_terms(failed_at(69.9), w).total();
   EXPECT_GT(late_failure, worst_ok);
   EXPECT_GT(late_failure, max_flown_cost(w));
@@ -56,8 +56,11 @@ TEST(Cost, TheMostAFlightWithinTheConstraintsCostsIsEveryCappedTermAtTheCap) {
   // The bound is what cost_terms gives the worst such flight, not a number of its own.
   CostWeights heavy;
   heavy.tracking = heavy.heading = heavy.saturation = heavy.chattering = 1e6;
-  EXPECT_EQ(cost_terms(ok_flight(1e9, 1e9, 1.0, 1e12), heavy).total(), kPerformanceCap);
-  EXPECT_EQ(kPerformanceCap, kTermCap * static_cast<double>(CostTerms{}.capped_terms().size()));
+  heavy.saturation_scale = 1e-3;  // So that full saturation reaches the cap too.
+  heavy.constraint_base = 1e9;
+  heavy.failure_base = 1e10;
+  EXPECT_DOUBLE_EQ(cost_terms(ok_flight(1e9, 1e9, 1.0, 1e12), heavy).total(), performance_cap(heavy));
+  EXPECT_EQ(performance_cap(heavy), kTermCap * 4e6);
   // total() is the capped terms, then the penalties, bit for bit in declaration order.
   const CostTerms t{0.1, 0.2, 0.3, 0.4, 120.25, 1000.5};
   EXPECT_EQ(t.total(), ((0.1 + 0.2 + 0.3 + 0.4) + 120.25) + 1000.5);
@@ -73,8 +76,9 @@ TEST(Cost, ValidationRejectsAFailureBaseBelowTheMostAFlownFlightCosts) {
     FAIL() << "failure-base 0 accepted";
   } catch (const std::invalid_argument& e) {
     const std::string message = e.what();
-    // 4 capped terms at 20, the constraint base 100 and three violations of up to 100.
-    EXPECT_NE(message.find("failure-base = 0: must be at least 480"), std::string::npos)
+    // 14 weights' worth of metrics at 100 scales, the constraint base 1e5 and three violations
+    // of up to 1e5.
+    EXPECT_NE(message.find("failure-base = 0: must be at least 401400"), std::string::npos)
         << message;
     EXPECT_NE(message.find("never costs less than a flown one"), std::string::npos) << message;
   }
@@ -173,7 +177,7 @@ TEST(Cost, FailedFlightsCarryNoConstraintTerm) {
 
 TEST(Cost, PenaltiesMustKeepTheRanking) {
   CostWeights w;
-  w.constraint_base = kPerformanceCap - 1;
+  w.constraint_base = performance_cap(w) - 1;
   EXPECT_THROW(validate(w), std::invalid_argument);
   w = CostWeights{};
   w.failure_base = max_flown_cost(w) - 1;
@@ -197,8 +201,8 @@ TEST(Cost, NothingNonFiniteSurvives) {
   r.metrics.rms_yaw_error_rad = -NAN;
   const CostTerms t = cost_terms(r, w);
   EXPECT_TRUE(std::isfinite(t.total()));
-  EXPECT_EQ(t.tracking, kTermCap);
-  EXPECT_EQ(t.chattering, kTermCap);
+  EXPECT_EQ(t.tracking, w.tracking * kTermCap);
+  EXPECT_EQ(t.chattering, w.chattering * kTermCap);
   r.flight_duration_s = 0.0;
   EXPECT_TRUE(std::isfinite(cost_terms(r, w).total()));
 }

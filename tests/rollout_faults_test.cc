@@ -151,10 +151,10 @@ TEST(RolloutFaults, ANonFiniteResultStillCostsAFiniteCappedPenalty) {
   r.metrics.flown_time_s = kNaN;
   const CostWeights weights;
   const CostTerms t = cost_terms(r, weights);
-  EXPECT_EQ(t.tracking, kTermCap);  // NaN counts as the worst.
-  EXPECT_EQ(t.heading, kTermCap);
+  EXPECT_EQ(t.tracking, weights.tracking * kTermCap);  // NaN counts as the worst.
+  EXPECT_EQ(t.heading, weights.heading * kTermCap);
   EXPECT_EQ(t.saturation, 0.0);
-  EXPECT_EQ(t.chattering, kTermCap);
+  EXPECT_EQ(t.chattering, weights.chattering * kTermCap);
   EXPECT_EQ(t.failure, weights.failure_base + weights.failure_per_unflown);  // Nothing flown.
   EXPECT_TRUE(std::isfinite(t.total()));
   // The largest weights the CLI accepts still give a finite cost.

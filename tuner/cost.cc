@@ -10,7 +10,8 @@ namespace quadtune {
 
 namespace {
 
-// Finite, non-negative, at most the cap: a NaN from a broken flight counts as the worst.
+// A metric over its scale: finite, non-negative, at most the cap; a NaN from a broken flight
+// counts as the worst.
 double capped(double value) {
   if (!(value >= 0.0)) return value < 0.0 ? 0.0 : kTermCap;
   return std::min(value, kTermCap);
@@ -45,11 +46,12 @@ void validate(const CostWeights& w) {
   scale(w.heading_scale_rad, "heading-scale");
   scale(w.saturation_scale, "saturation-scale");
   scale(w.chattering_scale_rad_s2, "chattering-scale");
-  if (w.constraint_base < kPerformanceCap) {
+  if (w.constraint_base < performance_cap(w)) {
     throw std::invalid_argument(fmt::format(
-        "constraint-base = {}: must be at least {} (every performance term at its cap of {}), so "
-        "that a flight violating a constraint never costs less than one within them",
-        w.constraint_base, kPerformanceCap, kTermCap));
+        "constraint-base = {}: must be at least {} ({} times the sum of the weights, every "
+        "metric at its cap of {} scales), so that a flight violating a constraint never costs "
+        "less than one within them",
+        w.constraint_base, performance_cap(w), kTermCap, kTermCap));
   }
   if (w.failure_base < max_flown_cost(w)) {
     throw std::invalid_argument(fmt::format(
@@ -68,17 +70,21 @@ double saturation_violation(double saturation_fraction, const CostWeights& w) {
   return 0.0;
 }
 
+double performance_cap(const CostWeights& w) {
+  return kTermCap * (((w.tracking + w.heading) + w.saturation) + w.chattering);
+}
+
 double max_flown_cost(const CostWeights& w) {
-  return kPerformanceCap + w.constraint_base + kMaxViolation * w.constraint_per_violation;
+  return performance_cap(w) + w.constraint_base + kMaxViolation * w.constraint_per_violation;
 }
 
 CostTerms cost_terms(const RolloutResult& r, const CostWeights& w) {
   const Metrics& m = r.metrics;
   CostTerms t;
-  t.tracking = capped(w.tracking * m.rms_position_error_m / w.tracking_scale_m);
-  t.heading = capped(w.heading * m.rms_yaw_error_rad / w.heading_scale_rad);
-  t.saturation = capped(w.saturation * m.saturation_fraction / w.saturation_scale);
-  t.chattering = capped(w.chattering * m.chattering_rad_s2 / w.chattering_scale_rad_s2);
+  t.tracking = w.tracking * capped(m.rms_position_error_m / w.tracking_scale_m);
+  t.heading = w.heading * capped(m.rms_yaw_error_rad / w.heading_scale_rad);
+  t.saturation = w.saturation * capped(m.saturation_fraction / w.saturation_scale);
+  t.chattering = w.chattering * capped(m.chattering_rad_s2 / w.chattering_scale_rad_s2);
   const double tilt_violation =
       std::max(0.0, m.commanded_tilt_over_limit_fraction - kCommandedTiltAllowance) /
           (1.0 - kCommandedTiltAllowance) +

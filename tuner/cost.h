@@ -7,8 +7,12 @@
 //     + constraint + failure
 // The reference is a position and a heading (psi_d = 0), so tracking has two terms: without the
 // heading term a search happily lets the yaw wander by a radian, since the outer loop still
-// finds the position through the rotated tilt. Each performance term is capped at kTermCap, so
-// a flight that is flown and meets the constraints costs at most kPerformanceCap.
+// finds the position through the rotated tilt. Each metric counts up to kTermCap times its scale,
+// so that the performance terms of a flight that is flown cost at most performance_cap(w);
+// the cap lies beyond what a flying vehicle reaches (the RMS error of a flight the failure
+// limits let fly is at most 2 m, 25 tracking scales), so it never flattens the cost where a
+// search moves: a cap that binds leaves a plateau on which CMA-ES drifts away from the flyable
+// gains (seen with a cap of 20 weighted units and a tracking weight of 8).
 //
 // Constraints close what an optimiser would otherwise exploit: an outer loop that commands tilts
 // the vehicle cannot follow (SimulationOptions::max_commanded_tilt_rad, exceeded in at most
@@ -36,7 +40,7 @@
 
 namespace quadtune {
 
-inline constexpr double kTermCap = 20.0;
+inline constexpr double kTermCap = 100.0;  // Scales a metric counts up to.
 // The share of control steps the commanded tilt may exceed its limit: 0.5 %, so that a flight
 // within the constraint has its 99th percentile within the limit with a margin that no
 // quantile convention or histogram resolution can erase (an optimiser settles on the boundary).
@@ -45,25 +49,34 @@ inline constexpr double kCommandedTiltAllowance = 0.005;
 // saturation limit, each at most 1.
 inline constexpr double kMaxViolation = 3.0;
 
-// Weights, scales and constraints of the cost (defaults: the published set costs about one per
-// performance term on the nominal flight).
+// Weights, scales and constraints of the cost. Each scale is what the published set scores on
+// the nominal plant (tracking 78.5 mm, heading 0.056 rad, saturation 17 %) or, for chattering,
+// with a Crazyflie's sensor noise (2.02e4 rad/s^2; noise-free it scores 31), rounded; so a
+// weight is the price of the published set's level of that metric. The default weights say
+// what the default tune is for (README, "The default tune"): tracking first (8), saturation
+// next (4), heading and chattering (1 each).
 struct CostWeights {
-  double tracking = 1.0;
+  double tracking = 8.0;
   double tracking_scale_m = 0.08;
   double heading = 1.0;
   double heading_scale_rad = 0.05;
-  double saturation = 1.0;
+  double saturation = 4.0;
   double saturation_scale = 0.15;
   double chattering = 1.0;
   double chattering_scale_rad_s2 = 2e4;
-  // A flight with a rotor command clamped in more than this share of control steps violates a
-  // constraint; 1 (the default) never does.
+  // A candidate whose flights have rotor commands clamped in more than this share of control
+  // steps (on their mean) violates a constraint; 1 (the default) never does.
   double max_saturation_fraction = 1.0;
-  double constraint_base = 100.0;
-  double constraint_per_violation = 100.0;
-  double failure_base = 1000.0;
-  double failure_per_unflown = 100.0;
+  // The penalties: far above any performance cost (see validate()), each class of the ranking
+  // an order of magnitude apart so that a report reads which class a cost is in.
+  double constraint_base = 1e5;
+  double constraint_per_violation = 1e5;
+  double failure_base = 1e6;
+  double failure_per_unflown = 1e6;
 };
+
+// The most the performance terms of a flight can cost: each metric at kTermCap scales.
+double performance_cap(const CostWeights& weights);
 
 // How far a saturation fraction (a flight's, or the mean of a candidate's flights) lies above
 // max_saturation_fraction, as a share of what is left up to 1; 0 within it.
@@ -71,11 +84,11 @@ double saturation_violation(double saturation_fraction, const CostWeights& weigh
 
 // The most a flight that is not failed can cost under these weights: every performance term at
 // its cap and the constraints violated all the time. failure_base must lie above it, and
-// constraint_base above kPerformanceCap, for the ranking to hold.
+// constraint_base above performance_cap(), for the ranking to hold.
 double max_flown_cost(const CostWeights& weights);
 
 // Throws std::invalid_argument naming the weight unless weights are finite and >= 0, scales
-// finite and > 0, max_saturation_fraction in [0, 1], constraint_base >= kPerformanceCap and
+// finite and > 0, max_saturation_fraction in [0, 1], constraint_base >= performance_cap and
 // failure_base >= max_flown_cost (so the ranking above holds).
 void validate(const CostWeights& weights);
 
@@ -96,10 +109,6 @@ struct CostTerms {
   double total() const { return performance() + constraint + failure; }
 };
 // A term added to CostTerms must join capped_terms() or be a penalty priced in max_flown_cost.
-// The most the performance terms of a flight can cost: each at the cap.
-inline constexpr double kPerformanceCap =
-    kTermCap * static_cast<double>(std::tuple_size_v<decltype(CostTerms{}.capped_terms())>);
-
 static_assert(sizeof(CostTerms) ==
                   (std::tuple_size_v<decltype(CostTerms{}.capped_terms())> + 2) * sizeof(double),
               "every cost term but the constraint and failure penalties belongs to capped_terms()");
