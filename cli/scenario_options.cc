@@ -8,14 +8,15 @@
 
 namespace quadtune {
 
-po::options_description scenario_set_options() {
+po::options_description scenario_set_options(int default_count) {
   const PerturbationRanges r;
   const Range half_range = Range::closed_open(0.0, 1.0);
   po::options_description d("Scenarios");
   // clang-format off
   d.add_options()
-    ("scenarios", integer(1, kMaxScenarios)->default_value(1),
-     "plants per evaluation: 1 is the nominal plant, more adds perturbed copies")
+    ("scenarios", integer(1, kMaxScenarios)->default_value(default_count),
+     "plants per evaluation: 1 is the nominal plant, 2 adds it with a Crazyflie's sensor noise, "
+     "more add perturbed copies")
     ("aggregate", one_of({"mean", "worst", "cvar"})->default_value("mean"),
      "combine scenario costs by mean, worst or cvar")
     ("cvar-alpha", number(Range::open_closed(0.0, 1.0))->default_value(0.25),

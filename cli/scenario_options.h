@@ -18,8 +18,8 @@ struct ScenarioSetOptions {
   double cvar_alpha = 0.25;
 };
 
-// --scenarios, --aggregate, --cvar-alpha, --perturb-*.
-po::options_description scenario_set_options();
+// --scenarios (default `default_count`), --aggregate, --cvar-alpha, --perturb-*.
+po::options_description scenario_set_options(int default_count = 1);
 // Throws UsageError naming the option.
 ScenarioSetOptions read_scenario_set_options(const po::variables_map& vm);
 

@@ -147,7 +147,7 @@ po::options_description search_options() {
 po::options_description tune_configurable_options() {
   po::options_description d;
   d.add(search_options())
-      .add(scenario_set_options())
+      .add(scenario_set_options(kDefaultTrainingPlants))
       .add(cost_options())
       .add(flight_options());
   return d;

@@ -24,6 +24,10 @@ po::options_description search_options();
 // Everything config.ini holds: search, cost and flight options.
 po::options_description tune_configurable_options();
 
+// The default tune's training plants: the nominal plant, the nominal plant with a Crazyflie's
+// sensor noise and six perturbed plants (README, "The default tune").
+inline constexpr int kDefaultTrainingPlants = 8;
+
 struct TuneJob {
   FlightSetup flight;
   TuningProblem problem;

@@ -110,11 +110,13 @@ TEST(Cli, SeveralConfigFilesEachAddTheirKeys) {
             from_options.out.substr(from_options.out.find("\"rms")));
 }
 
-// A 3 s flight on the design plant and three searched gains: a tune in a fraction of a second.
+// A 3 s flight on the design plant, one training plant and three searched gains: a tune in a
+// fraction of a second.
 std::string short_tune(const std::string& options, const std::string& out) {
   const std::string dir = (std::filesystem::temp_directory_path() / out).string();
   std::filesystem::remove_all(dir);
-  return "tune --plant design --hold 2 --waypoints '0,0,0,0; 1,0,0,0.3' --free kp,kd,k1 " +
+  return "tune --plant design --hold 2 --waypoints '0,0,0,0; 1,0,0,0.3' --free kp,kd,k1 "
+         "--scenarios 1 --validation-plants 2 " +
          options + " --out " + dir;
 }
 

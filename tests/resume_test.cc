@@ -84,9 +84,12 @@ class Resume : public ::testing::Test {
     fs::create_directories(dir.parent_path());
     return dir;
   }
-  // A 3 s flight on the design plant: fast, and still a search worth resuming.
+  // A 3 s flight on the design plant, on one training plant unless the options say otherwise:
+  // fast, and still a search worth resuming.
   static std::string tune(const std::string& options, const fs::path& out) {
-    return "tune --plant design --hold 2 --waypoints '0,0,0,0; 1,0,0,0.3' --seed 11 " + options +
+    const bool plants = options.find("--scenarios") != std::string::npos;
+    return "tune --plant design --hold 2 --waypoints '0,0,0,0; 1,0,0,0.3' --seed 11 " +
+           std::string(plants ? "" : "--scenarios 1 ") + "--validation-plants 2 " + options +
            " --out " + shell_quote(out.string());
   }
   // Runs uninterrupted into `reference`, interrupted after `after` evaluations into `run`, and

@@ -49,8 +49,8 @@ TEST(ScenarioSet, NominalThenNominalWithSensorNoiseThenPerturbedWithinRanges) {
     lowest = std::min(lowest, m.mass_scale);
     highest = std::max(highest, m.mass_scale);
   }
-  EXPECT_LT(lowest, 0.9);  // The draws spread over the range.
-  EXPECT_GT(highest, 1.1);
+  EXPECT_LT(lowest, 1 - 0.8 * r.mass);  // The draws spread over the range.
+  EXPECT_GT(highest, 1 + 0.8 * r.mass);
   EXPECT_GT(delays[0], 10);  // Both delays are drawn.
   EXPECT_GT(delays[1], 10);
   for (std::size_t i = 1; i < s.size(); ++i) EXPECT_NE(s[i].seed, s[i - 1].seed);

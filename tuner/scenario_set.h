@@ -12,15 +12,21 @@
 namespace quadtune {
 
 // Half-widths of the uniform draws around nominal (relative), the wind and gust ranges, the
-// control delay and the sensor noise of every scenario but the nominal one.
+// control delay and the sensor noise of every scenario but the nominal one. The defaults are
+// what a model of the seed's vehicle in Gazebo is uncertain by (README, "The default tune"):
+// mass +-5 % (the vehicle is weighed; a battery or payload moves it a gram or so), inertia +-15 %
+// (computed, not measured), kF +-5 % and kM +-10 % (propellers, battery voltage), the motor lag
+// +-30 %. No wind by default: Gazebo's world has none, and CrazyS's rotor drag is about 100 times
+// the real vehicle's (shared reference sheet), so 0.01 m/s here drags like 1 m/s on a real
+// Crazyflie; the robustness study and --perturb-wind ask that question.
 struct PerturbationRanges {
-  double mass = 0.2;  // mass x U(1 - 0.2, 1 + 0.2)
-  double inertia = 0.2;
-  double thrust_coefficient = 0.1;
+  double mass = 0.05;  // mass x U(1 - 0.05, 1 + 0.05)
+  double inertia = 0.15;
+  double thrust_coefficient = 0.05;
   double moment_coefficient = 0.1;
-  double motor_time_constant = 0.5;
-  double max_wind_m_s = 0.05;  // Horizontal, uniform in speed and direction.
-  double max_gust_intensity_m_s = 0.02;
+  double motor_time_constant = 0.3;
+  double max_wind_m_s = 0.0;  // Horizontal, uniform in speed and direction.
+  double max_gust_intensity_m_s = 0.0;
   // Control periods of delay, uniform in 0..max: Gazebo's RotorS motor plugin takes thrust from
   // the rotor speed of the step before, one step of delay that the plant here does not model.
   int max_control_delay_steps = 1;

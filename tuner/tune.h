@@ -20,8 +20,9 @@ namespace quadtune {
 
 struct TuneSettings {
   std::string algorithm = "cmaes";
-  // Flights in all, search plus polish: the default tune's minute on two cores.
-  long budget_rollouts = 8000;
+  // Flights in all, search plus polish: 2000 evaluations of the default tune's eight training
+  // plants (README, "The default tune").
+  long budget_rollouts = 16000;
   // CMA-ES population. 16 rather than CMA-ES's own 4 + floor(3 ln 11) = 11: a larger population
   // is the standard remedy for a rugged landscape (the rotor clamp and the failure cliff make
   // this one rugged), and 16 flights fill whole batches of four lanes on two threads, so a

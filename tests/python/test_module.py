@@ -19,6 +19,8 @@ BINARY = os.environ["QUADTUNE_BINARY"]
 # A 2 s flight keeps every test fast.
 SHORT = {"waypoints": "0,0,0,0; 2,0,0.5,1", "hold": 0.5}
 SHORT_CLI = ["--waypoints", SHORT["waypoints"], "--hold", "0.5"]
+# A tune on one training plant with two held-out ones: a fraction of a second.
+SHORT_TUNE = dict(SHORT, scenarios=1, validation_plants=2)
 
 
 def cli(*args, check=True):
@@ -152,7 +154,7 @@ class Errors(Scratch):
 
     def test_run_time_failures_are_runtime_errors_with_the_cli_message(self):
         out = self.path("run")
-        quadtune.tune(budget=20, out=out, threads=1, **SHORT)
+        quadtune.tune(budget=20, out=out, threads=1, **SHORT_TUNE)
         # A history that is not the one its config.ini describes cannot be resumed.
         with open(os.path.join(out, "history.csv")) as f:
             lines = f.read().splitlines()
@@ -201,8 +203,9 @@ class Sweep(Scratch):
         self.assertFalse(os.path.exists(out))
 
 
-TUNE = dict(budget=60, seed=5, threads=2, **SHORT)
-TUNE_CLI = ["--budget", "60", "--seed", "5", "--threads", "2"] + SHORT_CLI
+TUNE = dict(budget=60, seed=5, threads=2, **SHORT_TUNE)
+TUNE_CLI = (["--budget", "60", "--seed", "5", "--threads", "2", "--scenarios", "1",
+             "--validation-plants", "2"] + SHORT_CLI)
 COMPLETE_FILES = ["history.csv", "best_gains.ini", "config.ini", "scenario.ini"]
 
 
