@@ -34,8 +34,9 @@ po::options_description cost_options() {
     ("chattering-scale", number(scale)->default_value(w.chattering_scale_rad_s2),
      "chattering that costs one weight (rad/s^2)")
     ("max-saturation-fraction", number(Range::closed(0.0, 1.0))->default_value(w.max_saturation_fraction),
-     "a constraint: a flight with a rotor command clamped in more than this share of control "
-     "steps ranks below every flight within it (1: no constraint)")
+     "a constraint: gains whose flights clamp a rotor command in more than this share of "
+     "control steps (their mean over the scenarios) rank below all gains within it "
+     "(1: no constraint)")
     ("constraint-base", number(penalty)->default_value(w.constraint_base),
      "cost added to a flight that violates a constraint (commanded tilt, saturation)")
     ("constraint-per-violation", number(penalty)->default_value(w.constraint_per_violation),

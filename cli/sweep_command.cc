@@ -46,12 +46,13 @@ NAME is a gain (kp kd k1..k4 lambda1..lambda4 b1..b4) or one of
 
 With --scenarios N > 1 each point is flown on N plants as tune draws them from --seed: the point
 itself, the point with a Crazyflie's sensor noise (unless --perturb-sensor-noise 0) and
-perturbed copies (--scenario-stream validation: tune's held-out plants instead). failed_flights counts the failed ones; status,
-failure_reason and failure_time_s are those of the first failed scenario ("ok" if none); the
-metric columns are the mean over the flights --aggregate combines (all N for mean, the costliest
-one for worst, the ceil(alpha N) costliest for cvar); the cost columns are the aggregate, as tune
-prices a candidate. --per-scenario writes a row per flight instead, with the scenario's index,
-mismatch, wind and seed.
+perturbed copies (--scenario-stream validation: tune's held-out plants instead).
+failed_flights counts the failed ones; status, failure_reason and failure_time_s are those of
+the first failed scenario ("ok" if none); the metric columns are the mean over the flights
+--aggregate combines (all N for mean, the costliest one for worst, the ceil(alpha N) costliest
+for cvar); the cost columns are the aggregate, as tune prices a candidate. --per-scenario
+writes a row per flight instead, with the scenario's index, kind, mismatch, delay, noise, wind
+and seed.
 )";
 
 po::options_description sweep_cli_options() {

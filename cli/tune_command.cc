@@ -217,14 +217,39 @@ std::string first_difference(const std::vector<std::string>& a, const std::vecto
   return "";
 }
 
+// A percentage compares two costs of the same tier only: against a set that pays a constraint or
+// failure penalty it would read "100 % lower" whatever the tuned set's performance, so the line
+// names what the published set breaks instead.
+std::string published_comparison_line(const Evaluation& best, const Evaluation& published,
+                                      int scenarios) {
+  std::string line = fmt::format("published set cost {:.5g}", published.cost);
+  const bool same_tier = (best.failed_flights > 0) == (published.failed_flights > 0) &&
+                         (best.violating_flights > 0) == (published.violating_flights > 0);
+  if (published.failed_flights > 0 && best.failed_flights == 0) {
+    line += fmt::format(": it fails on {} of {} training plants", published.failed_flights,
+                        scenarios);
+  } else if (published.violating_flights > 0 && best.violating_flights == 0 &&
+             best.failed_flights == 0) {
+    line += fmt::format(": it breaks a constraint on {} of {} training plants",
+                        published.violating_flights, scenarios);
+  }
+  if (same_tier) {
+    const double change = 100.0 * (1.0 - best.cost / published.cost);
+    line += fmt::format(": {:.1f} % {}", std::abs(change), change >= 0 ? "lower" : "higher");
+  }
+  return line;
+}
+
 const char* kHelp =
     "usage: quadtune tune [options]\n"
     "       quadtune tune --resume DIR [--threads N]\n\n"
-    "Searches the 14 gains for the lowest cost on the CrazyS plant (by default) with\n"
-    "odometry noise, and writes history.csv, best_gains.ini, summary.json, config.ini and\n"
-    "scenario.ini into the output folder. SIGINT or SIGTERM stops it after the batch in\n"
-    "flight with every file complete (exit 130 or 143); --resume DIR then continues it and\n"
-    "ends with the files of the uninterrupted run.\n\n";
+    "Searches the 14 gains for the lowest cost over the training plants (by default eight:\n"
+    "the CrazyS plant, with and without a Crazyflie's sensor noise, and six perturbed copies),\n"
+    "flies the best and the published gains on held-out plants (16), and writes history.csv,\n"
+    "best_gains.ini, summary.json, config.ini, scenario.ini, validation.csv and validation.ini\n"
+    "into the output folder. SIGINT or SIGTERM stops it after the batch in flight with every\n"
+    "file complete (exit 130 or 143); --resume DIR then continues it and ends\n"
+    "with the files of the uninterrupted run.\n\n";
 
 }  // namespace
 
@@ -450,8 +475,7 @@ int run_tune(const CommandContext& context) {
              "saturation {:.4g}, chattering {:.4g}, constraint {:.4g}, failure {:.4g})\n",
              best.cost, best.terms.tracking, best.terms.heading, best.terms.saturation,
              best.terms.chattering, best.terms.constraint, best.terms.failure);
-  fmt::print(out, "published set cost {:.5g}: {:.1f} % lower\n", published.cost,
-             100.0 * (1.0 - best.cost / published.cost));
+  fmt::print(out, "{}\n", published_comparison_line(best, published, static_cast<int>(scenarios)));
   if (complete) {
     const OptimizerResult& search = outcome->search;
     fmt::print(out, "search stopped: {} ({}) after {} of {} rollouts\n",

@@ -61,8 +61,11 @@ TEST(Tune, ACandidatePinnedAtTheAsinClampRanksBelowASaneOne) {
   EXPECT_GT(pinned.cost, sane.cost);
 }
 
+// On the nominal plant without noise, where the published set keeps every constraint, so that the
+// comparison is of performance and not of a penalty the published set pays.
 TEST(Tune, AFewHundredRolloutsBeatThePublishedSet) {
-  const TuningProblem problem = default_problem(1);
+  TuningProblem problem;
+  problem.scenarios = {Scenario{}};
   Evaluator evaluator(problem, 2);
   const double published = evaluator.evaluate({published_gains()}, -1).front().cost;
   TuneSettings settings;
@@ -71,8 +74,10 @@ TEST(Tune, AFewHundredRolloutsBeatThePublishedSet) {
   const TuneOutcome out = run_tune(evaluator, full_space(), settings, recorder);
   EXPECT_EQ(out.rollouts, 300);
   EXPECT_EQ(recorder.evaluations.size(), 300u);
+  ASSERT_EQ(evaluator.evaluate({published_gains()}, -1).front().violating_flights, 0);
   EXPECT_LT(out.best.cost, 0.8 * published) << "published " << published;
   EXPECT_EQ(out.best.failed_flights, 0);
+  EXPECT_EQ(out.best.violating_flights, 0);
 }
 
 TEST(Tune, OneAndTwoThreadsGiveTheSameHistory) {
