@@ -16,7 +16,7 @@ po::options_description scenario_set_options(int default_count) {
   d.add_options()
     ("scenarios", integer(1, kMaxScenarios)->default_value(default_count),
      "plants per evaluation: 1 is the nominal plant, 2 adds it with a Crazyflie's sensor noise, "
-     "more add perturbed copies")
+     "3 the hardest corner of the ranges (training only), more add perturbed copies")
     ("aggregate", one_of({"mean", "worst", "cvar"})->default_value("mean"),
      "combine scenario costs by mean, worst or cvar")
     ("cvar-alpha", number(Range::open_closed(0.0, 1.0))->default_value(0.25),
@@ -38,7 +38,11 @@ po::options_description scenario_set_options(int default_count) {
      "step)")
     ("perturb-sensor-noise", number(Range::closed(0.0, 100.0))->default_value(r.sensor_noise),
      "scale of a Crazyflie's sensor noise (0.5 mm, 5 mm/s, 1 mrad, 5 mrad/s) added to every "
-     "scenario but the nominal one; 0 for none");
+     "scenario but the nominal one; 0 for none")
+    ("no-hardest-corner", switch_value(false),
+     "draw every perturbed training plant at random (default: the first one is the box's "
+     "hardest corner: mass, inertia, motor lag and delay at their largest, kF and kM at their "
+     "smallest)");
   // clang-format on
   return d;
 }
@@ -62,6 +66,7 @@ ScenarioSetOptions read_scenario_set_options(const po::variables_map& vm) {
   r.max_gust_intensity_m_s = vm["perturb-gust"].as<double>();
   r.max_control_delay_steps = vm["perturb-control-delay"].as<int>();
   r.sensor_noise = vm["perturb-sensor-noise"].as<double>();
+  r.hardest_corner = !vm["no-hardest-corner"].as<bool>();
   try {
     validate(r);
   } catch (const std::invalid_argument& e) {

@@ -185,7 +185,7 @@ std::string sweep_csv(const SweepSettings& s, const std::vector<SweepRow>& rows,
       const WindConfig& w = r.scenario.disturbances.wind;
       const OdometryNoise& n = r.scenario.disturbances.noise;
       out += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", r.scenario_index,
-                         to_string(scenario_kind(r.scenario_index, s.scenarios.ranges)),
+                         to_string(scenario_kind(r.scenario_index, s.scenarios.ranges, s.stream)),
                          pm.mass_scale, pm.inertia_scale, pm.thrust_coefficient_scale,
                          pm.moment_coefficient_scale, pm.motor_time_constant_scale, w.mean_m_s.x(),
                          w.mean_m_s.y(), w.gust_intensity_m_s,

@@ -95,7 +95,7 @@ std::string flight_json(const SweepRow& r) {
 }  // namespace
 
 ScenarioKind Validation::kind(int scenario) const {
-  return scenario_kind(scenario, settings.scenarios.ranges);
+  return scenario_kind(scenario, settings.scenarios.ranges, settings.stream);
 }
 
 Validation run_validation(const TuneJob& job, const Gains& best, int threads) {

@@ -11,7 +11,7 @@
 namespace quadtune {
 namespace {
 
-TEST(ScenarioSet, NominalThenNominalWithSensorNoiseThenPerturbedWithinRanges) {
+TEST(ScenarioSet, NominalThenNominalWithSensorNoiseThenHardestCornerThenPerturbedWithinRanges) {
   Scenario base;
   base.disturbances.noise.position_m = 1e-3;
   const PerturbationRanges r;
@@ -30,9 +30,18 @@ TEST(ScenarioSet, NominalThenNominalWithSensorNoiseThenPerturbedWithinRanges) {
   // Added in quadrature to the base's noise.
   EXPECT_DOUBLE_EQ(s[1].disturbances.noise.position_m,
                    std::hypot(1e-3, crazyflie_sensor_noise().position_m));
+  // Scenario 2: the corner of the box with the least authority, with sensor noise.
+  EXPECT_EQ(scenario_kind(2, r), ScenarioKind::kHardestCorner);
+  EXPECT_EQ(s[2].mismatch.mass_scale, 1 + r.mass);
+  EXPECT_EQ(s[2].mismatch.inertia_scale, 1 + r.inertia);
+  EXPECT_EQ(s[2].mismatch.thrust_coefficient_scale, 1 - r.thrust_coefficient);
+  EXPECT_EQ(s[2].mismatch.moment_coefficient_scale, 1 - r.moment_coefficient);
+  EXPECT_EQ(s[2].mismatch.motor_time_constant_scale, 1 + r.motor_time_constant);
+  EXPECT_EQ(s[2].disturbances.control_delay_steps, r.max_control_delay_steps);
+  EXPECT_EQ(s[2].disturbances.noise.rate_rad_s, s[1].disturbances.noise.rate_rad_s);
   double lowest = 2, highest = 0;
   int delays[2] = {0, 0};
-  for (std::size_t i = 2; i < s.size(); ++i) {
+  for (std::size_t i = 3; i < s.size(); ++i) {
     EXPECT_EQ(scenario_kind(static_cast<int>(i), r), ScenarioKind::kPerturbed);
     const PlantMismatch& m = s[i].mismatch;
     EXPECT_GE(m.mass_scale, 1 - r.mass);
@@ -56,13 +65,30 @@ TEST(ScenarioSet, NominalThenNominalWithSensorNoiseThenPerturbedWithinRanges) {
   for (std::size_t i = 1; i < s.size(); ++i) EXPECT_NE(s[i].seed, s[i - 1].seed);
 }
 
-TEST(ScenarioSet, WithoutSensorNoiseEveryScenarioButTheFirstIsPerturbed) {
+TEST(ScenarioSet, WithoutSensorNoiseTheCornerComesFirstAndWithoutCornerAllAreDrawn) {
   PerturbationRanges r;
   r.sensor_noise = 0.0;
   const std::vector<Scenario> s = make_scenarios(Scenario{}, 3, 7, r);
-  EXPECT_EQ(scenario_kind(1, r), ScenarioKind::kPerturbed);
-  EXPECT_NE(s[1].mismatch.mass_scale, 1.0);
+  EXPECT_EQ(scenario_kind(1, r), ScenarioKind::kHardestCorner);
+  EXPECT_EQ(s[1].mismatch.mass_scale, 1 + r.mass);
   EXPECT_EQ(s[1].disturbances.noise.rate_rad_s, 0.0);
+  EXPECT_EQ(scenario_kind(2, r), ScenarioKind::kPerturbed);
+  r.hardest_corner = false;
+  const std::vector<Scenario> drawn = make_scenarios(Scenario{}, 3, 7, r);
+  EXPECT_EQ(scenario_kind(1, r), ScenarioKind::kPerturbed);
+  EXPECT_NE(drawn[1].mismatch.mass_scale, 1.0);
+  EXPECT_NE(drawn[1].mismatch.mass_scale, 1 + r.mass);
+  EXPECT_EQ(drawn[2].mismatch.mass_scale, s[2].mismatch.mass_scale);  // The same draw as before.
+}
+
+TEST(ScenarioSet, TheValidationStreamHasNoCorner) {
+  const PerturbationRanges r;
+  const std::vector<Scenario> v =
+      make_scenarios(Scenario{}, 40, 7, r, ScenarioStream::kValidation);
+  for (int i = 2; i < 40; ++i) {
+    EXPECT_EQ(scenario_kind(i, r, ScenarioStream::kValidation), ScenarioKind::kPerturbed);
+    EXPECT_NE(v[i].mismatch.mass_scale, 1 + r.mass) << i;
+  }
 }
 
 TEST(ScenarioSet, DeterministicFromTheSeedAndPrefixStable) {
@@ -75,7 +101,7 @@ TEST(ScenarioSet, DeterministicFromTheSeedAndPrefixStable) {
     EXPECT_EQ(a[i].mismatch.mass_scale, b[i].mismatch.mass_scale);
     EXPECT_EQ(a[i].seed, b[i].seed);
     EXPECT_EQ(a[i].mismatch.inertia_scale, longer[i].mismatch.inertia_scale);
-    if (i > 1) {
+    if (i > 2) {  // Past the nominal plants and the corner, which every seed shares.
       EXPECT_NE(a[i].mismatch.mass_scale, c[i].mismatch.mass_scale);
     }
   }

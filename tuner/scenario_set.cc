@@ -47,17 +47,43 @@ const char* to_string(ScenarioKind kind) {
       return "nominal";
     case ScenarioKind::kNominalWithSensorNoise:
       return "nominal_with_sensor_noise";
+    case ScenarioKind::kHardestCorner:
+      return "hardest_corner";
     case ScenarioKind::kPerturbed:
       return "perturbed";
   }
   return "unknown";
 }
 
-ScenarioKind scenario_kind(int index, const PerturbationRanges& ranges) {
+ScenarioKind scenario_kind(int index, const PerturbationRanges& ranges, ScenarioStream stream) {
   if (index == 0) return ScenarioKind::kNominal;
-  if (index == 1 && ranges.sensor_noise > 0.0) return ScenarioKind::kNominalWithSensorNoise;
+  const bool noisy_nominal = ranges.sensor_noise > 0.0;
+  if (noisy_nominal && index == 1) return ScenarioKind::kNominalWithSensorNoise;
+  const int corner = noisy_nominal ? 2 : 1;
+  if (stream == ScenarioStream::kTraining && ranges.hardest_corner && index == corner) {
+    return ScenarioKind::kHardestCorner;
+  }
   return ScenarioKind::kPerturbed;
 }
+
+namespace {
+
+// The corner of the ranges' box where the controller has the least authority (make_scenarios).
+void move_to_hardest_corner(Scenario& t, const Scenario& base, const PerturbationRanges& r) {
+  PlantMismatch& m = t.mismatch;
+  m.mass_scale *= 1 + r.mass;
+  m.inertia_scale *= 1 + r.inertia;
+  m.thrust_coefficient_scale *= 1 - r.thrust_coefficient;
+  m.moment_coefficient_scale *= 1 - r.moment_coefficient;
+  m.motor_time_constant_scale *= 1 + r.motor_time_constant;
+  t.disturbances.wind.mean_m_s += Eigen::Vector3d(r.max_wind_m_s, 0.0, 0.0);
+  t.disturbances.wind.gust_intensity_m_s += r.max_gust_intensity_m_s;
+  t.disturbances.control_delay_steps =
+      std::min(base.disturbances.control_delay_steps + r.max_control_delay_steps,
+               kMaxControlDelaySteps);
+}
+
+}  // namespace
 
 std::vector<Scenario> make_scenarios(const Scenario& base, int count, std::uint64_t run_seed,
                                      const PerturbationRanges& r, ScenarioStream stream) {
@@ -79,7 +105,9 @@ std::vector<Scenario> make_scenarios(const Scenario& base, int count, std::uint6
     const std::uint64_t index = static_cast<std::uint64_t>(i);
     t.seed = derive_seed({run_seed, flight_stream, index});
     t.disturbances.noise = sensor_noise;
-    if (scenario_kind(i, r) != ScenarioKind::kPerturbed) continue;
+    const ScenarioKind kind = scenario_kind(i, r, stream);
+    if (kind == ScenarioKind::kHardestCorner) move_to_hardest_corner(t, base, r);
+    if (kind != ScenarioKind::kPerturbed) continue;
     RandomEngine engine(derive_seed({run_seed, plant_stream, index}));
     // The canonical conversion of 53 random bits to [0, 1): the same on every platform.
     auto uniform = [&engine](double lo, double hi) {

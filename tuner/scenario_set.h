@@ -33,6 +33,10 @@ struct PerturbationRanges {
   // Scale of crazyflie_sensor_noise() added (in quadrature) to the odometry noise of every
   // scenario but the nominal one: a real vehicle's sensors, which the seed's Gazebo lacked.
   double sensor_noise = 1.0;
+  // Whether the training plants include the box's hardest corner (scenario_kind()): random draws
+  // alone may miss the plants with the least thrust to spare, on which gains tuned near the rotor
+  // limits run out of authority; a corner in training bounds every held-out plant's margin.
+  bool hardest_corner = true;
 };
 
 void validate(const PerturbationRanges& ranges);
@@ -42,19 +46,25 @@ void validate(const PerturbationRanges& ranges);
 enum class ScenarioStream { kTraining, kValidation };
 const char* to_string(ScenarioStream stream);
 
-enum class ScenarioKind { kNominal, kNominalWithSensorNoise, kPerturbed };
+enum class ScenarioKind { kNominal, kNominalWithSensorNoise, kHardestCorner, kPerturbed };
 const char* to_string(ScenarioKind kind);
 
 // Scenario 0 is `base` itself (the nominal plant with the base's noise and seed). With sensor
-// noise on and count > 1, scenario 1 is the nominal plant with the sensor noise added. Every
-// further scenario perturbs a copy of `base` within `ranges`, with sensor noise, each drawn from
-// its own stream (run seed, stream, scenario index); every scenario but 0 gets random-stream
-// seeds of its own for gusts and noise.
+// noise on and count > 1, scenario 1 is the nominal plant with the sensor noise added. In the
+// training stream, with ranges.hardest_corner, the next one is the box's hardest corner: every
+// parameter at the end of its range that leaves the controller the least authority (mass and
+// inertia +range, kF and kM -range, motor lag +range, the longest delay, the largest wind along
+// +x and gusts), with sensor noise. Every further scenario perturbs a copy of `base` within
+// `ranges`, with sensor noise, each drawn from its own stream (run seed, stream, scenario
+// index); every scenario but 0 gets random-stream seeds of its own for gusts and noise. The
+// validation stream has no corner: its plants are random draws only, so that validation measures
+// how a tune does on plants it could not have been shaped around.
 std::vector<Scenario> make_scenarios(const Scenario& base, int count, std::uint64_t run_seed,
                                      const PerturbationRanges& ranges,
                                      ScenarioStream stream = ScenarioStream::kTraining);
-// What make_scenarios made scenario `index` of a set with these ranges.
-ScenarioKind scenario_kind(int index, const PerturbationRanges& ranges);
+// What make_scenarios made scenario `index` of a set with these ranges from this stream.
+ScenarioKind scenario_kind(int index, const PerturbationRanges& ranges,
+                           ScenarioStream stream = ScenarioStream::kTraining);
 
 enum class Aggregate { kMean, kWorst, kCvar };
 // "mean", "worst", "cvar"; throws std::invalid_argument otherwise.
