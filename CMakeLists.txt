@@ -45,13 +45,29 @@ endif()
 # auto-vectorisers are off; tests/no_fma_check.cmake checks the binary.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_compile_options(-mno-fma -fno-tree-vectorize)
-  # Copies of lane arrays (a state, a trig table) in 32-byte moves, the width they were stored
-  # in: a 64-byte load of two fresh 32-byte stores cannot be forwarded and waits for the cache
-  # (perf showed the design step stalled there). Speed only; the bits are the same.
+  # Copies of lane arrays (a state, a trig table) in moves of the lane vector's width, the
+  # width they were stored in: a 64-byte load of two fresh 32-byte stores (or a 32-byte load of
+  # half a 64-byte store) cannot be forwarded and waits for the cache (perf showed the design
+  # step stalled there). Batches are eight lanes (64 bytes) with AVX-512, four (32) without
+  # (sim/rollout.h). Speed only; the bits are the same.
   include(CheckCXXCompilerFlag)
-  check_cxx_compiler_flag("-mmove-max=256 -mstore-max=256" QUADTUNE_HAS_MOVE_MAX)
-  if(QUADTUNE_HAS_MOVE_MAX)
-    add_compile_options(-mmove-max=256 -mstore-max=256)
+  include(CheckCXXSourceCompiles)
+  if(QUADTUNE_ARCH)
+    set(CMAKE_REQUIRED_FLAGS "-march=${QUADTUNE_ARCH}")
+  endif()
+  string(MAKE_C_IDENTIFIER "QUADTUNE_AVX512_${QUADTUNE_ARCH}" avx512_check)  # One per level.
+  check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512\n#endif\nint main() {}"
+                            ${avx512_check})
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(${avx512_check})
+    set(lane_bits 512)
+  else()
+    set(lane_bits 256)
+  endif()
+  check_cxx_compiler_flag("-mmove-max=${lane_bits} -mstore-max=${lane_bits}"
+                          QUADTUNE_HAS_MOVE_MAX_${lane_bits})
+  if(QUADTUNE_HAS_MOVE_MAX_${lane_bits})
+    add_compile_options(-mmove-max=${lane_bits} -mstore-max=${lane_bits})
   endif()
 endif()
 add_compile_definitions(EIGEN_DONT_VECTORIZE)

@@ -112,22 +112,34 @@ struct Lanes {
 
 namespace lanes_detail {
 
-// x86 has vector sqrt and rounding; elsewhere (or without AVX) a loop over the lanes.
-template <int W, typename Scalar, typename Vector>
-DoubleVector<W> per_lane(const DoubleVector<W>& a, Scalar scalar, Vector vector) {
+// x86 has vector sqrt and rounding; elsewhere (or without AVX) a loop over the lanes. A vector
+// of the ISA's full width is handled whole: split into halves, it would be stored in two parts
+// and read back as one, a load that store-to-load forwarding cannot serve.
+template <int W, typename Scalar, typename Vector256, typename Vector512>
+DoubleVector<W> per_lane(const DoubleVector<W>& a, Scalar scalar, Vector256 vector256,
+                         Vector512 vector512) {
+#if defined(__AVX512F__)
+  if constexpr (W == 8) {
+    return reinterpret_cast<DoubleVector<W>>(vector512(reinterpret_cast<__m512d>(a)));
+  }
+#endif
 #if defined(__AVX__)
+  if constexpr (W == 4) {
+    return reinterpret_cast<DoubleVector<W>>(vector256(reinterpret_cast<__m256d>(a)));
+  }
   if constexpr (W % 4 == 0) {
     DoubleVector<W> r;
     for (int i = 0; i < W; i += 4) {
       __m256d x;
       __builtin_memcpy(&x, reinterpret_cast<const double*>(&a) + i, sizeof x);
-      const __m256d y = vector(x);
+      const __m256d y = vector256(x);
       __builtin_memcpy(reinterpret_cast<double*>(&r) + i, &y, sizeof y);
     }
     return r;
   }
 #endif
-  (void)vector;
+  (void)vector256;
+  (void)vector512;
   DoubleVector<W> r;
   for (int i = 0; i < W; ++i) r[i] = scalar(a[i]);
   return r;
@@ -135,40 +147,44 @@ DoubleVector<W> per_lane(const DoubleVector<W>& a, Scalar scalar, Vector vector)
 
 }  // namespace lanes_detail
 
+#if defined(__AVX512F__)
+#define QUADTUNE_VECTOR_512(body) [](__m512d x) { return body; }
+#else
+#define QUADTUNE_VECTOR_512(body) nullptr
+#endif
+#if defined(__AVX__)
+#define QUADTUNE_VECTOR_256(body) [](__m256d x) { return body; }
+#else
+#define QUADTUNE_VECTOR_256(body) nullptr
+#endif
+
 // Per-lane functions found by argument-dependent lookup from generic code (`using std::sqrt;`).
+// (AVX-512 in its zero-masked forms with every lane kept: GCC 12's unmasked intrinsics warn
+// about the undefined value they pass through.)
 template <int W>
 Lanes<W> sqrt(const Lanes<W>& a) {
   return Lanes<W>(lanes_detail::per_lane<W>(
-      a.v, [](double x) { return std::sqrt(x); },
-#if defined(__AVX__)
-      [](__m256d x) { return _mm256_sqrt_pd(x); }
-#else
-      nullptr
-#endif
-      ));
+      a.v, [](double x) { return std::sqrt(x); }, QUADTUNE_VECTOR_256(_mm256_sqrt_pd(x)),
+      QUADTUNE_VECTOR_512(_mm512_maskz_sqrt_pd(0xff, x))));
 }
 template <int W>
 Lanes<W> floor(const Lanes<W>& a) {
   return Lanes<W>(lanes_detail::per_lane<W>(
       a.v, [](double x) { return std::floor(x); },
-#if defined(__AVX__)
-      [](__m256d x) { return _mm256_round_pd(x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC); }
-#else
-      nullptr
-#endif
-      ));
+      QUADTUNE_VECTOR_256(_mm256_round_pd(x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)),
+      QUADTUNE_VECTOR_512(
+          _mm512_maskz_roundscale_pd(0xff, x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC))));
 }
 template <int W>
 Lanes<W> ceil(const Lanes<W>& a) {
   return Lanes<W>(lanes_detail::per_lane<W>(
       a.v, [](double x) { return std::ceil(x); },
-#if defined(__AVX__)
-      [](__m256d x) { return _mm256_round_pd(x, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC); }
-#else
-      nullptr
-#endif
-      ));
+      QUADTUNE_VECTOR_256(_mm256_round_pd(x, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC)),
+      QUADTUNE_VECTOR_512(
+          _mm512_maskz_roundscale_pd(0xff, x, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC))));
 }
+#undef QUADTUNE_VECTOR_256
+#undef QUADTUNE_VECTOR_512
 // |a| and copysign by the sign bit, as libm does.
 template <int W>
 Lanes<W> abs(const Lanes<W>& a) {

@@ -93,9 +93,14 @@ RolloutResult fly(const RolloutInputs& inputs, TraceSink* trace = nullptr);
 // Rollouts flown together in lanes (SIMD across rollouts) when neighbours share the controller
 // model, trajectory, options, CrazyS constants and plant kind (equal values); each result is
 // bit-identical to fly() of the same inputs. results[i] belongs to inputs[i].
-// Four lanes fill one AVX2 register (the default x86-64-v3 build); measured, eight lanes on
-// AVX2 are slower (the 64-byte vectors leave the registers) and on AVX-512 no faster here.
+// A batch fills one vector register: eight lanes with AVX-512 (x86-64-v4), four with AVX2.
+// Measured, eight lanes on AVX2 are slower (the 64-byte vectors leave the registers), and with
+// AVX-512 they fly a rollout 1.5x faster than four (a CPU with full-width 512-bit units).
+#if defined(__AVX512F__)
+inline constexpr std::size_t kBatchWidth = 8;
+#else
 inline constexpr std::size_t kBatchWidth = 4;
+#endif
 void fly_batch(const RolloutInputs* const* inputs, std::size_t count, RolloutResult* results);
 
 }  // namespace quadtune

@@ -120,20 +120,25 @@ TEST(LaneMath, WrapAngleLandsInTheHalfOpenTurn) {
   for (int i = 0; i < 4; ++i) EXPECT_EQ(w[i], wrap_angle(a[i])) << i;
 }
 
-TEST(LaneMath, LanesComputeExactlyWhatDoublesCompute) {
-  Lanes<4> x;
-  for (int i = 0; i < 4; ++i) x[i] = -3.0 + 0.77 * i;
-  Lanes<4> s, c;
+// Every lane of a W-wide vector against the same function of its double. W = 8 takes the
+// AVX-512 instructions in a v4 build, two AVX2 halves in a v3 one.
+template <int W>
+void expect_lanes_match_doubles() {
+  using L = Lanes<W>;
+  L x;
+  for (int i = 0; i < W; ++i) x[i] = -3.0 + 0.77 * (i % 4) + 0.1 * (i / 4);
+  L s, c;
   math::sincos(x, s, c);
-  const Lanes<4> a2 = math::atan2(s, Lanes<4>(c - 0.3));
-  const Lanes<4> as = math::asin(Lanes<4>(s * 0.999));
-  const Lanes<4> lg = math::log(Lanes<4>(c * c + 0.01));
-  // Lanes in odd quadrants (here two of the four) take cos's full path, the others its short one.
-  const Lanes<4> cs = math::cos(x);
-  Lanes<4> tilt;
-  for (int i = 0; i < 4; ++i) tilt[i] = -0.7 + 0.45 * i;
-  const Lanes<4> ct = math::cos(tilt);
-  for (int i = 0; i < 4; ++i) {
+  const L a2 = math::atan2(s, L(c - 0.3));
+  const L as = math::asin(L(s * 0.999));
+  const L lg = math::log(L(c * c + 0.01));
+  const L root = sqrt(L(x + 3.5)), down = floor(L(3.3 * x)), up = ceil(L(3.3 * x));
+  // Lanes in odd quadrants (here half of them) take cos's full path, the others its short one.
+  const L cs = math::cos(x);
+  L tilt;
+  for (int i = 0; i < W; ++i) tilt[i] = -0.7 + 0.45 * (i % 4) + 0.05 * (i / 4);
+  const L ct = math::cos(tilt);
+  for (int i = 0; i < W; ++i) {
     double si, ci;
     math::sincos(x[i], si, ci);
     EXPECT_EQ(s[i], si);
@@ -141,12 +146,20 @@ TEST(LaneMath, LanesComputeExactlyWhatDoublesCompute) {
     EXPECT_EQ(a2[i], math::atan2(si, ci - 0.3));
     EXPECT_EQ(as[i], math::asin(si * 0.999));
     EXPECT_EQ(lg[i], math::log(ci * ci + 0.01));
+    EXPECT_EQ(root[i], std::sqrt(x[i] + 3.5));
+    EXPECT_EQ(down[i], std::floor(3.3 * x[i]));
+    EXPECT_EQ(up[i], std::ceil(3.3 * x[i]));
     EXPECT_EQ(cs[i], ci);
     double st, ctt;
     math::sincos(tilt[i], st, ctt);
     EXPECT_EQ(ct[i], ctt);
     EXPECT_EQ(math::cos(tilt[i]), ctt);
   }
+}
+
+TEST(LaneMath, LanesComputeExactlyWhatDoublesCompute) {
+  expect_lanes_match_doubles<4>();
+  expect_lanes_match_doubles<8>();
 }
 
 }  // namespace
