@@ -15,6 +15,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # differs between scalar and vector code and between target ISAs. Never -ffast-math.
 # -fno-math-errno only drops errno updates, so that sqrt and floor compile to vector instructions.
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
+# Eight-lane values (64-byte vectors) are passed in registers only with AVX-512; GCC notes that
+# the calling convention differs between builds with and without it. Every unit of a build uses
+# the same -march, so the note does not apply.
+add_compile_options(-Wno-psabi)
 
 # Instruction set. "auto" (the default) takes the build machine's best x86-64 level: x86-64-v4
 # (AVX-512) where the CPU has it, for its 32 vector registers, which hold a batch's state that

@@ -6,8 +6,8 @@
 // reproduce a single rollout bit for bit. These are written once as templates from +, -, *, /,
 // sqrt and floor (all exactly rounded by IEEE 754) and select(), so a lane computes exactly what
 // the scalar code computes. Accuracy against glibc, worst of 2e6 random points over the ranges
-// the simulator uses (measured once): sin, cos 1 ulp, asin (on [-1, 1]) and atan2 2 ulp, atan
-// 3 ulp; tests/lane_math_test.cc checks 2e5 points against these bounds or tighter ones.
+// the simulator uses (measured once): sin, cos, log 1 ulp, asin (on [-1, 1]) and atan2 2 ulp,
+// atan 3 ulp; tests/lane_math_test.cc checks 2e5 points against these bounds or tighter ones.
 //
 // sin, cos: reduction to z = x - k pi/2 with pi/2 split in three parts of 33, 33 and 53 bits
 // (Cody and Waite; k pi/2_1 is exact for |k| < 2^20, i.e. |x| < 1.6e6), then fdlibm's degree-13
@@ -38,6 +38,8 @@ inline constexpr double kAtanHalf = 0.4636476090008061;   // atan(1/2), 0x1.dac6
 inline constexpr double kHalfPi1 = 0x1.921fb544p+0;
 inline constexpr double kHalfPi2 = 0x1.0b4611a6p-34;
 inline constexpr double kHalfPi3 = 0x1.3198a2e037073p-69;
+// Below this |x| the nearest multiple of pi/2 is 0 (x 2/pi + 1/2 < 1 after rounding).
+inline constexpr double kNoReduction = 0.78;
 
 namespace detail {
 
@@ -88,17 +90,40 @@ T atan_tail(const T& x) {
 
 }  // namespace detail
 
+namespace detail {
+
+// cos z, and sin z with it, for |z| <= pi/4.
 template <typename T>
-void sincos(const T& x, T& sine, T& cosine) {
-  using std::floor;
-  const T k = floor(x * kTwoOverPi + 0.5);  // Nearest multiple of pi/2.
-  const T z = ((x - k * kHalfPi1) - k * kHalfPi2) - k * kHalfPi3;
+T cos_kernel(const T& z) {
   const T zz = z * z;
-  const T s = z + (z * zz) * detail::sin_tail(zz);
   // 1 - zz/2 loses the low bits of zz/2; fdlibm's compensation adds them back.
   const T half_zz = 0.5 * zz;
   const T w = 1.0 - half_zz;
-  const T c = w + (((1.0 - w) - half_zz) + (zz * zz) * detail::cos_tail(zz));
+  return w + (((1.0 - w) - half_zz) + (zz * zz) * cos_tail(zz));
+}
+template <typename T>
+void sincos_kernel(const T& z, T& s, T& c) {
+  const T zz = z * z;
+  s = z + (z * zz) * sin_tail(zz);
+  c = cos_kernel(z);
+}
+
+}  // namespace detail
+
+// Where every lane's |x| < 0.78 < pi/4 (the tilt angles of a flight, say), k = 0: z = x
+// without the reduction, the same bits.
+template <typename T>
+void sincos(const T& x, T& sine, T& cosine) {
+  using std::abs;
+  using std::floor;
+  if (all(abs(x) < kNoReduction)) {
+    detail::sincos_kernel(x, sine, cosine);
+    return;
+  }
+  const T k = floor(x * kTwoOverPi + 0.5);  // Nearest multiple of pi/2.
+  const T z = ((x - k * kHalfPi1) - k * kHalfPi2) - k * kHalfPi3;
+  T s, c;
+  detail::sincos_kernel(z, s, c);
   // Quadrant q = k mod 4: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s).
   const T q = k - 4.0 * floor(k * 0.25);
   const auto odd = (q == 1.0) || (q == 3.0);
@@ -115,11 +140,14 @@ T sin(const T& x) {
   return s;
 }
 
-// The cosine alone: where every lane's x lies in an even quadrant (|x| <= pi/4 among them,
-// the tilt angles of a flight) only the cosine polynomial is needed. The same bits as sincos.
+// The cosine alone: where every lane's x lies in an even quadrant only the cosine polynomial is
+// needed, and below kNoReduction (the tilt angles of a flight) not even the reduction. The same
+// bits as sincos.
 template <typename T>
 T cos(const T& x) {
+  using std::abs;
   using std::floor;
+  if (all(abs(x) < kNoReduction)) return detail::cos_kernel(x);
   const T k = floor(x * kTwoOverPi + 0.5);
   const T q = k - 4.0 * floor(k * 0.25);
   if (any((q == 1.0) || (q == 3.0))) {
@@ -127,11 +155,7 @@ T cos(const T& x) {
     sincos(x, s, c);
     return c;
   }
-  const T z = ((x - k * kHalfPi1) - k * kHalfPi2) - k * kHalfPi3;
-  const T zz = z * z;
-  const T half_zz = 0.5 * zz;
-  const T w = 1.0 - half_zz;
-  const T c = w + (((1.0 - w) - half_zz) + (zz * zz) * detail::cos_tail(zz));
+  const T c = detail::cos_kernel(T(((x - k * kHalfPi1) - k * kHalfPi2) - k * kHalfPi3));
   return select(q == 2.0, T(-c), c);
 }
 
@@ -196,9 +220,11 @@ T atan2(const T& y, const T& x) {
 }
 
 // Natural logarithm for normal positive x (no zero, subnormal, infinity or NaN handling: the
-// simulator takes it of uniforms in (0, 1] only). x = 2^e m with m in [sqrt(1/2), sqrt(2)), then
-// log m = 2 atanh(s), s = (m - 1) / (m + 1), |s| <= 0.1716, by its series to s^23 (remainder
-// below 1e-19), and log x = e ln 2 + log m with ln 2 in two parts.
+// simulator takes it of uniforms in (0, 1] only): fdlibm's e_log.c (Sun Microsystems 1993,
+// freely redistributable) in the single-formula form of FreeBSD's k_log.h. x = 2^e (1 + f)
+// with 1 + f in [sqrt(1/2), sqrt(2)), s = f / (2 + f), and log(1 + f) = f - hfsq + s (hfsq + R)
+// with hfsq = f^2 / 2 and R(s^2) the minimax polynomial of degree 7 for 2 atanh(s) / s - 2 - ...
+// (error below 2^-58.45); ln 2 in two parts, the first with 32 bits so that e ln2_hi is exact.
 template <typename T>
 T log(const T& x) {
   using Bits = BitsTraits<T>;
@@ -211,13 +237,18 @@ T log(const T& x) {
   const auto high = m > 1.4142135623730951;
   m = select(high, T(0.5 * m), m);
   const T e = (biased - 1023.0) + select(high, T(1.0), T(0.0));
-  const T s = (m - 1.0) / (m + 1.0);
-  const T ss = s * s;
-  T p = 1.0 / 23.0;
-  for (int k = 21; k >= 3; k -= 2) p = 1.0 / k + ss * p;
-  const T log_m = 2.0 * (s + (s * ss) * p);
-  constexpr double kLn2High = 0x1.62e42fefa3800p-1, kLn2Low = 0x1.ef35793c76730p-45;
-  return (e * kLn2High + log_m) + e * kLn2Low;
+  const T f = m - 1.0;  // Exact (Sterbenz).
+  const T s = f / (2.0 + f);
+  const T z = s * s, w = z * z;
+  const T t1 = w * (3.999999999940941908e-01 +
+                    w * (2.222219843214978396e-01 + w * 1.531383769920937332e-01));
+  const T t2 = z * (6.666666666666735130e-01 +
+                    w * (2.857142874366239149e-01 +
+                         w * (1.818357216161805012e-01 + w * 1.479819860511658591e-01)));
+  const T r = t2 + t1;
+  const T hfsq = 0.5 * (f * f);
+  constexpr double kLn2High = 6.93147180369123816490e-01, kLn2Low = 1.90821492927058770002e-10;
+  return e * kLn2High - ((hfsq - (s * (hfsq + r) + e * kLn2Low)) - f);
 }
 
 // For |x| <= 1. The square root and the upper range are only computed when some lane needs

@@ -247,18 +247,20 @@ template <typename T>
 inline constexpr int kLaneCount = LaneTraits<T>::kWidth;
 
 // The 64 bits of each lane as unsigned integers, for generators and bit-level tricks:
-// std::uint64_t for a double, a vector of them for lanes.
+// std::uint64_t for a double, a vector of them for lanes; zero() is the lanes whose bits are 0.
 template <typename T>
 struct BitsTraits {
   using Bits = std::uint64_t;
   static Bits of(double x) { return std::bit_cast<std::uint64_t>(x); }
   static double from(Bits b) { return std::bit_cast<double>(b); }
+  static bool zero(Bits b) { return b == 0; }
 };
 template <int W>
 struct BitsTraits<Lanes<W>> {
   using Bits = typename VectorTypes<W>::Bits;
   static Bits of(const Lanes<W>& x) { return reinterpret_cast<Bits>(x.v); }
   static Lanes<W> from(Bits b) { return Lanes<W>(reinterpret_cast<DoubleVector<W>>(b)); }
+  static LaneMask<W> zero(Bits b) { return {reinterpret_cast<MaskVector<W>>(b == 0)}; }
 };
 template <typename T>
 using BitsOf = typename BitsTraits<T>::Bits;

@@ -80,12 +80,12 @@ TEST(LaneMath, Atan2CoversEveryQuadrant) {
   EXPECT_EQ(math::atan2(-0.0, -1.0), -math::kPi);
 }
 
-TEST(LaneMath, LogarithmWithinTwoUlp) {
+TEST(LaneMath, LogarithmWithinOneUlp) {
   auto l = [](double x) { return math::log(x); };
   auto ll = [](double x) { return std::log(x); };
-  EXPECT_LE(worst_ulp(l, ll, 1e-16, 1.0, 200000, 7), 2.0);
-  EXPECT_LE(worst_ulp(l, ll, 0.5, 2.0, 200000, 8), 2.0);
-  EXPECT_LE(worst_ulp(l, ll, 1.0, 1e300, 200000, 9), 2.0);
+  EXPECT_LE(worst_ulp(l, ll, 1e-16, 1.0, 200000, 7), 1.0);
+  EXPECT_LE(worst_ulp(l, ll, 0.5, 2.0, 200000, 8), 1.0);
+  EXPECT_LE(worst_ulp(l, ll, 1.0, 1e300, 200000, 9), 1.0);
   EXPECT_EQ(math::log(1.0), 0.0);
 }
 

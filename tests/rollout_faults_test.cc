@@ -62,7 +62,10 @@ std::vector<Flight> faults() {
   f.gains.k = {15.0, 0.0, 0.0, 10.0};
   f.gains.lambda[1] = 0.0;
   f.waypoints = {{0.0, {0.0, 0.0, 1.0}}, {5.0, {0.0, 0.0, 1.0}}};
-  f.noise.rate_rad_s = 0.1;
+  // At 0.2 rad/s it tilts past 80 degrees at 2.89 s (seed 0; so do five of the seeds 0-5, the
+  // sixth pins every rotor first). At 0.1 it tilted with the noise generator's earlier draws,
+  // and pins the rotors first (rotor_runaway at 4.47 s) with today's.
+  f.noise.rate_rad_s = 0.2;
   f.status = RolloutStatus::kDiverged;
   f.reason = FailureReason::kTilt;
   flights.push_back(f);
