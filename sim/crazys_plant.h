@@ -14,6 +14,8 @@
 // reaches it stops there, level, and the step reports the speed it arrived at.
 #pragma once
 
+#include <array>
+
 #include <Eigen/Core>
 
 #include "core/lane_math.h"
@@ -22,7 +24,6 @@
 #include "core/smc_controller.h"
 #include "sim/motor_model.h"
 #include "sim/plant_params.h"
-#include "sim/rk4.h"
 
 namespace quadtune {
 
@@ -76,8 +77,8 @@ class CrazySPlant {
   }
 
   // Rotation body -> world from a (not necessarily unit, inside RK4 stages) quaternion.
-  static Mat3<T> rotation(const Body& x) {
-    const T w = x[6], qx = x[7], qy = x[8], qz = x[9];
+  static Mat3<T> rotation(const Body& x) { return rotation(x[6], x[7], x[8], x[9]); }
+  static Mat3<T> rotation(const T& w, const T& qx, const T& qy, const T& qz) {
     Mat3<T> r;
     r(0, 0) = 1.0 - 2.0 * (qy * qy + qz * qz);
     r(0, 1) = 2.0 * (qx * qy - w * qz);
@@ -91,88 +92,75 @@ class CrazySPlant {
     return r;
   }
 
-  // dx/dt. The sums over the four rotors are taken in closed form: with s_i = |w_i| and the
-  // rotor positions r_i = (x_i, y_i, h), x_i, y_i = +-a, every force and moment is linear in
-  // S = sum s_i, Sx = sum s_i x_i, Sy = sum s_i y_i and the mixer's sums of w_i^2:
-  //   sum s_i v_perp_i   = (S (Vx + wy h) - wz Sy,  S (Vy - wx h) + wz Sx)
-  //   drag F = -c_d that, rolling moment M = -c_r that,
-  //   drag moment about z = -c_d (Sx (Vy - wx h) - Sy (Vx + wy h) + 2 a^2 wz S),
-  //   drag moments about x, y = (-h F_y, h F_x)   (the forces act h above the centre of mass).
+  // dx/dt at rotor speeds `rotor_speed` in the wind `wind_W`.
   Body derivative(const Body& x, const Vec4<T>& rotor_speed, const Vec3<T>& wind_W) const {
-    using std::abs;
-    const Mat3<T> r_wb = rotation(x);
-    const Vec3<T> v_W(x[3], x[4], x[5]);
-    const Vec3<T> v_air_B = rotate_back(r_wb, Vec3<T>(v_W - wind_W));
-    const T wx = x[10], wy = x[11], wz = x[12];
-    const double h = e_.rotor_height_m;
-    const double cd = e_.rotor_drag_coefficient, cr = e_.rolling_moment_coefficient;
-
-    const T s1 = abs(rotor_speed[0]), s2 = abs(rotor_speed[1]), s3 = abs(rotor_speed[2]),
-            s4 = abs(rotor_speed[3]);
-    const T sum = ((s1 + s2) + s3) + s4;
-    const T sum_x = a_ * (((s1 - s2) - s3) + s4);  // Rotors 1 and 4 sit at x = +a.
-    const T sum_y = a_ * (((s3 + s4) - s1) - s2);  // Rotors 3 and 4 sit at y = +a.
-    const Vec4<T> squared(rotor_speed[0] * rotor_speed[0], rotor_speed[1] * rotor_speed[1],
-                          rotor_speed[2] * rotor_speed[2], rotor_speed[3] * rotor_speed[3]);
-    const Vec4<T> thrust_wrench = mixer_.wrench(squared);  // Thrust, its moments, yaw drag.
-
-    const T along_x = v_air_B[0] + wy * h;
-    const T along_y = v_air_B[1] - wx * h;
-    const T swept_x = sum * along_x - wz * sum_y;  // sum s_i v_perp,x
-    const T swept_y = sum * along_y + wz * sum_x;  // sum s_i v_perp,y
-    const T drag_x = -cd * swept_x, drag_y = -cd * swept_y;
-    const Vec3<T> force_B(drag_x, drag_y, thrust_wrench[0]);
-    const T drag_yaw = -cd * ((sum_x * along_y - sum_y * along_x) + (2.0 * a_ * a_) * (wz * sum));
-    const Vec3<T> torque_B((thrust_wrench[1] - h * drag_y) - cr * swept_x,
-                           (thrust_wrench[2] + h * drag_x) - cr * swept_y,
-                           thrust_wrench[3] + drag_yaw);
-
+    Motion y;
+    for (int i = 0; i < 10; ++i) y[i] = x[3 + i];
+    Motion dy;
+    motion_derivative(y, rotor_terms(rotor_speed), wind_W, dy);
     Body dx;
-    const Vec3<T> accel = rotate(r_wb, force_B);
-    for (int i = 0; i < 3; ++i) {
-      dx[i] = x[3 + i];
-      dx[3 + i] = accel[i] * inverse_mass_;
-    }
-    dx[5] -= e_.gravity_m_s2;
-    // Quaternion kinematics: q_dot = 1/2 q (x) (0, w_B).
-    const T qw = x[6], qx = x[7], qy = x[8], qz = x[9];
-    dx[6] = 0.5 * ((-qx * wx - qy * wy) - qz * wz);
-    dx[7] = 0.5 * ((qw * wx + qy * wz) - qz * wy);
-    dx[8] = 0.5 * ((qw * wy + qz * wx) - qx * wz);
-    dx[9] = 0.5 * ((qw * wz + qx * wy) - qy * wx);
-    // Euler's equation with the rotors' angular momentum Ip Omega along body z.
-    const Vec3<T> w_B(wx, wy, wz);
-    const Vec3<T> inertia(c_.inertia_xx_kg_m2, c_.inertia_yy_kg_m2, c_.inertia_zz_kg_m2);
-    Vec3<T> momentum(inertia[0] * wx, inertia[1] * wy, inertia[2] * wz);
-    momentum[2] += rotor_inertia_ * differential_rotor_speed(rotor_speed);
-    const Vec3<T> gyroscopic = cross(w_B, momentum);
-    for (int i = 0; i < 3; ++i) dx[10 + i] = (torque_B[i] - gyroscopic[i]) * inverse_inertia_[i];
+    for (int i = 0; i < 3; ++i) dx[i] = x[3 + i];
+    for (int i = 0; i < 10; ++i) dx[3 + i] = dy[i];
     return dx;
   }
 
   // Advances the motors toward `rotor_command` and the rigid body by one step in `wind_W`.
+  //
+  // Classic RK4 (sim/rk4.h) written out for this state, with the same operations in the same
+  // order: the position's derivative is the stage's velocity and nothing depends on the
+  // position, so the stages' positions are never formed; the rotor terms are computed once for
+  // each of the three times the stages sit at (t, t + h/2 twice, t + h).
   GroundContact<T> step(State& s, const Vec4<T>& rotor_command, const Vec3<T>& wind_W) const {
+    using std::abs;
     using std::sqrt;
     const RotorSpeedsOverStep<T> w = motor_.advance(s.rotor_speed_rad_s, rotor_command);
     s.rotor_speed_rad_s = w.end;
+    Motion y0;  // v, q, w at the step's start.
+    for (int i = 0; i < 10; ++i) y0[i] = s.body[3 + i];
+    Motion k;
+    motion_derivative(y0, rotor_terms(w.start), wind_W, k);
     // Resting on the ground: held until the net vertical force is upward.
     MaskOf<T> held = uniform_mask<T>(false);
     if (any(s.on_ground)) {
-      held = s.on_ground && !(derivative(s.body, w.start, wind_W)[5] > 0.0);
+      held = s.on_ground && !(k[2] > 0.0);
       s.on_ground = held;
       if (all(held)) return {uniform_mask<T>(false), T(0.0)};
     }
-    Body next = rk4_step(s.body, step_s_, [&](const Body& x, RkStage stage) {
-      const Vec4<T>& speed = stage == RkStage::kStart ? w.start
-                             : stage == RkStage::kMid ? w.mid
-                                                      : w.end;
-      return derivative(x, speed, wind_W);
-    });
-    const T inverse_q_norm =
-        1.0 /
-        sqrt(((next[6] * next[6] + next[7] * next[7]) + next[8] * next[8]) + next[9] * next[9]);
+    // Stage k's derivative is (its velocity, k); the sums collect k1 + 2 k2 + 2 k3 + k4.
+    Motion sum_k = k;
+    T sum_v[3] = {y0[0], y0[1], y0[2]};
+    const RotorTerms mid = rotor_terms(w.mid);
+    const double fractions[3] = {0.5 * step_s_, 0.5 * step_s_, step_s_};  // Stages 2, 3, 4.
+#pragma GCC unroll 3
+    for (int stage = 0; stage < 3; ++stage) {
+      Motion y;
+      for (int i = 0; i < 10; ++i) y[i] = y0[i] + fractions[stage] * k[i];
+      motion_derivative(y, stage < 2 ? mid : rotor_terms(w.end), wind_W, k);
+      // k2 and k3 count twice, k4 once.
+      auto add = [&](T& sum, const T& term) { sum = sum + (stage < 2 ? T(2.0 * term) : term); };
+      for (int i = 0; i < 10; ++i) add(sum_k[i], k[i]);
+      for (int i = 0; i < 3; ++i) add(sum_v[i], y[i]);
+    }
+    const double sixth = step_s_ / 6.0;
+    Body next;
+    for (int i = 0; i < 3; ++i) next[i] = s.body[i] + sixth * sum_v[i];
+    for (int i = 0; i < 10; ++i) next[3 + i] = y0[i] + sixth * sum_k[i];
+    // Back to a unit quaternion. A step leaves |q|^2 = 1 + e with |e| near rounding, so one
+    // Newton step for 1 / sqrt(1 + e) from 1, (3 - |q|^2) / 2, is exact to 3 e^2 / 8, below
+    // an ulp for |e| < 1e-8; a lane beyond (tumbling at hundreds of rad/s) takes the division.
+    const T norm2 =
+        ((next[6] * next[6] + next[7] * next[7]) + next[8] * next[8]) + next[9] * next[9];
+    T inverse_q_norm = 1.5 - 0.5 * norm2;
+    if (!all(abs(T(norm2 - 1.0)) < kNewtonNormRange)) {
+      inverse_q_norm =
+          select(abs(T(norm2 - 1.0)) < kNewtonNormRange, inverse_q_norm, T(1.0 / sqrt(norm2)));
+    }
     for (int i = 6; i < 10; ++i) next[i] = next[i] * inverse_q_norm;
-    for (int i = 0; i < 13; ++i) s.body[i] = select(held, s.body[i], next[i]);
+    if (any(held)) {
+      for (int i = 0; i < 13; ++i) s.body[i] = select(held, s.body[i], next[i]);
+    } else {
+      s.body = next;
+    }
 
     const MaskOf<T> touched = !held && s.body[2] < 0.0;
     if (!any(touched)) return {touched, T(0.0)};
@@ -208,6 +196,81 @@ class CrazySPlant {
   }
 
  private:
+  static constexpr double kNewtonNormRange = 1e-8;  // |q|^2 - 1 where Newton's step is exact.
+
+  // The part of the state whose derivative the forces give: v_W (0..2), q_WB (3..6), w_B (7..9).
+  using Motion = std::array<T, 10>;
+
+  // What the rotors contribute at given speeds w_i, the same in every RK4 stage at one time.
+  // With s_i = |w_i| and the rotor positions r_i = (x_i, y_i, h), x_i, y_i = +-a, every force and
+  // moment below is linear in S = sum s_i, Sx = sum s_i x_i, Sy = sum s_i y_i and the mixer's
+  // sums of w_i^2.
+  struct RotorTerms {
+    T sum, sum_x, sum_y;    // S, Sx, Sy
+    Vec4<T> thrust_wrench;  // Thrust, its moments, yaw drag.
+    T differential_speed;   // Omega = w1 - w2 + w3 - w4
+  };
+
+  RotorTerms rotor_terms(const Vec4<T>& rotor_speed) const {
+    using std::abs;
+    RotorTerms r;
+    const T s1 = abs(rotor_speed[0]), s2 = abs(rotor_speed[1]), s3 = abs(rotor_speed[2]),
+            s4 = abs(rotor_speed[3]);
+    r.sum = ((s1 + s2) + s3) + s4;
+    r.sum_x = a_ * (((s1 - s2) - s3) + s4);  // Rotors 1 and 4 sit at x = +a.
+    r.sum_y = a_ * (((s3 + s4) - s1) - s2);  // Rotors 3 and 4 sit at y = +a.
+    const Vec4<T> squared(rotor_speed[0] * rotor_speed[0], rotor_speed[1] * rotor_speed[1],
+                          rotor_speed[2] * rotor_speed[2], rotor_speed[3] * rotor_speed[3]);
+    r.thrust_wrench = mixer_.wrench(squared);
+    r.differential_speed = differential_rotor_speed(rotor_speed);
+    return r;
+  }
+
+  // d(v, q, w)/dt. In closed form over the rotors (RotorTerms), with V the body-frame air velocity:
+  //   sum s_i v_perp_i   = (S (Vx + wy h) - wz Sy,  S (Vy - wx h) + wz Sx)
+  //   drag F = -c_d that, rolling moment M = -c_r that,
+  //   drag moment about z = -c_d (Sx (Vy - wx h) - Sy (Vx + wy h) + 2 a^2 wz S),
+  //   drag moments about x, y = (-h F_y, h F_x)   (the forces act h above the centre of mass).
+  [[gnu::always_inline]] void motion_derivative(const Motion& y, const RotorTerms& rotors,
+                                                const Vec3<T>& wind_W, Motion& dy) const {
+    const T qw = y[3], qx = y[4], qy = y[5], qz = y[6];
+    const T wx = y[7], wy = y[8], wz = y[9];
+    const Mat3<T> r_wb = rotation(qw, qx, qy, qz);
+    const Vec3<T> v_air_B =
+        rotate_back(r_wb, Vec3<T>(y[0] - wind_W[0], y[1] - wind_W[1], y[2] - wind_W[2]));
+    const double h = e_.rotor_height_m;
+    const double cd = e_.rotor_drag_coefficient, cr = e_.rolling_moment_coefficient;
+    const T &sum = rotors.sum, &sum_x = rotors.sum_x, &sum_y = rotors.sum_y;
+    const Vec4<T>& thrust_wrench = rotors.thrust_wrench;
+
+    const T along_x = v_air_B[0] + wy * h;
+    const T along_y = v_air_B[1] - wx * h;
+    const T swept_x = sum * along_x - wz * sum_y;  // sum s_i v_perp,x
+    const T swept_y = sum * along_y + wz * sum_x;  // sum s_i v_perp,y
+    const T drag_x = -cd * swept_x, drag_y = -cd * swept_y;
+    const Vec3<T> force_B(drag_x, drag_y, thrust_wrench[0]);
+    const T drag_yaw = -cd * ((sum_x * along_y - sum_y * along_x) + (2.0 * a_ * a_) * (wz * sum));
+    const Vec3<T> torque_B((thrust_wrench[1] - h * drag_y) - cr * swept_x,
+                           (thrust_wrench[2] + h * drag_x) - cr * swept_y,
+                           thrust_wrench[3] + drag_yaw);
+
+    const Vec3<T> accel = rotate(r_wb, force_B);
+    for (int i = 0; i < 3; ++i) dy[i] = accel[i] * inverse_mass_;
+    dy[2] -= e_.gravity_m_s2;
+    // Quaternion kinematics: q_dot = 1/2 q (x) (0, w_B).
+    dy[3] = 0.5 * ((-qx * wx - qy * wy) - qz * wz);
+    dy[4] = 0.5 * ((qw * wx + qy * wz) - qz * wy);
+    dy[5] = 0.5 * ((qw * wy + qz * wx) - qx * wz);
+    dy[6] = 0.5 * ((qw * wz + qx * wy) - qy * wx);
+    // Euler's equation with the rotors' angular momentum Ip Omega along body z.
+    const Vec3<T> w_B(wx, wy, wz);
+    const Vec3<T> inertia(c_.inertia_xx_kg_m2, c_.inertia_yy_kg_m2, c_.inertia_zz_kg_m2);
+    Vec3<T> momentum(inertia[0] * wx, inertia[1] * wy, inertia[2] * wz);
+    momentum[2] += rotor_inertia_ * rotors.differential_speed;
+    const Vec3<T> gyroscopic = cross(w_B, momentum);
+    for (int i = 0; i < 3; ++i) dy[7 + i] = (torque_B[i] - gyroscopic[i]) * inverse_inertia_[i];
+  }
+
   // The lanes in `touched` stop on the ground: level, at rest, yaw kept.
   GroundContact<T> land(State& s, const MaskOf<T>& touched) const {
     const Mat3<T> r = rotation(s.body);
