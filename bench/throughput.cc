@@ -3,11 +3,14 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <vector>
 
 #include "bench/benchmark_flight.h"
+#include "bench/phase_split.h"
 #include "bench/reference_design_flight.h"
 #include "sim/rollout.h"
 #include "tuner/evaluator.h"
@@ -34,17 +37,18 @@ struct NullObserver : TuneObserver {
   void on_evaluation(long, const Gains&, const Evaluation&) override {}
 };
 
-// Seconds of a CMA-ES tune of the default scenario (odometry noise on CrazyS).
-double tune_seconds(const BenchSettings& s, int threads) {
+// Seconds of a CMA-ES tune of the default scenario (odometry noise on CrazyS) on `scenarios`
+// plants, `evaluations` candidates.
+double tune_seconds(long evaluations, int scenarios, int threads) {
   TuningProblem problem;
   Scenario base;
-  base.disturbances.noise = {0.0005, 0.005, 0.001, 0.005};
-  problem.scenarios = make_scenarios(base, s.tune_scenarios, 1, {});
+  base.disturbances.noise = typical_odometry_noise();
+  problem.scenarios = make_scenarios(base, scenarios, 1, {});
   std::array<bool, kGainCount> free;
   free.fill(true);
   const SearchSpace space(default_gain_bounds(), free, true, published_gains());
   TuneSettings settings;
-  settings.budget_rollouts = s.tune_evaluations * s.tune_scenarios;
+  settings.budget_rollouts = evaluations * scenarios;
   return seconds([&] {
     Evaluator evaluator(problem, threads);
     NullObserver observer;
@@ -57,22 +61,29 @@ double tune_seconds(const BenchSettings& s, int threads) {
 BenchReport run_benchmarks(const BenchSettings& s) {
   BenchReport report;
   const BenchmarkFlight crazys(PlantKind::kCrazyS), design(PlantKind::kDesign);
+  const BenchmarkFlight noisy(PlantKind::kCrazyS, BenchNoise::kTypicalOdometry);
   const RolloutInputs crazys_in = crazys.inputs(), design_in = design.inputs();
+  const RolloutInputs noisy_in = noisy.inputs();
   std::vector<const RolloutInputs*> crazys_batch(s.batch_flights, &crazys_in);
   std::vector<const RolloutInputs*> design_batch(s.batch_flights, &design_in);
+  std::vector<const RolloutInputs*> noisy_batch(s.batch_flights, &noisy_in);
   std::vector<RolloutResult> results(s.batch_flights);
   const double reference_kd = design.gains.kd;
-  // The five flights take turns within each repetition, so that a machine whose speed drifts
-  // (a shared or throttled core) slows them alike and their ratios stay meaningful.
+  std::vector<PhaseTimes> phases;
+  // The flights take turns within each repetition, so that a machine whose speed drifts (a
+  // shared or throttled core) slows them alike and their ratios stay meaningful.
   const std::function<void()> work[] = {
       [&] { fly(crazys_in); },
       [&] { fly_batch(crazys_batch.data(), crazys_batch.size(), results.data()); },
       [&] { fly(design_in); },
       [&] { fly_batch(design_batch.data(), design_batch.size(), results.data()); },
-      [&] { reference::fly_design(reference_kd, 0.0); }};
-  std::vector<double> times[5];
+      [&] { reference::fly_design(reference_kd, 0.0); },
+      [&] { fly_batch(noisy_batch.data(), noisy_batch.size(), results.data()); },
+      [&] { phases.push_back(time_phases(noisy_in)); }};
+  constexpr int kWork = sizeof(work) / sizeof(work[0]);
+  std::vector<double> times[kWork];
   for (int r = 0; r < s.repetitions; ++r) {
-    for (int w = 0; w < 5; ++w) times[w].push_back(seconds(work[w]));
+    for (int w = 0; w < kWork; ++w) times[w].push_back(seconds(work[w]));
   }
   const double flights = static_cast<double>(s.batch_flights);
   report.plant_steps_per_rollout = crazys.plant_steps();
@@ -88,14 +99,50 @@ BenchReport run_benchmarks(const BenchSettings& s) {
   report.steps_per_second_design = steps / design_batched;
   report.steps_per_second_design_scalar = steps / design_scalar;
   report.rollout_ms_design_reference = 1e3 * median(times[4]);
-  std::vector<double> one_thread, two_threads;  // Also taking turns.
-  for (int r = 0; r < s.repetitions; ++r) {
-    one_thread.push_back(tune_seconds(s, 1));
-    two_threads.push_back(tune_seconds(s, 2));
+  report.rollout_ms_crazys_noisy = 1e3 * median(times[5]) / flights;
+  auto median_of = [&](double PhaseTimes::*field) {
+    std::vector<double> v;
+    for (const PhaseTimes& p : phases) v.push_back(p.*field);
+    return median(v);
+  };
+  report.phases.plant_ms = median_of(&PhaseTimes::plant_ms);
+  report.phases.odometry_ms = median_of(&PhaseTimes::odometry_ms);
+  report.phases.controller_ms = median_of(&PhaseTimes::controller_ms);
+  report.phases.noise_ms = median_of(&PhaseTimes::noise_ms);
+  report.phases.metrics_ms = median_of(&PhaseTimes::metrics_ms);
+  report.phases.flown = phases.front().flown;
+
+  // Scaling: 1- and 2-thread tunes in adjacent pairs, in alternating order (1, 2, then 2, 1),
+  // so that a drift in the machine's speed over a pair cancels; the ratio within each pair, then
+  // the median over the pairs: a pair disturbed by another process moves the median little.
+  std::vector<double> one_thread, two_threads, ratios;
+  for (int p = 0; p < s.scaling_pairs; ++p) {
+    double t1, t2;
+    if (p % 2 == 0) {
+      t1 = tune_seconds(s.tune_evaluations, s.tune_scenarios, 1);
+      t2 = tune_seconds(s.tune_evaluations, s.tune_scenarios, 2);
+    } else {
+      t2 = tune_seconds(s.tune_evaluations, s.tune_scenarios, 2);
+      t1 = tune_seconds(s.tune_evaluations, s.tune_scenarios, 1);
+    }
+    one_thread.push_back(t1);
+    two_threads.push_back(t2);
+    ratios.push_back(t1 / t2);
   }
   const double evaluations = static_cast<double>(s.tune_evaluations);
   report.tune_evals_per_second_1t = evaluations / median(one_thread);
   report.tune_evals_per_second_2t = evaluations / median(two_threads);
+  report.tune_scaling_2t = median(ratios);
+  report.tune_scaling_2t_min = *std::min_element(ratios.begin(), ratios.end());
+
+  const long robust_candidates = std::max(
+      1L, std::lround(s.robust_tune_fraction * static_cast<double>(kRobustTuneCandidates)));
+  std::vector<double> robust;
+  for (int r = 0; r < s.repetitions; ++r) {
+    robust.push_back(tune_seconds(robust_candidates, kRobustTuneScenarios, 2));
+  }
+  report.robust_tune_s = median(robust) * static_cast<double>(kRobustTuneCandidates) /
+                         static_cast<double>(robust_candidates);
 
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);

@@ -1,10 +1,12 @@
 // The throughput figures of `quadtune bench`: rollouts and plant steps per second for each
-// plant, alone and in lock-step batches, the straightforward reference beside them, tuner
-// evaluations per second on 1 and 2 threads, peak memory. Every figure is the median of
-// `repetitions` timings on this machine, wall clock, one thread unless said otherwise; the
-// timings of one repetition run back to back, so that a drift in the machine's speed touches
-// all of them alike.
+// plant, alone and in lock-step batches, the straightforward reference beside them, where a
+// batch rollout's time goes, tuner evaluations per second on 1 and 2 threads, a robust tune,
+// peak memory. Every figure is the median of `repetitions` timings on this machine, wall clock,
+// one thread unless said otherwise; the timings of one repetition run back to back, so that a
+// drift in the machine's speed touches all of them alike.
 #pragma once
+
+#include "bench/phase_split.h"
 
 namespace quadtune {
 
@@ -13,12 +15,22 @@ struct BenchSettings {
   int batch_flights = 16;       // Flights per batch timing (a multiple of the batch width).
   long tune_evaluations = 160;  // Evaluations of the timed tune (CMA-ES, default scenario).
   int tune_scenarios = 1;       // Plants per evaluation in the timed tune.
+  int scaling_pairs = 9;  // Adjacent 1- and 2-thread tunes whose time ratios give the scaling.
+  // The robust tune (16 plants x 3,000 candidates, 2 threads) is timed over its first
+  // `robust_tune_fraction` of evaluations and scaled up.
+  double robust_tune_fraction = 0.05;
 };
+
+// The robust tune of the bench: CMA-ES over the default scenario on 16 plants (the nominal one
+// and 15 perturbed), 3,000 candidates.
+inline constexpr int kRobustTuneScenarios = 16;
+inline constexpr long kRobustTuneCandidates = 3000;
 
 struct BenchReport {
   // 65 s flights (the handout's trajectory, no hold), 1 kHz control, 1 ms RK4 steps.
   double rollout_ms_crazys = 0;  // Amortised, in batches (the tuner's path).
   double rollout_ms_design = 0;
+  double rollout_ms_crazys_noisy = 0;   // In batches, with a tune's odometry noise.
   double rollout_ms_crazys_scalar = 0;  // One flight at a time.
   double rollout_ms_design_scalar = 0;
   double rollout_ms_design_reference = 0;  // bench/reference_design_flight.cc.
@@ -26,9 +38,13 @@ struct BenchReport {
   double steps_per_second_design = 0;
   double steps_per_second_crazys_scalar = 0;
   double steps_per_second_design_scalar = 0;
+  PhaseTimes phases;  // Of rollout_ms_crazys_noisy.
   double tune_evals_per_second_1t = 0;
   double tune_evals_per_second_2t = 0;
-  double peak_memory_mb = 0;  // Peak resident set of the process.
+  double tune_scaling_2t = 0;      // Median over adjacent pairs of t(1 thread) / t(2 threads).
+  double tune_scaling_2t_min = 0;  // The lowest pair.
+  double robust_tune_s = 0;        // Scaled to the whole tune.
+  double peak_memory_mb = 0;       // Peak resident set of the process.
   long plant_steps_per_rollout = 0;
 };
 

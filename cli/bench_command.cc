@@ -27,7 +27,13 @@ int run_bench(const CommandContext& context) {
     ("tune-evaluations", integer(1L, 1000000L)->default_value(defaults.tune_evaluations),
      "evaluations of the timed tune")
     ("tune-scenarios", integer(1, 1000)->default_value(defaults.tune_scenarios),
-     "plants per evaluation in the timed tune");
+     "plants per evaluation in the timed tune")
+    ("scaling-pairs", integer(1, 1000)->default_value(defaults.scaling_pairs),
+     "adjacent 1- and 2-thread tunes timed for the scaling (the median ratio is reported)")
+    ("robust-tune-fraction",
+     number(Range::open_closed(0.0, 1.0))->default_value(defaults.robust_tune_fraction),
+     "share of the robust tune (16 plants x 3000 candidates, 2 threads) that is timed and "
+     "scaled to the whole");
   // clang-format on
   const po::variables_map vm = parse_arguments(context.args, cli, options);
   if (vm.count("help")) {
@@ -40,26 +46,43 @@ int run_bench(const CommandContext& context) {
   s.repetitions = vm["repetitions"].as<int>();
   s.tune_evaluations = vm["tune-evaluations"].as<long>();
   s.tune_scenarios = vm["tune-scenarios"].as<int>();
+  s.scaling_pairs = vm["scaling-pairs"].as<int>();
+  s.robust_tune_fraction = vm["robust-tune-fraction"].as<double>();
 
   const BenchReport r = run_benchmarks(s);
   const double gazebo_ms = 65000.0;  // Gazebo flies the 65 s trajectory in real time.
+  const PhaseTimes& p = r.phases;
+  const double phase_sum = p.plant_ms + p.odometry_ms + p.controller_ms + p.noise_ms + p.metrics_ms;
   if (vm["json"].as<bool>()) {
     JsonObject json;
     json.add("steps_per_second_crazys", r.steps_per_second_crazys)
         .add("steps_per_second_design", r.steps_per_second_design)
         .add("rollout_ms_crazys", r.rollout_ms_crazys)
         .add("rollout_ms_design", r.rollout_ms_design)
+        .add("rollout_ms_crazys_noisy", r.rollout_ms_crazys_noisy)
+        .add("noisy_over_bare_crazys", r.rollout_ms_crazys_noisy / r.rollout_ms_crazys)
         .add("steps_per_second_crazys_scalar", r.steps_per_second_crazys_scalar)
         .add("steps_per_second_design_scalar", r.steps_per_second_design_scalar)
         .add("rollout_ms_crazys_scalar", r.rollout_ms_crazys_scalar)
         .add("rollout_ms_design_scalar", r.rollout_ms_design_scalar)
         .add("rollout_ms_design_reference", r.rollout_ms_design_reference)
         .add("design_speedup_over_reference", r.rollout_ms_design_reference / r.rollout_ms_design)
+        .add("crazys_over_reference", r.rollout_ms_crazys / r.rollout_ms_design_reference)
+        .add("design_over_reference", r.rollout_ms_design / r.rollout_ms_design_reference)
+        .add("phase_ms_plant", p.plant_ms)
+        .add("phase_ms_odometry", p.odometry_ms)
+        .add("phase_ms_controller", p.controller_ms)
+        .add("phase_ms_noise", p.noise_ms)
+        .add("phase_ms_metrics", p.metrics_ms)
+        .add("phase_ms_rest", r.rollout_ms_crazys_noisy - phase_sum)
         .add("gazebo_speedup_crazys", gazebo_ms / r.rollout_ms_crazys)
         .add("tune_evals_per_second_1t", r.tune_evals_per_second_1t)
         .add("tune_evals_per_second_2t", r.tune_evals_per_second_2t)
-        .add("tune_scaling_2t", r.tune_evals_per_second_2t / r.tune_evals_per_second_1t)
+        .add("tune_scaling_2t", r.tune_scaling_2t)
+        .add("tune_scaling_2t_min", r.tune_scaling_2t_min)
         .add("tune_scenarios", s.tune_scenarios)
+        .add("robust_tune_s", r.robust_tune_s)
+        .add("robust_tune_fraction", s.robust_tune_fraction)
         .add("peak_memory_mb", r.peak_memory_mb)
         .add("batch_width", static_cast<std::int64_t>(kBatchWidth))
         .add("repetitions", s.repetitions)
@@ -67,19 +90,35 @@ int run_bench(const CommandContext& context) {
     std::cout << json.str() << '\n';
     return 0;
   }
-  fmt::print("65 s flights, 1 kHz control, 1 ms RK4; median of {} timings, one thread\n",
-             s.repetitions);
+  fmt::print(
+      "65 s flights, 1 kHz control, 1 ms RK4; median of {} timings, one thread, batches of {}\n",
+      s.repetitions, kBatchWidth);
   fmt::print("  crazys  batch {:7.2f} ms ({:5.1f} M steps/s)   alone {:7.2f} ms   {:.0f}x Gazebo\n",
              r.rollout_ms_crazys, r.steps_per_second_crazys / 1e6, r.rollout_ms_crazys_scalar,
              gazebo_ms / r.rollout_ms_crazys);
+  fmt::print("  crazys with a tune's odometry noise, batch {:7.2f} ms ({:.2f}x the bare flight)\n",
+             r.rollout_ms_crazys_noisy, r.rollout_ms_crazys_noisy / r.rollout_ms_crazys);
   fmt::print(
       "  design  batch {:7.2f} ms ({:5.1f} M steps/s)   alone {:7.2f} ms   reference "
       "{:.2f} ms\n",
       r.rollout_ms_design, r.steps_per_second_design / 1e6, r.rollout_ms_design_scalar,
       r.rollout_ms_design_reference);
-  fmt::print("tune ({} scenario{}): {:.1f} evaluations/s on 1 thread, {:.1f} on 2 ({:.2f}x)\n",
-             s.tune_scenarios, s.tune_scenarios > 1 ? "s" : "", r.tune_evals_per_second_1t,
-             r.tune_evals_per_second_2t, r.tune_evals_per_second_2t / r.tune_evals_per_second_1t);
+  fmt::print("  against the reference: crazys batch {:.3f}x its time, design batch {:.3f}x\n",
+             r.rollout_ms_crazys / r.rollout_ms_design_reference,
+             r.rollout_ms_design / r.rollout_ms_design_reference);
+  fmt::print(
+      "noisy crazys batch rollout by phase, each timed alone on the flight's inputs (ms):\n"
+      "  plant {:.2f}, odometry {:.2f}, controller {:.2f}, noise {:.2f}, metrics {:.2f}, "
+      "the rest of the loop {:.2f}\n",
+      p.plant_ms, p.odometry_ms, p.controller_ms, p.noise_ms, p.metrics_ms,
+      r.rollout_ms_crazys_noisy - phase_sum);
+  fmt::print(
+      "tune ({} scenario{}): {:.1f} evaluations/s on 1 thread, {:.1f} on 2; scaling {:.2f}x "
+      "(median of {} adjacent pairs, lowest {:.2f}x)\n",
+      s.tune_scenarios, s.tune_scenarios > 1 ? "s" : "", r.tune_evals_per_second_1t,
+      r.tune_evals_per_second_2t, r.tune_scaling_2t, s.scaling_pairs, r.tune_scaling_2t_min);
+  fmt::print("robust tune, {} plants x {} candidates on 2 threads: {:.1f} s ({:g} of it timed)\n",
+             kRobustTuneScenarios, kRobustTuneCandidates, r.robust_tune_s, s.robust_tune_fraction);
   fmt::print("peak memory {:.1f} MB\n", r.peak_memory_mb);
   return 0;
 }

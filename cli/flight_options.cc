@@ -88,10 +88,6 @@ std::string waypoints_problem(const std::string& text, std::vector<Waypoint>* ou
 
 }  // namespace
 
-OdometryNoise typical_odometry_noise() {
-  return {.position_m = 0.0005, .velocity_m_s = 0.005, .attitude_rad = 0.001, .rate_rad_s = 0.005};
-}
-
 po::options_description flight_options(const OdometryNoise& noise) {
   po::options_description d("Flight");
   const SimulationOptions sim;

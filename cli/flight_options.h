@@ -31,10 +31,7 @@ struct FlightSetup {
 // simulate, a flying vehicle's for tune.
 po::options_description flight_options(const OdometryNoise& noise_defaults = {});
 
-// The odometry noise of a Crazyflie flying on motion capture and its IMU, used by tune unless
-// told otherwise: position 0.5 mm (motion capture), velocity 5 mm/s, attitude 1 mrad, Euler
-// rates 5 mrad/s (BMI088 gyro noise density 0.014 deg/s/sqrt(Hz) over a 500 Hz band).
-OdometryNoise typical_odometry_noise();
+// tune and sweep assume typical_odometry_noise() (sim/disturbances.h) unless told otherwise.
 
 // Reads and validates every flight option; throws UsageError naming the offending option.
 FlightSetup read_flight_setup(const po::variables_map& vm);

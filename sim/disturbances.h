@@ -32,6 +32,14 @@ struct OdometryNoise {
   }
 };
 
+// The odometry noise of a Crazyflie flying on motion capture and its IMU, which tune and sweep
+// assume unless told otherwise: position 0.5 mm (motion capture), velocity 5 mm/s, attitude
+// 1 mrad, Euler rates 5 mrad/s (BMI088 gyro noise density 0.014 deg/s/sqrt(Hz) over a 500 Hz
+// band).
+inline OdometryNoise typical_odometry_noise() {
+  return {.position_m = 0.0005, .velocity_m_s = 0.005, .attitude_rad = 0.001, .rate_rad_s = 0.005};
+}
+
 struct Disturbances {
   WindConfig wind;
   OdometryNoise noise;

@@ -43,6 +43,7 @@ target_compile_definitions(memory_test PRIVATE QUADTUNE_BINARY="$<TARGET_FILE:qu
 add_dependencies(memory_test quadtune)
 quadtune_test(lane_random_test quadtune_sim)
 quadtune_test(reference_design_test quadtune_bench)
+quadtune_test(phase_split_test quadtune_bench)
 # No fused multiply-add anywhere in the simulator, whatever QUADTUNE_ARCH is.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_OBJDUMP)
   foreach(target quadtune batch_rollout_test)
