@@ -56,24 +56,44 @@ class LaneRandom {
   // Uniform in (0, 1] with 52 random bits: 2 - [1, 2).
   T uniform() { return 2.0 - BitsTraits<T>::from((next_bits() >> 12) | kOneBits); }
 
-  // Two independent standard normal deviates (Box-Muller): a radius sqrt(-2 log u1) and a
+  // Independent standard normal deviates in pairs (Box-Muller): a radius sqrt(-2 log u1) and a
   // uniform angle, (r cos a, r sin a). The angle is a quarter turn q from two random bits plus
   // z in [-pi/4, pi/4) from 52 more, so that sin z and cos z need no range reduction, and the
-  // quarter turn maps (cos z, sin z) to (cos a, sin a) by a swap and sign changes.
-  void normal_pair(T& first, T& second) {
+  // quarter turn maps (cos z, sin z) to (cos a, sin a) by a swap and sign changes. The pairs are
+  // drawn in order (u1, then the angle's bits), and computed stage by stage across them, so that
+  // the processor overlaps their long chains (a logarithm, a division, a square root).
+  template <int N>
+  void normals(T (&out)[N]) {
+    static_assert(N % 2 == 0, "normals come in pairs");
     using std::sqrt;
     using B = BitsTraits<T>;
-    const T radius = sqrt(-2.0 * math::log(uniform()));
-    const Bits bits = next_bits();
-    const T z = (B::from((bits >> 12) | kOneBits) - 1.5) * math::kHalfPi;
-    T s, c;
-    math::detail::sincos_kernel(z, s, c);
-    // q = 0: (c, s); 1: (-s, c); 2: (-c, -s); 3: (s, -c).
-    const Bits q = bits & 3;
-    const MaskOf<T> even = B::zero(q & 1);
-    const Bits negate_cos = ((q + 1) & 2) << 62, negate_sin = (q & 2) << 62;  // The sign bit.
-    first = radius * B::from(B::of(select(even, c, s)) ^ negate_cos);
-    second = radius * B::from(B::of(select(even, s, c)) ^ negate_sin);
+    constexpr int kPairs = N / 2;
+    T radius[kPairs];
+    Bits bits[kPairs];
+    for (int p = 0; p < kPairs; ++p) {
+      radius[p] = uniform();
+      bits[p] = next_bits();
+    }
+    for (int p = 0; p < kPairs; ++p) radius[p] = sqrt(-2.0 * math::log(radius[p]));
+    for (int p = 0; p < kPairs; ++p) {
+      const T z = (B::from((bits[p] >> 12) | kOneBits) - 1.5) * math::kHalfPi;
+      T s, c;
+      math::detail::sincos_kernel(z, s, c);
+      // q = 0: (c, s); 1: (-s, c); 2: (-c, -s); 3: (s, -c).
+      const Bits q = bits[p] & 3;
+      const MaskOf<T> even = B::zero(q & 1);
+      const Bits negate_cos = ((q + 1) & 2) << 62, negate_sin = (q & 2) << 62;  // The sign bit.
+      out[2 * p] = radius[p] * B::from(B::of(select(even, c, s)) ^ negate_cos);
+      out[2 * p + 1] = radius[p] * B::from(B::of(select(even, s, c)) ^ negate_sin);
+    }
+  }
+
+  // One pair: the same as the first two of normals().
+  void normal_pair(T& first, T& second) {
+    T n[2];
+    normals(n);
+    first = n[0];
+    second = n[1];
   }
 
  private:
