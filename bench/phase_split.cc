@@ -46,6 +46,7 @@ PhaseTimes split(const RolloutInputs& in) {
   }
   const CrazySPlant<T> plant(plant_params, opt.plant_step_s);
   CrazySState<T> state = CrazySPlant<T>::initial_state(in.trajectory.sample(0.0).position_m);
+  CrazySOdometry<T> odometry;
   SmcController<T> controller(in.model, LawGains<T>::gather(gains));
   detail::OdometryNoiseSource<T> noise(noise_config, noise_seed);
   const double final_window_start =
@@ -70,6 +71,7 @@ PhaseTimes split(const RolloutInputs& in) {
   for (long k0 = 0; k0 < control_steps; k0 += kChunk) {
     const long n = std::min(kChunk, control_steps - k0);
     const CrazySState<T> state0 = state;
+    const CrazySOdometry<T> odometry0 = odometry;
     const SmcController<T> controller0 = controller;
     const detail::OdometryNoiseSource<T> noise0 = noise;
     const MetricsAccumulator<T> metrics0 = metrics;
@@ -78,7 +80,7 @@ PhaseTimes split(const RolloutInputs& in) {
       const double t = (k0 + j) * period;
       refs[j] = in.trajectory.sample(t);
       states[j] = state;
-      truths[j] = CrazySPlant<T>::measure(state);
+      truths[j] = odometry.measure(state);
       seens[j] = truths[j];
       if (noise.any()) noise.apply(seens[j]);
       outs[j] = controller.update(seens[j], refs[j]);
@@ -100,7 +102,8 @@ PhaseTimes split(const RolloutInputs& in) {
     s.plant_ms += seconds_since(start);
 
     start = Clock::now();
-    for (long j = 0; j < n; ++j) keep(CrazySPlant<T>::measure(states[j]));
+    CrazySOdometry<T> odometry_replay = odometry0;
+    for (long j = 0; j < n; ++j) keep(odometry_replay.measure(states[j]));
     s.odometry_ms += seconds_since(start);
 
     start = Clock::now();

@@ -169,24 +169,51 @@ class CrazySPlant {
 
   // Odometry: position, world velocity, ZYX Euler angles and Euler-angle rates.
   static Measurement<T> measure(const State& s) {
+    const OdometryFrame f = odometry_frame(s);
+    const Mat3<T>& r = f.rotation;
+    return odometry(s, f,
+                    Vec3<T>(math::atan2(r(2, 1), r(2, 2)), math::atan2(T(-r(2, 0)), f.cos_pitch),
+                            math::atan2(r(1, 0), r(0, 0))));
+  }
+
+  // What the odometry computes before its angles: R, and the sines and cosines of the Euler
+  // angles from R's last row and first column, sin(theta) = -R31, cos(theta) =
+  // sqrt(R32^2 + R33^2), (sin, cos)(phi) = (R32, R33) / cos(theta), (sin, cos)(psi) =
+  // (R21, R11) / cos(theta).
+  struct OdometryFrame {
+    Mat3<T> rotation;
+    T cos_pitch, inverse_cos_pitch;
+    T sine[3], cosine[3];  // Of roll, pitch and yaw.
+  };
+  static OdometryFrame odometry_frame(const State& s) {
     using std::sqrt;
-    const Mat3<T> r = rotation(s.body);
+    OdometryFrame f;
+    const Mat3<T>& r = f.rotation = rotation(s.body);
+    f.cos_pitch = sqrt(r(2, 1) * r(2, 1) + r(2, 2) * r(2, 2));
+    f.inverse_cos_pitch = 1.0 / max_of(f.cos_pitch, T(1e-9));
+    f.sine[0] = r(2, 1) * f.inverse_cos_pitch;
+    f.cosine[0] = r(2, 2) * f.inverse_cos_pitch;
+    f.sine[1] = -r(2, 0);
+    f.cosine[1] = f.cos_pitch;
+    f.sine[2] = r(1, 0) * f.inverse_cos_pitch;
+    f.cosine[2] = r(0, 0) * f.inverse_cos_pitch;
+    return f;
+  }
+  // The measurement with the Euler angles `euler`; the rates by the ZYX map, which needs no
+  // trigonometry given the frame.
+  static Measurement<T> odometry(const State& s, const OdometryFrame& f, const Vec3<T>& euler) {
     const T p = s.body[10], q = s.body[11], rr = s.body[12];
-    // cos(theta) from R's last row, so the rate map needs no trigonometry.
-    const T cos_pitch = sqrt(r(2, 1) * r(2, 1) + r(2, 2) * r(2, 2));
-    const T inverse_cos_pitch = 1.0 / max_of(cos_pitch, T(1e-9));
-    const T sin_roll = r(2, 1) * inverse_cos_pitch, cos_roll = r(2, 2) * inverse_cos_pitch;
-    const T tan_pitch = -r(2, 0) * inverse_cos_pitch;
+    const T &sin_roll = f.sine[0], &cos_roll = f.cosine[0];
+    const T tan_pitch = -f.rotation(2, 0) * f.inverse_cos_pitch;
     const T yz = q * sin_roll + rr * cos_roll;
     Measurement<T> m;
     m.position_m = Vec3<T>(s.body[0], s.body[1], s.body[2]);
     m.velocity_m_s = Vec3<T>(s.body[3], s.body[4], s.body[5]);
-    m.euler_rad = Vec3<T>(math::atan2(r(2, 1), r(2, 2)), math::atan2(T(-r(2, 0)), cos_pitch),
-                          math::atan2(r(1, 0), r(0, 0)));
+    m.euler_rad = euler;
     m.euler_rate_rad_s =
-        Vec3<T>(p + yz * tan_pitch, q * cos_roll - rr * sin_roll, yz * inverse_cos_pitch);
+        Vec3<T>(p + yz * tan_pitch, q * cos_roll - rr * sin_roll, yz * f.inverse_cos_pitch);
     m.has_tilt_cosine = true;
-    m.tilt_cosine = r(2, 2);  // cos(phi) cos(theta)
+    m.tilt_cosine = f.rotation(2, 2);  // cos(phi) cos(theta)
     return m;
   }
 
@@ -298,6 +325,61 @@ class CrazySPlant {
   BasicMixer<T> mixer_;    // This plant's kF and kM.
   T inverse_mass_;         // 1 / m, per lane: a product in each RK4 stage, not a division.
   Vec3<T> inverse_inertia_;  // 1 / Ixx, 1 / Iyy, 1 / Izz
+};
+
+// The odometry of a flight: CrazySPlant::measure(), with the Euler angles carried from one
+// measurement to the next instead of three atan2 each time (a tenth of a CrazyS rollout).
+//
+// Between two measurements an angle moves by d, with sin d = sin(a) cos(a0) - cos(a) sin(a0)
+// and cos d = cos(a) cos(a0) + sin(a) sin(a0) from the frames' sines and cosines (the new ones
+// and those kept from the last measurement), so a = a0 + asin(sin d), by its series to the
+// ninth power for |sin d| < 0.02 (a turn rate up to 20 rad/s at 1 kHz; the next term is below
+// 3e-19 of d), then wrapped to (-pi, pi]. A lane outside that range, every lane at the first
+// measurement and every 64th, takes CrazySPlant::measure()'s atan2, so the rounding of the sums
+// never accumulates over more than 64 steps.
+template <typename T>
+class CrazySOdometry {
+ public:
+  Measurement<T> measure(const CrazySState<T>& s) {
+    using std::abs;
+    using Plant = CrazySPlant<T>;
+    const typename Plant::OdometryFrame f = Plant::odometry_frame(s);
+    Vec3<T> euler = Vec3<T>::Constant(T(0.0));
+    MaskOf<T> carried = uniform_mask<T>(count_++ % kAnchorSteps != 0);
+    if (any(carried)) {
+      for (int i = 0; i < 3; ++i) {
+        const T sin_d = f.sine[i] * cosine_[i] - f.cosine[i] * sine_[i];
+        const T cos_d = f.cosine[i] * cosine_[i] + f.sine[i] * sine_[i];
+        carried = carried && abs(sin_d) < kMaxSinStep && cos_d > 0.0;
+        const T x = sin_d, xx = x * x;
+        // asin x = x + x^3/6 + 3x^5/40 + 5x^7/112 + 35x^9/1152.
+        const T d = x + (x * xx) * (1.0 / 6.0 +
+                                    xx * (3.0 / 40.0 + xx * (5.0 / 112.0 + xx * (35.0 / 1152.0))));
+        const T a = angle_[i] + d;
+        euler[i] = select(a > math::kPi, T(a - 2.0 * math::kPi),
+                          select(a <= -math::kPi, T(a + 2.0 * math::kPi), a));
+      }
+    }
+    if (!all(carried)) {
+      const Mat3<T>& r = f.rotation;
+      const Vec3<T> full(math::atan2(r(2, 1), r(2, 2)), math::atan2(T(-r(2, 0)), f.cos_pitch),
+                         math::atan2(r(1, 0), r(0, 0)));
+      for (int i = 0; i < 3; ++i) euler[i] = select(carried, euler[i], full[i]);
+    }
+    for (int i = 0; i < 3; ++i) {
+      angle_[i] = euler[i];
+      sine_[i] = f.sine[i];
+      cosine_[i] = f.cosine[i];
+    }
+    return Plant::odometry(s, f, euler);
+  }
+
+ private:
+  static constexpr long kAnchorSteps = 64;
+  static constexpr double kMaxSinStep = 0.02;
+
+  long count_ = 0;
+  T angle_[3]{}, sine_[3]{}, cosine_[3]{};  // Of the last measurement's roll, pitch and yaw.
 };
 
 }  // namespace quadtune

@@ -74,7 +74,7 @@ class CrazySFlight {
       s_.rotor_speed_rad_s = Vec4<T>::Constant(hover);
     }
   }
-  Measurement<T> measure() const { return CrazySPlant<T>::measure(s_); }
+  Measurement<T> measure() { return odometry_.measure(s_); }
   const Vec4<T>& rotor_speed() const { return s_.rotor_speed_rad_s; }
   T tilt_cosine() const { return CrazySPlant<T>::tilt_cosine(s_); }
   MaskOf<T> on_ground() const { return s_.on_ground; }
@@ -88,6 +88,7 @@ class CrazySFlight {
  private:
   CrazySPlant<T> plant_;
   CrazySState<T> s_;
+  CrazySOdometry<T> odometry_;  // Carries the Euler angles from one measurement to the next.
 };
 
 }  // namespace quadtune

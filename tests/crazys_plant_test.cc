@@ -1,5 +1,6 @@
 #include "sim/crazys_plant.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -209,6 +210,53 @@ TEST(CrazySPlant, OdometryGivesZyxEulerAnglesAndRates) {
                              -std::sin(roll) * r[1] + std::cos(roll) * std::cos(pitch) * r[2]);
   EXPECT_LT((back - w_B).norm(), 1e-13);
   EXPECT_NEAR(Plant::tilt_cosine(s), std::cos(roll) * std::cos(pitch), 1e-14);
+}
+
+// A tumbling vehicle (6, -4 and 14 rad/s about body x, y, z, near the carried path's 20 rad/s;
+// its yaw sweeps through +-pi) seen by the carried odometry and by CrazySPlant::measure()'s three
+// atan2: the same angles to rounding (3.1e-15 rad measured; without the series' x^7 term,
+// 9e-13), exactly the same at every 64th measurement (the re-anchor), and mostly not
+// bit-equal in between (the carried path is taken).
+TEST(CrazySOdometry, CarriedAnglesFollowAtan2) {
+  const Plant plant(nominal(), 1e-3);
+  State s = airborne({0, 0, 1000}, Eigen::Vector4d::Zero());
+  s.body.segment<3>(10) = Eigen::Vector3d(6.0, -4.0, 14.0);
+  CrazySOdometry<double> odometry;
+  double worst = 0.0;
+  int differing = 0, wraps = 0;
+  double last_yaw = 0.0;
+  for (int k = 0; k < 4000; ++k) {
+    const Measurement<double> carried = odometry.measure(s), full = Plant::measure(s);
+    for (int i = 0; i < 3; ++i) {
+      worst = std::max(
+          worst, std::abs(std::remainder(carried.euler_rad[i] - full.euler_rad[i], 2.0 * M_PI)));
+      EXPECT_GT(carried.euler_rad[i], -M_PI);
+      EXPECT_LE(carried.euler_rad[i], M_PI);
+    }
+    if (k % 64 == 0) {
+      EXPECT_EQ(carried.euler_rad, full.euler_rad) << k;
+    }
+    differing += carried.euler_rad != full.euler_rad;
+    wraps += std::abs(carried.euler_rad[2] - last_yaw) > M_PI;
+    last_yaw = carried.euler_rad[2];
+    EXPECT_EQ(carried.euler_rate_rad_s, full.euler_rate_rad_s);
+    plant.step(s, Eigen::Vector4d::Zero(), Eigen::Vector3d::Zero());
+  }
+  EXPECT_LT(worst, 1e-14);
+  EXPECT_GT(differing, 1000);
+  EXPECT_GT(wraps, 1);  // The yaw did cross +-pi.
+}
+
+// Beyond 20 rad/s (0.02 rad a millisecond step) the series is not used: atan2 every time.
+TEST(CrazySOdometry, FastTurnsTakeAtan2) {
+  const Plant plant(nominal(), 1e-3);
+  State s = airborne({0, 0, 1000}, Eigen::Vector4d::Zero());
+  s.body.segment<3>(10) = Eigen::Vector3d(0.0, 0.0, 25.0);
+  CrazySOdometry<double> odometry;
+  for (int k = 0; k < 500; ++k) {
+    EXPECT_EQ(odometry.measure(s).euler_rad, Plant::measure(s).euler_rad) << k;
+    plant.step(s, Eigen::Vector4d::Zero(), Eigen::Vector3d::Zero());
+  }
 }
 
 }  // namespace
