@@ -56,31 +56,42 @@ class LaneRandom {
   // Uniform in (0, 1] with 52 random bits: 2 - [1, 2).
   T uniform() { return 2.0 - BitsTraits<T>::from((next_bits() >> 12) | kOneBits); }
 
-  // Independent standard normal deviates in pairs (Box-Muller): a radius sqrt(-2 log u1) and a
-  // uniform angle, (r cos a, r sin a). The angle is a quarter turn q from two random bits plus
-  // z in [-pi/4, pi/4) from 52 more, so that sin z and cos z need no range reduction, and the
-  // quarter turn maps (cos z, sin z) to (cos a, sin a) by a swap and sign changes. The pairs are
-  // drawn in order (u1, then the angle's bits), and computed stage by stage across them, so that
-  // the processor overlaps their long chains (a logarithm, a division, a square root).
+  // Independent standard normal deviates in pairs (Box-Muller), two draws a pair: see
+  // box_muller(). The pairs are computed stage by stage across them, so that the processor
+  // overlaps their long chains (a logarithm, a division, a square root).
   template <int N>
   void normals(T (&out)[N]) {
     static_assert(N % 2 == 0, "normals come in pairs");
+    constexpr int kPairs = N / 2;
+    Bits radius[kPairs], angle[kPairs];
+    for (int p = 0; p < kPairs; ++p) {
+      radius[p] = next_bits();
+      angle[p] = next_bits();
+    }
+    box_muller(radius, angle, out);
+  }
+
+  // The pairs of two draws each, (radius[p], angle[p]) -> (out[2p], out[2p + 1]): a radius
+  // sqrt(-2 log u1), u1 = uniform in (0, 1] from the first draw, and a uniform angle a from the
+  // second, (r cos a, r sin a). The angle is a quarter turn q from two bits plus z in
+  // [-pi/4, pi/4) from 52 more, so that sin z and cos z need no range reduction, and the quarter
+  // turn maps (cos z, sin z) to (cos a, sin a) by a swap and sign changes.
+  template <int kPairs>
+  static void box_muller(const Bits (&radius_bits)[kPairs], const Bits (&angle_bits)[kPairs],
+                         T (&out)[2 * kPairs]) {
     using std::sqrt;
     using B = BitsTraits<T>;
-    constexpr int kPairs = N / 2;
     T radius[kPairs];
-    Bits bits[kPairs];
     for (int p = 0; p < kPairs; ++p) {
-      radius[p] = uniform();
-      bits[p] = next_bits();
+      radius[p] = sqrt(-2.0 * math::log(T(2.0 - B::from((radius_bits[p] >> 12) | kOneBits))));
     }
-    for (int p = 0; p < kPairs; ++p) radius[p] = sqrt(-2.0 * math::log(radius[p]));
     for (int p = 0; p < kPairs; ++p) {
-      const T z = (B::from((bits[p] >> 12) | kOneBits) - 1.5) * math::kHalfPi;
+      const Bits& bits = angle_bits[p];
+      const T z = (B::from((bits >> 12) | kOneBits) - 1.5) * math::kHalfPi;
       T s, c;
       math::detail::sincos_kernel(z, s, c);
       // q = 0: (c, s); 1: (-s, c); 2: (-c, -s); 3: (s, -c).
-      const Bits q = bits[p] & 3;
+      const Bits q = bits & 3;
       const MaskOf<T> even = B::zero(q & 1);
       const Bits negate_cos = ((q + 1) & 2) << 62, negate_sin = (q & 2) << 62;  // The sign bit.
       out[2 * p] = radius[p] * B::from(B::of(select(even, c, s)) ^ negate_cos);
@@ -110,6 +121,70 @@ class LaneRandom {
   }
 
   Bits s0_{}, s1_{}, s2_{}, s3_{};
+};
+
+// Standard normal deviates for the lanes of a batch, handed out in sequence: lane i gets the
+// deviates of LaneRandom seeded with seeds[i], in the order normals() draws them, whatever
+// batch it is in. Drawn ahead in blocks of kBlock. Where every lane has the same seed (the
+// common random numbers of a tune: candidates flown on one scenario) the lanes share one
+// stream: its deviates are drawn once and broadcast, its pairs computed eight at a time across
+// the block; otherwise each lane draws its own in a vector of lanes.
+template <typename T>
+class LaneNormals {
+ public:
+  // seeds[i] seeds lane i (kLaneCount<T> entries).
+  explicit LaneNormals(const std::uint64_t* seeds) : lanes_(seeds), stream_(&seeds[0]) {
+    for (int l = 1; l < kLaneCount<T>; ++l) shared_ = shared_ && seeds[l] == seeds[0];
+  }
+
+  // The next deviate of each lane.
+  T next() {
+    if (next_ == kBlock) refill();
+    const int i = next_++;
+    return shared_ ? T(shared_block_[i]) : lane_block_[i];
+  }
+  template <int N>
+  void next(T (&out)[N]) {
+    for (T& x : out) x = next();
+  }
+
+ private:
+  static constexpr int kBlock = 96;  // Eight control steps of the odometry noise's twelve.
+  static constexpr int kWidth = 8;   // Pairs computed together from the one shared stream.
+  static_assert(kBlock % (2 * kWidth) == 0);
+
+  void refill() {
+    next_ = 0;
+    if (!shared_) {
+      for (int k = 0; k < kBlock; k += 12) {
+        T twelve[12];
+        lanes_.normals(twelve);
+        for (int i = 0; i < 12; ++i) lane_block_[k + i] = twelve[i];
+      }
+      return;
+    }
+    using Wide = LaneRandom<Lanes<kWidth>>;
+    for (int k = 0; k < kBlock; k += 2 * kWidth) {
+      typename Wide::Bits radius[1], angle[1];
+      for (int p = 0; p < kWidth; ++p) {
+        radius[0][p] = stream_.next_bits();
+        angle[0][p] = stream_.next_bits();
+      }
+      Lanes<kWidth> pair[2];
+      Wide::box_muller(radius, angle, pair);
+      for (int p = 0; p < kWidth; ++p) {
+        shared_block_[k + 2 * p] = pair[0][p];
+        shared_block_[k + 2 * p + 1] = pair[1][p];
+      }
+    }
+  }
+
+  bool shared_ = true;
+  LaneRandom<T> lanes_;         // Each lane's stream, where the seeds differ.
+  LaneRandom<double> stream_;   // The one stream, where they do not.
+  int next_ = kBlock;
+  T lane_block_[kBlock];
+  double shared_block_[kBlock];
 };
 
 }  // namespace quadtune

@@ -78,17 +78,20 @@ class CrazySPlant {
 
   // Rotation body -> world from a (not necessarily unit, inside RK4 stages) quaternion.
   static Mat3<T> rotation(const Body& x) { return rotation(x[6], x[7], x[8], x[9]); }
+  // (The factors 2 go on the components first: 2 (a b - c d) = (2a) b - (2c) d, exactly, since
+  // doubling is exact; six products fewer.)
   static Mat3<T> rotation(const T& w, const T& qx, const T& qy, const T& qz) {
+    const T x2 = 2.0 * qx, y2 = 2.0 * qy, z2 = 2.0 * qz;
     Mat3<T> r;
-    r(0, 0) = 1.0 - 2.0 * (qy * qy + qz * qz);
-    r(0, 1) = 2.0 * (qx * qy - w * qz);
-    r(0, 2) = 2.0 * (qx * qz + w * qy);
-    r(1, 0) = 2.0 * (qx * qy + w * qz);
-    r(1, 1) = 1.0 - 2.0 * (qx * qx + qz * qz);
-    r(1, 2) = 2.0 * (qy * qz - w * qx);
-    r(2, 0) = 2.0 * (qx * qz - w * qy);
-    r(2, 1) = 2.0 * (qy * qz + w * qx);
-    r(2, 2) = 1.0 - 2.0 * (qx * qx + qy * qy);
+    r(0, 0) = 1.0 - (y2 * qy + z2 * qz);
+    r(0, 1) = x2 * qy - z2 * w;
+    r(0, 2) = x2 * qz + y2 * w;
+    r(1, 0) = x2 * qy + z2 * w;
+    r(1, 1) = 1.0 - (x2 * qx + z2 * qz);
+    r(1, 2) = y2 * qz - x2 * w;
+    r(2, 0) = x2 * qz - y2 * w;
+    r(2, 1) = y2 * qz + x2 * w;
+    r(2, 2) = 1.0 - (x2 * qx + y2 * qy);
     return r;
   }
 
@@ -284,11 +287,12 @@ class CrazySPlant {
     const Vec3<T> accel = rotate(r_wb, force_B);
     for (int i = 0; i < 3; ++i) dy[i] = accel[i] * inverse_mass_;
     dy[2] -= e_.gravity_m_s2;
-    // Quaternion kinematics: q_dot = 1/2 q (x) (0, w_B).
-    dy[3] = 0.5 * ((-qx * wx - qy * wy) - qz * wz);
-    dy[4] = 0.5 * ((qw * wx + qy * wz) - qz * wy);
-    dy[5] = 0.5 * ((qw * wy + qz * wx) - qx * wz);
-    dy[6] = 0.5 * ((qw * wz + qx * wy) - qy * wx);
+    // Quaternion kinematics: q_dot = 1/2 q (x) (0, w_B), with the half on w_B (exact).
+    const T hx = 0.5 * wx, hy = 0.5 * wy, hz = 0.5 * wz;
+    dy[3] = (-qx * hx - qy * hy) - qz * hz;
+    dy[4] = (qw * hx + qy * hz) - qz * hy;
+    dy[5] = (qw * hy + qz * hx) - qx * hz;
+    dy[6] = (qw * hz + qx * hy) - qy * hx;
     // Euler's equation with the rotors' angular momentum Ip Omega along body z.
     const Vec3<T> w_B(wx, wy, wz);
     const Vec3<T> inertia(c_.inertia_xx_kg_m2, c_.inertia_yy_kg_m2, c_.inertia_zz_kg_m2);

@@ -89,32 +89,17 @@ class GustField {
   }
 
  private:
-  // Three normals from pairs, keeping the spare for the next call.
   Vec3<T> normals() {
     Vec3<T> n;
-    int i = 0;
-    if (has_spare_) n[i++] = spare_;
-    while (i < 3) {
-      T a, b;
-      random_.normal_pair(a, b);
-      n[i++] = a;
-      if (i < 3) {
-        n[i++] = b;
-        has_spare_ = false;
-      } else {
-        spare_ = b;
-        has_spare_ = true;
-      }
-    }
+    for (int i = 0; i < 3; ++i) n[i] = random_.next();
     return n;
   }
 
-  LaneRandom<T> random_;
+  LaneNormals<T> random_;
   Vec3<T> mean_, gust_ = Vec3<T>::Constant(T(0.0));
-  T sigma_, decay_, innovation_, spare_ = T(0.0);
+  T sigma_, decay_, innovation_;
   MaskOf<T> gusty_;
   bool active_ = false;
-  bool has_spare_ = false;
 };
 
 }  // namespace quadtune

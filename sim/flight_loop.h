@@ -85,7 +85,7 @@ class OdometryNoiseSource {
   // Perturbs position, velocity, attitude and rates, x before y before z.
   void apply(Measurement<T>& y) {
     T n[12];
-    random_.normals(n);
+    random_.next(n);
     Vec3<T>* channels[4] = {&y.position_m, &y.velocity_m_s, &y.euler_rad, &y.euler_rate_rad_s};
     for (int c = 0; c < 4; ++c) {
       const MaskOf<T> on = sigma_[c] > 0.0;
@@ -104,7 +104,7 @@ class OdometryNoiseSource {
   }
 
  private:
-  LaneRandom<T> random_;
+  LaneNormals<T> random_;
   T sigma_[4];
   bool any_ = false;
 };

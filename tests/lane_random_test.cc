@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -124,6 +125,52 @@ void expect_lanes_are_their_own_streams() {
 TEST(LaneRandom, EachLaneIsItsOwnStream) {
   expect_lanes_are_their_own_streams<4>();
   expect_lanes_are_their_own_streams<8>();
+}
+
+// LaneNormals hands lane i the deviates of LaneRandom seeded with seeds[i], in normal_pair()'s
+// order, three at a time here (blocks of 96 do not split evenly): for lanes with different seeds
+// (a stream per lane) and with one seed (one stream, drawn once).
+template <int W>
+void expect_lane_normals_follow_their_seeds(bool one_seed) {
+  std::uint64_t seeds[W];
+  for (int l = 0; l < W; ++l) seeds[l] = one_seed ? 5 : 1 + l % 3;
+  LaneNormals<Lanes<W>> batch(seeds);
+  std::vector<LaneRandom<double>> alone;
+  for (int l = 0; l < W; ++l) alone.emplace_back(&seeds[l]);
+  std::deque<double> expected[W];  // Lane l's deviates, drawn in pairs, not yet compared.
+  for (int i = 0; i < 1000; ++i) {
+    Lanes<W> x[3];
+    batch.next(x);
+    for (int l = 0; l < W; ++l) {
+      while (expected[l].size() < 3) {
+        double a, b;
+        alone[l].normal_pair(a, b);
+        expected[l].push_back(a);
+        expected[l].push_back(b);
+      }
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_EQ(x[k][l], expected[l].front()) << "draw " << i << " lane " << l;
+        expected[l].pop_front();
+      }
+    }
+  }
+}
+
+TEST(LaneNormals, EachLaneGetsItsSeedsDeviates) {
+  for (const bool one_seed : {false, true}) {
+    expect_lane_normals_follow_their_seeds<4>(one_seed);
+    expect_lane_normals_follow_their_seeds<8>(one_seed);
+  }
+  // A lone flight's.
+  const std::uint64_t seed = 11;
+  LaneNormals<double> normals(&seed);
+  LaneRandom<double> random(&seed);
+  for (int i = 0; i < 500; ++i) {
+    double a, b;
+    random.normal_pair(a, b);
+    ASSERT_EQ(normals.next(), a);
+    ASSERT_EQ(normals.next(), b);
+  }
 }
 
 TEST(GustField, StationaryWithTheConfiguredVarianceAndCorrelation) {

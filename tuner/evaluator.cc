@@ -32,8 +32,10 @@ std::vector<RolloutResult> Evaluator::fly_batch(const std::vector<Gains>& candid
   std::vector<std::exception_ptr> errors(n_flights);
 
   // Flights are independent. Untraced flights go in lanes of kBatchWidth, flown together
-  // (bit-identical to flying them one by one); dynamic scheduling balances batches whose
-  // flights end early. Every flight writes only its own slot.
+  // (bit-identical to flying them one by one): scenario by scenario, the candidates side by
+  // side, so that with common random numbers a batch's lanes share one noise and gust seed,
+  // drawn once for all of them (LaneNormals). Dynamic scheduling balances batches whose flights
+  // end early. Every flight writes only its own slot.
   std::vector<Scenario> scenarios(n_flights);
   std::vector<RolloutInputs> inputs;
   inputs.reserve(n_flights);
@@ -42,8 +44,13 @@ std::vector<RolloutResult> Evaluator::fly_batch(const std::vector<Gains>& candid
     inputs.push_back({problem_.model, candidates[j / n_scenarios], problem_.trajectory,
                       scenarios[j], problem_.options, problem_.crazys});
   }
+  std::vector<long> order;  // Flight indices, scenario-major.
+  order.reserve(n_flights);
+  for (long s = 0; s < n_scenarios; ++s) {
+    for (long j = s; j < n_flights; j += n_scenarios) order.push_back(j);
+  }
   std::vector<const RolloutInputs*> pointers(n_flights);
-  for (long j = 0; j < n_flights; ++j) pointers[j] = &inputs[j];
+  for (long k = 0; k < n_flights; ++k) pointers[k] = &inputs[order[k]];
   const long width = traces != nullptr ? 1 : static_cast<long>(kBatchWidth);
   const long groups = (n_flights + width - 1) / width;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
@@ -51,12 +58,14 @@ std::vector<RolloutResult> Evaluator::fly_batch(const std::vector<Gains>& candid
     const long begin = g * width, count = std::min(width, n_flights - begin);
     try {
       if (traces != nullptr) {
-        results[begin] = fly(inputs[begin], traces[begin]);
+        results[order[begin]] = fly(*pointers[begin], traces[order[begin]]);
       } else {
-        quadtune::fly_batch(&pointers[begin], static_cast<std::size_t>(count), &results[begin]);
+        RolloutResult batch[kBatchWidth];
+        quadtune::fly_batch(&pointers[begin], static_cast<std::size_t>(count), batch);
+        for (long k = 0; k < count; ++k) results[order[begin + k]] = batch[k];
       }
     } catch (...) {
-      errors[begin] = std::current_exception();
+      errors[order[begin]] = std::current_exception();
     }
   }
   for (const std::exception_ptr& e : errors) {
