@@ -5,6 +5,20 @@ add_library(quadtune_bench
 )
 target_link_libraries(quadtune_bench PUBLIC quadtune_tuner quadtune_sim)
 
+# The reference flight once more, compiled as a straightforward build would: -O3 -march=native,
+# which turns FMA contraction, the auto-vectoriser and errno back on (later flags win). Only
+# this object may hold FMA instructions (tests/no_fma_check.cmake skips its functions).
+add_library(quadtune_reference_native OBJECT reference_design_flight.cc)
+target_include_directories(quadtune_reference_native PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(quadtune_reference_native
+                           PRIVATE QUADTUNE_REFERENCE_NAMESPACE=reference_native)
+target_compile_options(quadtune_reference_native PRIVATE -O3)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_compile_options(quadtune_reference_native PRIVATE -march=native -mfma -ffp-contract=fast
+                                                           -ftree-vectorize -fmath-errno)
+endif()
+target_sources(quadtune_bench PRIVATE $<TARGET_OBJECTS:quadtune_reference_native>)
+
 # Google Benchmark microbenchmarks of the hot paths: build/bench/quadtune_benchmarks.
 find_package(benchmark REQUIRED)
 add_executable(quadtune_benchmarks micro_benchmarks.cc)

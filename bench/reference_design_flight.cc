@@ -3,7 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
-namespace quadtune::reference {
+// Compiled twice (bench/CMakeLists.txt): into quadtune::reference with the project's flags and
+// into quadtune::reference_native with -O3 -march=native.
+#ifndef QUADTUNE_REFERENCE_NAMESPACE
+#define QUADTUNE_REFERENCE_NAMESPACE reference
+#endif
+
+namespace quadtune::QUADTUNE_REFERENCE_NAMESPACE {
 
 namespace {
 
@@ -51,7 +57,7 @@ void derivative(const double x[12], const double u[4], double omega, double dx[1
 
 }  // namespace
 
-FlightSummary fly_design(double kd, double hold_s) {
+reference::FlightSummary fly_design(double kd, double hold_s) {
   const double kp = 40, k[4] = {15, 100, 100, 10}, lam[4] = {7, 15, 15, 5}, b[4] = {1, 1, 1, 1};
   const double a = l / std::sqrt(2.0);
   double x[12] = {0};
@@ -115,4 +121,4 @@ FlightSummary fly_design(double kd, double hold_s) {
   return {std::sqrt(sum_sq / steps), max_err, steps};
 }
 
-}  // namespace quadtune::reference
+}  // namespace quadtune::QUADTUNE_REFERENCE_NAMESPACE

@@ -17,3 +17,12 @@ struct FlightSummary {
 FlightSummary fly_design(double kd, double hold_s);
 
 }  // namespace quadtune::reference
+
+// The same source compiled as a straightforward build compiles it, -O3 -march=native with fused
+// multiply-adds and the auto-vectoriser (bench/CMakeLists.txt), where the build above takes the
+// project's flags (no FMA, no auto-vectoriser, no errno): the benchmark's second yardstick.
+namespace quadtune::reference_native {
+
+reference::FlightSummary fly_design(double kd, double hold_s);
+
+}  // namespace quadtune::reference_native

@@ -37,9 +37,22 @@ struct NullObserver : TuneObserver {
   void on_evaluation(long, const Gains&, const Evaluation&) override {}
 };
 
-// Seconds of a CMA-ES tune of the default scenario (odometry noise on CrazyS) on `scenarios`
-// plants, `evaluations` candidates.
-double tune_seconds(long evaluations, int scenarios, int threads) {
+// Seconds of the process's CPU time, all threads.
+double cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  auto seconds_of = [](const timeval& t) { return t.tv_sec + 1e-6 * t.tv_usec; };
+  return seconds_of(usage.ru_utime) + seconds_of(usage.ru_stime);
+}
+
+struct TuneTime {
+  double wall_s;
+  double cpu_s;  // Of every thread: an idle OpenMP thread spins, so waiting counts too.
+};
+
+// A CMA-ES tune of the default scenario (odometry noise on CrazyS) on `scenarios` plants,
+// `evaluations` candidates.
+TuneTime time_tune(long evaluations, int scenarios, int threads) {
   TuningProblem problem;
   Scenario base;
   base.disturbances.noise = typical_odometry_noise();
@@ -49,11 +62,13 @@ double tune_seconds(long evaluations, int scenarios, int threads) {
   const SearchSpace space(default_gain_bounds(), free, true, published_gains());
   TuneSettings settings;
   settings.budget_rollouts = evaluations * scenarios;
-  return seconds([&] {
+  const double cpu_start = cpu_seconds();
+  const double wall = seconds([&] {
     Evaluator evaluator(problem, threads);
     NullObserver observer;
     run_tune(evaluator, space, settings, observer);
   });
+  return {wall, cpu_seconds() - cpu_start};
 }
 
 }  // namespace
@@ -78,6 +93,7 @@ BenchReport run_benchmarks(const BenchSettings& s) {
       [&] { fly(design_in); },
       [&] { fly_batch(design_batch.data(), design_batch.size(), results.data()); },
       [&] { reference::fly_design(reference_kd, 0.0); },
+      [&] { reference_native::fly_design(reference_kd, 0.0); },
       [&] { fly_batch(noisy_batch.data(), noisy_batch.size(), results.data()); },
       [&] { phases.push_back(time_phases(noisy_in)); }};
   constexpr int kWork = sizeof(work) / sizeof(work[0]);
@@ -99,7 +115,8 @@ BenchReport run_benchmarks(const BenchSettings& s) {
   report.steps_per_second_design = steps / design_batched;
   report.steps_per_second_design_scalar = steps / design_scalar;
   report.rollout_ms_design_reference = 1e3 * median(times[4]);
-  report.rollout_ms_crazys_noisy = 1e3 * median(times[5]) / flights;
+  report.rollout_ms_design_reference_native = 1e3 * median(times[5]);
+  report.rollout_ms_crazys_noisy = 1e3 * median(times[6]) / flights;
   auto median_of = [&](double PhaseTimes::*field) {
     std::vector<double> v;
     for (const PhaseTimes& p : phases) v.push_back(p.*field);
@@ -114,32 +131,40 @@ BenchReport run_benchmarks(const BenchSettings& s) {
 
   // Scaling: 1- and 2-thread tunes in adjacent pairs, in alternating order (1, 2, then 2, 1),
   // so that a drift in the machine's speed over a pair cancels; the ratio within each pair, then
-  // the median over the pairs: a pair disturbed by another process moves the median little.
-  std::vector<double> one_thread, two_threads, ratios;
+  // the median over the pairs: a pair disturbed by another process moves the median little. A
+  // process that holds a core for longer slows every 2-thread run, which no statistic undoes:
+  // the share of two cores the 2-thread runs got says whether that happened, and the CPU-time
+  // ratio what the scaling is on cores of its own (the same work on 2 threads, the spinning of a
+  // thread that waits included, against 1).
+  std::vector<double> one_thread, two_threads, ratios, cpu_ratios, shares;
   for (int p = 0; p < s.scaling_pairs; ++p) {
-    double t1, t2;
+    TuneTime t1, t2;
     if (p % 2 == 0) {
-      t1 = tune_seconds(s.tune_evaluations, s.tune_scenarios, 1);
-      t2 = tune_seconds(s.tune_evaluations, s.tune_scenarios, 2);
+      t1 = time_tune(s.tune_evaluations, s.tune_scenarios, 1);
+      t2 = time_tune(s.tune_evaluations, s.tune_scenarios, 2);
     } else {
-      t2 = tune_seconds(s.tune_evaluations, s.tune_scenarios, 2);
-      t1 = tune_seconds(s.tune_evaluations, s.tune_scenarios, 1);
+      t2 = time_tune(s.tune_evaluations, s.tune_scenarios, 2);
+      t1 = time_tune(s.tune_evaluations, s.tune_scenarios, 1);
     }
-    one_thread.push_back(t1);
-    two_threads.push_back(t2);
-    ratios.push_back(t1 / t2);
+    one_thread.push_back(t1.wall_s);
+    two_threads.push_back(t2.wall_s);
+    ratios.push_back(t1.wall_s / t2.wall_s);
+    cpu_ratios.push_back(2.0 * t1.cpu_s / t2.cpu_s);
+    shares.push_back(t2.cpu_s / (2.0 * t2.wall_s));
   }
   const double evaluations = static_cast<double>(s.tune_evaluations);
   report.tune_evals_per_second_1t = evaluations / median(one_thread);
   report.tune_evals_per_second_2t = evaluations / median(two_threads);
   report.tune_scaling_2t = median(ratios);
   report.tune_scaling_2t_min = *std::min_element(ratios.begin(), ratios.end());
+  report.tune_scaling_2t_cpu = median(cpu_ratios);
+  report.tune_cpu_share_2t = median(shares);
 
   const long robust_candidates = std::max(
       1L, std::lround(s.robust_tune_fraction * static_cast<double>(kRobustTuneCandidates)));
   std::vector<double> robust;
   for (int r = 0; r < s.repetitions; ++r) {
-    robust.push_back(tune_seconds(robust_candidates, kRobustTuneScenarios, 2));
+    robust.push_back(time_tune(robust_candidates, kRobustTuneScenarios, 2).wall_s);
   }
   report.robust_tune_s = median(robust) * static_cast<double>(kRobustTuneCandidates) /
                          static_cast<double>(robust_candidates);

@@ -33,7 +33,8 @@ struct BenchReport {
   double rollout_ms_crazys_noisy = 0;   // In batches, with a tune's odometry noise.
   double rollout_ms_crazys_scalar = 0;  // One flight at a time.
   double rollout_ms_design_scalar = 0;
-  double rollout_ms_design_reference = 0;  // bench/reference_design_flight.cc.
+  double rollout_ms_design_reference = 0;         // bench/reference_design_flight.cc, our flags.
+  double rollout_ms_design_reference_native = 0;  // The same, -O3 -march=native.
   double steps_per_second_crazys = 0;      // Plant steps per second, batches.
   double steps_per_second_design = 0;
   double steps_per_second_crazys_scalar = 0;
@@ -43,6 +44,8 @@ struct BenchReport {
   double tune_evals_per_second_2t = 0;
   double tune_scaling_2t = 0;      // Median over adjacent pairs of t(1 thread) / t(2 threads).
   double tune_scaling_2t_min = 0;  // The lowest pair.
+  double tune_scaling_2t_cpu = 0;  // 2 x CPU time(1 thread) / CPU time(2 threads), median.
+  double tune_cpu_share_2t = 0;    // CPU time / (2 x wall time) of the 2-thread runs, median.
   double robust_tune_s = 0;        // Scaled to the whole tune.
   double peak_memory_mb = 0;       // Peak resident set of the process.
   long plant_steps_per_rollout = 0;

@@ -67,8 +67,13 @@ int run_bench(const CommandContext& context) {
         .add("rollout_ms_design_scalar", r.rollout_ms_design_scalar)
         .add("rollout_ms_design_reference", r.rollout_ms_design_reference)
         .add("design_speedup_over_reference", r.rollout_ms_design_reference / r.rollout_ms_design)
+        .add("rollout_ms_design_reference_native", r.rollout_ms_design_reference_native)
         .add("crazys_over_reference", r.rollout_ms_crazys / r.rollout_ms_design_reference)
         .add("design_over_reference", r.rollout_ms_design / r.rollout_ms_design_reference)
+        .add("crazys_over_reference_native",
+             r.rollout_ms_crazys / r.rollout_ms_design_reference_native)
+        .add("design_over_reference_native",
+             r.rollout_ms_design / r.rollout_ms_design_reference_native)
         .add("phase_ms_plant", p.plant_ms)
         .add("phase_ms_odometry", p.odometry_ms)
         .add("phase_ms_controller", p.controller_ms)
@@ -80,6 +85,8 @@ int run_bench(const CommandContext& context) {
         .add("tune_evals_per_second_2t", r.tune_evals_per_second_2t)
         .add("tune_scaling_2t", r.tune_scaling_2t)
         .add("tune_scaling_2t_min", r.tune_scaling_2t_min)
+        .add("tune_scaling_2t_cpu", r.tune_scaling_2t_cpu)
+        .add("tune_cpu_share_2t", r.tune_cpu_share_2t)
         .add("tune_scenarios", s.tune_scenarios)
         .add("robust_tune_s", r.robust_tune_s)
         .add("robust_tune_fraction", s.robust_tune_fraction)
@@ -98,14 +105,19 @@ int run_bench(const CommandContext& context) {
              gazebo_ms / r.rollout_ms_crazys);
   fmt::print("  crazys with a tune's odometry noise, batch {:7.2f} ms ({:.2f}x the bare flight)\n",
              r.rollout_ms_crazys_noisy, r.rollout_ms_crazys_noisy / r.rollout_ms_crazys);
+  fmt::print("  design  batch {:7.2f} ms ({:5.1f} M steps/s)   alone {:7.2f} ms\n",
+             r.rollout_ms_design, r.steps_per_second_design / 1e6, r.rollout_ms_design_scalar);
   fmt::print(
-      "  design  batch {:7.2f} ms ({:5.1f} M steps/s)   alone {:7.2f} ms   reference "
-      "{:.2f} ms\n",
-      r.rollout_ms_design, r.steps_per_second_design / 1e6, r.rollout_ms_design_scalar,
-      r.rollout_ms_design_reference);
-  fmt::print("  against the reference: crazys batch {:.3f}x its time, design batch {:.3f}x\n",
-             r.rollout_ms_crazys / r.rollout_ms_design_reference,
-             r.rollout_ms_design / r.rollout_ms_design_reference);
+      "  straightforward design flight (reference) {:.2f} ms with our flags, {:.2f} ms with -O3 "
+      "-march=native\n",
+      r.rollout_ms_design_reference, r.rollout_ms_design_reference_native);
+  fmt::print(
+      "  batch against the reference: crazys {:.3f}x its time ({:.3f}x the native build's), "
+      "design {:.3f}x ({:.3f}x)\n",
+      r.rollout_ms_crazys / r.rollout_ms_design_reference,
+      r.rollout_ms_crazys / r.rollout_ms_design_reference_native,
+      r.rollout_ms_design / r.rollout_ms_design_reference,
+      r.rollout_ms_design / r.rollout_ms_design_reference_native);
   fmt::print(
       "noisy crazys batch rollout by phase, each timed alone on the flight's inputs (ms):\n"
       "  plant {:.2f}, odometry {:.2f}, controller {:.2f}, noise {:.2f}, metrics {:.2f}, "
@@ -114,9 +126,11 @@ int run_bench(const CommandContext& context) {
       r.rollout_ms_crazys_noisy - phase_sum);
   fmt::print(
       "tune ({} scenario{}): {:.1f} evaluations/s on 1 thread, {:.1f} on 2; scaling {:.2f}x "
-      "(median of {} adjacent pairs, lowest {:.2f}x)\n",
+      "(median of {} adjacent pairs, lowest {:.2f}x; {:.2f}x by CPU time, the 2-thread runs got "
+      "{:.0f} % of two cores)\n",
       s.tune_scenarios, s.tune_scenarios > 1 ? "s" : "", r.tune_evals_per_second_1t,
-      r.tune_evals_per_second_2t, r.tune_scaling_2t, s.scaling_pairs, r.tune_scaling_2t_min);
+      r.tune_evals_per_second_2t, r.tune_scaling_2t, s.scaling_pairs, r.tune_scaling_2t_min,
+      r.tune_scaling_2t_cpu, 100.0 * r.tune_cpu_share_2t);
   fmt::print("robust tune, {} plants x {} candidates on 2 threads: {:.1f} s ({:g} of it timed)\n",
              kRobustTuneScenarios, kRobustTuneCandidates, r.robust_tune_s, s.robust_tune_fraction);
   fmt::print("peak memory {:.1f} MB\n", r.peak_memory_mb);
