@@ -143,9 +143,20 @@ class LaneNormals {
     const int i = next_++;
     return shared_ ? T(shared_block_[i]) : lane_block_[i];
   }
+  // The next N deviates of each lane, in order: out[0] first. In one piece while the block
+  // holds them (a consumer of twelve or three at a time always finds them there).
   template <int N>
   void next(T (&out)[N]) {
-    for (T& x : out) x = next();
+    if (next_ + N > kBlock) {
+      for (T& x : out) x = next();
+      return;
+    }
+    if (shared_) {
+      for (int i = 0; i < N; ++i) out[i] = T(shared_block_[next_ + i]);
+    } else {
+      for (int i = 0; i < N; ++i) out[i] = lane_block_[next_ + i];
+    }
+    next_ += N;
   }
 
  private:
@@ -163,18 +174,25 @@ class LaneNormals {
       }
       return;
     }
+    // Every draw of the block first, then the pairs eight at a time: a vector load of words
+    // stored one by one just before would wait for them (store-to-load forwarding fails).
+    constexpr int kPairs = kBlock / 2;
+    alignas(64) std::uint64_t radius_words[kPairs], angle_words[kPairs];
+    for (int p = 0; p < kPairs; ++p) {
+      radius_words[p] = stream_.next_bits();
+      angle_words[p] = stream_.next_bits();
+    }
     using Wide = LaneRandom<Lanes<kWidth>>;
-    for (int k = 0; k < kBlock; k += 2 * kWidth) {
-      typename Wide::Bits radius[1], angle[1];
+    constexpr int kVectors = kPairs / kWidth;
+    typename Wide::Bits radius[kVectors], angle[kVectors];
+    __builtin_memcpy(radius, radius_words, sizeof radius);
+    __builtin_memcpy(angle, angle_words, sizeof angle);
+    Lanes<kWidth> pairs[2 * kVectors];  // pairs[2v][p], pairs[2v + 1][p]: pair kWidth v + p.
+    Wide::box_muller(radius, angle, pairs);
+    for (int v = 0; v < kVectors; ++v) {
       for (int p = 0; p < kWidth; ++p) {
-        radius[0][p] = stream_.next_bits();
-        angle[0][p] = stream_.next_bits();
-      }
-      Lanes<kWidth> pair[2];
-      Wide::box_muller(radius, angle, pair);
-      for (int p = 0; p < kWidth; ++p) {
-        shared_block_[k + 2 * p] = pair[0][p];
-        shared_block_[k + 2 * p + 1] = pair[1][p];
+        shared_block_[2 * (kWidth * v + p)] = pairs[2 * v][p];
+        shared_block_[2 * (kWidth * v + p) + 1] = pairs[2 * v + 1][p];
       }
     }
   }

@@ -211,17 +211,40 @@ template <int W>
 LaneMask<W> select(const LaneMask<W>& m, const LaneMask<W>& a, const LaneMask<W>& b) {
   return {m.bits ? a.bits : b.bits};
 }
+namespace lanes_detail {
+
+// One bit per lane (its sign bit: set where the lane is -1), in one instruction on x86.
+template <int W>
+unsigned lane_bits(const LaneMask<W>& m) {
+#if defined(__AVX512DQ__)
+  if constexpr (W == 8) return _mm512_movepi64_mask(reinterpret_cast<__m512i>(m.bits));
+#endif
+#if defined(__AVX__)
+  if constexpr (W % 4 == 0) {
+    unsigned bits = 0;
+    for (int i = 0; i < W; i += 4) {
+      __m256d quarter;
+      __builtin_memcpy(&quarter, reinterpret_cast<const std::int64_t*>(&m.bits) + i,
+                       sizeof quarter);
+      bits |= static_cast<unsigned>(_mm256_movemask_pd(quarter)) << i;
+    }
+    return bits;
+  }
+#endif
+  unsigned bits = 0;
+  for (int i = 0; i < W; ++i) bits |= (m.bits[i] != 0 ? 1u : 0u) << i;
+  return bits;
+}
+
+}  // namespace lanes_detail
+
 template <int W>
 bool any(const LaneMask<W>& m) {
-  std::int64_t acc = 0;
-  for (int i = 0; i < W; ++i) acc |= m.bits[i];
-  return acc != 0;
+  return lanes_detail::lane_bits(m) != 0;
 }
 template <int W>
 bool all(const LaneMask<W>& m) {
-  std::int64_t acc = -1;
-  for (int i = 0; i < W; ++i) acc &= m.bits[i];
-  return acc != 0;
+  return lanes_detail::lane_bits(m) == (1u << W) - 1;
 }
 
 // The same vocabulary for one lane.

@@ -90,9 +90,9 @@ class GustField {
 
  private:
   Vec3<T> normals() {
-    Vec3<T> n;
-    for (int i = 0; i < 3; ++i) n[i] = random_.next();
-    return n;
+    T n[3];
+    random_.next(n);
+    return Vec3<T>(n[0], n[1], n[2]);
   }
 
   LaneNormals<T> random_;

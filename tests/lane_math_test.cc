@@ -157,6 +157,23 @@ void expect_lanes_match_doubles() {
   }
 }
 
+// any() and all() of every mask of four and of eight lanes.
+template <int W>
+void expect_any_and_all_of_every_mask() {
+  for (unsigned bits = 0; bits < (1u << W); ++bits) {
+    LaneMask<W> m = LaneMask<W>::all_of(false);
+    for (int i = 0; i < W; ++i) m.set(i, (bits >> i) & 1u);
+    EXPECT_EQ(any(m), bits != 0) << bits;
+    EXPECT_EQ(all(m), bits == (1u << W) - 1) << bits;
+  }
+}
+
+TEST(LaneMath, AnyAndAllOfEveryMask) {
+  expect_any_and_all_of_every_mask<2>();
+  expect_any_and_all_of_every_mask<4>();
+  expect_any_and_all_of_every_mask<8>();
+}
+
 TEST(LaneMath, LanesComputeExactlyWhatDoublesCompute) {
   expect_lanes_match_doubles<4>();
   expect_lanes_match_doubles<8>();
