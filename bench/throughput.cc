@@ -1,6 +1,7 @@
 #include "bench/throughput.h"
 
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <array>
@@ -26,6 +27,19 @@ double seconds(const std::function<void()>& work) {
   const auto start = std::chrono::steady_clock::now();
   work();
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// CPU seconds of the calling thread: what a one-thread timing counts, so that another process
+// taking the core for a while (this machine's two cores are shared) does not count.
+double thread_seconds(const std::function<void()>& work) {
+  auto now = [] {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+  };
+  const double start = now();
+  work();
+  return now() - start;
 }
 
 double median(std::vector<double> v) {
@@ -99,7 +113,7 @@ BenchReport run_benchmarks(const BenchSettings& s) {
   constexpr int kWork = sizeof(work) / sizeof(work[0]);
   std::vector<double> times[kWork];
   for (int r = 0; r < s.repetitions; ++r) {
-    for (int w = 0; w < kWork; ++w) times[w].push_back(seconds(work[w]));
+    for (int w = 0; w < kWork; ++w) times[w].push_back(thread_seconds(work[w]));
   }
   const double flights = static_cast<double>(s.batch_flights);
   report.plant_steps_per_rollout = crazys.plant_steps();

@@ -1,9 +1,10 @@
 // The throughput figures of `quadtune bench`: rollouts and plant steps per second for each
 // plant, alone and in lock-step batches, the straightforward reference beside them, where a
 // batch rollout's time goes, tuner evaluations per second on 1 and 2 threads, a robust tune,
-// peak memory. Every figure is the median of `repetitions` timings on this machine, wall clock,
-// one thread unless said otherwise; the timings of one repetition run back to back, so that a
-// drift in the machine's speed touches all of them alike.
+// peak memory. Every figure is the median of `repetitions` timings on this machine; the
+// flights' timings are the thread's CPU time (one thread; time the core spent on another
+// process does not count), the tunes' wall clock. The timings of one repetition run back to
+// back, so that a drift in the machine's speed touches all of them alike.
 #pragma once
 
 #include "bench/phase_split.h"
