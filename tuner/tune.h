@@ -24,8 +24,9 @@ struct TuneSettings {
   long budget_rollouts = 8000;
   // CMA-ES population. 16 rather than CMA-ES's own 4 + floor(3 ln 11) = 11: a larger population
   // is the standard remedy for a rugged landscape (the rotor clamp and the failure cliff make
-  // this one rugged), and 16 flights fill whole batches of four lanes on two threads, so a
-  // generation of 16 takes no longer than one of 11 would. 0 means CMA-ES's default.
+  // this one rugged), and 16 flights fill whole batches of eight lanes (four without AVX-512)
+  // on two threads, so a generation of 16 takes no longer than one of 11 would. 0 means
+  // CMA-ES's default.
   int population = 16;
   std::uint64_t seed = 1;
   double initial_step_fraction = 0.15;  // Of each coordinate's [0, 1] range.
