@@ -15,6 +15,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # differs between scalar and vector code and between target ISAs. Never -ffast-math.
 # -fno-math-errno only drops errno updates, so that sqrt and floor compile to vector instructions.
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
+set(QUADTUNE_DETERMINISM_FLAGS -ffp-contract=off)  # Also for code built on the installed headers.
 # Eight-lane values (64-byte vectors) are passed in registers only with AVX-512; GCC notes that
 # the calling convention differs between builds with and without it. Every unit of a build uses
 # the same -march, so the note does not apply.
@@ -49,6 +50,7 @@ endif()
 # auto-vectorisers are off; tests/no_fma_check.cmake checks the binary.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_compile_options(-mno-fma -fno-tree-vectorize)
+  list(APPEND QUADTUNE_DETERMINISM_FLAGS -mno-fma -fno-tree-vectorize)
   # Copies of lane arrays (a state, a trig table) in moves of the lane vector's width, the
   # width they were stored in: a 64-byte load of two fresh 32-byte stores (or a 32-byte load of
   # half a 64-byte store) cannot be forwarded and waits for the cache (perf showed the design
@@ -83,6 +85,50 @@ find_package(NLopt REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
+# Python runs the tests of the exports, the module and the examples. Debian's /usr/bin/python3
+# first when it is there: Debian installs numpy, matplotlib and PyYAML (scripts/setup.sh) for that
+# interpreter only, while a python3 earlier on PATH (pyenv, a virtualenv) may lack them, and the
+# module must be built for the interpreter that imports it. Set Python3_EXECUTABLE for another.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter")
+endif()
+find_package(Python3 COMPONENTS Interpreter OPTIONAL_COMPONENTS Development.Module)
+
+# The Python module (python/): ON, OFF, or AUTO (the default): built when pybind11 and Python's
+# development files are found.
+set(QUADTUNE_PYTHON "AUTO" CACHE STRING "Build the Python module: ON, OFF or AUTO")
+set_property(CACHE QUADTUNE_PYTHON PROPERTY STRINGS ON OFF AUTO)
+string(TOUPPER "${QUADTUNE_PYTHON}" quadtune_python_choice)
+if(NOT quadtune_python_choice MATCHES "^(ON|OFF|AUTO|TRUE|FALSE|YES|NO|1|0)$")
+  message(FATAL_ERROR "QUADTUNE_PYTHON=${QUADTUNE_PYTHON}: must be ON, OFF or AUTO")
+endif()
+set(quadtune_build_python OFF)
+if(quadtune_python_choice STREQUAL "AUTO" OR quadtune_python_choice)
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND AND Python3_Development.Module_FOUND)
+    set(quadtune_build_python ON)
+  elseif(quadtune_python_choice STREQUAL "AUTO")
+    message(STATUS "quadtune: no Python module (QUADTUNE_PYTHON=AUTO; needs pybind11-dev and "
+                   "python3-dev)")
+  else()
+    message(FATAL_ERROR "QUADTUNE_PYTHON=${QUADTUNE_PYTHON}: the Python module needs pybind11 "
+                        "(pybind11-dev) and Python's development files (python3-dev)")
+  endif()
+endif()
+# The module is a shared library that links the static libraries, so they are position
+# independent; without semantic interposition (meaningless for static libraries) GCC inlines and
+# calls their functions as it would without -fPIC.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-fno-semantic-interposition QUADTUNE_HAS_NO_INTERPOSITION)
+if(QUADTUNE_HAS_NO_INTERPOSITION)
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
+include(GNUInstallDirs)
+set(QUADTUNE_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/quadtune)
+set(QUADTUNE_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/quadtune)
+
 # Executables land at build/ so the README's commands are short.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
@@ -91,6 +137,11 @@ add_subdirectory(sim)
 add_subdirectory(tuner)
 add_subdirectory(bench)
 add_subdirectory(cli)
+if(quadtune_build_python)
+  add_subdirectory(python)
+endif()
+
+include(cmake/install.cmake)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -24,7 +24,7 @@ struct BenchmarkFlight {
     options.hold_s = 0.0;
     if (plant == PlantKind::kDesign) gains.kd = 5.0;
     if (noise == BenchNoise::kTypicalOdometry) {
-      scenario.disturbances.noise = typical_odometry_noise();
+      scenario.disturbances.noise = crazyflie_sensor_noise();
     }
   }
   // Refers to this object's members: keep the flight alive while the inputs are flown.

@@ -51,7 +51,8 @@ PhaseTimes split(const RolloutInputs& in) {
   detail::OdometryNoiseSource<T> noise(noise_config, noise_seed);
   const double final_window_start =
       opt.hold_s > 0.0 ? in.trajectory.end_time() : std::max(0.0, duration - 1.0);
-  MetricsAccumulator<T> metrics(final_window_start, hover_rotor_speed(in.model));
+  MetricsAccumulator<T> metrics(final_window_start, hover_rotor_speed(in.model),
+                                opt.max_commanded_tilt_rad, opt.max_commanded_tilt_peak_rad);
   const MaskOf<T> active = uniform_mask<T>(true);
   const Vec3<T> wind = Vec3<T>::Constant(T(0.0));
 
@@ -89,7 +90,8 @@ PhaseTimes split(const RolloutInputs& in) {
       }
       rotor_speeds[j] = state.rotor_speed_rad_s;
       metrics.add(t, position_errors[j], attitude_error(truths[j], outs[j]),
-                  outs[j].rotor_speed_command, rotor_speeds[j], outs[j].saturated, active);
+                  outs[j].rotor_speed_command, rotor_speeds[j], outs[j].saturated,
+                  outs[j].commanded_tilt_sin2, active);
       for (long i = 0; i < substeps; ++i) plant.step(state, outs[j].rotor_speed_command, wind);
     }
     // Each phase alone over the same chunk.
@@ -124,7 +126,8 @@ PhaseTimes split(const RolloutInputs& in) {
     MetricsAccumulator<T> metrics_replay = metrics0;
     for (long j = 0; j < n; ++j) {
       metrics_replay.add((k0 + j) * period, position_errors[j], attitude_error(truths[j], outs[j]),
-                         outs[j].rotor_speed_command, rotor_speeds[j], outs[j].saturated, active);
+                         outs[j].rotor_speed_command, rotor_speeds[j], outs[j].saturated,
+                         outs[j].commanded_tilt_sin2, active);
     }
     keep(metrics_replay);
     s.metrics_ms += seconds_since(start);

@@ -69,7 +69,7 @@ struct TuneTime {
 TuneTime time_tune(long evaluations, int scenarios, int threads) {
   TuningProblem problem;
   Scenario base;
-  base.disturbances.noise = typical_odometry_noise();
+  base.disturbances.noise = crazyflie_sensor_noise();
   problem.scenarios = make_scenarios(base, scenarios, 1, {});
   std::array<bool, kGainCount> free;
   free.fill(true);

@@ -1,7 +1,10 @@
 add_library(quadtune_cli
   bench_command.cc
+  commands.cc
   cost_options.cc
+  export_command.cc
   flight_options.cc
+  gains_export.cc
   json.cc
   option_parsing.cc
   optbench_command.cc
@@ -14,6 +17,8 @@ add_library(quadtune_cli
   tune_command.cc
   tune_job.cc
   tune_outputs.cc
+  tune_report.cc
+  tune_validation.cc
 )
 target_link_libraries(quadtune_cli PUBLIC quadtune_build_info quadtune_bench quadtune_tuner quadtune_sim
                       Boost::program_options

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include <fmt/format.h>
+#include <fmt/ostream.h>
 
 #include "bench/throughput.h"
 #include "cli/commands.h"
@@ -37,9 +38,10 @@ int run_bench(const CommandContext& context) {
   // clang-format on
   const po::variables_map vm = parse_arguments(context.args, cli, options);
   if (vm.count("help")) {
-    std::cout << "usage: quadtune bench [options]\n\nTimes rollouts and tuning on this machine.\n\n"
-              << cli << '\n'
-              << options << '\n';
+    *context.out
+        << "usage: quadtune bench [options]\n\nTimes rollouts and tuning on this machine.\n\n"
+        << cli << '\n'
+        << options << '\n';
     return 0;
   }
   BenchSettings s;
@@ -94,46 +96,53 @@ int run_bench(const CommandContext& context) {
         .add("batch_width", static_cast<std::int64_t>(kBatchWidth))
         .add("repetitions", s.repetitions)
         .add("revision", kGitRevision);
-    std::cout << json.str() << '\n';
+    *context.out << json.str() << '\n';
     return 0;
   }
   fmt::print(
-      "65 s flights, 1 kHz control, 1 ms RK4; median of {} timings, one thread, batches of {}\n",
+      *context.out,
+      "65 s flights (the handout's trajectory, without the 5 s hold of simulate and tune), 1 kHz "
+      "control, 1 ms RK4; median of {} timings, one thread, batches of {}\n",
       s.repetitions, kBatchWidth);
-  fmt::print("  crazys  batch {:7.2f} ms ({:5.1f} M steps/s)   alone {:7.2f} ms   {:.0f}x Gazebo\n",
+  fmt::print(*context.out,
+             "  crazys  batch {:7.2f} ms ({:5.1f} M steps/s)   alone {:7.2f} ms   {:.0f}x Gazebo\n",
              r.rollout_ms_crazys, r.steps_per_second_crazys / 1e6, r.rollout_ms_crazys_scalar,
              gazebo_ms / r.rollout_ms_crazys);
-  fmt::print("  crazys with a tune's odometry noise, batch {:7.2f} ms ({:.2f}x the bare flight)\n",
+  fmt::print(*context.out,
+             "  crazys with a tune's odometry noise, batch {:7.2f} ms ({:.2f}x the bare flight)\n",
              r.rollout_ms_crazys_noisy, r.rollout_ms_crazys_noisy / r.rollout_ms_crazys);
-  fmt::print("  design  batch {:7.2f} ms ({:5.1f} M steps/s)   alone {:7.2f} ms\n",
+  fmt::print(*context.out, "  design  batch {:7.2f} ms ({:5.1f} M steps/s)   alone {:7.2f} ms\n",
              r.rollout_ms_design, r.steps_per_second_design / 1e6, r.rollout_ms_design_scalar);
   fmt::print(
+      *context.out,
       "  straightforward design flight (reference) {:.2f} ms with our flags, {:.2f} ms with -O3 "
       "-march=native\n",
       r.rollout_ms_design_reference, r.rollout_ms_design_reference_native);
+  fmt::print(*context.out,
+             "  batch against the reference: crazys {:.3f}x its time ({:.3f}x the native build's), "
+             "design {:.3f}x ({:.3f}x)\n",
+             r.rollout_ms_crazys / r.rollout_ms_design_reference,
+             r.rollout_ms_crazys / r.rollout_ms_design_reference_native,
+             r.rollout_ms_design / r.rollout_ms_design_reference,
+             r.rollout_ms_design / r.rollout_ms_design_reference_native);
+  fmt::print(*context.out,
+             "noisy crazys batch rollout by phase, each timed alone on the flight's inputs (ms):\n"
+             "  plant {:.2f}, odometry {:.2f}, controller {:.2f}, noise {:.2f}, metrics {:.2f}, "
+             "the rest of the loop {:.2f}\n",
+             p.plant_ms, p.odometry_ms, p.controller_ms, p.noise_ms, p.metrics_ms,
+             r.rollout_ms_crazys_noisy - phase_sum);
   fmt::print(
-      "  batch against the reference: crazys {:.3f}x its time ({:.3f}x the native build's), "
-      "design {:.3f}x ({:.3f}x)\n",
-      r.rollout_ms_crazys / r.rollout_ms_design_reference,
-      r.rollout_ms_crazys / r.rollout_ms_design_reference_native,
-      r.rollout_ms_design / r.rollout_ms_design_reference,
-      r.rollout_ms_design / r.rollout_ms_design_reference_native);
-  fmt::print(
-      "noisy crazys batch rollout by phase, each timed alone on the flight's inputs (ms):\n"
-      "  plant {:.2f}, odometry {:.2f}, controller {:.2f}, noise {:.2f}, metrics {:.2f}, "
-      "the rest of the loop {:.2f}\n",
-      p.plant_ms, p.odometry_ms, p.controller_ms, p.noise_ms, p.metrics_ms,
-      r.rollout_ms_crazys_noisy - phase_sum);
-  fmt::print(
+      *context.out,
       "tune ({} scenario{}): {:.1f} evaluations/s on 1 thread, {:.1f} on 2; scaling {:.2f}x "
       "(median of {} adjacent pairs, lowest {:.2f}x; {:.2f}x by CPU time, the 2-thread runs got "
       "{:.0f} % of two cores)\n",
       s.tune_scenarios, s.tune_scenarios > 1 ? "s" : "", r.tune_evals_per_second_1t,
       r.tune_evals_per_second_2t, r.tune_scaling_2t, s.scaling_pairs, r.tune_scaling_2t_min,
       r.tune_scaling_2t_cpu, 100.0 * r.tune_cpu_share_2t);
-  fmt::print("robust tune, {} plants x {} candidates on 2 threads: {:.1f} s ({:g} of it timed)\n",
+  fmt::print(*context.out,
+             "robust tune, {} plants x {} candidates on 2 threads: {:.1f} s ({:g} of it timed)\n",
              kRobustTuneScenarios, kRobustTuneCandidates, r.robust_tune_s, s.robust_tune_fraction);
-  fmt::print("peak memory {:.1f} MB\n", r.peak_memory_mb);
+  fmt::print(*context.out, "peak memory {:.1f} MB\n", r.peak_memory_mb);
   return 0;
 }
 

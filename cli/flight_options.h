@@ -27,11 +27,9 @@ struct FlightSetup {
 };
 
 // --plant, --gains, --kp ... --b4, --waypoints, --seed, mismatch, disturbances, simulation.
-// `noise_defaults` is the odometry noise a command assumes when none is given: none for
-// simulate, a flying vehicle's for tune.
-po::options_description flight_options(const OdometryNoise& noise_defaults = {});
-
-// tune and sweep assume typical_odometry_noise() (sim/disturbances.h) unless told otherwise.
+// The odometry noise defaults to none, as CrazyS's odometry has (the seed's condition); the
+// scenario sets of tune and sweep add sensor noise to the plants they perturb.
+po::options_description flight_options();
 
 // Reads and validates every flight option; throws UsageError naming the offending option.
 FlightSetup read_flight_setup(const po::variables_map& vm);

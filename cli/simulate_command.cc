@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <fmt/ostream.h>
 
 #include "cli/commands.h"
 #include "cli/cost_options.h"
@@ -15,6 +16,7 @@
 #include "core/atomic_file.h"
 #include "core/build_info.h"
 #include "sim/trace_csv.h"
+#include "tuner/evaluator.h"
 
 namespace quadtune {
 
@@ -25,7 +27,7 @@ po::options_description simulate_cli_options() {
   // clang-format off
   d.add_options()
     ("help,h", "show this help")
-    ("config", text_list(), "INI file with any flight option (repeatable)")
+    ("config", text_list(), "INI file with any flight option (repeatable; a key in one file only)")
     ("trace", text(), "write a per-control-step CSV trace to this file")
     ("json", "print one JSON object instead of a table");
   // clang-format on
@@ -40,7 +42,8 @@ std::string metrics_json(const FlightSetup& setup, const RolloutResult& r, const
       .add("failure_time_s", r.failure_time_s)
       .add("description", describe(r, setup.options.limits))
       .add("plant", to_string(setup.scenario.plant))
-      .add("gains", setup.gains_source)
+      .add("gains_source", setup.gains_source)
+      .add_raw("gains", gains_json(setup.gains))
       .add("seed", setup.scenario.seed)
       .add("flight_duration_s", r.flight_duration_s)
       .add("flown_time_s", m.flown_time_s)
@@ -56,40 +59,71 @@ std::string metrics_json(const FlightSetup& setup, const RolloutResult& r, const
       .add("final_rotor_speed_rad_s", m.final_rotor_speed_rad_s)
       .add("chattering", m.chattering_rad_s2)
       .add("control_effort_rad_s", m.control_effort_rad_s)
+      .add("commanded_tilt_p99_deg", m.commanded_tilt_p99_deg)
+      .add("commanded_tilt_max_deg", m.commanded_tilt_max_deg)
+      .add("commanded_tilt_over_limit_fraction", m.commanded_tilt_over_limit_fraction)
+      .add("commanded_tilt_over_peak_fraction", m.commanded_tilt_over_peak_fraction)
+      .add("max_commanded_tilt_deg", setup.options.max_commanded_tilt_rad * 57.29577951308232)
+      .add("max_commanded_tilt_peak_deg",
+           setup.options.max_commanded_tilt_peak_rad * 57.29577951308232)
       .add("cost", cost.total())
       .add("cost_tracking", cost.tracking)
       .add("cost_heading", cost.heading)
       .add("cost_saturation", cost.saturation)
       .add("cost_chattering", cost.chattering)
+      .add("cost_constraint", cost.constraint)
       .add("cost_failure", cost.failure)
       .add("revision", kGitRevision);
   return json.str();
 }
 
-void print_table(const FlightSetup& setup, const RolloutResult& r, const CostTerms& cost) {
+// "kp 40, kd 1, k1 15, ..., b4 1": the 14 gains flown, each in its shortest round-trip form.
+std::string gains_text(const Gains& gains) {
+  std::string text;
+  const auto values = gains.to_array();
+  for (int i = 0; i < kGainCount; ++i) {
+    text += fmt::format("{}{} {}", i == 0 ? "" : ", ", gain_names()[i], values[i]);
+  }
+  return text;
+}
+
+void print_table(std::ostream& out, const FlightSetup& setup, const RolloutResult& r,
+                 const CostTerms& cost) {
   const Metrics& m = r.metrics;
-  fmt::print("plant {}, gains {}, seed {}\n", to_string(setup.scenario.plant), setup.gains_source,
-             setup.scenario.seed);
-  fmt::print("status            {} ({})\n", to_string(r.status), describe(r, setup.options.limits));
-  fmt::print("flown             {:.3f} of {:.3f} s\n", m.flown_time_s, r.flight_duration_s);
-  fmt::print("position error    rms {:.4g} m, max {:.4g} m\n", m.rms_position_error_m,
+  fmt::print(out, "plant {}, gains {}, seed {}\n", to_string(setup.scenario.plant),
+             setup.gains_source, setup.scenario.seed);
+  fmt::print(out, "gains flown       {}\n", gains_text(setup.gains));
+  fmt::print(out, "status            {} ({})\n", to_string(r.status),
+             describe(r, setup.options.limits));
+  fmt::print(out, "flown             {:.3f} of {:.3f} s\n", m.flown_time_s, r.flight_duration_s);
+  fmt::print(out, "position error    rms {:.4g} m, max {:.4g} m\n", m.rms_position_error_m,
              m.max_position_error_m);
-  fmt::print("  per axis rms    x {:.4g} m, y {:.4g} m, z {:.4g} m\n", m.rms_axis_error_m.x(),
+  fmt::print(out, "  per axis rms    x {:.4g} m, y {:.4g} m, z {:.4g} m\n", m.rms_axis_error_m.x(),
              m.rms_axis_error_m.y(), m.rms_axis_error_m.z());
-  fmt::print("attitude error    rms {:.4g} rad, yaw {:.4g} rad\n", m.rms_attitude_error_rad,
+  fmt::print(out, "attitude error    rms {:.4g} rad, yaw {:.4g} rad\n", m.rms_attitude_error_rad,
              m.rms_yaw_error_rad);
-  fmt::print("saturation        {:.2f} % of control steps\n", 100.0 * m.saturation_fraction);
-  fmt::print("rotor speed       peak {:.1f} rad/s, final hold {:.1f} rad/s (limit {:.0f})\n",
+  fmt::print(out, "saturation        {:.2f} % of control steps\n", 100.0 * m.saturation_fraction);
+  fmt::print(out, "rotor speed       peak {:.1f} rad/s, final hold {:.1f} rad/s (limit {:.0f})\n",
              m.peak_rotor_speed_rad_s, m.final_rotor_speed_rad_s,
              setup.model.max_rotor_speed_rad_s);
-  fmt::print("chattering        {:.4g} rad/s^2 (rotor command variation per second)\n",
+  fmt::print(out, "chattering        {:.4g} rad/s^2 (rotor command variation per second)\n",
              m.chattering_rad_s2);
-  fmt::print("control effort    {:.4g} rad/s (rms command deviation from hover)\n",
+  fmt::print(out, "control effort    {:.4g} rad/s (rms command deviation from hover)\n",
              m.control_effort_rad_s);
   fmt::print(
-      "cost              {:.4g} (tracking {:.3g}, heading {:.3g}, saturation {:.3g}, "
-      "chattering {:.3g}, failure {:.3g})\n",
-      cost.total(), cost.tracking, cost.heading, cost.saturation, cost.chattering, cost.failure);
+      out,
+      "commanded tilt    p99 {:.1f} deg, max {:.1f} deg; {:.2f} % of steps above the {:.0f} deg "
+      "limit (0.5 % allowed), {:.2f} % above the {:.0f} deg peak\n",
+      m.commanded_tilt_p99_deg, m.commanded_tilt_max_deg,
+      100.0 * m.commanded_tilt_over_limit_fraction,
+      setup.options.max_commanded_tilt_rad * 57.29577951308232,
+      100.0 * m.commanded_tilt_over_peak_fraction,
+      setup.options.max_commanded_tilt_peak_rad * 57.29577951308232);
+  fmt::print(out,
+             "cost              {:.4g} (tracking {:.3g}, heading {:.3g}, saturation {:.3g}, "
+             "chattering {:.3g}, constraint {:.3g}, failure {:.3g})\n",
+             cost.total(), cost.tracking, cost.heading, cost.saturation, cost.chattering,
+             cost.constraint, cost.failure);
 }
 
 // Passes rows on until SIGINT or SIGTERM, then ends the flight by throwing: the trace, not yet
@@ -115,9 +149,9 @@ int run_simulate(const CommandContext& context) {
   flight.add(flight_options()).add(cost_options());
   const po::variables_map vm = parse_arguments(context.args, cli, flight);
   if (vm.count("help")) {
-    std::cout << "usage: quadtune simulate [options]\n\nFlies the seed's controller once.\n\n"
-              << cli << '\n'
-              << flight << '\n';
+    *context.out << "usage: quadtune simulate [options]\n\nFlies the seed's controller once.\n\n"
+                 << cli << '\n'
+                 << flight << '\n';
     return 0;
   }
   const FlightSetup setup = read_flight_setup(vm);
@@ -146,13 +180,14 @@ int run_simulate(const CommandContext& context) {
         {fmt::format("quadtune trace: {}", recorded_command("simulate", context.args, {"--trace"})),
          fmt::format("plant {}, gains {}, seed {}", to_string(setup.scenario.plant),
                      setup.gains_source, setup.scenario.seed),
+         fmt::format("gains flown {}", gains_text(setup.gains)),
          fmt::format("revision {}", kGitRevision)});
     InterruptibleTrace sink(writer);
     try {
       result = fly(inputs, &sink);
     } catch (const InterruptibleTrace::Interrupted&) {
       file.reset();  // Removes the temporary file.
-      fmt::print(stderr, "quadtune simulate: stopped by {}; {} was not written\n",
+      fmt::print(*context.err, "quadtune simulate: stopped by {}; {} was not written\n",
                  signal_name(stop_signal()), path);
       return 128 + stop_signal();
     }
@@ -161,11 +196,11 @@ int run_simulate(const CommandContext& context) {
     result = fly(inputs);
   }
 
-  const CostTerms cost = cost_terms(result, weights);
+  const CostTerms cost = judge(setup.gains, {&result, 1}, weights, Aggregate::kMean, 1.0).terms;
   if (vm.count("json")) {
-    std::cout << metrics_json(setup, result, cost) << '\n';
+    *context.out << metrics_json(setup, result, cost) << '\n';
   } else {
-    print_table(setup, result, cost);
+    print_table(*context.out, setup, result, cost);
   }
   return 0;
 }

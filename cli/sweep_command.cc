@@ -1,11 +1,12 @@
 // quadtune sweep: fly a grid over gains, gain sets, plants, plant mismatch, disturbances and
 // simulation options, and write a CSV row per point with its status, metrics and cost terms.
-#include <unistd.h>
 
 #include <filesystem>
 #include <iostream>
+#include <limits>
 
 #include <fmt/format.h>
+#include <fmt/ostream.h>
 
 #include "cli/commands.h"
 #include "cli/cost_options.h"
@@ -27,8 +28,8 @@ constexpr const char* kDescription =
 Flies every point of the Cartesian product of the --vary axes (the first one outermost, the last
 one changing fastest) and writes one CSV row per point: the varied values, status, every metric,
 every cost term and the 14 gains flown. The other options describe the base flight as in
-simulate and tune, with tune's odometry noise by default; every point meets the same seeded
-noise and gusts, so rows differ only by what was varied. Rows do not depend on --threads.
+simulate and tune (noise-free odometry by default, as CrazyS's); every point meets the same
+seeded noise and gusts, so rows differ only by what was varied. Rows do not depend on --threads.
 
 Axes:
   NAME=lo:hi:n       n values from lo to hi, evenly spaced; geometrically with --log NAME
@@ -43,8 +44,9 @@ NAME is a gain (kp kd k1..k4 lambda1..lambda4 b1..b4) or one of
   noise-position noise-velocity noise-attitude noise-rate control-delay control-rate
   plant-step hold
 
-With --scenarios N > 1 each point is flown on N plants: the point itself and N - 1 perturbed
-copies (as tune draws them from --seed). failed_flights counts the failed ones; status,
+With --scenarios N > 1 each point is flown on N plants as tune draws them from --seed: the point
+itself, the point with a Crazyflie's sensor noise (unless --perturb-sensor-noise 0) and
+perturbed copies (--scenario-stream validation: tune's held-out plants instead). failed_flights counts the failed ones; status,
 failure_reason and failure_time_s are those of the first failed scenario ("ok" if none); the
 metric columns are the mean over the flights --aggregate combines (all N for mean, the costliest
 one for worst, the ceil(alpha N) costliest for cvar); the cost columns are the aggregate, as tune
@@ -57,7 +59,7 @@ po::options_description sweep_cli_options() {
   // clang-format off
   d.add_options()
     ("help,h", "show this help")
-    ("config", text_list(), "INI file with any sweep option (repeatable)")
+    ("config", text_list(), "INI file with any sweep option (repeatable; a key in one file only)")
     ("out", text(), "the CSV file to write (required)")
     ("comment", text_list(),
      "a line for the CSV's comment header, e.g. how to regenerate it (repeatable)")
@@ -78,7 +80,10 @@ po::options_description grid_options() {
      "space this axis geometrically (repeatable, or comma-separated names)")
     ("per-scenario", switch_value(false),
      "a row per point and scenario (each flight alone, with its plant and wind) instead of per "
-     "point");
+     "point")
+    ("scenario-stream", one_of({"training", "validation"})->default_value("training"),
+     "draw the perturbed plants as tune draws its training plants, or its held-out validation "
+     "plants (tune's validation.csv is such a sweep: validation.ini in its folder)");
   // clang-format on
   return d;
 }
@@ -104,10 +109,10 @@ int run_sweep(const CommandContext& context) {
   configurable.add(grid_options())
       .add(scenario_set_options())
       .add(cost_options())
-      .add(flight_options(typical_odometry_noise()));
+      .add(flight_options());
   const po::variables_map vm = parse_arguments(context.args, cli, configurable);
   if (vm.count("help")) {
-    std::cout << kDescription << '\n' << cli << '\n' << configurable << '\n';
+    *context.out << kDescription << '\n' << cli << '\n' << configurable << '\n';
     return 0;
   }
   if (vm.count("out") == 0) throw UsageError("option 'out' is required: --out FILE.csv");
@@ -148,6 +153,9 @@ int run_sweep(const CommandContext& context) {
   settings.seed = flight.scenario.seed;
   settings.weights = read_cost_weights(vm);
   settings.per_scenario = vm["per-scenario"].as<bool>();
+  settings.stream = vm["scenario-stream"].as<std::string>() == "validation"
+                        ? ScenarioStream::kValidation
+                        : ScenarioStream::kTraining;
   validate_sweep(settings);
 
   const bool design_only =
@@ -155,7 +163,8 @@ int run_sweep(const CommandContext& context) {
   for (const SweepAxis& axis : settings.grid.axes()) {
     for (const SweepVariable* v : axis.variables) {
       if (design_only && v->crazys_only) {
-        fmt::print(stderr, "quadtune sweep: note: {} has no effect on the design plant\n", v->name);
+        fmt::print(*context.err, "quadtune sweep: note: {} has no effect on the design plant\n",
+                   v->name);
       }
     }
   }
@@ -172,11 +181,15 @@ int run_sweep(const CommandContext& context) {
 
   const std::size_t points = settings.grid.size();
   const int scenarios = settings.scenarios.count;
-  const bool interactive = ::isatty(STDERR_FILENO) != 0;
+  const bool interactive = context.shows_progress_line();
   const std::vector<SweepRow> rows = fly_sweep(settings, threads, [&](std::size_t done) {
-    if (interactive) fmt::print(stderr, "\r  {:>6}/{} points", done, points);
+    if (context.progress) {
+      context.progress({static_cast<long>(done), static_cast<long>(points),
+                        std::numeric_limits<double>::quiet_NaN()});
+    }
+    if (interactive) fmt::print(*context.err, "\r  {:>6}/{} points", done, points);
   });
-  if (interactive) fmt::print(stderr, "\n");
+  if (interactive) fmt::print(*context.err, "\n");
 
   // Everything the rows depend on, and nothing else (no thread count, no time).
   std::string axes;
@@ -208,8 +221,8 @@ int run_sweep(const CommandContext& context) {
     if (rows[i].cost.total() < rows[best].cost.total()) best = i;
     failed += rows[i].failed_flights;
   }
-  fmt::print("swept {} points x {} scenario{} = {} flights; {} failed\n", points, scenarios,
-             scenarios > 1 ? "s" : "", points * scenarios, failed);
+  fmt::print(*context.out, "swept {} points x {} scenario{} = {} flights; {} failed\n", points,
+             scenarios, scenarios > 1 ? "s" : "", points * scenarios, failed);
   const std::size_t best_point = settings.per_scenario ? best / scenarios : best;
   std::string best_values;
   const std::vector<std::size_t> c = settings.grid.coordinates(best_point);
@@ -218,8 +231,8 @@ int run_sweep(const CommandContext& context) {
                                settings.grid.axes()[a].labels[c[a]]);
   }
   if (settings.per_scenario) best_values += fmt::format(", scenario {}", rows[best].scenario_index);
-  fmt::print("lowest cost {:.5g} at point {} ({})\nwrote {}\n", rows[best].cost.total(), best_point,
-             best_values, out);
+  fmt::print(*context.out, "lowest cost {:.5g} at point {} ({})\nwrote {}\n",
+             rows[best].cost.total(), best_point, best_values, out);
   return 0;
 }
 

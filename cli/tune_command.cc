@@ -18,7 +18,6 @@
 // the same history.csv, best_gains.ini, config.ini and scenario.ini, and a summary.json that
 // differs only in wall_time_s and threads.
 #include <signal.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
@@ -30,6 +29,7 @@
 #include <optional>
 
 #include <fmt/format.h>
+#include <fmt/ostream.h>
 #include <fmt/ranges.h>
 
 #include "cli/commands.h"
@@ -38,6 +38,8 @@
 #include "cli/stop_signal.h"
 #include "cli/tune_job.h"
 #include "cli/tune_outputs.h"
+#include "cli/tune_report.h"
+#include "cli/tune_validation.h"
 #include "cli/usage_error.h"
 #include "core/atomic_file.h"
 #include "core/build_info.h"
@@ -48,22 +50,25 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kOutputFiles[] = {"history.csv", "best_gains.ini", "summary.json",
-                                        "config.ini", "scenario.ini"};
+constexpr const char* kOutputFiles[] = {"history.csv",    "best_gains.ini", "summary.json",
+                                        "config.ini",     "scenario.ini",   "validation.csv",
+                                        "validation.ini"};
 constexpr const char* kWriteCheck = ".quadtune-write-check";
 
 // Writes history rows as they come, checkpoints every few seconds once it is past the replayed
-// part, shows progress on a terminal, and keeps the best evaluation of the whole history.
+// part, reports progress (to the context's callback, or on a terminal), and keeps the best
+// evaluation of the whole history.
 class TuneRecorder : public TuneObserver {
  public:
   TuneRecorder(HistoryWriter& history, const std::vector<Evaluation>& replayed, long planned,
-               const TuneJob& job, std::function<void()> checkpoint)
+               const TuneJob& job, std::function<void()> checkpoint, const CommandContext& context)
       : history_(history),
         planned_(planned),
         checkpoint_interval_(job.checkpoint_seconds),
         interrupt_after_(job.interrupt_after),
         checkpoint_(std::move(checkpoint)),
-        interactive_(::isatty(STDERR_FILENO) != 0),
+        context_(context),
+        interactive_(context.shows_progress_line()),
         start_(std::chrono::steady_clock::now()),
         last_checkpoint_(start_),
         last_progress_(start_) {
@@ -94,11 +99,12 @@ class TuneRecorder : public TuneObserver {
       checkpoint_();
       last_checkpoint_ = now;
     }
+    if (context_.progress) context_.progress({evaluations, planned_, best_.cost});
     if (interactive_ && now - last_progress_ > std::chrono::milliseconds(200)) {
       const double elapsed = std::chrono::duration<double>(now - start_).count();
       const double eta = evaluations > 0 ? elapsed * (planned_ - evaluations) / evaluations : 0.0;
-      fmt::print(stderr, "\r  {:>6}/{} evaluations  best cost {:.5g}  ETA {:.0f} s   ", evaluations,
-                 planned_, best_.cost, std::max(eta, 0.0));
+      fmt::print(*context_.err, "\r  {:>6}/{} evaluations  best cost {:.5g}  ETA {:.0f} s   ",
+                 evaluations, planned_, best_.cost, std::max(eta, 0.0));
       last_progress_ = now;
     }
   }
@@ -106,7 +112,7 @@ class TuneRecorder : public TuneObserver {
   const Evaluation& best() const { return best_; }
 
   void finish() const {
-    if (interactive_) fmt::print(stderr, "\n");
+    if (interactive_) fmt::print(*context_.err, "\n");
   }
 
  private:
@@ -115,30 +121,12 @@ class TuneRecorder : public TuneObserver {
   double checkpoint_interval_;
   long interrupt_after_;
   std::function<void()> checkpoint_;
+  const CommandContext& context_;
   Evaluation best_ = unevaluated();
   long seen_ = 0;
   bool interactive_;
   std::chrono::steady_clock::time_point start_, last_checkpoint_, last_progress_;
 };
-
-std::string terms_json(const Evaluation& e) {
-  JsonObject o;
-  o.add("cost", e.cost)
-      .add("tracking", e.terms.tracking)
-      .add("heading", e.terms.heading)
-      .add("saturation", e.terms.saturation)
-      .add("chattering", e.terms.chattering)
-      .add("failure", e.terms.failure)
-      .add("failed_flights", e.failed_flights);
-  return o.str(false);
-}
-
-std::string gains_json(const Gains& g) {
-  JsonObject o;
-  const auto values = g.to_array();
-  for (int i = 0; i < kGainCount; ++i) o.add(gain_names()[i], values[i]);
-  return o.str(false);
-}
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
@@ -174,6 +162,25 @@ void prepare_output_folder(const std::string& out) {
         quote(out), e.what()));
   }
   fs::remove(out + "/" + kWriteCheck, ec);
+}
+
+// A new run in a folder that holds another one would replace it: only with --overwrite, so that
+// nothing computed is lost by accident. Throws UsageError naming the folder and the way out.
+void refuse_to_replace_a_run(const std::string& out, bool overwrite) {
+  if (overwrite) return;
+  bool holds_a_run = false;
+  for (const char* file : kOutputFiles) holds_a_run = holds_a_run || fs::exists(out + "/" + file);
+  if (!holds_a_run) return;
+  if (read_text(out + "/summary.json").find("\"status\": \"complete\"") != std::string::npos) {
+    throw UsageError(fmt::format(
+        "option 'out' = {}: the folder holds a finished run; give --overwrite to replace it, or "
+        "another --out",
+        quote(out)));
+  }
+  throw UsageError(fmt::format(
+      "option 'out' = {}: the folder holds an unfinished run; continue it with quadtune tune "
+      "--resume {}, or give --overwrite to start again",
+      quote(out), out));
 }
 
 // Temporary files that a killed run left beside its outputs (core/atomic_file.h names them
@@ -230,7 +237,7 @@ int run_tune(const CommandContext& context) {
   const po::options_description configurable = tune_configurable_options();
   po::variables_map vm = parse_arguments(context.args, cli_all, configurable);
   if (vm.count("help")) {
-    std::cout << kHelp << cli << '\n' << configurable << '\n';
+    *context.out << kHelp << cli << '\n' << configurable << '\n';
     return 0;
   }
 
@@ -275,6 +282,7 @@ int run_tune(const CommandContext& context) {
 
   TuneJob job = read_job(vm);
   const SearchSpace space = make_search_space(job);
+  if (!resuming) refuse_to_replace_a_run(job.out, vm["overwrite"].as<bool>());
   prepare_output_folder(job.out);
   const std::string dir = job.out + "/";
   // Options that do not change the result (--out, --threads) stay out of the files, so that runs
@@ -314,26 +322,27 @@ int run_tune(const CommandContext& context) {
     const long rows = static_cast<long>(log.rows.size());
     if (summary.find("\"status\": \"complete\"") != std::string::npos &&
         summary_number(summary, "evaluations") == rows && fs::exists(dir + "best_gains.ini")) {
-      fmt::print(stderr,
+      fmt::print(*context.err,
                  "quadtune tune: {} holds a complete run ({} evaluations): nothing to resume\n",
                  job.out, rows);
       return 0;
     }
-    fmt::print(stderr, "quadtune tune: resuming {} from {} evaluations in its history\n", job.out,
-               rows);
+    fmt::print(*context.err, "quadtune tune: resuming {} from {} evaluations in its history\n",
+               job.out, rows);
   }
 
   if (!resuming) {
     // A new run: what an earlier run left in the folder must not pass for this run's results.
     std::error_code ec;
-    fs::remove(dir + "summary.json", ec);
-    fs::remove(dir + "best_gains.ini", ec);
+    for (const char* file : {"summary.json", "best_gains.ini", "validation.csv", "validation.ini"}) {
+      fs::remove(dir + file, ec);
+    }
   }
   write_file_atomically(dir + "config.ini", "# quadtune tune options\n" + config);
   // The flight options and cost weights alone: simulate --config scenario.ini re-flies the
   // nominal scenario and prices it as the tune did.
   po::options_description refly;
-  refly.add(flight_options(typical_odometry_noise())).add(cost_options());
+  refly.add(flight_options()).add(cost_options());
   write_file_atomically(dir + "scenario.ini",
                         "# flight options of this tune: quadtune simulate --config scenario.ini\n" +
                             format_config(vm, refly, {"gains"}));
@@ -352,6 +361,7 @@ int run_tune(const CommandContext& context) {
 
   enum class State { kRunning, kInterrupted, kComplete };
   std::optional<TuneOutcome> outcome;
+  std::optional<Validation> validation;
   const TuneRecorder* recorder_ptr = nullptr;
   auto write_outputs = [&](State state) {
     history.checkpoint();
@@ -383,16 +393,16 @@ int run_tune(const CommandContext& context) {
         .add("best_cost", best.cost)
         .add("published_cost", published.cost)
         .add("improvement", 1.0 - best.cost / published.cost)
-        .add_raw("best", terms_json(best))
-        .add_raw("published", terms_json(published))
+        .add_raw("best", evaluation_json(best))
+        .add_raw("published", evaluation_json(published))
         .add_raw("best_gains", gains_json(best.gains))
         .add("start_gains", job.flight.gains_source)
         .add("searched", fmt::format("{}", fmt::join(space.coordinate_names(), ",")));
     if (state == State::kComplete) {
       s.add("stop_reason", to_string(outcome->search.stop_reason))
-          .add("optimizer_detail", outcome->search.detail)
-          .add("polished", outcome->polish.has_value() && outcome->polish->improved);
-      if (outcome->polish) s.add("polish_report", outcome->polish->report);
+          .add("optimizer_detail", outcome->search.detail);
+      if (outcome->polish) s.add_raw("polish", polish_json(*outcome->polish));
+      if (validation) s.add_raw("validation", validation_json(*validation));
     } else if (state == State::kInterrupted) {
       s.add("stop_reason", "interrupted").add("signal", signal_name(stop_signal()));
     }
@@ -403,7 +413,8 @@ int run_tune(const CommandContext& context) {
     write_file_atomically(dir + "summary.json", s.str() + "\n");
   };
 
-  TuneRecorder recorder(history, log.rows, planned, job, [&] { write_outputs(State::kRunning); });
+  TuneRecorder recorder(
+      history, log.rows, planned, job, [&] { write_outputs(State::kRunning); }, context);
   recorder_ptr = &recorder;
   if (stop_signal() == 0) {
     job.settings.stop_requested = [] { return stop_signal() != 0; };
@@ -416,28 +427,58 @@ int run_tune(const CommandContext& context) {
     recorder.finish();
   }
   const bool complete = outcome.has_value() && !outcome->stopped_early;
+  const Evaluation& best = recorder.best();
+  if (complete && std::isfinite(best.cost)) {
+    // The held-out validation, written before the summary that vouches for it.
+    validation = run_validation(job, best.gains, job.threads);
+    std::vector<std::string> comments = {
+        "quadtune tune validation: the best and the published gains on the held-out plants",
+        fmt::format("revision {}", kGitRevision),
+        "re-fly: quadtune sweep --config validation.ini --out check.csv (in this folder)"};
+    write_file_atomically(dir + "validation.csv", validation_csv(*validation, comments));
+    write_file_atomically(dir + "validation.ini", validation_config(vm, *validation));
+  }
   write_outputs(complete ? State::kComplete : State::kInterrupted);
 
-  const Evaluation& best = recorder.best();
-  fmt::print("{} on {} ({} scenario{}): {} evaluations, {} rollouts{}\n", job.settings.algorithm,
-             to_string(job.flight.scenario.plant), scenarios, scenarios > 1 ? "s" : "",
-             history.rows(), history.rows() * scenarios, complete ? "" : " (interrupted)");
-  fmt::print(
-      "best cost {:.5g} (tracking {:.4g}, heading {:.4g}, saturation {:.4g}, chattering "
-      "{:.4g}, failure {:.4g})\n",
-      best.cost, best.terms.tracking, best.terms.heading, best.terms.saturation,
-      best.terms.chattering, best.terms.failure);
-  fmt::print("published set cost {:.5g}: {:.1f} % lower\n", published.cost,
+  std::ostream& out = *context.out;
+  fmt::print(out, "{} on {} ({} scenario{}): {} evaluations, {} rollouts{}\n",
+             job.settings.algorithm, to_string(job.flight.scenario.plant), scenarios,
+             scenarios > 1 ? "s" : "", history.rows(), history.rows() * scenarios,
+             complete ? "" : " (interrupted)");
+  fmt::print(out,
+             "best cost {:.5g} on the training plants (tracking {:.4g}, heading {:.4g}, "
+             "saturation {:.4g}, chattering {:.4g}, constraint {:.4g}, failure {:.4g})\n",
+             best.cost, best.terms.tracking, best.terms.heading, best.terms.saturation,
+             best.terms.chattering, best.terms.constraint, best.terms.failure);
+  fmt::print(out, "published set cost {:.5g}: {:.1f} % lower\n", published.cost,
              100.0 * (1.0 - best.cost / published.cost));
-  fmt::print("wrote {0}history.csv, {0}summary.json{1}\n", dir,
-             std::isfinite(best.cost) ? fmt::format(", {}best_gains.ini", dir) : "");
+  if (complete) {
+    const OptimizerResult& search = outcome->search;
+    fmt::print(out, "search stopped: {} ({}) after {} of {} rollouts\n",
+               to_string(search.stop_reason), search.detail, search.evaluations * scenarios,
+               job.settings.budget_rollouts);
+  }
+  if (complete && outcome->polish) fmt::print(out, "{}\n", polish_summary_line(*outcome->polish));
+  if (std::isfinite(best.cost)) {
+    fmt::print(out, "{}", tune_report(best, published, static_cast<int>(scenarios),
+                                      validation ? &*validation : nullptr));
+  }
+  std::vector<std::string> written;
+  for (const std::string file : kOutputFiles) {
+    // best_gains.ini once something was evaluated, the validation once it was flown.
+    if (file == "best_gains.ini" && !std::isfinite(best.cost)) continue;
+    if (file.rfind("validation.", 0) == 0 && !validation) continue;
+    written.push_back(dir + file);
+  }
+  fmt::print(out, "wrote {}\n", fmt::join(written, ", "));
   const int signal = stop_signal();
   if (signal != 0) {
     if (complete) {
-      fmt::print(stderr, "quadtune tune: {} received after the run had finished; {} is complete\n",
+      fmt::print(*context.err,
+                 "quadtune tune: {} received after the run had finished; {} is complete\n",
                  signal_name(signal), job.out);
     } else {
-      fmt::print(stderr,
+      fmt::print(*context.err,
                  "quadtune tune: stopped by {} after {} evaluations, every file complete; "
                  "continue with: quadtune tune --resume {}\n",
                  signal_name(signal), history.rows(), job.out);

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
+#include <string_view>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -46,13 +48,28 @@ std::string bound_problem(const std::string& entry) {
   return "";
 }
 
+// "" for 'all' or a comma list of gains; else what is wrong, naming the first entry that is not
+// a gain and the gain nearest to it.
 std::string free_problem(const std::string& list) {
-  try {
-    parse_free_gains(list);
-  } catch (const std::invalid_argument&) {
-    return "must be 'all' or a comma list of gains (kp, kd, k1..k4, lambda1..lambda4, b1..b4)";
+  constexpr const char* kAllowed =
+      "must be 'all' or a comma list of gains (kp, kd, k1..k4, lambda1..lambda4, b1..b4)";
+  if (list == "all") return "";
+  po::options_description gains;
+  for (const std::string_view name : gain_names())
+    gains.add_options()(std::string(name).c_str(), "");
+  std::stringstream in(list);
+  bool any = false;
+  for (std::string entry; std::getline(in, entry, ',');) {
+    if (entry.empty()) return fmt::format("an entry is empty; {}", kAllowed);
+    if (gain_index(entry) < 0) {
+      const std::string nearest = nearest_option(entry, gains);
+      return fmt::format("entry '{}' is not a gain{}; {}", entry,
+                         nearest.empty() ? "" : fmt::format(" (did you mean '{}'?)", nearest),
+                         kAllowed);
+    }
+    any = true;
   }
-  return "";
+  return any ? "" : kAllowed;
 }
 
 }  // namespace
@@ -62,13 +79,15 @@ po::options_description tune_cli_options() {
   // clang-format off
   d.add_options()
     ("help,h", "show this help")
-    ("config", text_list(), "INI file with any tune option (repeatable)")
+    ("config", text_list(), "INI file with any tune option (repeatable; a key in one file only)")
     ("out", text()->default_value("runs/tune"), "output folder")
     ("threads", integer(1, kMaxThreads)->default_value(default_thread_count()),
      "threads flying rollouts (results do not depend on it)")
     ("resume", text(),
      "continue the interrupted run in this folder with the options of its config.ini (only "
-     "--threads may be given besides)");
+     "--threads may be given besides)")
+    ("overwrite", switch_value(false),
+     "replace the run already in --out (without it a folder that holds a run is refused)");
   // clang-format on
   return d;
 }
@@ -117,7 +136,10 @@ po::options_description search_options() {
     ("polish-share", number(Range::open(0.0, 1.0))->default_value(t.polish_share),
      "share of the budget kept for the polish")
     ("polish-step", number(Range::open(0.0, 0.5))->default_value(t.polish_settings.step),
-     "finite-difference step of the polish in log-bounds coordinates");
+     "finite-difference step of the polish in log-bounds coordinates")
+    ("validation-plants", integer(0, kMaxScenarios)->default_value(16),
+     "held-out plants (drawn like the training plants, from a stream training never uses) on "
+     "which the best and the published gains are flown after the search");
   // clang-format on
   return d;
 }
@@ -125,9 +147,9 @@ po::options_description search_options() {
 po::options_description tune_configurable_options() {
   po::options_description d;
   d.add(search_options())
-      .add(scenario_set_options())
+      .add(scenario_set_options(kDefaultTrainingPlants))
       .add(cost_options())
-      .add(flight_options(typical_odometry_noise()));
+      .add(flight_options());
   return d;
 }
 
@@ -180,6 +202,8 @@ TuneJob read_job(const po::variables_map& vm) {
 
   const ScenarioSetOptions scenarios = read_scenario_set_options(vm);
   job.scenario_count = scenarios.count;
+  job.scenario_set = scenarios;
+  job.validation_plants = vm["validation-plants"].as<int>();
   const long polish_rollouts =
       t.polish ? static_cast<long>(std::floor(t.polish_share * t.budget_rollouts)) : 0;
   const long search_evaluations = (t.budget_rollouts - polish_rollouts) / job.scenario_count;

@@ -6,13 +6,14 @@
 
 #include "cli/flight_options.h"
 #include "cli/option_parsing.h"
+#include "cli/scenario_options.h"
 #include "tuner/search_space.h"
 #include "tuner/tune.h"
 
 namespace quadtune {
 
-// --help, --config, --out, --threads, --resume: options that never change the result and so stay
-// out of config.ini.
+// --help, --config, --out, --threads, --resume, --overwrite: options that never change the result
+// and so stay out of config.ini.
 po::options_description tune_cli_options();
 // Options for tests only, left out of --help: --checkpoint-seconds S (default 5; 0 checkpoints
 // after every batch) and --test-interrupt-after N (the process sends itself SIGINT once N
@@ -23,6 +24,10 @@ po::options_description search_options();
 // Everything config.ini holds: search, cost and flight options.
 po::options_description tune_configurable_options();
 
+// The default tune's training plants: the nominal plant, the nominal plant with a Crazyflie's
+// sensor noise and six perturbed plants (README, "The default tune").
+inline constexpr int kDefaultTrainingPlants = 8;
+
 struct TuneJob {
   FlightSetup flight;
   TuningProblem problem;
@@ -31,6 +36,8 @@ struct TuneJob {
   std::array<bool, kGainCount> free{};
   bool ties = true;
   int scenario_count = 1;
+  ScenarioSetOptions scenario_set;  // The training set's options; validation draws alike.
+  int validation_plants = 16;       // Held-out perturbed plants flown after the search.
   std::string out;
   int threads = 1;
   double checkpoint_seconds = 5.0;

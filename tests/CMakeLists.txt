@@ -1,12 +1,18 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+set(QUADTUNE_TEST_TMPDIR ${CMAKE_BINARY_DIR}/test-tmp)
+file(MAKE_DIRECTORY ${QUADTUNE_TEST_TMPDIR})
+
 function(quadtune_test name)
   add_executable(${name} ${name}.cc)
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # A temporary folder per build tree: tests that write under fixed names there cannot collide
+  # with the tests of another build of the same checkout running at the same time.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "TMPDIR=${QUADTUNE_TEST_TMPDIR}")
 endfunction()
 
 quadtune_test(vehicle_test quadtune_core)
@@ -31,7 +37,7 @@ add_dependencies(sweep_test quadtune)
 quadtune_test(batch_rollout_test quadtune_sim)
 quadtune_test(rollout_allocation_test quadtune_sim)
 # Bad input, faults, interrupts and resume (issue 5).
-foreach(binary_test cli_errors_test resume_test)
+foreach(binary_test cli_errors_test resume_test validation_test)
   quadtune_test(${binary_test})
   target_compile_definitions(${binary_test} PRIVATE QUADTUNE_BINARY="$<TARGET_FILE:quadtune>")
   add_dependencies(${binary_test} quadtune)
@@ -44,6 +50,11 @@ add_dependencies(memory_test quadtune)
 quadtune_test(lane_random_test quadtune_sim)
 quadtune_test(reference_design_test quadtune_bench)
 quadtune_test(phase_split_test quadtune_bench)
+# The seed's figures for any trace (scripts/plot_trace.py); skipped without matplotlib.
+add_test(NAME PlotTrace.DrawsTheSeedsFiguresFromATraceAlone
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_trace_check.sh $<TARGET_FILE:quadtune>
+                 ${PROJECT_SOURCE_DIR}/scripts/plot_trace.py)
+set_tests_properties(PlotTrace.DrawsTheSeedsFiguresFromATraceAlone PROPERTIES SKIP_RETURN_CODE 77)
 # No fused multiply-add anywhere in the simulator, whatever QUADTUNE_ARCH is.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_OBJDUMP)
   foreach(target quadtune batch_rollout_test)
@@ -52,3 +63,34 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_OBJDUMP)
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/no_fma_check.cmake)
   endforeach()
 endif()
+
+# Python's own readers (/usr/bin/python3, see the top CMakeLists.txt) and the C++ compiler read
+# each export format back (-B: no __pycache__ in the source tree).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME python.export COMMAND ${Python3_EXECUTABLE} -B -m unittest test_export
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.export PROPERTIES ENVIRONMENT
+    "QUADTUNE_BINARY=$<TARGET_FILE:quadtune>;QUADTUNE_CXX=${CMAKE_CXX_COMPILER};QUADTUNE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
+
+# The Python module against the binary, and the example that uses it (matplotlib), run from the
+# build tree's package.
+if(TARGET _quadtune)
+  foreach(suite module example)
+    add_test(NAME python.${suite} COMMAND ${Python3_EXECUTABLE} -B -m unittest test_${suite}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.${suite} PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;QUADTUNE_BINARY=$<TARGET_FILE:quadtune>;QUADTUNE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()
+
+# Install into a temporary prefix, then build and run a project of its own against it.
+set(install_test_python)
+if(TARGET _quadtune)
+  set(install_test_python -DPYTHON=${Python3_EXECUTABLE} -DPYTHON_DIR=${QUADTUNE_PYTHON_INSTALL_DIR})
+endif()
+add_test(NAME install.consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test -DCONFIG=$<CONFIG>
+                 -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                 ${install_test_python} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -20,6 +21,30 @@ std::string temp_file(const std::string& name, const std::string& contents) {
   return path.string();
 }
 
+TEST(Cli, TopLevelHelpNamesEveryOptbenchFunction) {
+  const CommandResult r = quadtune("--help");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  for (const char* f : {"sphere", "ellipsoid", "rosenbrock", "rastrigin"}) {
+    EXPECT_NE(r.out.find(f), std::string::npos) << f << "\n" << r.out;
+  }
+}
+
+TEST(Cli, HelpShowsDefaultsInTheirShortestForm) {
+  for (const char* command : {"tune", "simulate", "sweep", "optbench", "bench"}) {
+    const CommandResult r = quadtune(std::string(command) + " --help");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    // Boost's own text of 0.15 is 0.14999999999999999: no default needs 12 digits.
+    for (std::size_t at = r.out.find("(="); at != std::string::npos;
+         at = r.out.find("(=", at + 1)) {
+      const std::string shown = r.out.substr(at, r.out.find(')', at) - at + 1);
+      EXPECT_LT(shown.size(), 14u) << command << ": " << shown;
+    }
+  }
+  const std::string tune = quadtune("tune --help").out;
+  EXPECT_NE(tune.find("--initial-step arg (=0.15)"), std::string::npos) << tune;
+  EXPECT_NE(tune.find("--heading-scale arg (=0.05)"), std::string::npos) << tune;
+}
+
 TEST(Cli, SimulateJsonHasTheDocumentedKeys) {
   const CommandResult r = quadtune("simulate --plant design --kd 5 --json");
   ASSERT_EQ(r.exit_code, 0) << r.out;
@@ -29,6 +54,31 @@ TEST(Cli, SimulateJsonHasTheDocumentedKeys) {
     EXPECT_NE(r.out.find(std::string("\"") + key + "\":"), std::string::npos) << key;
   }
   EXPECT_NE(r.out.find("\"status\": \"ok\""), std::string::npos) << r.out;
+}
+
+TEST(Cli, SimulateShowsTheFourteenGainsItFlew) {
+  const std::string gains =
+      "kp 40, kd 5, k1 15, k2 100, k3 100, k4 10, lambda1 7, lambda2 15, "
+      "lambda3 15, lambda4 5, b1 1, b2 1, b3 0.25, b4 1";
+  const std::string options = "simulate --plant design --hold 0 --kd 5 --b3 0.25";
+  const CommandResult table = quadtune(options);
+  ASSERT_EQ(table.exit_code, 0) << table.out;
+  EXPECT_NE(table.out.find("gains flown       " + gains + "\n"), std::string::npos) << table.out;
+  const CommandResult json = quadtune(options + " --json");
+  ASSERT_EQ(json.exit_code, 0) << json.out;
+  EXPECT_NE(json.out.find("\"gains\": {\"kp\":40,\"kd\":5,\"k1\":15,\"k2\":100,\"k3\":100,"
+                          "\"k4\":10,\"lambda1\":7,\"lambda2\":15,\"lambda3\":15,\"lambda4\":5,"
+                          "\"b1\":1,\"b2\":1,\"b3\":0.25,\"b4\":1}"),
+            std::string::npos)
+      << json.out;
+  EXPECT_NE(json.out.find("\"gains_source\": \"published + options\""), std::string::npos)
+      << json.out;
+  const std::string trace = temp_file("gains_trace.csv", "");
+  ASSERT_EQ(quadtune(options + " --trace " + trace).exit_code, 0);
+  std::ifstream in(trace);
+  std::string header;
+  for (std::string line; std::getline(in, line) && line.rfind("#", 0) == 0;) header += line + "\n";
+  EXPECT_NE(header.find("# gains flown " + gains + "\n"), std::string::npos) << header;
 }
 
 TEST(Cli, PublishedSetDivergesOnDesignWithAStatusNotAnError) {
@@ -47,6 +97,82 @@ TEST(Cli, ConfigFileTakesTheCommandLineKeys) {
   // The command line wins over the file.
   const CommandResult overridden = quadtune("simulate --json --config " + config + " --kd 1");
   EXPECT_NE(overridden.out.find("\"status\": \"diverged\""), std::string::npos) << overridden.out;
+}
+
+TEST(Cli, SeveralConfigFilesEachAddTheirKeys) {
+  const std::string plant = temp_file("plant.ini", "plant = design\n");
+  const std::string gain = temp_file("gain.ini", "kd = 5\n");
+  const CommandResult from_files =
+      quadtune("simulate --json --config " + plant + " --config " + gain);
+  const CommandResult from_options = quadtune("simulate --json --plant design --kd 5");
+  ASSERT_EQ(from_files.exit_code, 0) << from_files.out;
+  EXPECT_EQ(from_files.out.substr(from_files.out.find("\"rms")),
+            from_options.out.substr(from_options.out.find("\"rms")));
+}
+
+// A 3 s flight on the design plant, one training plant and three searched gains: a tune in a
+// fraction of a second.
+std::string short_tune(const std::string& options, const std::string& out) {
+  const std::string dir = (std::filesystem::temp_directory_path() / out).string();
+  std::filesystem::remove_all(dir);
+  return "tune --plant design --hold 2 --waypoints '0,0,0,0; 1,0,0,0.3' --free kp,kd,k1 "
+         "--scenarios 1 --validation-plants 2 " +
+         options + " --out " + dir;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+TEST(Cli, TuneReportsWhatThePolishDidInTheSummaryAndOnStdout) {
+  const CommandResult r =
+      quadtune(short_tune("--budget 100 --polish --polish-share 0.5", "quadtune_cli_polish"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("polish: Ceres Levenberg-Marquardt, "), std::string::npos) << r.out;
+  const std::string summary =
+      read_text((std::filesystem::temp_directory_path() / "quadtune_cli_polish/summary.json"));
+  for (const char* key : {"\"polish\": {\"ran\":true,", "\"iterations\":", "\"accepted_steps\":",
+                          "\"termination\":\"", "\"message\":\"",
+                          "\"cost_before\":", "\"cost_after\":", "\"ceres_initial_cost\":"}) {
+    EXPECT_NE(summary.find(key), std::string::npos) << key << "\n" << summary;
+  }
+  EXPECT_EQ(summary.find("\"polished\""), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("\"termination\":\"FAILURE\""), std::string::npos) << summary;
+
+  const CommandResult skipped =
+      quadtune(short_tune("--budget 100 --polish --polish-share 0.1", "quadtune_cli_no_polish"));
+  ASSERT_EQ(skipped.exit_code, 0) << skipped.out;
+  EXPECT_NE(skipped.out.find("polish: skipped, the polish budget of 10 rollouts is less than a "
+                             "Jacobian and one step (14 rollouts)"),
+            std::string::npos)
+      << skipped.out;
+  const std::string none =
+      read_text((std::filesystem::temp_directory_path() / "quadtune_cli_no_polish/summary.json"));
+  EXPECT_NE(none.find("\"polish\": {\"ran\":false,\"improved\":false,\"iterations\":0"),
+            std::string::npos)
+      << none;
+  EXPECT_NE(none.find("\"termination\":\"SKIPPED\""), std::string::npos) << none;
+}
+
+TEST(Cli, TuneSaysWhyTheSearchStoppedAndNamesEveryFileItWrote) {
+  // BOBYQA converges on three gains long before 2000 rollouts.
+  const CommandResult r =
+      quadtune(short_tune("--algo bobyqa --budget 2000", "quadtune_cli_stop_reason"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("search stopped: converged (NLopt "), std::string::npos) << r.out;
+  const auto at = r.out.find("search stopped:");
+  ASSERT_NE(at, std::string::npos);
+  const std::string line = r.out.substr(at, r.out.find('\n', at) - at);
+  EXPECT_NE(line.find(" of 2000 rollouts"), std::string::npos) << line;
+  EXPECT_EQ(line.find("after 2000 of"), std::string::npos) << line;
+  const std::string wrote = r.out.substr(r.out.find("wrote "));
+  for (const char* file :
+       {"history.csv", "best_gains.ini", "summary.json", "config.ini", "scenario.ini"}) {
+    EXPECT_NE(wrote.find(std::string("quadtune_cli_stop_reason/") + file), std::string::npos)
+        << file << "\n"
+        << wrote;
+  }
 }
 
 TEST(Cli, GainsFileRoundTrip) {

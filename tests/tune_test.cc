@@ -20,7 +20,7 @@ struct Recorder : TuneObserver {
 TuningProblem default_problem(int scenarios) {
   TuningProblem p;
   Scenario base;
-  base.disturbances.noise = typical_odometry_noise();
+  base.disturbances.noise = crazyflie_sensor_noise();
   p.scenarios = make_scenarios(base, scenarios, 1, {});
   return p;
 }
@@ -29,6 +29,36 @@ SearchSpace full_space() {
   std::array<bool, kGainCount> free;
   free.fill(true);
   return SearchSpace(default_gain_bounds(), free, true, published_gains());
+}
+
+// The gains the default tune found before the commanded-tilt constraint: kp = 385 and a wide
+// roll/pitch boundary layer (b2 = 33.9) turn the outer loop into a bang-bang tilt command pinned
+// at the asin clamp (90 deg in 54 % of control steps) that the soft inner loop filters. It tracks
+// better than the published set, and must rank below it.
+Gains pinned_at_the_asin_clamp() {
+  Gains g;
+  g.kp = 384.9669395462196;
+  g.kd = 0.5592968751789982;
+  g.k = {4.123003201526992, 95.18640911945818, 95.18640911945818, 7.481089816704828};
+  g.lambda = {4.228919620442744, 29.130154071958042, 29.130154071958042, 15.379800895111583};
+  g.b = {0.9752275103854399, 33.851479109379696, 33.851479109379696, 0.4866232695887401};
+  return g;
+}
+
+TEST(Tune, ACandidatePinnedAtTheAsinClampRanksBelowASaneOne) {
+  TuningProblem problem;
+  problem.scenarios = {Scenario{}};  // The nominal CrazyS plant as the seed flew it.
+  Evaluator evaluator(problem, 2);
+  const std::vector<Evaluation> e =
+      evaluator.evaluate({pinned_at_the_asin_clamp(), published_gains()}, 0);
+  const Evaluation &pinned = e[0], &sane = e[1];
+  ASSERT_EQ(pinned.failed_flights, 0);
+  EXPECT_LT(pinned.metrics.rms_position_error_m, sane.metrics.rms_position_error_m);
+  EXPECT_LT(pinned.terms.performance(), sane.terms.performance());
+  EXPECT_GT(pinned.metrics.commanded_tilt_over_limit_fraction, 0.5);
+  EXPECT_EQ(pinned.violating_flights, 1);
+  EXPECT_EQ(sane.violating_flights, 0);
+  EXPECT_GT(pinned.cost, sane.cost);
 }
 
 TEST(Tune, AFewHundredRolloutsBeatThePublishedSet) {
@@ -41,7 +71,7 @@ TEST(Tune, AFewHundredRolloutsBeatThePublishedSet) {
   const TuneOutcome out = run_tune(evaluator, full_space(), settings, recorder);
   EXPECT_EQ(out.rollouts, 300);
   EXPECT_EQ(recorder.evaluations.size(), 300u);
-  EXPECT_LT(out.best.cost, 0.7 * published) << "published " << published;
+  EXPECT_LT(out.best.cost, 0.8 * published) << "published " << published;
   EXPECT_EQ(out.best.failed_flights, 0);
 }
 
@@ -94,6 +124,101 @@ TEST(Tune, PolishHonoursItsShareAndNeverWorsens) {
   double best = 1e300;
   for (const Evaluation& e : recorder.evaluations) best = std::min(best, e.cost);
   EXPECT_EQ(out.best.cost, best);
+}
+
+// A 6 s flight (a 1 m climb and a step aside, then a 2 s hold) and three searched gains: the
+// polish's batches are small and quick, with a Jacobian of 2 n + 1 = 7 flights.
+TuningProblem short_problem() {
+  TuningProblem p = default_problem(1);
+  p.trajectory =
+      QuinticTrajectory({{0.0, {0.0, 0.0, 0.0}}, {2.0, {0.0, 0.0, 1.0}}, {4.0, {0.5, 0.0, 1.0}}});
+  p.options.hold_s = 2.0;
+  return p;
+}
+constexpr long kShortJacobian = 7;
+
+SearchSpace outer_loop_space() {
+  std::array<bool, kGainCount> free{};
+  free[gain_index("kp")] = free[gain_index("kd")] = free[gain_index("k1")] = true;
+  return SearchSpace(default_gain_bounds(), free, true, published_gains());
+}
+
+// Records when progress is reported: the evaluations so far at each call.
+struct ProgressRecorder : Recorder {
+  std::vector<long> progress;
+  void on_progress(long evaluations, const Evaluation&) override {
+    progress.push_back(evaluations);
+  }
+};
+
+// A tune of the short problem with a polish of `share` of `budget`.
+TuneOutcome short_polished_tune(long budget, double share, TuneObserver& observer) {
+  const TuningProblem problem = short_problem();
+  Evaluator evaluator(problem, 2);
+  TuneSettings settings;
+  settings.budget_rollouts = budget;
+  settings.polish = true;
+  settings.polish_share = share;
+  return run_tune(evaluator, outer_loop_space(), settings, observer);
+}
+
+TEST(Tune, ThePolishReportsProgressAfterEveryBatchSoThatCheckpointsGoOn) {
+  ProgressRecorder recorder;
+  // 100 search evaluations, 100 polish flights.
+  const TuneOutcome out = short_polished_tune(200, 0.5, recorder);
+  ASSERT_TRUE(out.polish.has_value());
+  ASSERT_TRUE(out.polish->ran);
+  std::vector<long> polish_progress;
+  for (long evaluations : recorder.progress) {
+    if (evaluations > 100) polish_progress.push_back(evaluations);
+  }
+  // A report after each of the polish's batches: no batch is larger than one Jacobian, so the
+  // rows a checkpoint has to wait for stay bounded.
+  ASSERT_GE(polish_progress.size(), 5u);
+  long previous = 100;
+  for (long evaluations : polish_progress) {
+    EXPECT_GE(evaluations, previous);
+    EXPECT_LE(evaluations - previous, kShortJacobian);
+    previous = evaluations;
+  }
+  EXPECT_EQ(recorder.progress.back(), out.evaluations);
+}
+
+TEST(Tune, ThePolishSpendsItsBudgetOnIterationsAndSaysWhatCeresDid) {
+  Recorder recorder;
+  const TuneOutcome out = short_polished_tune(200, 0.5, recorder);
+  ASSERT_TRUE(out.polish.has_value());
+  const PolishResult& p = *out.polish;
+  ASSERT_TRUE(p.ran);
+  constexpr long kJacobian = kShortJacobian;
+  // The budget ends the polish between iterations, never inside one (Ceres' FAILURE), and each
+  // iteration after the first Jacobian costs at most a Jacobian: no line search spends it.
+  EXPECT_NE(p.termination, "FAILURE") << p.message;
+  EXPECT_LE(p.rollouts, 100);
+  if (p.termination == "USER_SUCCESS") {
+    EXPECT_GT(p.rollouts + kJacobian, 100) << p.message;
+  }
+  EXPECT_GE(p.iterations, (p.rollouts - kJacobian) / kJacobian) << p.report;
+  EXPECT_GE(p.iterations, p.successful_steps);
+  EXPECT_EQ(p.cost_before, out.search.best_cost);
+  EXPECT_EQ(p.cost_after, out.best.cost);
+  EXPECT_EQ(p.improved, p.cost_after < p.cost_before);
+  EXPECT_GT(p.ceres_initial_cost, 0.0);
+  EXPECT_LE(p.ceres_final_cost, p.ceres_initial_cost);
+  EXPECT_FALSE(p.message.empty());
+}
+
+TEST(Tune, APolishBudgetBelowAJacobianAndAStepIsSkippedAndSaysSo) {
+  Recorder recorder;
+  const TuneOutcome out = short_polished_tune(100, 0.13, recorder);  // 13 flights < 2 x 7.
+  ASSERT_TRUE(out.polish.has_value());
+  EXPECT_FALSE(out.polish->ran);
+  EXPECT_EQ(out.polish->termination, "SKIPPED");
+  EXPECT_EQ(out.polish->rollouts, 0);
+  EXPECT_NE(out.polish->message.find("less than a Jacobian and one step (14 rollouts)"),
+            std::string::npos)
+      << out.polish->message;
+  EXPECT_EQ(polish_summary_line(*out.polish).rfind("polish: skipped, ", 0), 0u);
 }
 
 TEST(Tune, RejectsABudgetBelowOneEvaluation) {
