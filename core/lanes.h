@@ -112,22 +112,34 @@ struct Lanes {
 
 namespace lanes_detail {
 
-// x86 has vector sqrt and rounding; elsewhere (or without AVX) a loop over the lanes.
-template <int W, typename Scalar, typename Vector>
-DoubleVector<W> per_lane(const DoubleVector<W>& a, Scalar scalar, Vector vector) {
+// x86 has vector sqrt and rounding; elsewhere (or without AVX) a loop over the lanes. A vector
+// of the ISA's full width is handled whole: split into halves, it would be stored in two parts
+// and read back as one, a load that store-to-load forwarding cannot serve.
+template <int W, typename Scalar, typename Vector256, typename Vector512>
+DoubleVector<W> per_lane(const DoubleVector<W>& a, Scalar scalar, Vector256 vector256,
+                         Vector512 vector512) {
+#if defined(__AVX512F__)
+  if constexpr (W == 8) {
+    return reinterpret_cast<DoubleVector<W>>(vector512(reinterpret_cast<__m512d>(a)));
+  }
+#endif
 #if defined(__AVX__)
+  if constexpr (W == 4) {
+    return reinterpret_cast<DoubleVector<W>>(vector256(reinterpret_cast<__m256d>(a)));
+  }
   if constexpr (W % 4 == 0) {
     DoubleVector<W> r;
     for (int i = 0; i < W; i += 4) {
       __m256d x;
       __builtin_memcpy(&x, reinterpret_cast<const double*>(&a) + i, sizeof x);
-      const __m256d y = vector(x);
+      const __m256d y = vector256(x);
       __builtin_memcpy(reinterpret_cast<double*>(&r) + i, &y, sizeof y);
     }
     return r;
   }
 #endif
-  (void)vector;
+  (void)vector256;
+  (void)vector512;
   DoubleVector<W> r;
   for (int i = 0; i < W; ++i) r[i] = scalar(a[i]);
   return r;
@@ -135,40 +147,44 @@ DoubleVector<W> per_lane(const DoubleVector<W>& a, Scalar scalar, Vector vector)
 
 }  // namespace lanes_detail
 
+#if defined(__AVX512F__)
+#define QUADTUNE_VECTOR_512(body) [](__m512d x) { return body; }
+#else
+#define QUADTUNE_VECTOR_512(body) nullptr
+#endif
+#if defined(__AVX__)
+#define QUADTUNE_VECTOR_256(body) [](__m256d x) { return body; }
+#else
+#define QUADTUNE_VECTOR_256(body) nullptr
+#endif
+
 // Per-lane functions found by argument-dependent lookup from generic code (`using std::sqrt;`).
+// (AVX-512 in its zero-masked forms with every lane kept: GCC 12's unmasked intrinsics warn
+// about the undefined value they pass through.)
 template <int W>
 Lanes<W> sqrt(const Lanes<W>& a) {
   return Lanes<W>(lanes_detail::per_lane<W>(
-      a.v, [](double x) { return std::sqrt(x); },
-#if defined(__AVX__)
-      [](__m256d x) { return _mm256_sqrt_pd(x); }
-#else
-      nullptr
-#endif
-      ));
+      a.v, [](double x) { return std::sqrt(x); }, QUADTUNE_VECTOR_256(_mm256_sqrt_pd(x)),
+      QUADTUNE_VECTOR_512(_mm512_maskz_sqrt_pd(0xff, x))));
 }
 template <int W>
 Lanes<W> floor(const Lanes<W>& a) {
   return Lanes<W>(lanes_detail::per_lane<W>(
       a.v, [](double x) { return std::floor(x); },
-#if defined(__AVX__)
-      [](__m256d x) { return _mm256_round_pd(x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC); }
-#else
-      nullptr
-#endif
-      ));
+      QUADTUNE_VECTOR_256(_mm256_round_pd(x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC)),
+      QUADTUNE_VECTOR_512(
+          _mm512_maskz_roundscale_pd(0xff, x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC))));
 }
 template <int W>
 Lanes<W> ceil(const Lanes<W>& a) {
   return Lanes<W>(lanes_detail::per_lane<W>(
       a.v, [](double x) { return std::ceil(x); },
-#if defined(__AVX__)
-      [](__m256d x) { return _mm256_round_pd(x, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC); }
-#else
-      nullptr
-#endif
-      ));
+      QUADTUNE_VECTOR_256(_mm256_round_pd(x, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC)),
+      QUADTUNE_VECTOR_512(
+          _mm512_maskz_roundscale_pd(0xff, x, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC))));
 }
+#undef QUADTUNE_VECTOR_256
+#undef QUADTUNE_VECTOR_512
 // |a| and copysign by the sign bit, as libm does.
 template <int W>
 Lanes<W> abs(const Lanes<W>& a) {
@@ -195,17 +211,40 @@ template <int W>
 LaneMask<W> select(const LaneMask<W>& m, const LaneMask<W>& a, const LaneMask<W>& b) {
   return {m.bits ? a.bits : b.bits};
 }
+namespace lanes_detail {
+
+// One bit per lane (its sign bit: set where the lane is -1), in one instruction on x86.
+template <int W>
+unsigned lane_bits(const LaneMask<W>& m) {
+#if defined(__AVX512DQ__)
+  if constexpr (W == 8) return _mm512_movepi64_mask(reinterpret_cast<__m512i>(m.bits));
+#endif
+#if defined(__AVX__)
+  if constexpr (W % 4 == 0) {
+    unsigned bits = 0;
+    for (int i = 0; i < W; i += 4) {
+      __m256d quarter;
+      __builtin_memcpy(&quarter, reinterpret_cast<const std::int64_t*>(&m.bits) + i,
+                       sizeof quarter);
+      bits |= static_cast<unsigned>(_mm256_movemask_pd(quarter)) << i;
+    }
+    return bits;
+  }
+#endif
+  unsigned bits = 0;
+  for (int i = 0; i < W; ++i) bits |= (m.bits[i] != 0 ? 1u : 0u) << i;
+  return bits;
+}
+
+}  // namespace lanes_detail
+
 template <int W>
 bool any(const LaneMask<W>& m) {
-  std::int64_t acc = 0;
-  for (int i = 0; i < W; ++i) acc |= m.bits[i];
-  return acc != 0;
+  return lanes_detail::lane_bits(m) != 0;
 }
 template <int W>
 bool all(const LaneMask<W>& m) {
-  std::int64_t acc = -1;
-  for (int i = 0; i < W; ++i) acc &= m.bits[i];
-  return acc != 0;
+  return lanes_detail::lane_bits(m) == (1u << W) - 1;
 }
 
 // The same vocabulary for one lane.
@@ -231,18 +270,20 @@ template <typename T>
 inline constexpr int kLaneCount = LaneTraits<T>::kWidth;
 
 // The 64 bits of each lane as unsigned integers, for generators and bit-level tricks:
-// std::uint64_t for a double, a vector of them for lanes.
+// std::uint64_t for a double, a vector of them for lanes; zero() is the lanes whose bits are 0.
 template <typename T>
 struct BitsTraits {
   using Bits = std::uint64_t;
   static Bits of(double x) { return std::bit_cast<std::uint64_t>(x); }
   static double from(Bits b) { return std::bit_cast<double>(b); }
+  static bool zero(Bits b) { return b == 0; }
 };
 template <int W>
 struct BitsTraits<Lanes<W>> {
   using Bits = typename VectorTypes<W>::Bits;
   static Bits of(const Lanes<W>& x) { return reinterpret_cast<Bits>(x.v); }
   static Lanes<W> from(Bits b) { return Lanes<W>(reinterpret_cast<DoubleVector<W>>(b)); }
+  static LaneMask<W> zero(Bits b) { return {reinterpret_cast<MaskVector<W>>(b == 0)}; }
 };
 template <typename T>
 using BitsOf = typename BitsTraits<T>::Bits;

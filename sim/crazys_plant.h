@@ -14,6 +14,8 @@
 // reaches it stops there, level, and the step reports the speed it arrived at.
 #pragma once
 
+#include <array>
+
 #include <Eigen/Core>
 
 #include "core/lane_math.h"
@@ -22,7 +24,6 @@
 #include "core/smc_controller.h"
 #include "sim/motor_model.h"
 #include "sim/plant_params.h"
-#include "sim/rk4.h"
 
 namespace quadtune {
 
@@ -76,45 +77,201 @@ class CrazySPlant {
   }
 
   // Rotation body -> world from a (not necessarily unit, inside RK4 stages) quaternion.
-  static Mat3<T> rotation(const Body& x) {
-    const T w = x[6], qx = x[7], qy = x[8], qz = x[9];
+  static Mat3<T> rotation(const Body& x) { return rotation(x[6], x[7], x[8], x[9]); }
+  // (The factors 2 go on the components first: 2 (a b - c d) = (2a) b - (2c) d, exactly, since
+  // doubling is exact; six products fewer.)
+  static Mat3<T> rotation(const T& w, const T& qx, const T& qy, const T& qz) {
+    const T x2 = 2.0 * qx, y2 = 2.0 * qy, z2 = 2.0 * qz;
     Mat3<T> r;
-    r(0, 0) = 1.0 - 2.0 * (qy * qy + qz * qz);
-    r(0, 1) = 2.0 * (qx * qy - w * qz);
-    r(0, 2) = 2.0 * (qx * qz + w * qy);
-    r(1, 0) = 2.0 * (qx * qy + w * qz);
-    r(1, 1) = 1.0 - 2.0 * (qx * qx + qz * qz);
-    r(1, 2) = 2.0 * (qy * qz - w * qx);
-    r(2, 0) = 2.0 * (qx * qz - w * qy);
-    r(2, 1) = 2.0 * (qy * qz + w * qx);
-    r(2, 2) = 1.0 - 2.0 * (qx * qx + qy * qy);
+    r(0, 0) = 1.0 - (y2 * qy + z2 * qz);
+    r(0, 1) = x2 * qy - z2 * w;
+    r(0, 2) = x2 * qz + y2 * w;
+    r(1, 0) = x2 * qy + z2 * w;
+    r(1, 1) = 1.0 - (x2 * qx + z2 * qz);
+    r(1, 2) = y2 * qz - x2 * w;
+    r(2, 0) = x2 * qz - y2 * w;
+    r(2, 1) = y2 * qz + x2 * w;
+    r(2, 2) = 1.0 - (x2 * qx + y2 * qy);
     return r;
   }
 
-  // dx/dt. The sums over the four rotors are taken in closed form: with s_i = |w_i| and the
-  // rotor positions r_i = (x_i, y_i, h), x_i, y_i = +-a, every force and moment is linear in
-  // S = sum s_i, Sx = sum s_i x_i, Sy = sum s_i y_i and the mixer's sums of w_i^2:
+  // dx/dt at rotor speeds `rotor_speed` in the wind `wind_W`.
+  Body derivative(const Body& x, const Vec4<T>& rotor_speed, const Vec3<T>& wind_W) const {
+    Motion y;
+    for (int i = 0; i < 10; ++i) y[i] = x[3 + i];
+    Motion dy;
+    motion_derivative(y, rotor_terms(rotor_speed), wind_W, dy);
+    Body dx;
+    for (int i = 0; i < 3; ++i) dx[i] = x[3 + i];
+    for (int i = 0; i < 10; ++i) dx[3 + i] = dy[i];
+    return dx;
+  }
+
+  // Advances the motors toward `rotor_command` and the rigid body by one step in `wind_W`.
+  //
+  // Classic RK4 (sim/rk4.h) written out for this state, with the same operations in the same
+  // order: the position's derivative is the stage's velocity and nothing depends on the
+  // position, so the stages' positions are never formed; the rotor terms are computed once for
+  // each of the three times the stages sit at (t, t + h/2 twice, t + h).
+  GroundContact<T> step(State& s, const Vec4<T>& rotor_command, const Vec3<T>& wind_W) const {
+    using std::abs;
+    using std::sqrt;
+    const RotorSpeedsOverStep<T> w = motor_.advance(s.rotor_speed_rad_s, rotor_command);
+    s.rotor_speed_rad_s = w.end;
+    Motion y0;  // v, q, w at the step's start.
+    for (int i = 0; i < 10; ++i) y0[i] = s.body[3 + i];
+    Motion k;
+    motion_derivative(y0, rotor_terms(w.start), wind_W, k);
+    // Resting on the ground: held until the net vertical force is upward.
+    MaskOf<T> held = uniform_mask<T>(false);
+    if (any(s.on_ground)) {
+      held = s.on_ground && !(k[2] > 0.0);
+      s.on_ground = held;
+      if (all(held)) return {uniform_mask<T>(false), T(0.0)};
+    }
+    // Stage k's derivative is (its velocity, k); the sums collect k1 + 2 k2 + 2 k3 + k4.
+    Motion sum_k = k;
+    T sum_v[3] = {y0[0], y0[1], y0[2]};
+    const RotorTerms mid = rotor_terms(w.mid);
+    const double fractions[3] = {0.5 * step_s_, 0.5 * step_s_, step_s_};  // Stages 2, 3, 4.
+#pragma GCC unroll 3
+    for (int stage = 0; stage < 3; ++stage) {
+      Motion y;
+      for (int i = 0; i < 10; ++i) y[i] = y0[i] + fractions[stage] * k[i];
+      motion_derivative(y, stage < 2 ? mid : rotor_terms(w.end), wind_W, k);
+      // k2 and k3 count twice, k4 once.
+      auto add = [&](T& sum, const T& term) { sum = sum + (stage < 2 ? T(2.0 * term) : term); };
+      for (int i = 0; i < 10; ++i) add(sum_k[i], k[i]);
+      for (int i = 0; i < 3; ++i) add(sum_v[i], y[i]);
+    }
+    const double sixth = step_s_ / 6.0;
+    Body next;
+    for (int i = 0; i < 3; ++i) next[i] = s.body[i] + sixth * sum_v[i];
+    for (int i = 0; i < 10; ++i) next[3 + i] = y0[i] + sixth * sum_k[i];
+    // Back to a unit quaternion. A step leaves |q|^2 = 1 + e with |e| near rounding, so one
+    // Newton step for 1 / sqrt(1 + e) from 1, (3 - |q|^2) / 2, is exact to 3 e^2 / 8, below
+    // an ulp for |e| < 1e-8; a lane beyond (tumbling at hundreds of rad/s) takes the division.
+    const T norm2 =
+        ((next[6] * next[6] + next[7] * next[7]) + next[8] * next[8]) + next[9] * next[9];
+    T inverse_q_norm = 1.5 - 0.5 * norm2;
+    if (!all(abs(T(norm2 - 1.0)) < kNewtonNormRange)) {
+      inverse_q_norm =
+          select(abs(T(norm2 - 1.0)) < kNewtonNormRange, inverse_q_norm, T(1.0 / sqrt(norm2)));
+    }
+    for (int i = 6; i < 10; ++i) next[i] = next[i] * inverse_q_norm;
+    if (any(held)) {
+      for (int i = 0; i < 13; ++i) s.body[i] = select(held, s.body[i], next[i]);
+    } else {
+      s.body = next;
+    }
+
+    const MaskOf<T> touched = !held && s.body[2] < 0.0;
+    if (!any(touched)) return {touched, T(0.0)};
+    return land(s, touched);
+  }
+
+  // Odometry: position, world velocity, ZYX Euler angles and Euler-angle rates.
+  static Measurement<T> measure(const State& s) {
+    const OdometryFrame f = odometry_frame(s);
+    const Mat3<T>& r = f.rotation;
+    return odometry(s, f,
+                    Vec3<T>(math::atan2(r(2, 1), r(2, 2)), math::atan2(T(-r(2, 0)), f.cos_pitch),
+                            math::atan2(r(1, 0), r(0, 0))));
+  }
+
+  // What the odometry computes before its angles: R, and the sines and cosines of the Euler
+  // angles from R's last row and first column, sin(theta) = -R31, cos(theta) =
+  // sqrt(R32^2 + R33^2), (sin, cos)(phi) = (R32, R33) / cos(theta), (sin, cos)(psi) =
+  // (R21, R11) / cos(theta).
+  struct OdometryFrame {
+    Mat3<T> rotation;
+    T cos_pitch, inverse_cos_pitch;
+    T sine[3], cosine[3];  // Of roll, pitch and yaw.
+  };
+  static OdometryFrame odometry_frame(const State& s) {
+    using std::sqrt;
+    OdometryFrame f;
+    const Mat3<T>& r = f.rotation = rotation(s.body);
+    f.cos_pitch = sqrt(r(2, 1) * r(2, 1) + r(2, 2) * r(2, 2));
+    f.inverse_cos_pitch = 1.0 / max_of(f.cos_pitch, T(1e-9));
+    f.sine[0] = r(2, 1) * f.inverse_cos_pitch;
+    f.cosine[0] = r(2, 2) * f.inverse_cos_pitch;
+    f.sine[1] = -r(2, 0);
+    f.cosine[1] = f.cos_pitch;
+    f.sine[2] = r(1, 0) * f.inverse_cos_pitch;
+    f.cosine[2] = r(0, 0) * f.inverse_cos_pitch;
+    return f;
+  }
+  // The measurement with the Euler angles `euler`; the rates by the ZYX map, which needs no
+  // trigonometry given the frame.
+  static Measurement<T> odometry(const State& s, const OdometryFrame& f, const Vec3<T>& euler) {
+    const T p = s.body[10], q = s.body[11], rr = s.body[12];
+    const T &sin_roll = f.sine[0], &cos_roll = f.cosine[0];
+    const T tan_pitch = -f.rotation(2, 0) * f.inverse_cos_pitch;
+    const T yz = q * sin_roll + rr * cos_roll;
+    Measurement<T> m;
+    m.position_m = Vec3<T>(s.body[0], s.body[1], s.body[2]);
+    m.velocity_m_s = Vec3<T>(s.body[3], s.body[4], s.body[5]);
+    m.euler_rad = euler;
+    m.euler_rate_rad_s =
+        Vec3<T>(p + yz * tan_pitch, q * cos_roll - rr * sin_roll, yz * f.inverse_cos_pitch);
+    m.has_tilt_cosine = true;
+    m.tilt_cosine = f.rotation(2, 2);  // cos(phi) cos(theta)
+    return m;
+  }
+
+  // cos(tilt) = R_33: the cosine of the angle between body z and world z.
+  static T tilt_cosine(const State& s) {
+    return 1.0 - 2.0 * (s.body[7] * s.body[7] + s.body[8] * s.body[8]);
+  }
+
+ private:
+  static constexpr double kNewtonNormRange = 1e-8;  // |q|^2 - 1 where Newton's step is exact.
+
+  // The part of the state whose derivative the forces give: v_W (0..2), q_WB (3..6), w_B (7..9).
+  using Motion = std::array<T, 10>;
+
+  // What the rotors contribute at given speeds w_i, the same in every RK4 stage at one time.
+  // With s_i = |w_i| and the rotor positions r_i = (x_i, y_i, h), x_i, y_i = +-a, every force and
+  // moment below is linear in S = sum s_i, Sx = sum s_i x_i, Sy = sum s_i y_i and the mixer's
+  // sums of w_i^2.
+  struct RotorTerms {
+    T sum, sum_x, sum_y;    // S, Sx, Sy
+    Vec4<T> thrust_wrench;  // Thrust, its moments, yaw drag.
+    T differential_speed;   // Omega = w1 - w2 + w3 - w4
+  };
+
+  RotorTerms rotor_terms(const Vec4<T>& rotor_speed) const {
+    using std::abs;
+    RotorTerms r;
+    const T s1 = abs(rotor_speed[0]), s2 = abs(rotor_speed[1]), s3 = abs(rotor_speed[2]),
+            s4 = abs(rotor_speed[3]);
+    r.sum = ((s1 + s2) + s3) + s4;
+    r.sum_x = a_ * (((s1 - s2) - s3) + s4);  // Rotors 1 and 4 sit at x = +a.
+    r.sum_y = a_ * (((s3 + s4) - s1) - s2);  // Rotors 3 and 4 sit at y = +a.
+    const Vec4<T> squared(rotor_speed[0] * rotor_speed[0], rotor_speed[1] * rotor_speed[1],
+                          rotor_speed[2] * rotor_speed[2], rotor_speed[3] * rotor_speed[3]);
+    r.thrust_wrench = mixer_.wrench(squared);
+    r.differential_speed = differential_rotor_speed(rotor_speed);
+    return r;
+  }
+
+  // d(v, q, w)/dt. In closed form over the rotors (RotorTerms), with V the body-frame air velocity:
   //   sum s_i v_perp_i   = (S (Vx + wy h) - wz Sy,  S (Vy - wx h) + wz Sx)
   //   drag F = -c_d that, rolling moment M = -c_r that,
   //   drag moment about z = -c_d (Sx (Vy - wx h) - Sy (Vx + wy h) + 2 a^2 wz S),
   //   drag moments about x, y = (-h F_y, h F_x)   (the forces act h above the centre of mass).
-  Body derivative(const Body& x, const Vec4<T>& rotor_speed, const Vec3<T>& wind_W) const {
-    using std::abs;
-    const Mat3<T> r_wb = rotation(x);
-    const Vec3<T> v_W(x[3], x[4], x[5]);
-    const Vec3<T> v_air_B = rotate_back(r_wb, Vec3<T>(v_W - wind_W));
-    const T wx = x[10], wy = x[11], wz = x[12];
+  [[gnu::always_inline]] void motion_derivative(const Motion& y, const RotorTerms& rotors,
+                                                const Vec3<T>& wind_W, Motion& dy) const {
+    const T qw = y[3], qx = y[4], qy = y[5], qz = y[6];
+    const T wx = y[7], wy = y[8], wz = y[9];
+    const Mat3<T> r_wb = rotation(qw, qx, qy, qz);
+    const Vec3<T> v_air_B =
+        rotate_back(r_wb, Vec3<T>(y[0] - wind_W[0], y[1] - wind_W[1], y[2] - wind_W[2]));
     const double h = e_.rotor_height_m;
     const double cd = e_.rotor_drag_coefficient, cr = e_.rolling_moment_coefficient;
-
-    const T s1 = abs(rotor_speed[0]), s2 = abs(rotor_speed[1]), s3 = abs(rotor_speed[2]),
-            s4 = abs(rotor_speed[3]);
-    const T sum = ((s1 + s2) + s3) + s4;
-    const T sum_x = a_ * (((s1 - s2) - s3) + s4);  // Rotors 1 and 4 sit at x = +a.
-    const T sum_y = a_ * (((s3 + s4) - s1) - s2);  // Rotors 3 and 4 sit at y = +a.
-    const Vec4<T> squared(rotor_speed[0] * rotor_speed[0], rotor_speed[1] * rotor_speed[1],
-                          rotor_speed[2] * rotor_speed[2], rotor_speed[3] * rotor_speed[3]);
-    const Vec4<T> thrust_wrench = mixer_.wrench(squared);  // Thrust, its moments, yaw drag.
+    const T &sum = rotors.sum, &sum_x = rotors.sum_x, &sum_y = rotors.sum_y;
+    const Vec4<T>& thrust_wrench = rotors.thrust_wrench;
 
     const T along_x = v_air_B[0] + wy * h;
     const T along_y = v_air_B[1] - wx * h;
@@ -127,87 +284,24 @@ class CrazySPlant {
                            (thrust_wrench[2] + h * drag_x) - cr * swept_y,
                            thrust_wrench[3] + drag_yaw);
 
-    Body dx;
     const Vec3<T> accel = rotate(r_wb, force_B);
-    for (int i = 0; i < 3; ++i) {
-      dx[i] = x[3 + i];
-      dx[3 + i] = accel[i] * inverse_mass_;
-    }
-    dx[5] -= e_.gravity_m_s2;
-    // Quaternion kinematics: q_dot = 1/2 q (x) (0, w_B).
-    const T qw = x[6], qx = x[7], qy = x[8], qz = x[9];
-    dx[6] = 0.5 * ((-qx * wx - qy * wy) - qz * wz);
-    dx[7] = 0.5 * ((qw * wx + qy * wz) - qz * wy);
-    dx[8] = 0.5 * ((qw * wy + qz * wx) - qx * wz);
-    dx[9] = 0.5 * ((qw * wz + qx * wy) - qy * wx);
+    for (int i = 0; i < 3; ++i) dy[i] = accel[i] * inverse_mass_;
+    dy[2] -= e_.gravity_m_s2;
+    // Quaternion kinematics: q_dot = 1/2 q (x) (0, w_B), with the half on w_B (exact).
+    const T hx = 0.5 * wx, hy = 0.5 * wy, hz = 0.5 * wz;
+    dy[3] = (-qx * hx - qy * hy) - qz * hz;
+    dy[4] = (qw * hx + qy * hz) - qz * hy;
+    dy[5] = (qw * hy + qz * hx) - qx * hz;
+    dy[6] = (qw * hz + qx * hy) - qy * hx;
     // Euler's equation with the rotors' angular momentum Ip Omega along body z.
     const Vec3<T> w_B(wx, wy, wz);
     const Vec3<T> inertia(c_.inertia_xx_kg_m2, c_.inertia_yy_kg_m2, c_.inertia_zz_kg_m2);
     Vec3<T> momentum(inertia[0] * wx, inertia[1] * wy, inertia[2] * wz);
-    momentum[2] += rotor_inertia_ * differential_rotor_speed(rotor_speed);
+    momentum[2] += rotor_inertia_ * rotors.differential_speed;
     const Vec3<T> gyroscopic = cross(w_B, momentum);
-    for (int i = 0; i < 3; ++i) dx[10 + i] = (torque_B[i] - gyroscopic[i]) * inverse_inertia_[i];
-    return dx;
+    for (int i = 0; i < 3; ++i) dy[7 + i] = (torque_B[i] - gyroscopic[i]) * inverse_inertia_[i];
   }
 
-  // Advances the motors toward `rotor_command` and the rigid body by one step in `wind_W`.
-  GroundContact<T> step(State& s, const Vec4<T>& rotor_command, const Vec3<T>& wind_W) const {
-    using std::sqrt;
-    const RotorSpeedsOverStep<T> w = motor_.advance(s.rotor_speed_rad_s, rotor_command);
-    s.rotor_speed_rad_s = w.end;
-    // Resting on the ground: held until the net vertical force is upward.
-    MaskOf<T> held = uniform_mask<T>(false);
-    if (any(s.on_ground)) {
-      held = s.on_ground && !(derivative(s.body, w.start, wind_W)[5] > 0.0);
-      s.on_ground = held;
-      if (all(held)) return {uniform_mask<T>(false), T(0.0)};
-    }
-    Body next = rk4_step(s.body, step_s_, [&](const Body& x, RkStage stage) {
-      const Vec4<T>& speed = stage == RkStage::kStart ? w.start
-                             : stage == RkStage::kMid ? w.mid
-                                                      : w.end;
-      return derivative(x, speed, wind_W);
-    });
-    const T inverse_q_norm =
-        1.0 /
-        sqrt(((next[6] * next[6] + next[7] * next[7]) + next[8] * next[8]) + next[9] * next[9]);
-    for (int i = 6; i < 10; ++i) next[i] = next[i] * inverse_q_norm;
-    for (int i = 0; i < 13; ++i) s.body[i] = select(held, s.body[i], next[i]);
-
-    const MaskOf<T> touched = !held && s.body[2] < 0.0;
-    if (!any(touched)) return {touched, T(0.0)};
-    return land(s, touched);
-  }
-
-  // Odometry: position, world velocity, ZYX Euler angles and Euler-angle rates.
-  static Measurement<T> measure(const State& s) {
-    using std::sqrt;
-    const Mat3<T> r = rotation(s.body);
-    const T p = s.body[10], q = s.body[11], rr = s.body[12];
-    // cos(theta) from R's last row, so the rate map needs no trigonometry.
-    const T cos_pitch = sqrt(r(2, 1) * r(2, 1) + r(2, 2) * r(2, 2));
-    const T inverse_cos_pitch = 1.0 / max_of(cos_pitch, T(1e-9));
-    const T sin_roll = r(2, 1) * inverse_cos_pitch, cos_roll = r(2, 2) * inverse_cos_pitch;
-    const T tan_pitch = -r(2, 0) * inverse_cos_pitch;
-    const T yz = q * sin_roll + rr * cos_roll;
-    Measurement<T> m;
-    m.position_m = Vec3<T>(s.body[0], s.body[1], s.body[2]);
-    m.velocity_m_s = Vec3<T>(s.body[3], s.body[4], s.body[5]);
-    m.euler_rad = Vec3<T>(math::atan2(r(2, 1), r(2, 2)), math::atan2(T(-r(2, 0)), cos_pitch),
-                          math::atan2(r(1, 0), r(0, 0)));
-    m.euler_rate_rad_s =
-        Vec3<T>(p + yz * tan_pitch, q * cos_roll - rr * sin_roll, yz * inverse_cos_pitch);
-    m.has_tilt_cosine = true;
-    m.tilt_cosine = r(2, 2);  // cos(phi) cos(theta)
-    return m;
-  }
-
-  // cos(tilt) = R_33: the cosine of the angle between body z and world z.
-  static T tilt_cosine(const State& s) {
-    return 1.0 - 2.0 * (s.body[7] * s.body[7] + s.body[8] * s.body[8]);
-  }
-
- private:
   // The lanes in `touched` stop on the ground: level, at rest, yaw kept.
   GroundContact<T> land(State& s, const MaskOf<T>& touched) const {
     const Mat3<T> r = rotation(s.body);
@@ -235,6 +329,61 @@ class CrazySPlant {
   BasicMixer<T> mixer_;    // This plant's kF and kM.
   T inverse_mass_;         // 1 / m, per lane: a product in each RK4 stage, not a division.
   Vec3<T> inverse_inertia_;  // 1 / Ixx, 1 / Iyy, 1 / Izz
+};
+
+// The odometry of a flight: CrazySPlant::measure(), with the Euler angles carried from one
+// measurement to the next instead of three atan2 each time (a tenth of a CrazyS rollout).
+//
+// Between two measurements an angle moves by d, with sin d = sin(a) cos(a0) - cos(a) sin(a0)
+// and cos d = cos(a) cos(a0) + sin(a) sin(a0) from the frames' sines and cosines (the new ones
+// and those kept from the last measurement), so a = a0 + asin(sin d), by its series to the
+// ninth power for |sin d| < 0.02 (a turn rate up to 20 rad/s at 1 kHz; the next term is below
+// 3e-19 of d), then wrapped to (-pi, pi]. A lane outside that range, every lane at the first
+// measurement and every 64th, takes CrazySPlant::measure()'s atan2, so the rounding of the sums
+// never accumulates over more than 64 steps.
+template <typename T>
+class CrazySOdometry {
+ public:
+  Measurement<T> measure(const CrazySState<T>& s) {
+    using std::abs;
+    using Plant = CrazySPlant<T>;
+    const typename Plant::OdometryFrame f = Plant::odometry_frame(s);
+    Vec3<T> euler = Vec3<T>::Constant(T(0.0));
+    MaskOf<T> carried = uniform_mask<T>(count_++ % kAnchorSteps != 0);
+    if (any(carried)) {
+      for (int i = 0; i < 3; ++i) {
+        const T sin_d = f.sine[i] * cosine_[i] - f.cosine[i] * sine_[i];
+        const T cos_d = f.cosine[i] * cosine_[i] + f.sine[i] * sine_[i];
+        carried = carried && abs(sin_d) < kMaxSinStep && cos_d > 0.0;
+        const T x = sin_d, xx = x * x;
+        // asin x = x + x^3/6 + 3x^5/40 + 5x^7/112 + 35x^9/1152.
+        const T d = x + (x * xx) * (1.0 / 6.0 +
+                                    xx * (3.0 / 40.0 + xx * (5.0 / 112.0 + xx * (35.0 / 1152.0))));
+        const T a = angle_[i] + d;
+        euler[i] = select(a > math::kPi, T(a - 2.0 * math::kPi),
+                          select(a <= -math::kPi, T(a + 2.0 * math::kPi), a));
+      }
+    }
+    if (!all(carried)) {
+      const Mat3<T>& r = f.rotation;
+      const Vec3<T> full(math::atan2(r(2, 1), r(2, 2)), math::atan2(T(-r(2, 0)), f.cos_pitch),
+                         math::atan2(r(1, 0), r(0, 0)));
+      for (int i = 0; i < 3; ++i) euler[i] = select(carried, euler[i], full[i]);
+    }
+    for (int i = 0; i < 3; ++i) {
+      angle_[i] = euler[i];
+      sine_[i] = f.sine[i];
+      cosine_[i] = f.cosine[i];
+    }
+    return Plant::odometry(s, f, euler);
+  }
+
+ private:
+  static constexpr long kAnchorSteps = 64;
+  static constexpr double kMaxSinStep = 0.02;
+
+  long count_ = 0;
+  T angle_[3]{}, sine_[3]{}, cosine_[3]{};  // Of the last measurement's roll, pitch and yaw.
 };
 
 }  // namespace quadtune

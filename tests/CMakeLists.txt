@@ -49,6 +49,7 @@ target_compile_definitions(memory_test PRIVATE QUADTUNE_BINARY="$<TARGET_FILE:qu
 add_dependencies(memory_test quadtune)
 quadtune_test(lane_random_test quadtune_sim)
 quadtune_test(reference_design_test quadtune_bench)
+quadtune_test(phase_split_test quadtune_bench)
 # The seed's figures for any trace (scripts/plot_trace.py); skipped without matplotlib.
 add_test(NAME PlotTrace.DrawsTheSeedsFiguresFromATraceAlone
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_trace_check.sh $<TARGET_FILE:quadtune>
