@@ -1,6 +1,8 @@
 // The held-out validation of a tune, through the binary: it is the sweep validation.ini
 // describes, its plants are not the training plants, and a short run of the default tune keeps
 // the commanded-tilt constraint.
+#include <unistd.h>
+
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -49,12 +51,15 @@ double json_number(const std::string& json, const std::string& key, std::size_t 
 class Validation : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fresh_folder("tune");
+    // ctest runs each test of the suite in a process of its own, in parallel: each process flies
+    // the tune into a folder of its own.
+    dir_ = fresh_folder("tune_" + std::to_string(::getpid()));
     const CommandResult r = run_quadtune(
         "tune --budget 240 --scenarios 3 --validation-plants 4 --seed 7 --out " + dir_.string());
     ASSERT_EQ(r.exit_code, 0) << r.out;
     out_ = r.out;
   }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
   static fs::path dir_;
   static std::string out_;
 };
