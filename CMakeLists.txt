@@ -64,6 +64,12 @@ find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(NLopt REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# pagmo2 (Debian libpagmo-dev, scripts/setup.sh) runs `quadtune pareto`: required, like NLopt and
+# Ceres, because a command set that depends on what the build machine happened to have would make
+# the README, the tests and the Python module's `run("pareto")` true on some machines only. It is
+# linked by the pareto/ library alone, which the installed package does not export, so projects
+# built on the installed libraries do not need it.
+find_package(Pagmo 2.18 REQUIRED)
 
 # Python runs the tests of the exports, the module and the examples. Debian's /usr/bin/python3
 # first when it is there: Debian installs numpy, matplotlib and PyYAML (scripts/setup.sh) for that
@@ -115,6 +121,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(tuner)
+add_subdirectory(pareto)
 add_subdirectory(bench)
 add_subdirectory(cli)
 if(quadtune_build_python)

@@ -93,3 +93,6 @@ add_test(NAME install.consumer
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test -DCONFIG=$<CONFIG>
                  -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
                  ${install_test_python} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+# The pagmo2 layer of `quadtune pareto`.
+quadtune_test(moo_search_test quadtune_pareto)
+quadtune_test(gain_objectives_test quadtune_pareto)

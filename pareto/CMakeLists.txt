@@ -1,0 +1,10 @@
+# Trade-off fronts on pagmo2: its multi-objective algorithms over our rollouts, its non-dominated
+# sorting and hypervolume. A library of its own, outside the installed quadtune::tuner, so that the
+# installed package's dependencies stay as they were.
+add_library(quadtune_pareto
+  front.cc
+  gain_objectives.cc
+  gain_search.cc
+  moo_search.cc
+)
+target_link_libraries(quadtune_pareto PUBLIC quadtune_tuner Pagmo::pagmo)
