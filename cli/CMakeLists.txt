@@ -7,6 +7,7 @@ add_library(quadtune_cli
   gains_export.cc
   json.cc
   option_parsing.cc
+  run_folder.cc
   optbench_command.cc
   scenario_options.cc
   simulate_command.cc

@@ -35,6 +35,7 @@
 #include "cli/commands.h"
 #include "cli/cost_options.h"
 #include "cli/json.h"
+#include "cli/run_folder.h"
 #include "cli/stop_signal.h"
 #include "cli/tune_job.h"
 #include "cli/tune_outputs.h"
@@ -50,10 +51,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kOutputFiles[] = {"history.csv",    "best_gains.ini", "summary.json",
-                                        "config.ini",     "scenario.ini",   "validation.csv",
-                                        "validation.ini"};
-constexpr const char* kWriteCheck = ".quadtune-write-check";
+const std::vector<std::string> kOutputFiles = {"history.csv",   "best_gains.ini", "summary.json",
+                                               "config.ini",    "scenario.ini",   "validation.csv",
+                                               "validation.ini"};
 
 // Writes history rows as they come, checkpoints every few seconds once it is past the replayed
 // part, reports progress (to the context's callback, or on a terminal), and keeps the best
@@ -128,95 +128,6 @@ class TuneRecorder : public TuneObserver {
   std::chrono::steady_clock::time_point start_, last_checkpoint_, last_progress_;
 };
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  for (std::size_t start = 0, end; start < text.size(); start = end + 1) {
-    end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    lines.push_back(text.substr(start, end - start));
-  }
-  return lines;
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-// Creates the output folder and makes sure files can be written in it: a usage error before any
-// work, not a failure after the first checkpoint.
-void prepare_output_folder(const std::string& out) {
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec || !fs::is_directory(out)) {
-    throw UsageError(
-        fmt::format("option 'out' = {}: cannot create the folder ({}); must be a "
-                    "folder that can be created and written",
-                    quote(out), ec ? ec.message() : "a file is in the way"));
-  }
-  try {
-    write_file_atomically(out + "/" + kWriteCheck, "");
-  } catch (const std::exception& e) {
-    throw UsageError(fmt::format(
-        "option 'out' = {}: files cannot be written in the folder ({}); must be a writable folder",
-        quote(out), e.what()));
-  }
-  fs::remove(out + "/" + kWriteCheck, ec);
-}
-
-// A new run in a folder that holds another one would replace it: only with --overwrite, so that
-// nothing computed is lost by accident. Throws UsageError naming the folder and the way out.
-void refuse_to_replace_a_run(const std::string& out, bool overwrite) {
-  if (overwrite) return;
-  bool holds_a_run = false;
-  for (const char* file : kOutputFiles) holds_a_run = holds_a_run || fs::exists(out + "/" + file);
-  if (!holds_a_run) return;
-  if (read_text(out + "/summary.json").find("\"status\": \"complete\"") != std::string::npos) {
-    throw UsageError(fmt::format(
-        "option 'out' = {}: the folder holds a finished run; give --overwrite to replace it, or "
-        "another --out",
-        quote(out)));
-  }
-  throw UsageError(fmt::format(
-      "option 'out' = {}: the folder holds an unfinished run; continue it with quadtune tune "
-      "--resume {}, or give --overwrite to start again",
-      quote(out), out));
-}
-
-// Temporary files that a killed run left beside its outputs (core/atomic_file.h names them
-// "<file>.tmp-<pid>").
-void remove_stale_temporaries(const std::string& dir) {
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind(kWriteCheck, 0) == 0) fs::remove(entry.path(), ec);
-    for (const char* file : kOutputFiles) {
-      if (name.rfind(std::string(file) + ".tmp-", 0) == 0) fs::remove(entry.path(), ec);
-    }
-  }
-}
-
-// The number after "key": in a summary.json, or -1.
-long summary_number(const std::string& json, const std::string& key) {
-  const std::string tag = "\"" + key + "\": ";
-  const auto at = json.find(tag);
-  if (at == std::string::npos) return -1;
-  try {
-    return std::stol(json.substr(at + tag.size()));
-  } catch (const std::exception&) {
-    return -1;
-  }
-}
-
-std::string first_difference(const std::vector<std::string>& a, const std::vector<std::string>& b) {
-  for (std::size_t i = 0; i < std::max(a.size(), b.size()); ++i) {
-    const std::string x = i < a.size() ? a[i] : "(nothing)";
-    const std::string y = i < b.size() ? b[i] : "(nothing)";
-    if (x != y) return fmt::format("{} against {}", quote(x), quote(y));
-  }
-  return "";
-}
-
 const char* kHelp =
     "usage: quadtune tune [options]\n"
     "       quadtune tune --resume DIR [--threads N]\n\n"
@@ -244,45 +155,14 @@ int run_tune(const CommandContext& context) {
   // --resume DIR: the options of the run are those of DIR/config.ini.
   const bool resuming = vm.count("resume") != 0;
   if (resuming) {
-    const std::string dir = vm["resume"].as<std::string>();
-    reject_given_options(
-        vm, {"resume", "threads", "checkpoint-seconds", "test-interrupt-after"},
-        "cannot be given with --resume: a resumed run takes every option from its config.ini "
-        "(only --threads may be given)");
-    if (!dir.empty() && !fs::exists(dir)) {
-      throw UsageError(fmt::format(
-          "option 'resume' = {}: nothing to resume, the folder does not exist (a run stopped this "
-          "early wrote nothing); start the run without --resume",
-          quote(dir)));
-    }
-    if (!fs::is_directory(dir)) {
-      throw UsageError(
-          fmt::format("option 'resume' = {}: must be the output folder of a tune", quote(dir)));
-    }
-    if (!fs::exists(dir + "/config.ini")) {
-      throw UsageError(fmt::format(
-          "option 'resume' = {}: nothing to resume there, it has no config.ini (a tune writes it "
-          "before anything else); start the run without --resume",
-          quote(dir)));
-    }
-    std::vector<std::string> args = {"--config", dir + "/config.ini", "--out", dir};
-    for (const char* name : {"threads", "checkpoint-seconds", "test-interrupt-after"}) {
-      if (vm.count(name) && !vm[name].defaulted()) {
-        const boost::any& v = vm[name].value();
-        if (const auto* i = boost::any_cast<int>(&v))
-          args.push_back(fmt::format("--{}={}", name, *i));
-        if (const auto* l = boost::any_cast<long>(&v))
-          args.push_back(fmt::format("--{}={}", name, *l));
-        if (const auto* d = boost::any_cast<double>(&v))
-          args.push_back(fmt::format("--{}={}", name, *d));
-      }
-    }
+    const std::vector<std::string> args =
+        resume_arguments(vm, {"threads", "checkpoint-seconds", "test-interrupt-after"}, "tune");
     vm = parse_arguments(args, cli_all, configurable);
   }
 
   TuneJob job = read_job(vm);
   const SearchSpace space = make_search_space(job);
-  if (!resuming) refuse_to_replace_a_run(job.out, vm["overwrite"].as<bool>());
+  if (!resuming) refuse_to_replace_a_run(job.out, vm["overwrite"].as<bool>(), kOutputFiles, "tune");
   prepare_output_folder(job.out);
   const std::string dir = job.out + "/";
   // Options that do not change the result (--out, --threads) stay out of the files, so that runs
@@ -293,7 +173,7 @@ int run_tune(const CommandContext& context) {
   for (const std::string& line : lines_of(config)) header.push_back("config " + line);
 
   // What an interrupted run left: its history (complete, as every write is atomic).
-  remove_stale_temporaries(job.out);
+  remove_stale_temporaries(job.out, kOutputFiles);
   HistoryLog log;
   if (resuming) {
     if (fs::exists(dir + "history.csv")) {
@@ -304,24 +184,10 @@ int run_tune(const CommandContext& context) {
             fmt::format("cannot resume {}: {}; start the run again without --resume",
                         quote(job.out), e.what()));
       }
-      std::vector<std::string> logged_config, config_lines;
-      for (const std::string& line : log.comments) {
-        if (line.rfind("config ", 0) == 0) logged_config.push_back(line);
-      }
-      for (const std::string& line : header) {
-        if (line.rfind("config ", 0) == 0) config_lines.push_back(line);
-      }
-      if (logged_config != config_lines) {
-        throw std::runtime_error(fmt::format(
-            "cannot resume {}: history.csv was written with other options than config.ini now "
-            "gives ({}); start the run again without --resume",
-            quote(job.out), first_difference(logged_config, config_lines)));
-      }
+      check_logged_options(log.comments, header, job.out, "history.csv");
     }
-    const std::string summary = read_text(dir + "summary.json");
     const long rows = static_cast<long>(log.rows.size());
-    if (summary.find("\"status\": \"complete\"") != std::string::npos &&
-        summary_number(summary, "evaluations") == rows && fs::exists(dir + "best_gains.ini")) {
+    if (holds_complete_run(job.out, rows) && fs::exists(dir + "best_gains.ini")) {
       fmt::print(*context.err,
                  "quadtune tune: {} holds a complete run ({} evaluations): nothing to resume\n",
                  job.out, rows);
@@ -334,7 +200,8 @@ int run_tune(const CommandContext& context) {
   if (!resuming) {
     // A new run: what an earlier run left in the folder must not pass for this run's results.
     std::error_code ec;
-    for (const char* file : {"summary.json", "best_gains.ini", "validation.csv", "validation.ini"}) {
+    for (const char* file :
+         {"summary.json", "best_gains.ini", "validation.csv", "validation.ini"}) {
       fs::remove(dir + file, ec);
     }
   }
@@ -460,32 +327,19 @@ int run_tune(const CommandContext& context) {
   }
   if (complete && outcome->polish) fmt::print(out, "{}\n", polish_summary_line(*outcome->polish));
   if (std::isfinite(best.cost)) {
-    fmt::print(out, "{}", tune_report(best, published, static_cast<int>(scenarios),
-                                      validation ? &*validation : nullptr));
+    fmt::print(out, "{}",
+               tune_report(best, published, static_cast<int>(scenarios),
+                           validation ? &*validation : nullptr));
   }
   std::vector<std::string> written;
-  for (const std::string file : kOutputFiles) {
+  for (const std::string& file : kOutputFiles) {
     // best_gains.ini once something was evaluated, the validation once it was flown.
     if (file == "best_gains.ini" && !std::isfinite(best.cost)) continue;
     if (file.rfind("validation.", 0) == 0 && !validation) continue;
     written.push_back(dir + file);
   }
   fmt::print(out, "wrote {}\n", fmt::join(written, ", "));
-  const int signal = stop_signal();
-  if (signal != 0) {
-    if (complete) {
-      fmt::print(*context.err,
-                 "quadtune tune: {} received after the run had finished; {} is complete\n",
-                 signal_name(signal), job.out);
-    } else {
-      fmt::print(*context.err,
-                 "quadtune tune: stopped by {} after {} evaluations, every file complete; "
-                 "continue with: quadtune tune --resume {}\n",
-                 signal_name(signal), history.rows(), job.out);
-    }
-    return 128 + signal;
-  }
-  return 0;
+  return report_stop_signal(*context.err, "tune", complete, history.rows(), job.out);
 }
 
 }  // namespace quadtune

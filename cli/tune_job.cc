@@ -74,13 +74,16 @@ std::string free_problem(const std::string& list) {
 
 }  // namespace
 
-po::options_description tune_cli_options() {
-  po::options_description d("tune");
+po::options_description run_cli_options(const std::string& command,
+                                        const std::string& default_out) {
+  po::options_description d(command);
   // clang-format off
   d.add_options()
     ("help,h", "show this help")
-    ("config", text_list(), "INI file with any tune option (repeatable; a key in one file only)")
-    ("out", text()->default_value("runs/tune"), "output folder")
+    ("config", text_list(),
+     fmt::format("INI file with any {} option (repeatable; a key in one file only)", command)
+         .c_str())
+    ("out", text()->default_value(default_out), "output folder")
     ("threads", integer(1, kMaxThreads)->default_value(default_thread_count()),
      "threads flying rollouts (results do not depend on it)")
     ("resume", text(),
@@ -91,6 +94,8 @@ po::options_description tune_cli_options() {
   // clang-format on
   return d;
 }
+
+po::options_description tune_cli_options() { return run_cli_options("tune", "runs/tune"); }
 
 po::options_description tune_hidden_options() {
   po::options_description d("tests");
@@ -106,12 +111,6 @@ po::options_description tune_hidden_options() {
 
 po::options_description search_options() {
   const TuneSettings t;
-  const auto free_check = [](const std::string& token, std::string&) {
-    return free_problem(token);
-  };
-  const auto bound_check = [](const std::string& token, std::string&) {
-    return bound_problem(token);
-  };
   po::options_description d("Search");
   // clang-format off
   d.add_options()
@@ -120,23 +119,38 @@ po::options_description search_options() {
      "direct-l mlsl")
     ("budget", integer(1L, kMaxBudget)->default_value(t.budget_rollouts),
      "rollouts in all (an evaluation flies every scenario once)")
+    ("population", integer(0, 4096)->default_value(t.population),
+     "CMA-ES population (0: 4 + floor(3 ln n)); ignored by the other algorithms")
+    ("initial-step", number(Range::open_closed(0.0, 1.0))->default_value(t.initial_step_fraction),
+     "initial step (CMA-ES sigma0) as a share of the log-bounds range")
+    ("polish", switch_value(false), "polish the best point with Ceres Levenberg-Marquardt")
+    ("polish-share", number(Range::open(0.0, 1.0))->default_value(t.polish_share),
+     "share of the budget kept for the polish")
+    ("polish-step", number(Range::open(0.0, 0.5))->default_value(t.polish_settings.step),
+     "finite-difference step of the polish in log-bounds coordinates");
+  // clang-format on
+  d.add(gain_space_options());
+  return d;
+}
+
+po::options_description gain_space_options() {
+  const auto free_check = [](const std::string& token, std::string&) {
+    return free_problem(token);
+  };
+  const auto bound_check = [](const std::string& token, std::string&) {
+    return bound_problem(token);
+  };
+  po::options_description d("Searched gains and validation");
+  // clang-format off
+  d.add_options()
     ("free", text(free_check)->default_value("all"), "searched gains: all, or kp,kd,...")
     ("no-ties", switch_value(false),
      "search roll and pitch gains separately (default: k3 = k2, lambda3 = lambda2, b3 = b2)")
     ("bounds", text_list(bound_check),
      "override a gain's bounds, NAME=LOWER:UPPER (repeatable; default published / 20 .. x 20, "
      "boundary layers / 100 .. x 100)")
-    ("population", integer(0, 4096)->default_value(t.population),
-     "CMA-ES population (0: 4 + floor(3 ln n)); ignored by the other algorithms")
-    ("initial-step", number(Range::open_closed(0.0, 1.0))->default_value(t.initial_step_fraction),
-     "initial step (CMA-ES sigma0) as a share of the log-bounds range")
     ("noise-streams", one_of({"common", "per-candidate"})->default_value("common"),
      "common: every candidate meets the same gusts and noise; per-candidate: fresh draws")
-    ("polish", switch_value(false), "polish the best point with Ceres Levenberg-Marquardt")
-    ("polish-share", number(Range::open(0.0, 1.0))->default_value(t.polish_share),
-     "share of the budget kept for the polish")
-    ("polish-step", number(Range::open(0.0, 0.5))->default_value(t.polish_settings.step),
-     "finite-difference step of the polish in log-bounds coordinates")
     ("validation-plants", integer(0, kMaxScenarios)->default_value(16),
      "held-out plants (drawn like the training plants, from a stream training never uses) on "
      "which the best and the published gains are flown after the search");
@@ -153,7 +167,7 @@ po::options_description tune_configurable_options() {
   return d;
 }
 
-TuneJob read_job(const po::variables_map& vm) {
+TuneJob read_gain_job(const po::variables_map& vm) {
   // Every value below was range-checked as it was parsed; these checks repeat the ranges for
   // callers that fill `vm` another way, and add the checks across options.
   auto require = [](bool ok, const std::string& message) {
@@ -172,55 +186,18 @@ TuneJob read_job(const po::variables_map& vm) {
     job.checkpoint_seconds = vm["checkpoint-seconds"].as<double>();
   if (vm.count("test-interrupt-after")) job.interrupt_after = vm["test-interrupt-after"].as<long>();
 
-  TuneSettings& t = job.settings;
-  t.algorithm = vm["algo"].as<std::string>();
-  const std::vector<std::string> names = optimizer_names();
-  require(std::find(names.begin(), names.end(), t.algorithm) != names.end(),
-          fmt::format("option 'algo' = {}: must be one of {}", quote(t.algorithm),
-                      fmt::join(names, ", ")));
-  t.budget_rollouts = vm["budget"].as<long>();
-  require(t.budget_rollouts >= 1 && t.budget_rollouts <= kMaxBudget,
-          fmt::format("option 'budget' = {}: must be an integer in [1, {}]", t.budget_rollouts,
-                      kMaxBudget));
-  t.seed = job.flight.scenario.seed;
-  t.population = vm["population"].as<int>();
-  require(t.population == 0 || t.population >= 2,
-          fmt::format("option 'population' = {}: must be 0 (the default size) or at least 2",
-                      t.population));
-  t.initial_step_fraction = vm["initial-step"].as<double>();
-  require(t.initial_step_fraction > 0.0 && t.initial_step_fraction <= 1.0,
-          fmt::format("option 'initial-step' = {}: must be a number in (0, 1]",
-                      t.initial_step_fraction));
-  t.polish = vm["polish"].as<bool>();
-  t.polish_share = vm["polish-share"].as<double>();
-  require(t.polish_share > 0.0 && t.polish_share < 1.0,
-          fmt::format("option 'polish-share' = {}: must be a number in (0, 1)", t.polish_share));
-  t.polish_settings.step = vm["polish-step"].as<double>();
-  require(t.polish_settings.step > 0.0 && t.polish_settings.step < 0.5,
-          fmt::format("option 'polish-step' = {}: must be a number in (0, 0.5)",
-                      t.polish_settings.step));
-
+  job.settings.seed = job.flight.scenario.seed;
   const ScenarioSetOptions scenarios = read_scenario_set_options(vm);
   job.scenario_count = scenarios.count;
   job.scenario_set = scenarios;
   job.validation_plants = vm["validation-plants"].as<int>();
-  const long polish_rollouts =
-      t.polish ? static_cast<long>(std::floor(t.polish_share * t.budget_rollouts)) : 0;
-  const long search_evaluations = (t.budget_rollouts - polish_rollouts) / job.scenario_count;
-  require(search_evaluations >= 1,
-          fmt::format(
-              "option 'budget' = {}: less than one evaluation of {} scenario(s){}; must be "
-              "at least {}",
-              t.budget_rollouts, job.scenario_count, t.polish ? " after the polish share" : "",
-              t.polish ? static_cast<long>(std::ceil(job.scenario_count / (1.0 - t.polish_share)))
-                       : job.scenario_count));
-
   TuningProblem& p = job.problem;
   p.model = job.flight.model;
   p.trajectory = *job.flight.trajectory;
   p.options = job.flight.options;
   p.crazys = job.flight.crazys;
-  p.scenarios = make_scenarios(job.flight.scenario, job.scenario_count, t.seed, scenarios.ranges);
+  p.scenarios =
+      make_scenarios(job.flight.scenario, job.scenario_count, job.settings.seed, scenarios.ranges);
   p.weights = read_cost_weights(vm);
   p.aggregate = scenarios.aggregate;
   p.cvar_alpha = scenarios.cvar_alpha;
@@ -268,6 +245,52 @@ TuneJob read_job(const po::variables_map& vm) {
         quote(free)));
   }
   make_search_space(job);  // Checks the start gains against the bounds.
+  return job;
+}
+
+TuneJob read_job(const po::variables_map& vm) {
+  auto require = [](bool ok, const std::string& message) {
+    if (!ok) throw UsageError(message);
+  };
+  TuneJob job = read_gain_job(vm);
+  TuneSettings& t = job.settings;
+  t.algorithm = vm["algo"].as<std::string>();
+  const std::vector<std::string> names = optimizer_names();
+  require(std::find(names.begin(), names.end(), t.algorithm) != names.end(),
+          fmt::format("option 'algo' = {}: must be one of {}", quote(t.algorithm),
+                      fmt::join(names, ", ")));
+  t.budget_rollouts = vm["budget"].as<long>();
+  require(t.budget_rollouts >= 1 && t.budget_rollouts <= kMaxBudget,
+          fmt::format("option 'budget' = {}: must be an integer in [1, {}]", t.budget_rollouts,
+                      kMaxBudget));
+  t.population = vm["population"].as<int>();
+  require(t.population == 0 || t.population >= 2,
+          fmt::format("option 'population' = {}: must be 0 (the default size) or at least 2",
+                      t.population));
+  t.initial_step_fraction = vm["initial-step"].as<double>();
+  require(t.initial_step_fraction > 0.0 && t.initial_step_fraction <= 1.0,
+          fmt::format("option 'initial-step' = {}: must be a number in (0, 1]",
+                      t.initial_step_fraction));
+  t.polish = vm["polish"].as<bool>();
+  t.polish_share = vm["polish-share"].as<double>();
+  require(t.polish_share > 0.0 && t.polish_share < 1.0,
+          fmt::format("option 'polish-share' = {}: must be a number in (0, 1)", t.polish_share));
+  t.polish_settings.step = vm["polish-step"].as<double>();
+  require(t.polish_settings.step > 0.0 && t.polish_settings.step < 0.5,
+          fmt::format("option 'polish-step' = {}: must be a number in (0, 0.5)",
+                      t.polish_settings.step));
+
+  const long polish_rollouts =
+      t.polish ? static_cast<long>(std::floor(t.polish_share * t.budget_rollouts)) : 0;
+  const long search_evaluations = (t.budget_rollouts - polish_rollouts) / job.scenario_count;
+  require(search_evaluations >= 1,
+          fmt::format(
+              "option 'budget' = {}: less than one evaluation of {} scenario(s){}; must be "
+              "at least {}",
+              t.budget_rollouts, job.scenario_count, t.polish ? " after the polish share" : "",
+              t.polish ? static_cast<long>(std::ceil(job.scenario_count / (1.0 - t.polish_share)))
+                       : job.scenario_count));
+
   return job;
 }
 

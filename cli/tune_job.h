@@ -15,12 +15,17 @@ namespace quadtune {
 // --help, --config, --out, --threads, --resume, --overwrite: options that never change the result
 // and so stay out of config.ini.
 po::options_description tune_cli_options();
+// The same for `command` (tune, pareto), whose --out defaults to `default_out`.
+po::options_description run_cli_options(const std::string& command, const std::string& default_out);
 // Options for tests only, left out of --help: --checkpoint-seconds S (default 5; 0 checkpoints
 // after every batch) and --test-interrupt-after N (the process sends itself SIGINT once N
 // evaluations are recorded, to interrupt at a known point).
 po::options_description tune_hidden_options();
-// --algo, --budget, --scenarios, ... : the search.
+// --algo, --budget, --population, --polish, ... : the search, then gain_space_options().
 po::options_description search_options();
+// --free, --no-ties, --bounds, --noise-streams, --validation-plants: what is searched, how the
+// noise is drawn and how the result is validated; shared by tune and pareto.
+po::options_description gain_space_options();
 // Everything config.ini holds: search, cost and flight options.
 po::options_description tune_configurable_options();
 
@@ -48,6 +53,9 @@ struct TuneJob {
 // scenarios, the bounds against the start gains); throws UsageError naming the option. Reads the
 // gains file but writes nothing and flies nothing.
 TuneJob read_job(const po::variables_map& vm);
+// The part of read_job that tune and pareto share: flight, scenario set, cost, searched gains,
+// validation, --out, --threads and the hidden test options; `settings` holds only the seed.
+TuneJob read_gain_job(const po::variables_map& vm);
 
 // The search space of a job; throws UsageError.
 SearchSpace make_search_space(const TuneJob& job);

@@ -32,8 +32,10 @@ constexpr HistoryColumn kEvaluationColumns[] = {
     {"constraint", [](Evaluation& e) -> double& { return e.terms.constraint; }},
     {"failure", [](Evaluation& e) -> double& { return e.terms.failure; }},
     // Every metric, so that a replayed evaluation is the evaluation flown, bit for bit.
-    {"rms_position_error_m", [](Evaluation& e) -> double& { return e.metrics.rms_position_error_m; }},
-    {"max_position_error_m", [](Evaluation& e) -> double& { return e.metrics.max_position_error_m; }},
+    {"rms_position_error_m",
+     [](Evaluation& e) -> double& { return e.metrics.rms_position_error_m; }},
+    {"max_position_error_m",
+     [](Evaluation& e) -> double& { return e.metrics.max_position_error_m; }},
     {"rms_error_x_m", [](Evaluation& e) -> double& { return e.metrics.rms_axis_error_m.x(); }},
     {"rms_error_y_m", [](Evaluation& e) -> double& { return e.metrics.rms_axis_error_m.y(); }},
     {"rms_error_z_m", [](Evaluation& e) -> double& { return e.metrics.rms_axis_error_m.z(); }},
@@ -46,7 +48,8 @@ constexpr HistoryColumn kEvaluationColumns[] = {
     {"final_rotor_speed_rad_s",
      [](Evaluation& e) -> double& { return e.metrics.final_rotor_speed_rad_s; }},
     {"chattering_rad_s2", [](Evaluation& e) -> double& { return e.metrics.chattering_rad_s2; }},
-    {"control_effort_rad_s", [](Evaluation& e) -> double& { return e.metrics.control_effort_rad_s; }},
+    {"control_effort_rad_s",
+     [](Evaluation& e) -> double& { return e.metrics.control_effort_rad_s; }},
     {"commanded_tilt_p99_deg",
      [](Evaluation& e) -> double& { return e.metrics.commanded_tilt_p99_deg; }},
     {"commanded_tilt_max_deg",
@@ -58,8 +61,10 @@ constexpr HistoryColumn kEvaluationColumns[] = {
     {"flown_time_s", [](Evaluation& e) -> double& { return e.metrics.flown_time_s; }},
 };
 constexpr int kEvaluationColumnCount = std::size(kEvaluationColumns);
-// index, the evaluation's columns, failed_flights, violating_flights, the gains.
-constexpr int kHistoryColumns = 1 + kEvaluationColumnCount + 2 + kGainCount;
+// The evaluation's columns, failed_flights, violating_flights.
+constexpr std::size_t kEvaluationFieldCount = kEvaluationColumnCount + 2;
+// index, the evaluation's fields, the gains.
+constexpr std::size_t kHistoryColumns = 1 + kEvaluationFieldCount + kGainCount;
 
 template <typename T>
 bool parse_field(const std::string& text, T& value) {
@@ -70,12 +75,57 @@ bool parse_field(const std::string& text, T& value) {
 
 }  // namespace
 
+std::string evaluation_header() {
+  std::string row;
+  for (const HistoryColumn& c : kEvaluationColumns) row += fmt::format("{},", c.name);
+  return row + "failed_flights,violating_flights";
+}
+
+std::string evaluation_fields(const Evaluation& evaluation) {
+  std::string row;
+  auto out = std::back_inserter(row);
+  Evaluation e = evaluation;  // The column accessors take a mutable evaluation.
+  for (const HistoryColumn& c : kEvaluationColumns) fmt::format_to(out, "{},", c.field(e));
+  fmt::format_to(out, "{},{}", e.failed_flights, e.violating_flights);
+  return row;
+}
+
+bool parse_evaluation_fields(const std::vector<std::string>& fields, std::size_t offset,
+                             Evaluation& e) {
+  if (fields.size() < offset + kEvaluationFieldCount) return false;
+  bool ok = true;
+  std::size_t f = offset;
+  for (const HistoryColumn& c : kEvaluationColumns) ok = ok && parse_field(fields[f++], c.field(e));
+  ok = ok && parse_field(fields[f++], e.failed_flights);
+  ok = ok && parse_field(fields[f++], e.violating_flights);
+  return ok;
+}
+
+std::string gains_header() {
+  std::string row;
+  for (const std::string_view name : gain_names())
+    row += fmt::format("{}{}", row.empty() ? "" : ",", name);
+  return row;
+}
+
+std::string gains_fields(const Gains& gains) {
+  std::string row;
+  for (const double g : gains.to_array()) row += fmt::format("{}{}", row.empty() ? "" : ",", g);
+  return row;
+}
+
+bool parse_gains_fields(const std::vector<std::string>& fields, std::size_t offset, Gains& gains) {
+  if (fields.size() < offset + kGainCount) return false;
+  std::array<double, kGainCount> values{};
+  for (int i = 0; i < kGainCount; ++i) {
+    if (!parse_field(fields[offset + i], values[i])) return false;
+  }
+  gains = Gains::from_array(values);
+  return true;
+}
+
 std::string history_header_row() {
-  std::string row = "index";
-  for (const HistoryColumn& c : kEvaluationColumns) row += fmt::format(",{}", c.name);
-  row += ",failed_flights,violating_flights";
-  for (const std::string_view name : gain_names()) row += fmt::format(",{}", name);
-  return row + "\n";
+  return "index," + evaluation_header() + "," + gains_header() + "\n";
 }
 
 std::string polish_json(const PolishResult& p) {
@@ -95,10 +145,11 @@ std::string polish_json(const PolishResult& p) {
   return o.str(false);
 }
 
-HistoryWriter::HistoryWriter(std::string path, const std::vector<std::string>& comment_lines)
+HistoryWriter::HistoryWriter(std::string path, const std::vector<std::string>& comment_lines,
+                             const std::string& header_row)
     : path_(std::move(path)) {
   for (const std::string& line : comment_lines) header_ += "# " + line + "\n";
-  header_ += history_header_row();
+  header_ += header_row;
 }
 
 HistoryWriter HistoryWriter::continuing(std::string path, long rows) {
@@ -117,13 +168,12 @@ bool HistoryWriter::rows_due() const {
 }
 
 void HistoryWriter::add(long index, const Evaluation& evaluation) {
-  auto out = std::back_inserter(pending_);
-  Evaluation e = evaluation;  // The column accessors take a mutable evaluation.
-  fmt::format_to(out, "{}", index);
-  for (const HistoryColumn& c : kEvaluationColumns) fmt::format_to(out, ",{}", c.field(e));
-  fmt::format_to(out, ",{},{}", e.failed_flights, e.violating_flights);
-  for (const double g : e.gains.to_array()) fmt::format_to(out, ",{}", g);
-  pending_ += '\n';
+  add_row(fmt::format("{},{},{}\n", index, evaluation_fields(evaluation),
+                      gains_fields(evaluation.gains)));
+}
+
+void HistoryWriter::add_row(const std::string& row) {
+  pending_ += row;
   ++rows_;
 }
 
@@ -145,13 +195,13 @@ void HistoryWriter::checkpoint() {
   pending_.shrink_to_fit();
 }
 
-HistoryLog read_history(const std::string& path) {
+CsvLog read_csv_log(const std::string& path, const std::string& header_row, std::size_t columns,
+                    const std::string& what) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(fmt::format("cannot read {}", path));
-  HistoryLog log;
+  CsvLog log;
   std::string line;
   bool header_seen = false;
-  const std::string header = history_header_row();
   for (long number = 1; std::getline(in, line); ++number) {
     const std::string at = fmt::format("{} line {}", path, number);
     if (!header_seen && line.rfind("# ", 0) == 0) {
@@ -159,8 +209,8 @@ HistoryLog read_history(const std::string& path) {
       continue;
     }
     if (!header_seen) {
-      if (line + "\n" != header) {
-        throw std::runtime_error(fmt::format("{}: not the header row of a tune history", at));
+      if (line + "\n" != header_row) {
+        throw std::runtime_error(fmt::format("{}: not the header row of {}", at, what));
       }
       header_seen = true;
       continue;
@@ -168,28 +218,39 @@ HistoryLog read_history(const std::string& path) {
     std::vector<std::string> fields;
     std::stringstream row(line);
     for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
-    if (static_cast<int>(fields.size()) != kHistoryColumns) {
-      throw std::runtime_error(fmt::format("{}: {} fields where a history row has {}", at,
-                                           fields.size(), kHistoryColumns));
+    if (!line.empty() && line.back() == ',') fields.emplace_back();
+    if (fields.size() != columns) {
+      throw std::runtime_error(
+          fmt::format("{}: {} fields where a row of {} has {}", at, fields.size(), what, columns));
     }
     long index = -1;
-    Evaluation e;
-    std::array<double, kGainCount> gains{};
-    bool ok = parse_field(fields[0], index);
-    int f = 1;
-    for (const HistoryColumn& c : kEvaluationColumns) ok = ok && parse_field(fields[f++], c.field(e));
-    ok = ok && parse_field(fields[f++], e.failed_flights);
-    ok = ok && parse_field(fields[f++], e.violating_flights);
-    for (int i = 0; ok && i < kGainCount; ++i) ok = parse_field(fields[f + i], gains[i]);
-    if (!ok) throw std::runtime_error(fmt::format("{}: a field is not a number", at));
+    if (!parse_field(fields[0], index)) {
+      throw std::runtime_error(fmt::format("{}: the index is not a number", at));
+    }
     if (index != static_cast<long>(log.rows.size())) {
       throw std::runtime_error(
           fmt::format("{}: index {} where {} comes next", at, index, log.rows.size()));
     }
-    e.gains = Gains::from_array(gains);
-    log.rows.push_back(e);
+    log.rows.push_back(std::move(fields));
+    log.lines.push_back(number);
   }
   if (!header_seen) throw std::runtime_error(fmt::format("{}: no header row", path));
+  return log;
+}
+
+HistoryLog read_history(const std::string& path) {
+  CsvLog csv = read_csv_log(path, history_header_row(), kHistoryColumns, "a tune history");
+  HistoryLog log;
+  log.comments = std::move(csv.comments);
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    Evaluation e;
+    if (!parse_evaluation_fields(csv.rows[r], 1, e) ||
+        !parse_gains_fields(csv.rows[r], 1 + kEvaluationFieldCount, e.gains)) {
+      throw std::runtime_error(
+          fmt::format("{} line {}: a field is not a number", path, csv.lines[r]));
+    }
+    log.rows.push_back(e);
+  }
   return log;
 }
 

@@ -21,15 +21,22 @@ namespace quadtune {
 // since the last checkpoint are held, and the caller checkpoints once rows_due() (as well as every
 // few seconds).
 
+std::string history_header_row();
+
 class HistoryWriter {
  public:
-  // A new history: the first checkpoint() writes the comment lines and the header row.
-  HistoryWriter(std::string path, const std::vector<std::string>& comment_lines);
+  // A new history: the first checkpoint() writes the comment lines and the header row (a tune's
+  // history_header_row() unless another is given, for a log of other rows).
+  HistoryWriter(std::string path, const std::vector<std::string>& comment_lines,
+                const std::string& header_row = history_header_row());
   // Continues the complete history already at `path`, which holds `rows` rows; add() goes on at
   // index `rows`.
   static HistoryWriter continuing(std::string path, long rows);
 
+  // A tune history's row.
   void add(long index, const Evaluation& evaluation);
+  // Any row, ending in '\n'.
+  void add_row(const std::string& row);
   // Writes the rows added since the last checkpoint (a new history is written even when empty).
   void checkpoint();
   long rows() const { return rows_; }
@@ -48,7 +55,17 @@ class HistoryWriter {
   std::string header_;
 };
 
-std::string history_header_row();
+// The columns of an evaluation in a history row, "cost,...,failed_flights,violating_flights", and
+// its values in their shortest round-trip form; parse_evaluation_fields reads them back from
+// fields[offset...] bit for bit (false when one is not a number or there are too few).
+std::string evaluation_header();
+std::string evaluation_fields(const Evaluation& evaluation);
+bool parse_evaluation_fields(const std::vector<std::string>& fields, std::size_t offset,
+                             Evaluation& evaluation);
+// "kp,kd,...,b4" and the 14 values, likewise.
+std::string gains_header();
+std::string gains_fields(const Gains& gains);
+bool parse_gains_fields(const std::vector<std::string>& fields, std::size_t offset, Gains& gains);
 
 // summary.json's "polish" object: whether Ceres ran, its iterations, termination and message (from
 // its Solver::Summary), the rollouts it flew and J before and after.
@@ -63,5 +80,16 @@ struct HistoryLog {
 // Throws std::runtime_error naming the file and line for anything but a history as HistoryWriter
 // writes it.
 HistoryLog read_history(const std::string& path);
+
+// A CSV log as HistoryWriter writes it: comment lines, `header_row`, then rows of `columns`
+// fields whose first is the index 0, 1, 2, ... Throws std::runtime_error naming the file and line
+// (and `what` the file should be) for anything else.
+struct CsvLog {
+  std::vector<std::string> comments;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<long> lines;  // The file line of each row.
+};
+CsvLog read_csv_log(const std::string& path, const std::string& header_row, std::size_t columns,
+                    const std::string& what);
 
 }  // namespace quadtune

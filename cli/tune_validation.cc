@@ -29,14 +29,16 @@ double median(std::vector<double> values) {
 
 bool flew(const SweepRow& row) { return row.status == RolloutStatus::kOk; }
 
-ValidationSummary summarise(const Validation& v) {
+// `best` and `published`: a set's rows on the validation scenarios, in scenario order.
+ValidationSummary summarise(const SweepRow* best, const SweepRow* published, int scenarios,
+                            const PerturbationRanges& ranges) {
   ValidationSummary s;
   std::vector<double> rms_best, rms_published, ratio, sat_best, sat_published, chat_best,
       chat_published;
-  for (int k = 0; k < v.scenarios; ++k) {
-    if (v.kind(k) != ScenarioKind::kPerturbed) continue;
+  for (int k = 0; k < scenarios; ++k) {
+    if (scenario_kind(k, ranges) != ScenarioKind::kPerturbed) continue;
     ++s.plants;
-    const SweepRow &b = v.best(k), &p = v.published(k);
+    const SweepRow &b = best[k], &p = published[k];
     if (flew(b)) {
       ++s.flown_best;
       rms_best.push_back(b.metrics.rms_position_error_m);
@@ -98,31 +100,62 @@ ScenarioKind Validation::kind(int scenario) const {
   return scenario_kind(scenario, settings.scenarios.ranges);
 }
 
-Validation run_validation(const TuneJob& job, const Gains& best, int threads) {
-  Validation v;
-  SweepSettings& s = v.settings;
+namespace {
+
+// The sweep of the validation: a gains axis over `sets` (then the published set, last), every
+// set on the nominal plant, the nominal plant with sensor noise when there is any, then the
+// held-out plants.
+SweepSettings validation_sweep(const TuneJob& job, const std::vector<std::string>& labels,
+                               const std::vector<Gains>& sets, const std::string& spec,
+                               int& scenarios) {
+  SweepSettings s;
   SweepAxis gains;
   gains.kind = SweepAxis::Kind::kGains;
-  gains.spec = "gains=best=best_gains.ini,published";
+  gains.spec = spec;
   gains.column = "gains";
-  gains.labels = {"best", "published"};
-  gains.gain_sets = {best, published_gains()};
+  gains.labels = labels;
+  gains.gain_sets = sets;
+  gains.labels.push_back("published");
+  gains.gain_sets.push_back(published_gains());
   s.grid = SweepGrid(std::vector<SweepAxis>{gains});
   s.base = {job.flight.gains, job.flight.scenario, job.flight.options};
   s.common = {job.flight.model, *job.flight.trajectory, job.flight.crazys};
   s.scenarios = job.scenario_set;
-  // The nominal plant, the nominal plant with sensor noise when there is any, then the held-out
-  // plants.
   const int nominal = job.scenario_set.ranges.sensor_noise > 0.0 ? 2 : 1;
-  v.scenarios = nominal + job.validation_plants;
-  s.scenarios.count = v.scenarios;
+  scenarios = nominal + job.validation_plants;
+  s.scenarios.count = scenarios;
   s.seed = job.settings.seed;
   s.weights = job.problem.weights;
   s.per_scenario = true;
   s.stream = ScenarioStream::kValidation;
-  v.rows = fly_sweep(s, threads);
-  v.summary = summarise(v);
+  return s;
+}
+
+}  // namespace
+
+Validation run_validation(const TuneJob& job, const Gains& best, int threads) {
+  Validation v;
+  v.settings =
+      validation_sweep(job, {"best"}, {best}, "gains=best=best_gains.ini,published", v.scenarios);
+  v.rows = fly_sweep(v.settings, threads);
+  v.summary = summarise(&v.rows[0], &v.rows[v.scenarios], v.scenarios, job.scenario_set.ranges);
   return v;
+}
+
+std::vector<ValidationSummary> validate_gain_sets(const TuneJob& job,
+                                                  const std::vector<Gains>& sets, int threads) {
+  if (sets.empty()) return {};
+  std::vector<std::string> labels;
+  for (std::size_t i = 0; i < sets.size(); ++i) labels.push_back(fmt::format("set{}", i));
+  int scenarios = 0;
+  const SweepSettings settings = validation_sweep(job, labels, sets, "gains", scenarios);
+  const std::vector<SweepRow> rows = fly_sweep(settings, threads);
+  const SweepRow* published = &rows[sets.size() * scenarios];
+  std::vector<ValidationSummary> out;
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    out.push_back(summarise(&rows[i * scenarios], published, scenarios, job.scenario_set.ranges));
+  }
+  return out;
 }
 
 std::string validation_csv(const Validation& v, const std::vector<std::string>& comment_lines) {
@@ -157,9 +190,7 @@ std::string validation_json(const Validation& v) {
       .add("chattering_published_median", s.chattering_published_median)
       .add("commanded_tilt_p99_best_max_deg", s.commanded_tilt_p99_best_max_deg)
       .add("dominates_share", s.dominates_share)
-      .add("verdict", s.verdict == ValidationSummary::Verdict::kBetter  ? "better"
-                      : s.verdict == ValidationSummary::Verdict::kWorse ? "worse"
-                                                                        : "mixed")
+      .add("verdict", to_string(s.verdict))
       .add("verdict_text", validation_verdict(s));
   for (int k = 0; k < v.scenarios; ++k) {
     if (v.kind(k) == ScenarioKind::kPerturbed) continue;
@@ -168,6 +199,12 @@ std::string validation_json(const Validation& v) {
     o.add_raw(to_string(v.kind(k)), pair.str(false));
   }
   return o.str(false);
+}
+
+const char* to_string(ValidationSummary::Verdict verdict) {
+  return verdict == ValidationSummary::Verdict::kBetter  ? "better"
+         : verdict == ValidationSummary::Verdict::kWorse ? "worse"
+                                                         : "mixed";
 }
 
 std::string validation_verdict(const ValidationSummary& s) {

@@ -54,6 +54,11 @@ struct Validation {
 // Flies the validation of `best` for `job` on `threads` threads.
 Validation run_validation(const TuneJob& job, const Gains& best, int threads);
 
+// The validation summary of each of `sets` against the published set, all flown in one sweep (the
+// published set once).
+std::vector<ValidationSummary> validate_gain_sets(const TuneJob& job,
+                                                  const std::vector<Gains>& sets, int threads);
+
 // validation.csv: the sweep table, under `comment_lines`.
 std::string validation_csv(const Validation& validation,
                            const std::vector<std::string>& comment_lines);
@@ -61,6 +66,8 @@ std::string validation_csv(const Validation& validation,
 std::string validation_config(const po::variables_map& vm, const Validation& validation);
 // The summary.json object.
 std::string validation_json(const Validation& validation);
+// "better", "mixed", "worse".
+const char* to_string(ValidationSummary::Verdict verdict);
 // One line for people: the verdict in words, with the figures behind it.
 std::string validation_verdict(const ValidationSummary& summary);
 
