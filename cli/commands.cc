@@ -15,12 +15,14 @@ bool CommandContext::shows_progress_line() const {
 int run_command(const std::string& name, const CommandContext& context) {
   if (name == "simulate") return run_simulate(context);
   if (name == "tune") return run_tune(context);
+  if (name == "pareto") return run_pareto(context);
   if (name == "optbench") return run_optbench(context);
   if (name == "sweep") return run_sweep(context);
   if (name == "bench") return run_bench(context);
   if (name == "export") return run_export(context);
   throw UsageError(fmt::format(
-      "unknown command '{}'; commands: tune, simulate, optbench, sweep, bench, export", name));
+      "unknown command '{}'; commands: tune, simulate, optbench, sweep, bench, export, pareto",
+      name));
 }
 
 }  // namespace quadtune

@@ -34,6 +34,7 @@ struct CommandContext {
 
 int run_simulate(const CommandContext& context);
 int run_tune(const CommandContext& context);
+int run_pareto(const CommandContext& context);
 int run_optbench(const CommandContext& context);
 int run_sweep(const CommandContext& context);
 int run_bench(const CommandContext& context);

@@ -1,0 +1,41 @@
+// The options of `quadtune pareto` and the job they describe. The flight, scenario-set, cost,
+// searched-gains and validation options are tune's (cli/tune_job.h), read by the same code; the
+// search options are pareto's own.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "cli/option_parsing.h"
+#include "cli/tune_job.h"
+#include "pareto/gain_objectives.h"
+#include "pareto/moo_search.h"
+
+namespace quadtune {
+
+// --help, --config, --out, --threads, --resume, --overwrite (tune's), --plot.
+po::options_description pareto_cli_options();
+// --algo, --objectives, --population, --generations, --budget, --hv-reference.
+po::options_description pareto_search_options();
+// Everything config.ini holds: pareto's search options, then tune's searched-gains, scenario-set,
+// cost and flight options.
+po::options_description pareto_configurable_options();
+
+// The default objectives: the three a user trades by eye (README, "pareto").
+inline constexpr const char* kDefaultObjectives = "tracking,chattering,saturation";
+// The default hypervolume reference, in each objective's scales.
+inline constexpr double kDefaultReferenceScales = 10.0;
+
+struct ParetoJob {
+  TuneJob base;  // Flight, training plants, cost, searched gains, validation, --out, --threads.
+  MooSettings search;
+  std::vector<GainObjective> objectives;
+  // The hypervolume's reference point, in the scaled objectives the search minimises.
+  std::vector<double> reference;
+  long budget_rollouts = 0;  // As given (or implied by --generations).
+};
+
+// Reads and checks every option; throws UsageError naming the option.
+ParetoJob read_pareto_job(const po::variables_map& vm);
+
+}  // namespace quadtune

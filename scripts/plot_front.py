@@ -1,0 +1,96 @@
+#!/usr/bin/python3
+"""Draws front.png for a quadtune pareto run: every pair of objectives as a 2-D projection, the
+front's points over every feasible evaluation, the published set and the knee marked.
+
+usage: /usr/bin/python3 scripts/plot_front.py DIR
+
+quadtune pareto runs it itself (the binary holds a copy of this file). Exit status 3 when
+matplotlib is missing (the run then says so and goes on without the picture). The picture is
+written atomically: to a temporary name, then renamed.
+"""
+import csv
+import itertools
+import json
+import os
+import sys
+
+UNITS = {
+    "rms_position_error_m": ("RMS position error (mm)", 1e3),
+    "worst_rms_position_error_m": ("worst-plant RMS position error (mm)", 1e3),
+    "cvar_rms_position_error_m": ("CVaR RMS position error (mm)", 1e3),
+    "rms_yaw_error_rad": ("RMS yaw error (rad)", 1.0),
+    "saturation_fraction": ("saturation (%)", 100.0),
+    "chattering_rad_s2": ("chattering (rad/s^2)", 1.0),
+}
+
+
+def read_rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+
+
+def main():
+    if len(sys.argv) != 2:
+        print(__doc__, file=sys.stderr)
+        return 2
+    folder = sys.argv[1]
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("matplotlib is missing for " + sys.executable, file=sys.stderr)
+        return 3
+    with open(os.path.join(folder, "summary.json")) as f:
+        summary = json.load(f)
+    objectives = summary["objectives"]  # name -> column
+    front = read_rows(os.path.join(folder, "front.csv"))
+    feasible = [r for r in read_rows(os.path.join(folder, "all.csv"))
+                if r["feasibility"] == "feasible"]
+    names = list(objectives)
+    pairs = list(itertools.combinations(names, 2))
+    columns = min(len(pairs), 3)
+    rows = (len(pairs) + columns - 1) // columns
+    fig, axes = plt.subplots(rows, columns, figsize=(5 * columns, 4.2 * rows), squeeze=False)
+    for ax in axes.flat[len(pairs):]:
+        ax.axis("off")
+    for ax, (a, b) in zip(axes.flat, pairs):
+        (label_a, scale_a), (label_b, scale_b) = UNITS[objectives[a]], UNITS[objectives[b]]
+
+        def values(points, name, scale):
+            return [float(p[objectives[name]]) * scale for p in points]
+
+        ax.scatter(values(feasible, a, scale_a), values(feasible, b, scale_b), s=4,
+                   color="0.8", label="feasible evaluations")
+        ax.scatter(values(front, a, scale_a), values(front, b, scale_b), s=12,
+                   color="tab:blue", label="front")
+        published = summary["published"]["objectives"]
+        ax.scatter([published[a] * scale_a], [published[b] * scale_b], marker="*", s=160,
+                   color="tab:red", label="published set")
+        if "knee" in summary:
+            knee = summary["knee"]["objectives"]
+            ax.scatter([knee[a] * scale_a], [knee[b] * scale_b], marker="D", s=60,
+                       facecolors="none", edgecolors="black", label="knee")
+        ax.set_xlabel(label_a)
+        ax.set_ylabel(label_b)
+        # Log axes where every value is positive (a saturation of 0 would vanish on one).
+        everything = feasible + front
+        if all(float(p[objectives[a]]) > 0 for p in everything):
+            ax.set_xscale("log")
+        if all(float(p[objectives[b]]) > 0 for p in everything):
+            ax.set_yscale("log")
+        ax.grid(True, which="both", alpha=0.3)
+    axes.flat[0].legend(fontsize=8)
+    fig.suptitle("quadtune pareto: {} ({} evaluations, {} front points)".format(
+        summary["algorithm"], summary["evaluations"], summary["front_points"]))
+    fig.tight_layout()
+    target = os.path.join(folder, "front.png")
+    temporary = "{}.tmp-{}.png".format(target, os.getpid())
+    fig.savefig(temporary, dpi=110)
+    os.replace(temporary, target)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
