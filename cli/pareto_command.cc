@@ -214,7 +214,14 @@ int run_pareto(const CommandContext& context) {
   const long planned = planned_evaluations(job.search);
 
   FrontState state;
-  state.add(log.rows);
+  // The logged rows in pieces of the size the run added them in: pagmo's sorting keeps, for
+  // every point, the list of the points it dominates, which for a whole long log at once would
+  // take memory quadratic in its length.
+  for (std::size_t start = 0; start < log.rows.size(); start += job.search.population) {
+    const std::size_t end = std::min(log.rows.size(), start + job.search.population);
+    state.add(
+        {log.rows.begin() + static_cast<long>(start), log.rows.begin() + static_cast<long>(end)});
+  }
   int generation = 0;  // Of the evaluations being made.
   int completed_generations = 0;
   long seen = static_cast<long>(log.rows.size());
