@@ -120,6 +120,11 @@ struct FrontState {
     records = std::move(kept);
   }
 
+  // pagmo's hypervolume of the front up to `reference`; 0 while no point is feasible.
+  double hypervolume(const FitnessVector& reference) const {
+    return feasible > 0 ? quadtune::hypervolume(archive.fitness(), reference) : 0.0;
+  }
+
   // The front's records in index order (feasible ones only when there are any: every feasible
   // point dominates every penalised one).
   std::vector<const ParetoRecord*> front() const {
@@ -213,16 +218,10 @@ int run_pareto(const CommandContext& context) {
   const long scenarios = static_cast<long>(base.problem.scenarios.size());
   const long planned = planned_evaluations(job.search);
 
-  FrontState state;
-  // The logged rows in pieces of the size the run added them in: pagmo's sorting keeps, for
-  // every point, the list of the points it dominates, which for a whole long log at once would
-  // take memory quadratic in its length.
-  for (std::size_t start = 0; start < log.rows.size(); start += job.search.population) {
-    const std::size_t end = std::min(log.rows.size(), start + job.search.population);
-    state.add(
-        {log.rows.begin() + static_cast<long>(start), log.rows.begin() + static_cast<long>(end)});
-  }
-  int generation = 0;  // Of the evaluations being made.
+  FrontState state;  // Replayed rows join it as the replayed run reaches them.
+  const bool hypervolume_history = job.objectives.size() <= 3;
+  std::vector<std::pair<long, double>> hv_history;  // (rollouts, hypervolume) per generation.
+  int generation = 0;                               // Of the evaluations being made.
   int completed_generations = 0;
   long seen = static_cast<long>(log.rows.size());
   std::optional<MooResult> result;
@@ -264,11 +263,17 @@ int run_pareto(const CommandContext& context) {
       reference.add(to_string(job.objectives[i]), job.reference[i]);
     }
     JsonObject hv;
-    hv.add("value", feasible_front ? hypervolume(front_fitness, job.reference) : 0.0)
+    std::string history = "[";
+    for (std::size_t g = 0; g < hv_history.size(); ++g) {
+      history += fmt::format("{}[{}, {}]", g ? ", " : "", hv_history[g].first,
+                             json_number(hv_history[g].second));
+    }
+    hv.add("value", state.hypervolume(job.reference))
         .add_raw("reference_scales", reference.str(false))
         .add("space",
              "the fitness_ columns of front.csv: each objective over its cost scale; only points "
              "below the reference in every objective count");
+    if (hypervolume_history) hv.add_raw("by_generation", history + "]");
     JsonObject s;
     s.add("status", now == State::kComplete      ? "complete"
                     : now == State::kInterrupted ? "interrupted"
@@ -334,6 +339,8 @@ int run_pareto(const CommandContext& context) {
   };
   auto on_generation = [&](int done, const MooResult& now) {
     completed_generations = done;
+    if (hypervolume_history)
+      hv_history.emplace_back(now.evaluations * scenarios, state.hypervolume(job.reference));
     generation = done + 1;
     const auto t = std::chrono::steady_clock::now();
     const bool caught_up = now.evaluations >= static_cast<long>(log.rows.size());
@@ -357,7 +364,9 @@ int run_pareto(const CommandContext& context) {
   job.search.replay.matches = [&](long index, const Eigen::VectorXd& u) {
     return same_gains(space.to_gains(u), log.rows[index].point.evaluation.gains);
   };
-  // Rows answered from the log are in `state` already; their generation is what the log says.
+  job.search.replay.on_replayed = [&](long first, long count) {
+    state.add({log.rows.begin() + first, log.rows.begin() + first + count});
+  };
   if (stop_signal() == 0) {
     try {
       result = run_moo(gain_fitness(evaluator, space, job.objectives, sink),

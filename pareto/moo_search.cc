@@ -52,6 +52,9 @@ struct Evaluations {
       }
       fitness[replayed] = replay->fitness[index];
     }
+    if (replayed > 0 && replay->on_replayed) {
+      replay->on_replayed(count, static_cast<long>(replayed));
+    }
     fresh.assign(points.begin() + static_cast<long>(replayed), points.end());
     if (!fresh.empty()) {
       std::vector<std::vector<double>> computed =

@@ -43,6 +43,10 @@ using BatchFitness = std::function<std::vector<std::vector<double>>(
 struct MooReplay {
   std::vector<std::vector<double>> fitness;
   std::function<bool(long index, const Eigen::VectorXd& point)> matches;
+  // Told of the logged evaluations [first_index, first_index + count) once they have answered a
+  // request, in the order the run makes them, so that the caller can follow the replayed run as
+  // it followed the fresh one (its front after each generation, say).
+  std::function<void(long first_index, long count)> on_replayed;
 };
 
 struct MooSettings {

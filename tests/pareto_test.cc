@@ -178,6 +178,24 @@ TEST_F(Pareto, AnInterruptedRunResumesToTheFilesOfTheUninterruptedRun) {
                 read_file_bytes(dir_ / (std::string("ref_") + algo) / file))
           << algo << " " << file;
     }
+    // summary.json too (its hypervolume after each generation included), but for the wall time
+    // and the thread count.
+    auto summary = [](const std::string& text) {
+      std::stringstream in(text);
+      std::string kept;
+      for (std::string line; std::getline(in, line);) {
+        if (line.find("\"wall_time_s\"") == std::string::npos &&
+            line.find("\"threads\"") == std::string::npos) {
+          kept += line + "\n";
+        }
+      }
+      return kept;
+    };
+    const std::string resumed_summary = summary(read_file_bytes(run + "/summary.json"));
+    EXPECT_NE(resumed_summary.find("\"by_generation\""), std::string::npos) << resumed_summary;
+    EXPECT_EQ(resumed_summary,
+              summary(read_file_bytes(dir_ / (std::string("ref_") + algo) / "summary.json")))
+        << algo;
   }
 }
 
