@@ -58,7 +58,8 @@ po::options_description pareto_search_options() {
   // clang-format off
   d.add_options()
     ("algo", one_of(moo_algorithm_names())->default_value(m.algorithm),
-     "pagmo2's nsga2 (NSGA-II), moead (MOEA/D, Tchebycheff) or nspso (non-dominated sorting PSO)")
+     "pagmo2's nsga2 (NSGA-II), moead (MOEA/D, Tchebycheff) or nspso (non-dominated sorting "
+     "PSO); or weighted-cmaes, a family of 2 x objectives CMA-ES tunes of weighted sums")
     ("objectives", text(objectives_check)->default_value(kDefaultObjectives),
      "comma list of at least two of tracking, heading, saturation, chattering, worst-tracking, "
      "cvar-tracking")

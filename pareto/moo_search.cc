@@ -15,8 +15,10 @@
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
 #include <pagmo/utils/generic.hpp>
+#include <pagmo/utils/multi_objective.hpp>
 
 #include "core/random.h"
+#include "tuner/cmaes.h"
 
 namespace quadtune {
 
@@ -25,6 +27,8 @@ namespace {
 // Tags mixed with the run seed for pagmo's two engines: the initial population's draws and the
 // algorithm's.
 constexpr std::uint64_t kPopulationStream = 1, kAlgorithmStream = 2;
+// And the CMA-ES runs of the weighted-sum family, one seed per member.
+constexpr std::uint64_t kFamilyStream = 3;
 
 unsigned pagmo_seed(std::uint64_t seed, std::uint64_t stream) {
   return static_cast<unsigned>(derive_seed({seed, stream}) & 0xffffffffULL);
@@ -116,6 +120,11 @@ class BatchProblem {
   std::shared_ptr<Evaluations> evaluations_;
 };
 
+// Evenly spaced weights for two objectives; beyond, low-discrepancy ones (pagmo's).
+const char* weight_generation(int objectives) {
+  return objectives == 2 ? "grid" : "low discrepancy";
+}
+
 // MOEA/D's neighbourhood: pagmo's default of 20 where the population allows it.
 unsigned moead_neighbours(int population) {
   return static_cast<unsigned>(std::min(20, population - 1));
@@ -134,9 +143,9 @@ pagmo::algorithm make_algorithm(const MooSettings& s, int objectives) {
     // Evenly spaced weights for two objectives (the grid, which takes any population then);
     // beyond, low-discrepancy weights (Halton), which suit any population where the grid asks
     // for a simplex-lattice count.
-    const char* weights = objectives == 2 ? "grid" : "low discrepancy";
-    return pagmo::algorithm{pagmo::moead(1u, weights, "tchebycheff", moead_neighbours(s.population),
-                                         1.0, 0.5, 20.0, 0.9, 2u, true, seed)};
+    return pagmo::algorithm{pagmo::moead(1u, weight_generation(objectives), "tchebycheff",
+                                         moead_neighbours(s.population), 1.0, 0.5, 20.0, 0.9, 2u,
+                                         true, seed)};
   }
   if (s.algorithm == "nspso") {
     // memory: the velocities and the best positions carry over between evolve() calls, so one
@@ -160,9 +169,59 @@ MooResult snapshot(const pagmo::population& pop, long evaluations, int generatio
   return r;
 }
 
+// The weighted-sum family: 2 x objectives CMA-ES runs (tuner/cmaes.h, IPOP restarts, the
+// population as CMA-ES's lambda), each minimising one weighting sum_i w_i f_i of the fitness with
+// an equal share of the evaluations, the weights pagmo's decomposition weights (summing to 1). A
+// penalised point, the penalty in every objective, scalarises to its penalty, so every member
+// ranks the classes as the cost does. Each objective call is a "generation" for the observer.
+MooResult run_weighted_family(Evaluations& evaluations, int objectives, const Box& bounds,
+                              const MooSettings& s, const GenerationObserver& observer) {
+  const int members = 2 * objectives;
+  std::mt19937 engine(pagmo_seed(s.seed, kAlgorithmStream));
+  const std::vector<pagmo::vector_double> weights = pagmo::decomposition_weights(
+      static_cast<unsigned>(objectives), static_cast<unsigned>(members),
+      weight_generation(objectives), engine);
+  const Eigen::VectorXd start =
+      s.initial_points.empty()
+          ? Eigen::VectorXd(0.5 * (bounds.lower + bounds.upper))
+          : Eigen::VectorXd(s.initial_points.front().cwiseMax(bounds.lower).cwiseMin(bounds.upper));
+  const long total = planned_evaluations(s);
+  MooResult state;
+  for (int k = 0; k < members && !state.stopped_early; ++k) {
+    CmaesOptions options;
+    options.population_size = s.population;
+    CmaesOptimizer cmaes(options);
+    OptimizerSettings os;
+    os.max_evaluations = total / members + (k < total % members ? 1 : 0);
+    if (os.max_evaluations < 1) continue;
+    os.seed = derive_seed({s.seed, kFamilyStream, static_cast<std::uint64_t>(k)});
+    os.initial_step_fraction = 0.15;  // The tune's.
+    os.stop_requested = s.stop_requested;
+    const BatchObjective scalarised = [&](const std::vector<Eigen::VectorXd>& points,
+                                          std::vector<double>& costs) {
+      std::vector<std::vector<double>> fitness = evaluations.evaluate(points);
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        costs[i] = 0.0;
+        for (int j = 0; j < objectives; ++j) costs[i] += weights[k][j] * fitness[i][j];
+      }
+      state.points = points;
+      state.fitness = std::move(fitness);
+      state.evaluations = evaluations.count;
+      if (observer) observer(state.generations, state);
+      ++state.generations;
+    };
+    const OptimizerResult r = cmaes.minimize(scalarised, start, bounds, os);
+    state.stopped_early = r.stop_reason == StopReason::kStopRequested;
+  }
+  state.evaluations = evaluations.count;
+  return state;
+}
+
 }  // namespace
 
-std::vector<std::string> moo_algorithm_names() { return {"nsga2", "moead", "nspso"}; }
+std::vector<std::string> moo_algorithm_names() {
+  return {"nsga2", "moead", "nspso", "weighted-cmaes"};
+}
 
 std::string population_problem(const std::string& algorithm, int population) {
   if (algorithm == "nsga2" && (population < 8 || population % 4 != 0)) {
@@ -191,13 +250,15 @@ MooResult run_moo(const BatchFitness& objective, int objectives, const Box& boun
         "population {}: must be at least the number of objectives ({}) for moead's weights",
         settings.population, objectives));
   }
-  pagmo::algorithm algorithm = make_algorithm(settings, objectives);
-
   auto evaluations = std::make_shared<Evaluations>();
   evaluations->objective = &objective;
   evaluations->objectives = objectives;
   evaluations->bounds = bounds;
   evaluations->replay = &settings.replay;
+  if (settings.algorithm == "weighted-cmaes") {
+    return run_weighted_family(*evaluations, objectives, bounds, settings, observer);
+  }
+  pagmo::algorithm algorithm = make_algorithm(settings, objectives);
   const pagmo::problem problem{BatchProblem{evaluations}};
 
   // The initial population: the caller's points (clamped into the box), then pagmo's uniform

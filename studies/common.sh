@@ -40,6 +40,13 @@ run() {
   "$@"
 }
 
+# Whether the run in folder $1 is complete and was made by the command and revision $2, as its
+# file $3 records (so it can be reused; a dirty revision never is).
+run_is_current() {
+  [[ -f $1/summary.json && -f $1/$3 && "$2" != *-dirty* && "$(cat "$1/$3")" == "$2" ]] &&
+    grep -Eq '"complete": true|"status": "complete"' "$1/summary.json"
+}
+
 # The tuned gain sets several studies compare with the published one.
 NOMINAL_GAINS=results/tuned/nominal/best_gains.ini
 ROBUST_WORST_GAINS=results/tuned/robust_worst/best_gains.ini

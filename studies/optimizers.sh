@@ -28,11 +28,7 @@ for algo in $ALGORITHMS; do
   for seed in $(seq 1 "$SEEDS"); do
     dir=$scratch/$algo-$seed
     key="quadtune tune --algo $algo --seed $seed --budget $BUDGET | $revision"
-    if [[ -f $dir/summary.json && -f $dir/tune_command.txt && "$key" != *-dirty* &&
-          "$(cat "$dir/tune_command.txt")" == "$key" ]] &&
-       grep -Eq '"complete": true|"status": "complete"' "$dir/summary.json"; then
-      continue
-    fi
+    run_is_current "$dir" "$key" tune_command.txt && continue
     jobs+=("$algo $seed")
   done
 done

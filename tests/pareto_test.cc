@@ -161,7 +161,7 @@ TEST_F(Pareto, OneAndTwoThreadsGiveTheSameFront) {
 }
 
 TEST_F(Pareto, AnInterruptedRunResumesToTheFilesOfTheUninterruptedRun) {
-  for (const char* algo : {"nsga2", "moead"}) {
+  for (const char* algo : {"nsga2", "moead", "weighted-cmaes"}) {
     const std::string a = std::string("--algo ") + algo;
     ASSERT_EQ(pareto(a, std::string("ref_") + algo).exit_code, 0);
     const std::string run = (dir_ / (std::string("run_") + algo)).string();
