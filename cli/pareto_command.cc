@@ -214,6 +214,13 @@ int run_pareto(const CommandContext& context) {
   const auto start_time = std::chrono::steady_clock::now();
   const GainPoint published = gain_point(evaluator, job.objectives, published_gains(),
                                          evaluator.fly_batch({published_gains()}, -1), -1);
+  std::vector<GainPoint> marks;
+  for (std::size_t k = 0; k < job.mark_gains.size(); ++k) {
+    // Indices below the published set's -1, so that per-candidate noise streams stay apart.
+    const long index = -2 - static_cast<long>(k);
+    marks.push_back(gain_point(evaluator, job.objectives, job.mark_gains[k],
+                               evaluator.fly_batch({job.mark_gains[k]}, index), index));
+  }
   const long reference_rollouts = evaluator.rollouts();
   const long scenarios = static_cast<long>(base.problem.scenarios.size());
   const long planned = planned_evaluations(job.search);
@@ -300,11 +307,20 @@ int run_pareto(const CommandContext& context) {
         .add("failed_evaluations", state.failed)
         .add("front_is_feasible", feasible_front)
         .add_raw("hypervolume", hv.str(false));
-    JsonObject pub;
-    pub.add_raw("objectives", objectives_json(job.objectives, published))
-        .add_raw("fitness", numbers_json(published.fitness))
-        .add("feasibility", to_string(feasibility(published.evaluation)));
-    s.add_raw("published", pub.str(false));
+    auto reference_json = [&](const GainPoint& p) {
+      JsonObject o;
+      o.add_raw("objectives", objectives_json(job.objectives, p))
+          .add_raw("fitness", numbers_json(p.fitness))
+          .add("feasibility", to_string(feasibility(p.evaluation)))
+          .add_raw("gains", gains_json(p.evaluation.gains));
+      return o.str(false);
+    };
+    s.add_raw("published", reference_json(published));
+    JsonObject marked;
+    for (std::size_t k = 0; k < marks.size(); ++k) {
+      marked.add_raw(job.mark_labels[k], reference_json(marks[k]));
+    }
+    s.add_raw("marks", marked.str(false));
     if (knee) {
       const GainPoint& p = front[*knee]->point;
       JsonObject k;

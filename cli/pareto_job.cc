@@ -7,6 +7,7 @@
 
 #include "cli/cost_options.h"
 #include "cli/scenario_options.h"
+#include "cli/sweep_grid.h"
 #include "cli/usage_error.h"
 
 namespace quadtune {
@@ -72,7 +73,10 @@ po::options_description pareto_search_options() {
      "ignored with --generations")
     ("hv-reference", text(reference_check)->default_value(fmt::format("{}", kDefaultReferenceScales)),
      "hypervolume reference point in each objective's scales (the cost's: 0.08 m, 0.05 rad, 0.15, "
-     "2e4 rad/s^2), one number or one per objective");
+     "2e4 rad/s^2), one number or one per objective")
+    ("mark", text(),
+     "gain sets to fly on the training plants and mark in summary.json and front.png beside the "
+     "published set: public sets by name and LABEL=FILE.ini, comma-separated");
   // clang-format on
   return d;
 }
@@ -125,6 +129,12 @@ ParetoJob read_pareto_job(const po::variables_map& vm) {
                         "of {} training plant(s)); must be at least {}",
                         job.budget_rollouts, m.population, scenarios, m.population * scenarios));
     m.generations = static_cast<int>(evaluations / m.population - 1);
+  }
+
+  if (vm.count("mark")) {
+    const SweepAxis marks = parse_gain_set_list(vm["mark"].as<std::string>(), "mark");
+    job.mark_labels = marks.labels;
+    job.mark_gains = marks.gain_sets;
   }
 
   const std::string reference = vm["hv-reference"].as<std::string>();

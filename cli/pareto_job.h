@@ -15,7 +15,7 @@ namespace quadtune {
 
 // --help, --config, --out, --threads, --resume, --overwrite (tune's), --plot.
 po::options_description pareto_cli_options();
-// --algo, --objectives, --population, --generations, --budget, --hv-reference.
+// --algo, --objectives, --population, --generations, --budget, --hv-reference, --mark.
 po::options_description pareto_search_options();
 // Everything config.ini holds: pareto's search options, then tune's searched-gains, scenario-set,
 // cost and flight options.
@@ -33,6 +33,10 @@ struct ParetoJob {
   // The hypervolume's reference point, in the scaled objectives the search minimises.
   std::vector<double> reference;
   long budget_rollouts = 0;  // As given (or implied by --generations).
+  // Gain sets flown on the training plants beside the published set and marked in summary.json
+  // and front.png (--mark: public sets by name, LABEL=FILE.ini), e.g. the default tune's.
+  std::vector<std::string> mark_labels;
+  std::vector<Gains> mark_gains;
 };
 
 // Reads and checks every option; throws UsageError naming the option.

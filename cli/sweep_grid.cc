@@ -88,8 +88,9 @@ std::vector<SweepVariable> make_variables() {
   return v;
 }
 
-[[noreturn]] void fail(const std::string& spec, const std::string& why) {
-  throw UsageError(fmt::format("option 'vary' = '{}': {}", spec, why));
+[[noreturn]] void fail(const std::string& spec, const std::string& why,
+                       const char* option = "vary") {
+  throw UsageError(fmt::format("option '{}' = '{}': {}", option, spec, why));
 }
 
 std::string trim(const std::string& s) {
@@ -176,10 +177,11 @@ std::vector<double> range_values(const std::string& spec, const std::vector<std:
   return values;
 }
 
-void parse_gain_sets(const std::string& spec, const std::string& text, SweepAxis& axis) {
+void parse_gain_sets(const std::string& spec, const std::string& text, SweepAxis& axis,
+                     const char* option = "vary") {
   const std::vector<NamedGains> sets = public_gain_sets();
   for (const std::string& entry : split(text, ',')) {
-    if (entry.empty()) fail(spec, "an empty gain set; separate sets by single commas");
+    if (entry.empty()) fail(spec, "an empty gain set; separate sets by single commas", option);
     const auto named = std::find_if(sets.begin(), sets.end(),
                                     [&](const NamedGains& s) { return s.name == entry; });
     if (named != sets.end()) {
@@ -190,15 +192,18 @@ void parse_gain_sets(const std::string& spec, const std::string& text, SweepAxis
     const std::size_t equals = entry.find('=');
     const std::string label = equals == std::string::npos ? entry : trim(entry.substr(0, equals));
     const std::string path = equals == std::string::npos ? entry : trim(entry.substr(equals + 1));
-    if (label.empty() || path.empty()) fail(spec, fmt::format("'{}': write LABEL=FILE", entry));
+    if (label.empty() || path.empty())
+      fail(spec, fmt::format("'{}': write LABEL=FILE", entry), option);
     try {
       axis.gain_sets.push_back(read_gains_file(path));
       validate(axis.gain_sets.back());
     } catch (const std::exception& e) {
       std::string names;
       for (const NamedGains& s : sets) names += (names.empty() ? "" : ", ") + s.name;
-      fail(spec, fmt::format("'{}' is neither a public set ({}) nor a usable gains file: {}", entry,
-                             names, e.what()));
+      fail(spec,
+           fmt::format("'{}' is neither a public set ({}) nor a usable gains file: {}", entry,
+                       names, e.what()),
+           option);
     }
     axis.labels.push_back(label);
   }
@@ -243,6 +248,13 @@ void SweepAxis::apply(std::size_t i, SweepPoint& point) const {
       point.scenario.plant = plants[i];
       break;
   }
+}
+
+SweepAxis parse_gain_set_list(const std::string& text, const char* option) {
+  SweepAxis axis;
+  axis.kind = SweepAxis::Kind::kGains;
+  parse_gain_sets(text, text, axis, option);
+  return axis;
 }
 
 SweepAxis parse_axis(const std::string& spec, bool log) {

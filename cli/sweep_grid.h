@@ -69,6 +69,9 @@ struct SweepAxis {
 // kMaxAxisValues, a non-finite or malformed number, --log with lo <= 0 or on a list, a fraction
 // for a whole-number variable, an unknown gain set or plant.
 SweepAxis parse_axis(const std::string& spec, bool log);
+// The gain sets of a gains axis alone ("published,public_95_6,tuned=FILE.ini": labels and gains),
+// for another option that takes such a list; UsageError messages name `option`.
+SweepAxis parse_gain_set_list(const std::string& text, const char* option);
 
 class SweepGrid {
  public:

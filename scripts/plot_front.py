@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Draws front.png for a quadtune pareto run: every pair of objectives as a 2-D projection, the
-front's points over every feasible evaluation, the published set and the knee marked.
+front's points over every feasible evaluation, the published set, the --mark sets and the knee
+marked.
 
 usage: /usr/bin/python3 scripts/plot_front.py DIR
 
@@ -68,6 +69,10 @@ def main():
         published = summary["published"]["objectives"]
         ax.scatter([published[a] * scale_a], [published[b] * scale_b], marker="*", s=160,
                    color="tab:red", label="published set")
+        for k, (label, mark) in enumerate(summary.get("marks", {}).items()):
+            m = mark["objectives"]
+            ax.scatter([m[a] * scale_a], [m[b] * scale_b], marker="^sPXv"[k % 5], s=80,
+                       color="C{}".format(2 + k % 7), label=label)
         if "knee" in summary:
             knee = summary["knee"]["objectives"]
             ax.scatter([knee[a] * scale_a], [knee[b] * scale_b], marker="D", s=60,

@@ -88,7 +88,7 @@ class Pareto : public ::testing::Test {
 };
 
 TEST_F(Pareto, NoFrontRowIsDominatedByAnyEvaluationAndEveryOtherIsDominated) {
-  const CommandResult r = pareto("", "run");
+  const CommandResult r = pareto("--mark public_95_6", "run");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const Table front = read_table(dir_ / "run/front.csv");
   const Table all = read_table(dir_ / "run/all.csv");
@@ -143,6 +143,9 @@ TEST_F(Pareto, NoFrontRowIsDominatedByAnyEvaluationAndEveryOtherIsDominated) {
       << summary;
   EXPECT_NE(summary.find("\"rollouts\": 64"), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"reference_scales\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"marks\": {\"public_95_6\":{\"objectives\":{\"tracking\":"),
+            std::string::npos)
+      << summary;
   // knee.ini re-flies with simulate.
   const CommandResult refly =
       run_quadtune("simulate --config '" + (dir_ / "run/scenario.ini").string() + "' --gains '" +
@@ -266,6 +269,7 @@ TEST_F(Pareto, BadOptionsAreUsageErrorsNamingTheOption) {
       {"--objectives tracking,speed", "'speed' is not an objective"},
       {"--hv-reference 1,2", "option 'hv-reference' = '1,2': 2 numbers for 3 objectives"},
       {"--algo nsga3", "option 'algo'"},
+      {"--mark tuned=nothing.ini", "option 'mark' = 'tuned=nothing.ini'"},
   };
   for (const auto& [args, message] : cases) {
     const CommandResult r = run_quadtune(std::string("pareto --plot=false ") + args + " --out '" +
