@@ -226,7 +226,9 @@ int run_pareto(const CommandContext& context) {
   const long planned = planned_evaluations(job.search);
 
   FrontState state;  // Replayed rows join it as the replayed run reaches them.
-  const bool hypervolume_history = job.objectives.size() <= 3;
+  // pagmo's exact hypervolume is cheap for the fronts of up to four objectives seen here; beyond,
+  // its cost grows fast, so only the final value is computed.
+  const bool hypervolume_history = job.objectives.size() <= 4;
   std::vector<std::pair<long, double>> hv_history;  // (rollouts, hypervolume) per generation.
   int generation = 0;                               // Of the evaluations being made.
   int completed_generations = 0;

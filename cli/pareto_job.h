@@ -21,8 +21,10 @@ po::options_description pareto_search_options();
 // cost and flight options.
 po::options_description pareto_configurable_options();
 
-// The default objectives: the three a user trades by eye (README, "pareto").
-inline constexpr const char* kDefaultObjectives = "tracking,chattering,saturation";
+// The default objectives: what a user trades by eye (README, "pareto"). Heading belongs with
+// tracking: the position error alone lets the yaw wander by half a radian (the outer loop finds
+// the position through the rotated tilt), as the cost's heading term says too.
+inline constexpr const char* kDefaultObjectives = "tracking,heading,chattering,saturation";
 // The default hypervolume reference, in each objective's scales.
 inline constexpr double kDefaultReferenceScales = 10.0;
 

@@ -103,7 +103,7 @@ TEST_F(Pareto, NoFrontRowIsDominatedByAnyEvaluationAndEveryOtherIsDominated) {
     EXPECT_EQ(front.rows[f][feasibility], "feasible");
     front_index.push_back(front.rows[f][0]);
     const std::vector<double> mine = front.numbers(f, "fitness_");
-    ASSERT_EQ(mine.size(), 3u);  // tracking, chattering, saturation by default.
+    ASSERT_EQ(mine.size(), 4u);  // tracking, heading, chattering, saturation by default.
     for (std::size_t a = 0; a < all.rows.size(); ++a) {
       EXPECT_FALSE(dominates(all.numbers(a, "fitness_"), mine))
           << "all.csv row " << a << " dominates front row " << front.rows[f][0];
@@ -137,8 +137,8 @@ TEST_F(Pareto, NoFrontRowIsDominatedByAnyEvaluationAndEveryOtherIsDominated) {
   }
   const std::string summary = read_file_bytes(dir_ / "run/summary.json");
   EXPECT_NE(summary.find("\"objectives\": {\"tracking\":\"rms_position_error_m\","
-                         "\"chattering\":\"chattering_rad_s2\",\"saturation\":"
-                         "\"saturation_fraction\"}"),
+                         "\"heading\":\"rms_yaw_error_rad\",\"chattering\":\"chattering_rad_s2\","
+                         "\"saturation\":\"saturation_fraction\"}"),
             std::string::npos)
       << summary;
   EXPECT_NE(summary.find("\"rollouts\": 64"), std::string::npos) << summary;
@@ -267,7 +267,7 @@ TEST_F(Pareto, BadOptionsAreUsageErrorsNamingTheOption) {
       {"--population 10", "option 'population' = 10: must be a multiple of 4"},
       {"--objectives tracking", "option 'objectives' = 'tracking'"},
       {"--objectives tracking,speed", "'speed' is not an objective"},
-      {"--hv-reference 1,2", "option 'hv-reference' = '1,2': 2 numbers for 3 objectives"},
+      {"--hv-reference 1,2", "option 'hv-reference' = '1,2': 2 numbers for 4 objectives"},
       {"--algo nsga3", "option 'algo'"},
       {"--mark tuned=nothing.ini", "option 'mark' = 'tuned=nothing.ini'"},
   };
