@@ -16,7 +16,7 @@ constexpr const char* kUsage = R"(usage: quadtune <command> [options]
 
 commands:
   tune       search the gains for the lowest cost (the default run tunes the CrazyS plant)
-  pareto     the trade-off front of the gains (tracking, chattering, saturation, ...); --pick
+  pareto     the trade-off front of the gains (tracking, heading, chattering, saturation, ...)
   simulate   fly the controller once and print its metrics
   optbench   evaluations an optimiser needs on sphere, ellipsoid, rosenbrock or rastrigin
   sweep      fly a grid over gains, plants and disturbances into a CSV table

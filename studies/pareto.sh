@@ -3,8 +3,8 @@
 # NSGA-II, MOEA/D and NSPSO and the weighted-sum family of CMA-ES tunes (quadtune pareto --algo
 # weighted-cmaes: 2 x objectives CMA-ES runs, one per weighting, an equal share each), at an equal
 # budget of BUDGET rollouts, over SEEDS seeds (1..SEEDS), on the default scenario (the eight
-# training plants, objectives tracking, chattering, saturation, the hypervolume up to 10 scales
-# per objective). Writes results/pareto/: hypervolume.csv (every generation of every run),
+# training plants, the default objectives tracking, heading, chattering, saturation, the
+# hypervolume up to 10 scales per objective). Writes results/pareto/: hypervolume.csv (every generation of every run),
 # final.csv (per run), hypervolume.png, front.png (the front of the run with the largest final
 # hypervolume, with the published set and the knee) and summary.md. The runs are in
 # runs/studies/pareto/budget<B>/ and are reused when complete (pareto is deterministic).
