@@ -4,9 +4,9 @@
 # weighted-cmaes: 2 x objectives CMA-ES runs, one per weighting, an equal share each), at an equal
 # budget of BUDGET rollouts, over SEEDS seeds (1..SEEDS), on the default scenario (the eight
 # training plants, the default objectives tracking, heading, chattering, saturation, the
-# hypervolume up to 10 scales per objective). Writes results/pareto/: hypervolume.csv (every generation of every run),
-# final.csv (per run), hypervolume.png, front.png (the front of the run with the largest final
-# hypervolume, with the published set and the knee) and summary.md. The runs are in
+# hypervolume up to 10 scales per objective). Writes results/pareto/: hypervolume.csv (every
+# generation of every run), final.csv (per run), hypervolume.png, front.png (the front of the run
+# with the largest final hypervolume, with the published set and the knee) and summary.md. The runs are in
 # runs/studies/pareto/budget<B>/ and are reused when complete (pareto is deterministic).
 #   BUDGET=16000 SEEDS=3: 12 runs, 192000 rollouts, some 15 minutes on 2 idle cores; BUDGET=4000
 #   SEEDS=2 for a quicker look (8 runs, 32000 rollouts).
