@@ -6,8 +6,9 @@
 # training plants, the default objectives tracking, heading, chattering, saturation, the
 # hypervolume up to 10 scales per objective). Writes results/pareto/: hypervolume.csv (every
 # generation of every run), final.csv (per run), hypervolume.png, front.png (the front of the run
-# with the largest final hypervolume, with the published set and the knee) and summary.md. The runs are in
-# runs/studies/pareto/budget<B>/ and are reused when complete (pareto is deterministic).
+# with the largest final hypervolume, with the published set and the knee) and summary.md. The
+# runs are in runs/studies/pareto/budget<B>/ and are reused when complete (pareto is
+# deterministic).
 #   BUDGET=16000 SEEDS=3: 12 runs, 192000 rollouts, some 15 minutes on 2 idle cores; BUDGET=4000
 #   SEEDS=2 for a quicker look (8 runs, 32000 rollouts).
 set -euo pipefail
