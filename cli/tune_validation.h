@@ -37,6 +37,10 @@ struct ValidationSummary {
   double chattering_best_median = 0.0;
   double chattering_published_median = 0.0;
   double commanded_tilt_p99_best_max_deg = 0.0;  // The largest over the plants the best flies.
+  // Held-out plants a set flies but on which it breaks a constraint (the commanded tilt): an
+  // engineer's limit a tune must keep off its training plants too.
+  int violating_best = 0;
+  int violating_published = 0;
   enum class Verdict { kBetter, kMixed, kWorse } verdict = Verdict::kMixed;
 };
 
@@ -54,6 +58,11 @@ struct Validation {
 // Flies the validation of `best` for `job` on `threads` threads.
 Validation run_validation(const TuneJob& job, const Gains& best, int threads);
 
+// The validation summary of each of `sets` against the published set, all flown in one sweep (the
+// published set once).
+std::vector<ValidationSummary> validate_gain_sets(const TuneJob& job,
+                                                  const std::vector<Gains>& sets, int threads);
+
 // validation.csv: the sweep table, under `comment_lines`.
 std::string validation_csv(const Validation& validation,
                            const std::vector<std::string>& comment_lines);
@@ -61,6 +70,8 @@ std::string validation_csv(const Validation& validation,
 std::string validation_config(const po::variables_map& vm, const Validation& validation);
 // The summary.json object.
 std::string validation_json(const Validation& validation);
+// "better", "mixed", "worse".
+const char* to_string(ValidationSummary::Verdict verdict);
 // One line for people: the verdict in words, with the figures behind it.
 std::string validation_verdict(const ValidationSummary& summary);
 

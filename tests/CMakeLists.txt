@@ -94,3 +94,9 @@ add_test(NAME install.consumer
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test -DCONFIG=$<CONFIG>
                  -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
                  ${install_test_python} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+# The pagmo2 layer of `quadtune pareto`.
+quadtune_test(moo_search_test quadtune_pareto)
+quadtune_test(gain_objectives_test quadtune_pareto)
+quadtune_test(pareto_test)
+target_compile_definitions(pareto_test PRIVATE QUADTUNE_BINARY="$<TARGET_FILE:quadtune>")
+add_dependencies(pareto_test quadtune)

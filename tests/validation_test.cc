@@ -106,9 +106,13 @@ TEST_F(Validation, ReportsItsVerdictAndTheDefaultKeepsTheTiltConstraint) {
   ASSERT_NE(validation, std::string::npos) << summary;
   for (const char* key :
        {"plants", "flown_best", "flown_published", "rms_best_median_m", "rms_published_median_m",
-        "saturation_best_median", "saturation_published_median", "dominates_share"}) {
+        "saturation_best_median", "saturation_published_median", "dominates_share",
+        "violating_best", "violating_published"}) {
     EXPECT_GE(json_number(summary, key, validation), 0.0) << key;
   }
+  EXPECT_LE(json_number(summary, "violating_best", validation),
+            json_number(summary, "flown_best", validation));
+  EXPECT_NE(out_.find("break the commanded-tilt constraint on"), std::string::npos) << out_;
   EXPECT_EQ(json_number(summary, "plants", validation), 4.0);
   EXPECT_NE(out_.find("validation: on 4 held-out plants the tuned gains are"), std::string::npos)
       << out_;
