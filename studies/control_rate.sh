@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Study 6: how slow may the controller run? The published set and the three tunes (tuned at
-# 1000 Hz) on the CrazyS plant with the tune's odometry noise, at 1000, 500, 250 and 100 Hz and,
-# to see the trend, 200, 125 and 50 Hz (zero-order hold between updates; the plant still steps
-# at 1 ms), against tracking and saturation. Writes results/control_rate/: control_rate.csv,
+# 1000 Hz) on the CrazyS plant (noise-free odometry, as the seed flew it), at 1000, 500, 250 and
+# 100 Hz and, to see the trend, 200, 125 and 50 Hz (zero-order hold between updates; the plant
+# still steps at 1 ms), against tracking and saturation. Writes results/control_rate/: control_rate.csv,
 # control_rate.png, summary.md. About 5 s.
 set -euo pipefail
 source "$(dirname "$0")/common.sh"

@@ -4,8 +4,9 @@
 # perturbed plants within tune's default ranges), each with and without the commanded-tilt
 # constraints, at the same number of candidates (so a tune on N plants flies N times the
 # rollouts), each validated on 64 held-out plants drawn from the validation stream. Then a
-# family of tunes along the tracking weight (the default's other settings) for the trade of
-# tracking against saturation and chattering on the nominal plant.
+# family of tunes along the tracking weight (the default's other settings; tracking weight 8 is
+# the default tune itself) for the trade of tracking against saturation and chattering on the
+# nominal plant.
 # Writes results/generalisation/: training_plants.csv (a row per tune), family.csv,
 # generalisation.png, tradeoff.png, summary.md, values.json. The tune folders (validation.csv
 # with 2 x 66 flights each) stay in runs/studies/generalisation/.
@@ -40,5 +41,4 @@ done
 for weight in 0.5 1 2 4 8 16 32; do
   tune_into "$scratch/family_$weight" --weight-tracking "$weight" --validation-plants 0
 done
-tune_into "$scratch/default" --validation-plants 0
 run "$PYTHON" "$STUDIES/plot/generalisation.py" "$scratch" "$out" "$CANDIDATES"

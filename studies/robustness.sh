@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Study 4: how much mismatch does each set survive? The published set and the three tunes on the
-# CrazyS plant (with the tune's odometry noise), against
+# CrazyS plant (noise-free odometry, as the seed flew it), against
 #   mass mismatch: the plant's mass 0.7 to 1.3 x the controller's (13 values, 5 % steps);
 #   steady wind along x: 0 to 1 m/s (11 values), and finely 0 to 0.12 m/s (13 values), where the
 #   flyable part lies: the rotor drag (0.73 N per m/s of airspeed at hover, against a weight of

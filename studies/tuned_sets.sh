@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
 # The tuned gain sets the studies compare with the published one, into results/tuned/:
-#   nominal       quadtune tune (the default: CMA-ES, 8000 rollouts on the CrazyS plant with
-#                 odometry noise, seed 0)
-#   robust_worst  quadtune tune --scenarios 8 --aggregate worst --budget 16000: the worst of 8
-#                 plants, the nominal one and 7 perturbed copies (tune's default ranges: mass and
-#                 inertia +-20 %, kF and kM +-10 %, motor lag +-50 %, wind up to 0.05 m/s)
-#   robust_mean   the same with --aggregate mean: the mean over the 8 plants
+#   default       quadtune tune: the default tune (CMA-ES, 16000 rollouts over 8 training plants:
+#                 the nominal CrazyS plant, the same with a Crazyflie's sensor noise, and six
+#                 perturbed copies with sensor noise and a 0-1 step control delay; mean cost;
+#                 commanded-tilt constraint; the default seed, 0)
+#   nominal       quadtune tune --scenarios 1: the nominal plant alone, noise-free, as the seed
+#                 flew it (the same 16000 rollouts on one plant): what over-fitting one plant gives
+#   robust_worst  quadtune tune --aggregate worst: the default's 8 plants priced by the worst
 # Each folder gets best_gains.ini, config.ini, scenario.ini (each under a line naming this
-# script), summary.json (without the wall time and thread count, which vary from run to run) and
-# tune_command.txt; the full tune folder, history included, is in runs/studies/tuned/. Then
-# results/tuned/summary.md tabulates the sets. A tune is skipped when its folder holds the result
-# of the same arguments from the same clean revision (tune is deterministic); FORCE=1 reruns it.
-# 40000 rollouts; see timing.log in runs/studies for the time it took.
+# script), summary.json (without the wall time and thread count, which vary from run to run;
+# its `validation` holds the tune's held-out check) and tune_command.txt; the full tune folder,
+# history and validation.csv included, is in runs/studies/tuned/. Then results/tuned/summary.md
+# tabulates the sets. A tune is skipped when its folder holds the result of the same arguments
+# from the same clean revision (tune is deterministic); FORCE=1 reruns it. 48000 rollouts; see
+# timing.log in runs/studies for the time it took.
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 
@@ -39,7 +41,7 @@ tune_set() {
   echo "$key" > "$dir/tune_command.txt"
 }
 
-tune_set nominal
-tune_set robust_worst --scenarios 8 --aggregate worst --budget 16000
-tune_set robust_mean --scenarios 8 --aggregate mean --budget 16000
-run "$PYTHON" "$STUDIES/plot/tuned_sets.py" results/tuned nominal robust_worst robust_mean
+tune_set default
+tune_set nominal --scenarios 1
+tune_set robust_worst --aggregate worst
+run "$PYTHON" "$STUDIES/plot/tuned_sets.py" results/tuned default nominal robust_worst

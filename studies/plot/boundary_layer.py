@@ -31,7 +31,7 @@ for col, (name, column, title, _) in enumerate(axes_def):
     for row, (metric, ylabel, scale, logy) in enumerate(metrics):
         ax = axes[row][col]
         for k, s in enumerate(sets):
-            for j, (noise, style, note) in enumerate((("", "-", "with odometry noise"),
+            for j, (noise, style, note) in enumerate((("", "-", "with sensor noise"),
                                                       ("_noise_free", ":", "noise-free"))):
                 rows = [r for r in tables[(name, noise)] if r["gains"] == s]
                 x = np.array([r[column] for r in rows])
@@ -45,8 +45,9 @@ for col, (name, column, title, _) in enumerate(axes_def):
         ax.set_xscale("log")
         if logy:
             ax.set_yscale("log")
-        if metric == "cost":
-            ax.set_ylim(0, 8)
+        if metric == "cost":  # Up to three times the lowest cost: penalised flights go off the top.
+            lowest = min(r["cost"] for rows in tables.values() for r in rows if r["status"] == "ok")
+            ax.set_ylim(0, 3 * lowest)
         if col == 0:
             ax.set_ylabel(ylabel)
         if row == 0:
@@ -77,7 +78,7 @@ def cell(r):
 summary_rows = []
 for name, column, title, _ in axes_def:
     for s in sets:
-        for noise, note in (("", "noise"), ("_noise_free", "no noise")):
+        for noise, note in (("", "sensor noise"), ("_noise_free", "noise-free")):
             summary_rows.append([title, L.set_label(s), note] +
                                 [cell(at(tables[(name, noise)], column, s, b)) for b in show])
 table = L.md_table(["layer", "gain set", "odometry"] + [f"b = {L.sig(b, 2)}" for b in show],
@@ -139,7 +140,8 @@ def chatter(rows, column, s, b):
 
 
 pub = "published"
-tune_rp_narrowest, _ = flying_widths(rp, "b2+b3", "nominal_tune")
+TUNE = "default_tune"
+tune_rp_narrowest, _ = flying_widths(rp, "b2+b3", TUNE)
 pub_z_narrowest, _ = flying_widths(z, "b1", pub)
 rad_s2 = " rad/s²"
 L.write_values(out, {
@@ -157,10 +159,23 @@ L.write_values(out, {
     "pub_z_narrowest": pub_z_narrowest,
     "best_b_rp_pub": lowest_cost_b(rp, "b2+b3", pub),
     "best_b_z_pub": lowest_cost_b(z, "b1", pub),
-    "best_b_rp_tune": lowest_cost_b(rp, "b2+b3", "nominal_tune"),
-    "best_b_rp_tune_clean": lowest_cost_b(rp_clean, "b2+b3", "nominal_tune"),
-    "best_b_z_tune": lowest_cost_b(z, "b1", "nominal_tune"),
-    "tune_b2": L.sig(own[("nominal_tune", "roll_pitch")], 2),
-    "tune_b1": L.sig(own[("nominal_tune", "z")], 2),
+    "best_b_rp_tune": lowest_cost_b(rp, "b2+b3", TUNE),
+    "best_b_rp_tune_clean": lowest_cost_b(rp_clean, "b2+b3", TUNE),
+    "best_b_z_tune": lowest_cost_b(z, "b1", TUNE),
+    "tune_b2": L.sig(own[(TUNE, "roll_pitch")], 2),
+    "tune_b1": L.sig(own[(TUNE, "z")], 2),
     "tune_rp_narrowest": tune_rp_narrowest,
+    "tune_rp_widths_clean": "{}–{}".format(*flying_widths(rp_clean, "b2+b3", TUNE)),
+    "tune_z_widths": "{}–{}".format(*flying_widths(z, "b1", TUNE)),
+    "tune_z_widths_clean": "{}–{}".format(*flying_widths(z_clean, "b1", TUNE)),
+    "pub_rp_widths": "{}–{}".format(*flying_widths(rp, "b2+b3", pub)),
+    "pub_z_widths_clean": "{}–{}".format(*flying_widths(z_clean, "b1", pub)),
+    "tune_chatter_own": L.sig(chatter(rp, "b2+b3", TUNE, own[(TUNE, "roll_pitch")]), 2) + rad_s2,
+    "tune_clean_chatter_own": L.sig(chatter(rp_clean, "b2+b3", TUNE, own[(TUNE, "roll_pitch")]), 2)
+    + rad_s2,
+    "tune_rms_own": L.mm(at(rp, "b2+b3", TUNE, own[(TUNE, "roll_pitch")])["rms_position_error_m"])
+    + " mm",
+    "tune_clean_rms_own": L.mm(at(rp_clean, "b2+b3", TUNE, own[(TUNE, "roll_pitch")])
+                               ["rms_position_error_m"]) + " mm",
+    "pub_chatter_b1": L.sig(chatter(rp, "b2+b3", pub, 1.0), 2) + rad_s2,
 })

@@ -37,7 +37,8 @@ for ax, (metric, scale, ylabel, logy) in zip(axes, panels):
     ax.set_xlabel("control rate (Hz)")
     ax.set_ylabel(ylabel)
 axes[0].legend()
-fig.suptitle("Control rate on the CrazyS plant (x along the top edge: the flight failed at that rate)")
+fig.suptitle("Control rate on the CrazyS plant, noise-free (x along the top edge: the flight failed "
+             "at that rate)")
 L.footer(fig, "regenerate: studies/control_rate.sh")
 fig.tight_layout(rect=(0, 0.025, 1, 1))
 L.save(fig, f"{out}/control_rate.png")
@@ -77,11 +78,10 @@ L.write_text(f"{out}/summary.md", summary)
 print(summary)
 
 # The numbers the README's prose quotes.
-short = {"published": "pub", "nominal_tune": "nom", "robust_worst": "worst", "robust_mean": "mean"}
 values = {"rates": ", ".join(f"{r:g}" for r in rates), "lowest": f"{min(rates):g} Hz"}
 steady = []
 for s in sets:
-    k = short.get(s, s)
+    k = L.SET_KEYS.get(s, s)
     ok = [r for r in rates if by[(s, r)]["status"] == "ok"]
     bad = [r for r in rates if by[(s, r)]["status"] != "ok"]
     values[f"{k}_fails"] = L.names(f"{r:g}" for r in sorted(bad)) + " Hz" if bad else "no rate"

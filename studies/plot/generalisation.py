@@ -4,7 +4,7 @@ against saturation and chattering along a family of tunes.
 usage: generalisation.py SCRATCH_DIR RESULTS_DIR CANDIDATES
   SCRATCH_DIR/{constrained,unconstrained}_<N>/  tunes on N training plants
   SCRATCH_DIR/family_<weight>/                  the default tune with --weight-tracking <weight>
-  SCRATCH_DIR/default/                          the default tune
+                                                (family_8: the default tune itself)
 """
 import glob
 import json
@@ -15,11 +15,17 @@ import studylib as L
 
 scratch, out, candidates = sys.argv[1], sys.argv[2], sys.argv[3]
 REGENERATE = "regenerate: studies/generalisation.sh"
+DEFAULT_WEIGHT = 8.0  # The default tune's tracking weight: family_8 is the default tune.
 
 
 def summary(d):
     with open(f"{d}/summary.json") as f:
         return json.load(f)
+
+
+def tune_dirs(pattern):
+    """The tune folders matching `pattern` (not the logs beside them)."""
+    return [d for d in glob.glob(pattern) if os.path.isdir(d)]
 
 
 def held_out(d):
@@ -49,7 +55,7 @@ columns = ["training_plants", "constraints", "rollouts", "held_out_plants", "flo
            "nominal_commanded_tilt_max_deg"]
 rows = []
 for kind in ("constrained", "unconstrained"):
-    dirs = glob.glob(f"{scratch}/{kind}_*")
+    dirs = tune_dirs(f"{scratch}/{kind}_*")
     for d in sorted(dirs, key=lambda p: int(p.rsplit("_", 1)[1])):
         s, v = summary(d), summary(d)["validation"]
         sets = held_out(d)
@@ -71,7 +77,7 @@ table = {c: [r[i] for r in rows] for i, c in enumerate(columns)}
 
 # --- The family along the tracking weight ----------------------------------------------------
 family = []
-for d in glob.glob(f"{scratch}/family_*"):
+for d in tune_dirs(f"{scratch}/family_*"):
     weight = float(d.rsplit("_", 1)[1])
     n = summary(d)["validation"]["nominal"]["best"]
     family.append([weight, n["rms_position_error_m"], n["saturation_fraction"], n["chattering"],
@@ -80,7 +86,7 @@ family.sort()
 L.write_csv(f"{out}/family.csv", ["weight_tracking", "nominal_rms_m", "nominal_saturation",
                                   "nominal_chattering", "nominal_commanded_tilt_p99_deg",
                                   "nominal_rms_z_m"], family, [REGENERATE])
-default = summary(f"{scratch}/default")["validation"]["nominal"]
+default = summary(f"{scratch}/family_{DEFAULT_WEIGHT:g}")["validation"]["nominal"]
 published, tuned = default["published"], default["best"]
 
 # --- Figures ---------------------------------------------------------------------------------
@@ -129,7 +135,7 @@ for ax, column, label in ((axes[0], 2, "saturation (% of control steps)"),
     ax.plot(scale * published[key], 1e3 * published["rms_position_error_m"], "^", ms=9,
             color=L.set_colour("published"), label=L.set_label("published"))
     ax.plot(scale * tuned[key], 1e3 * tuned["rms_position_error_m"], "*", ms=12,
-            color="black", label="the default tune")
+            color="black", label=f"the default tune (W = {DEFAULT_WEIGHT:g})")
     ax.set_xlabel(label)
     ax.set_ylabel("RMS 3-D position error (mm, log)")
     ax.set_yscale("log")

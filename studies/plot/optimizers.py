@@ -13,7 +13,6 @@ out, runs, budget, n_seeds, algorithms = (sys.argv[1], sys.argv[2], int(sys.argv
                                           int(sys.argv[4]), sys.argv[5:])
 seeds = list(range(1, n_seeds + 1))
 STEP = 10  # best_so_far.csv keeps every 10th evaluation.
-TARGET = 2.0  # A cost worth having: about half the published set's 4.23.
 
 curves, summaries, revision = {}, {}, ""
 for a in algorithms:
@@ -37,7 +36,8 @@ for a in algorithms:
 L.write_csv(f"{out}/best_so_far.csv", ["algorithm", "seed", "rollouts", "best_cost"], rows,
             [f"best cost so far against rollouts, every {STEP}th, from runs/studies/optimizers/"
              f"budget{budget}/<algorithm>-<seed>/history.csv",
-             f"runs: quadtune tune --algo ALGORITHM --seed SEED --budget {budget} (default problem)",
+             f"runs: quadtune tune --scenarios 1 --validation-plants 0 --algo ALGORITHM "
+             f"--seed SEED --budget {budget}",
              revision, "regenerate: studies/optimizers.sh"])
 
 _, reflown = L.read_table(f"{out}/final_reflown.csv")
@@ -52,10 +52,12 @@ for a in algorithms:
 L.write_csv(f"{out}/final.csv",
             ["algorithm", "seed", "evaluations", "best_cost", "published_cost", "stop_reason",
              "reflown_cost_seed0", "reflown_failed"], final_rows,
-            ["per run: evaluations used, best cost found (on the run's own noise draws), the "
-             "published set's cost on those draws, why it stopped, and the best gains re-flown "
-             "on seed 0 (final_reflown.csv)",
-             f"runs: quadtune tune --algo ALGORITHM --seed SEED --budget {budget}", revision,
+            ["per run: evaluations used, best cost found, the published set's cost, why it "
+             "stopped, and the best gains re-flown by sweep (final_reflown.csv; the nominal "
+             "plant is noise-free, so a re-flown cost equals the run's)",
+             f"runs: quadtune tune --scenarios 1 --validation-plants 0 --algo ALGORITHM "
+             f"--seed SEED --budget {budget}",
+             revision,
              "regenerate: studies/optimizers.sh"])
 
 
@@ -63,6 +65,8 @@ def quartiles(values):
     return np.percentile(values, [25, 50, 75], method="linear")
 
 
+published = float(np.median([summaries[(a, s)]["published_cost"] for a in algorithms for s in seeds]))
+TARGET = round(published / 2, 1)  # A cost worth having: about half the published set's.
 stats = {}
 for a in algorithms:
     best = np.array([curves[(a, s)][-1] for s in seeds])
@@ -75,7 +79,6 @@ for a in algorithms:
                     quarter=np.median(half), evals=np.median([len(curves[(a, s)]) for s in seeds]),
                     reach=np.median(reach), reached=sum(np.isfinite(reach)))
 order = sorted(algorithms, key=lambda a: stats[a]["q"][1])
-published = float(np.median([summaries[(a, s)]["published_cost"] for a in algorithms for s in seeds]))
 
 # Convergence, one panel per algorithm: each seed faint, the median bold, the quartile band, and
 # CMA-ES's median dashed for comparison.
@@ -119,7 +122,7 @@ L.footer(fig, f"regenerate: BUDGET={budget} SEEDS={n_seeds} studies/optimizers.s
 fig.tight_layout(rect=(0, 0.025, 1, 1))
 L.save(fig, f"{out}/convergence.png")
 
-# Final best per optimiser: own-seed best and re-flown on seed 0.
+# Final best per optimiser: the run's best and re-flown by sweep.
 fig, ax = L.plt.subplots(figsize=(11, 4.2))
 pos = np.arange(len(order))
 ax.boxplot([stats[a]["best"] for a in order], positions=pos - 0.18, widths=0.3, whis=(0, 100),
@@ -132,7 +135,7 @@ ax.set_ylabel("cost")
 ax.set_ylim(lo * 0.95, published * 1.1)
 ax.legend([L.plt.Rectangle((0, 0), 1, 1, fc="#aec7e8"), L.plt.Rectangle((0, 0), 1, 1, fc="#ffbb78"),
            L.plt.Line2D([], [], color="#d62728", ls=":")],
-          ["best found (own seed's noise)", "best gains re-flown on seed 0", "published set"],
+          ["best found", "best gains re-flown by sweep", "published set"],
           loc="upper left")
 ax.set_title(f"Final best cost after {budget} rollouts over {len(seeds)} seeds "
              "(box: quartiles, whiskers: min and max)")
@@ -148,12 +151,12 @@ table_rows = [[a, L.sig(stats[a]["quarter"], 4), L.sig(stats[a]["q"][1], 4),
                + f" ({stats[a]['reached']} of {len(seeds)})",
                f"{stats[a]['evals']:.0f}"] for a in order]
 table = L.md_table(["optimiser", f"median best after {budget // 4}", f"median best after {budget}",
-                    "quartiles", "min – max", "median re-flown on seed 0",
+                    "quartiles", "min – max", "median re-flown",
                     f"median rollouts to J < {TARGET:g} (seeds that got there)",
                     "median rollouts used"], table_rows)
 best_a, worst_a = order[0], order[-1]
-lines = [f"- Budget {budget} rollouts, {len(seeds)} seeds; the published set costs {published:.3g} on "
-         f"these scenarios. Best median: {best_a} ({stats[best_a]['q'][1]:.3f}); worst: {worst_a} "
+lines = [f"- Budget {budget} rollouts, {len(seeds)} seeds, on the nominal plant (noise-free); the "
+         f"published set costs {published:.3g} there. Best median: {best_a} ({stats[best_a]['q'][1]:.3f}); worst: {worst_a} "
          f"({stats[worst_a]['q'][1]:.3f}).",
          "- Ranking by median final cost: " + ", ".join(order) + "."]
 summary = table + "\n" + "\n".join(lines) + "\n"
@@ -171,17 +174,18 @@ def reach_text(a):
 
 
 top = order[:3]
+top_reach = [stats[a]["reach"] for a in top if np.isfinite(stats[a]["reach"])]
 runs_best = min(((a, s) for a in algorithms for s in seeds), key=lambda k: curves[k][-1])
 values = {
     "budget": str(budget),
     "seeds": str(len(seeds)),
     "top3": L.names(NAMES[a] for a in top),
-    "top3_reach": L.span([stats[a]["reach"] for a in top if np.isfinite(stats[a]["reach"])],
-                         lambda v: f"{v:.0f}"),
+    "top3_reach": L.span(top_reach, lambda v: f"{v:.0f}") if top_reach else "never",
     "top3_final": L.span([stats[a]["q"][1] for a in top], lambda v: f"{v:.2f}"),
     "ranking": ", ".join(NAMES[a] for a in order),
     "best_run": f"{NAMES[runs_best[0]]} seed {runs_best[1]}, {curves[runs_best][-1]:.3f}",
     "published": f"{published:.2f}",
+    "target": f"{TARGET:g}",
     "max_reflown_gap": f"{100 * max(abs(reflown[f'{a}-{s}']['cost'] / curves[(a, s)][-1] - 1) for a in algorithms for s in seeds):.1f} %",
     "median_reflown_gap": f"{100 * np.median([abs(reflown[f'{a}-{s}']['cost'] / curves[(a, s)][-1] - 1) for a in algorithms for s in seeds]):.1f} %",
     "never_below": L.names(NAMES[a] for a in order if stats[a]["reached"] == 0) or "none",

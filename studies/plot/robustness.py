@@ -52,7 +52,7 @@ for col, (rows, column, title, xscale, xshift, xlabel) in enumerate(panels):
         ax.set_ylabel("RMS 3-D position error (mm, log;\nover the flown part)")
         ax2.set_ylabel("steps with a clamped\nrotor command (%)")
 axes[0][2].legend(loc="lower right")
-fig.suptitle("Robustness on the CrazyS plant (x along the top edge: the flight failed at that value)")
+fig.suptitle("Robustness on the CrazyS plant, noise-free (x along the top edge: the flight failed at that value)")
 L.footer(fig, "regenerate: studies/robustness.sh")
 fig.tight_layout(rect=(0, 0.025, 1, 1))
 L.save(fig, f"{out}/robustness.png")
@@ -135,9 +135,8 @@ print(summary)
 
 # The numbers the README's prose quotes.
 values = {}
-short = {"published": "pub", "nominal_tune": "nom", "robust_worst": "worst", "robust_mean": "mean"}
 for s in sets:
-    k = short.get(s, s)
+    k = L.SET_KEYS.get(s, s)
     ok_m, bad_m = flyable(mass, "mass-scale", s)
     span_m = around_nominal([r["mass-scale"] for r in mass if r["gains"] == s], set(ok_m), 1.0)
     heavy_bad = [r["mass-scale"] for r in bad_m if r["mass-scale"] > 1.0]

@@ -24,9 +24,16 @@ def load(path):
     return comments, {name: data[:, i] for i, name in enumerate(header)}
 
 
+def tilt(roll, pitch):
+    """The angle between the body's z axis and the vertical for roll and pitch (ZYX angles)."""
+    return np.arccos(np.clip(np.cos(roll) * np.cos(pitch), -1.0, 1.0))
+
+
 traces = {}
 for s in sets:
     comments, t = load(f"{trace_dir}/{s}.csv")
+    t["tilt_rad"] = tilt(t["roll_rad"], t["pitch_rad"])
+    t["tilt_des_rad"] = tilt(t["roll_des_rad"], t["pitch_des_rad"])
     traces[s] = t
     # The downsampled trace: states every 50 ms, and each 50 ms bin's rotor speed range and
     # saturated share, so that nothing the figures show is lost.
@@ -51,7 +58,7 @@ for s in sets:
 
 labels = [L.set_label(s) for s in sets]
 colours = [L.set_colour(s) for s in sets]
-foot = "regenerate: studies/seed_figures.sh (CrazyS plant, odometry noise, seed 0)"
+foot = "regenerate: studies/seed_figures.sh (nominal CrazyS plant, noise-free odometry)"
 
 # 3-D path over the reference, and the distance between them over time.
 fig = L.plt.figure(figsize=(12, 5))
@@ -85,7 +92,7 @@ fig.tight_layout(rect=(0, 0.025, 1, 1))
 L.save(fig, f"{out}/path3d.png")
 
 
-def over_desired(quantities, desired, ylabels, title, path, scale=1.0, unit_note=""):
+def over_desired(quantities, desired, ylabels, title, path, scale=1.0, unit_note="", limits=()):
     fig, axes = L.plt.subplots(len(quantities), len(sets), figsize=(12, 2.1 * len(quantities) + 0.8),
                                sharex=True, sharey="row", squeeze=False)
     for col, (s, label, colour) in enumerate(zip(sets, labels, colours)):
@@ -96,6 +103,8 @@ def over_desired(quantities, desired, ylabels, title, path, scale=1.0, unit_note
             if d is not None:
                 ax.plot(time, scale * t[d][::10], "k-", lw=0.8, alpha=0.6, label="desired")
             ax.plot(time, scale * t[q][::10], color=colour, lw=0.9, label="actual")
+            for value, style in (limits if q == "tilt_rad" else ()):
+                ax.axhline(value, color="k", ls=style, lw=0.8)
             if col == 0:
                 ax.set_ylabel(ylabel)
             if row == 0:
@@ -113,11 +122,13 @@ def over_desired(quantities, desired, ylabels, title, path, scale=1.0, unit_note
 
 over_desired(["x_m", "y_m", "z_m"], ["x_ref_m", "y_ref_m", "z_ref_m"], ["x (m)", "y (m)", "z (m)"],
              "Positions over their references", f"{out}/positions.png")
-over_desired(["roll_rad", "pitch_rad", "yaw_rad"], ["roll_des_rad", "pitch_des_rad", "yaw_des_rad"],
-             ["roll (deg)", "pitch (deg)", "yaw (deg)"],
-             "Attitudes over the desired angles of the outer loop (yaw_d = 0)",
+over_desired(["roll_rad", "pitch_rad", "yaw_rad", "tilt_rad"],
+             ["roll_des_rad", "pitch_des_rad", "yaw_des_rad", "tilt_des_rad"],
+             ["roll (deg)", "pitch (deg)", "yaw (deg)", "tilt (deg)"],
+             "Attitudes over the desired angles of the outer loop (yaw_d = 0), and the tilt\n"
+             "(dashed: the 40° limit of the commanded tilt's 99th percentile, dotted: the 60° peak)",
              f"{out}/attitudes.png", scale=57.29577951308232,
-             unit_note="; every 10th control step shown")
+             unit_note="; every 10th control step shown", limits=((40, "--"), (60, ":")))
 
 # Rotor speeds: per 50 ms bin the range over the four rotors, and rotor 1's bin mean.
 fig, axes = L.plt.subplots(2, len(sets), figsize=(12, 5.5), sharey="row", squeeze=False,
@@ -160,15 +171,17 @@ rows = [[L.set_label(r["gains"]), L.status_text(r), L.mm(r["rms_position_error_m
          L.mm(r["max_position_error_m"]), L.mm(r["rms_error_x_m"]), L.mm(r["rms_error_y_m"]),
          L.mm(r["rms_error_z_m"]), L.sig(57.29577951308232 * r["rms_yaw_error_rad"], 3),
          L.pct(r["saturation_fraction"]), L.sig(r["peak_rotor_speed_rad_s"], 5),
-         L.sig(r["chattering"], 3), L.sig(r["cost"], 3)] for r in metrics]
+         L.sig(r["chattering"], 3), f"{r['commanded_tilt_p99_deg']:.1f} / {r['commanded_tilt_max_deg']:.1f}",
+         L.sig(r["cost"], 3)] for r in metrics]
 table = L.md_table(["gain set", "status", "RMS error (mm)", "max error (mm)", "RMS x (mm)",
                     "RMS y (mm)", "RMS z (mm)", "RMS yaw (deg)", "clamped steps (%)",
-                    "peak rotor speed (rad/s)", "chattering (rad/s²)", "cost"], rows, "ll" + "r" * 10)
-pub, tuned = metrics[0], metrics[1]
+                    "peak rotor speed (rad/s)", "chattering (rad/s²)",
+                    "commanded tilt p99 / max (deg)", "cost"], rows, "ll" + "r" * 11)
+pub, tuned = metrics[0], metrics[1]  # In the order of the sets.
 lines = [
     f"- The published set lags the reference by up to {L.mm(pub['max_position_error_m'])} mm "
     f"(RMS {L.mm(pub['rms_position_error_m'])} mm) and has a rotor command clamped in "
-    f"{L.pct(pub['saturation_fraction'])} % of the control steps; the nominal tune's maximum "
+    f"{L.pct(pub['saturation_fraction'])} % of the control steps; the default tune's maximum "
     f"error is {L.mm(tuned['max_position_error_m'])} mm (RMS {L.mm(tuned['rms_position_error_m'])} mm) "
     f"with {L.pct(tuned['saturation_fraction'])} % clamped steps.",
 ]
@@ -181,7 +194,7 @@ DEG = 57.29577951308232
 values = {}
 for s, r in zip(sets, metrics):
     t = traces[s]
-    key = "pub" if s == "published" else "tune"
+    key = L.SET_KEYS.get(s, s)
     flying = t["time_s"] > 5.0  # After the climb.
     # The x legs: 5-20 s and 35-50 s.
     x_legs = ((t["time_s"] > 5) & (t["time_s"] < 20)) | ((t["time_s"] > 35) & (t["time_s"] < 50))
@@ -191,13 +204,19 @@ for s, r in zip(sets, metrics):
     climb_spread = w_climb.max() - w_climb.min()
     values.update({
         f"{key}_max_err": L.sig(100 * r["max_position_error_m"], 2) + " cm",
+        f"{key}_rms": L.sig(1000 * r["rms_position_error_m"], 3) + " mm",
         f"{key}_rms_z": L.sig(1000 * r["rms_error_z_m"], 2) + " mm",
         f"{key}_clamped": L.sig(100 * r["saturation_fraction"], 2) + " %",
         f"{key}_clamped_x_legs": f"{100 * t['saturated'][x_legs].mean():.0f} %",
-        f"{key}_desired_tilt": f"{DEG * max(abs(t['roll_des_rad'][flying]).max(), abs(t['pitch_des_rad'][flying]).max()):.0f}°",
-        f"{key}_actual_tilt": f"{DEG * max(abs(t['roll_rad'][flying]).max(), abs(t['pitch_rad'][flying]).max()):.0f}°",
+        f"{key}_desired_tilt_p99": f"{r['commanded_tilt_p99_deg']:.0f}°",
+        f"{key}_desired_tilt": f"{DEG * t['tilt_des_rad'][flying].max():.0f}°",
+        f"{key}_desired_tilt_median": f"{DEG * np.median(t['tilt_des_rad'][flying]):.0f}°",
+        f"{key}_over_40": L.sig(100 * np.mean(t["tilt_des_rad"] > np.radians(40)), 2) + " %",
+        f"{key}_actual_tilt": f"{DEG * t['tilt_rad'][flying].max():.0f}°",
         f"{key}_peak_rotor": f"{r['peak_rotor_speed_rad_s']:.0f} rad/s",
+        f"{key}_chatter": L.sig(r["chattering"], 2) + " rad/s²",
         f"{key}_climb_spread": f"{climb_spread:.0f} rad/s",
     })
-values["tune_kp"] = L.sig(metrics[1]["gain_kp"], 3)
+    for g in ("kp", "kd", "k1", "k2", "lambda2", "b1", "b2"):
+        values[f"{key}_{g}"] = L.sig(r[f"gain_{g}"], 3)
 L.write_values(out, values)

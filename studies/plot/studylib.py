@@ -19,19 +19,22 @@ SET_COLOURS = {
     "public_95_6": "#9467bd",
     "public_100_5": "#8c564b",
     "public_90_10": "#e377c2",
-    "nominal_tune": "#1f77b4",
+    "default_tune": "#1f77b4",
+    "nominal_tune": "#ff7f0e",
     "robust_worst": "#2ca02c",
-    "robust_mean": "#ff7f0e",
 }
 SET_NAMES = {
     "published": "published (seed V.B)",
     "public_95_6": "public 95/6",
     "public_100_5": "public 100/5",
     "public_90_10": "public 90/10",
-    "nominal_tune": "nominal tune",
-    "robust_worst": "robust tune (worst of 8)",
-    "robust_mean": "robust tune (mean of 8)",
+    "default_tune": "default tune",
+    "nominal_tune": "nominal tune (1 plant)",
+    "robust_worst": "worst-of-8 tune",
 }
+# The short names of the sets in the keys of values.json ("def_rms_1000", ...).
+SET_KEYS = {"published": "pub", "default_tune": "def", "nominal_tune": "nom",
+            "robust_worst": "worst"}
 ROTOR_LIMIT = 2618.0
 
 plt.rcParams.update({

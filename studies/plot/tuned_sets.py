@@ -24,20 +24,27 @@ for n in names:
     with open(f"{root}/{n}/summary.json") as f:
         summaries[n] = json.load(f)
 
-label = {"nominal": "nominal_tune"}
+label = {"default": "default_tune", "nominal": "nominal_tune"}
 rows = [[g] + [L.sig(columns[c][g], 3) for c in columns] for g in GAINS]
 table = L.md_table(["gain"] + [L.set_label(label.get(c, c)) for c in columns], rows)
 runs = []
 for n in names:
-    s = summaries[n]
+    s, v = summaries[n], summaries[n]["validation"]
     with open(f"{root}/{n}/tune_command.txt") as f:
         command = f.read().split(" | ")[0].strip()
-    runs.append([L.set_label(label.get(n, n)), f"`{command}`",
-                 s["algorithm"], str(s["scenarios"]), s["aggregate"], str(s["rollouts"]),
-                 L.sig(s["best_cost"], 4), L.sig(s["published_cost"], 4), f"{100 * s['improvement']:.0f} %"])
-run_table = L.md_table(["set", "command", "algorithm", "plants", "aggregate", "rollouts",
-                        "best cost", "published set's cost", "lower by"], runs, "lllrlrrrr")
-text = run_table + "\n" + table
+    runs.append([L.set_label(label.get(n, n)), f"`{command}`", str(s["scenarios"]), s["aggregate"],
+                 str(s["rollouts"]), L.sig(s["best_cost"], 4), L.sig(s["published_cost"], 4),
+                 f"{v['flown_best']} / {v['flown_published']} of {v['plants']}",
+                 f"{100 * v['dominates_share']:.0f} %",
+                 f"{L.mm(v['rms_best_median_m'])} / {L.mm(v['rms_published_median_m'])}",
+                 v["verdict"]])
+run_table = L.md_table(["set", "command", "training plants", "aggregate", "rollouts",
+                        "best cost", "published set's cost", "held-out flown (tuned / published)",
+                        "tracks better on", "held-out median RMS (mm, tuned / published)",
+                        "verdict"], runs, "llrlrrrrrrl")
+text = (run_table + "\nThe held-out columns are each tune's own validation (summary.json, "
+        "`validation`): 16 plants drawn like the default's perturbed training plants from a "
+        "stream no training sees.\n\n" + table)
 L.write_text(f"{root}/summary.md", text)
 print(text)
 
@@ -45,6 +52,10 @@ values = {}
 for n in names:
     values[f"{n}_cost"] = f"{summaries[n]['best_cost']:.3f}"
     values[f"{n}_rollouts"] = str(summaries[n]["rollouts"])
-    for g in ("kp", "kd", "k1", "k2", "lambda2", "b1", "b2"):
+    v = summaries[n]["validation"]
+    values[f"{n}_flown"] = f"{v['flown_best']} of {v['plants']}"
+    values[f"{n}_published_flown"] = f"{v['flown_published']} of {v['plants']}"
+    values[f"{n}_verdict"] = v["verdict"]
+    for g in GAINS:
         values[f"{n}_{g}"] = L.sig(columns[n][g], 3)
 L.write_values(root, values)
