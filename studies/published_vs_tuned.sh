@@ -3,8 +3,9 @@
 # reference sheet and the three tunes (results/tuned/), each flown on the design model and on the
 # nominal CrazyS plant (noise-free odometry, as the seed flew it), on the default tune's 8
 # training plants (the nominal plant, the same with a Crazyflie's sensor noise, six perturbed
-# copies with sensor noise and a 0-1 step control delay) and on 16 held-out plants drawn like them
-# from the validation stream no tune trains on. Writes results/published_vs_tuned/:
+# copies with sensor noise and a 0-1 step control delay) and on the 16 held-out plants of every
+# tune's validation: the validation stream, which no tune trains on (its first two plants are the
+# nominal ones again, then 16 perturbed plants drawn like the training plants). Writes results/published_vs_tuned/:
 # nominal_plants.csv (design and CrazyS), training_mean.csv and training_worst.csv (the 8 plants
 # combined by mean and by worst), training_flights.csv and held_out_flights.csv (each flight),
 # sets.png, summary.md, values.json. About 30 s.
@@ -25,6 +26,6 @@ for how in mean worst; do
 done
 run "$QUADTUNE" sweep --vary "$sets" --scenarios 8 --per-scenario --threads "$THREADS" \
   "${REGENERATE[@]}" --out "$out/training_flights.csv"
-run "$QUADTUNE" sweep --vary "$sets" --scenarios 16 --scenario-stream validation --per-scenario \
+run "$QUADTUNE" sweep --vary "$sets" --scenarios 18 --scenario-stream validation --per-scenario \
   --threads "$THREADS" "${REGENERATE[@]}" --out "$out/held_out_flights.csv"
 run "$PYTHON" "$STUDIES/plot/published_vs_tuned.py" "$out"

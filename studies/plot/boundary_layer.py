@@ -135,6 +135,14 @@ def flying_widths(rows, column, s):
     return (L.sig(min(ok), 2), L.sig(max(ok), 2)) if ok else ("–", "–")
 
 
+def within_widths(rows, column, s):
+    """The narrowest and widest layer with which the set flies within the commanded-tilt
+    constraint, as "a–b" ("–" if none)."""
+    ok = [r[column] for r in rows if r["gains"] == s and r["status"] == "ok"
+          and r["cost_constraint"] == 0]
+    return f"{L.sig(min(ok), 2)}–{L.sig(max(ok), 2)}" if ok else "–"
+
+
 def chatter(rows, column, s, b):
     return at(rows, column, s, b)["chattering"]
 
@@ -178,4 +186,12 @@ L.write_values(out, {
     "tune_clean_rms_own": L.mm(at(rp_clean, "b2+b3", TUNE, own[(TUNE, "roll_pitch")])
                                ["rms_position_error_m"]) + " mm",
     "pub_chatter_b1": L.sig(chatter(rp, "b2+b3", pub, 1.0), 2) + rad_s2,
+    "pub_rp_within": within_widths(rp, "b2+b3", pub),
+    "pub_rp_within_clean": within_widths(rp_clean, "b2+b3", pub),
+    "tune_rp_within": within_widths(rp, "b2+b3", TUNE),
+    "tune_rp_within_clean": within_widths(rp_clean, "b2+b3", TUNE),
+    "pub_z_within": within_widths(z, "b1", pub),
+    "tune_z_within": within_widths(z, "b1", TUNE),
+    "tune_clean_least_rms": L.mm(min((r for r in rp_clean if r["gains"] == TUNE and r["status"] == "ok"),
+                                     key=lambda r: r["rms_position_error_m"])["rms_position_error_m"]) + " mm",
 })

@@ -89,8 +89,10 @@ for s in sets:
     a, b = by[(s, 1000)], by[(s, min(rates))]
     values[f"{k}_rms_1000"] = L.mm(a["rms_position_error_m"]) + " mm"
     values[f"{k}_rms_low"] = L.mm(b["rms_position_error_m"]) + " mm" if b["status"] == "ok" else "failed"
-    values[f"{k}_per_update_1000"] = f"{a['chattering'] / 1000:.0f}"
-    values[f"{k}_per_update_low"] = f"{b['chattering'] / min(rates):.0f}"
+    values[f"{k}_per_update_1000"] = L.sig(a["chattering"] / 1000, 2)
+    values[f"{k}_per_update_low"] = L.sig(b["chattering"] / min(rates), 2)
+    values[f"{k}_chatter_1000"] = L.sig(a["chattering"], 3)
+    values[f"{k}_chatter_low"] = L.sig(b["chattering"], 3)
     if not bad:
         steady.append(L.set_label(s))
 values["steady"] = L.names(steady) or "no set"

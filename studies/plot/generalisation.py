@@ -1,10 +1,11 @@
 """Study 7: held-out validation against the number of training plants, and the trade of tracking
 against saturation and chattering along a family of tunes.
 
-usage: generalisation.py SCRATCH_DIR RESULTS_DIR CANDIDATES
+usage: generalisation.py SCRATCH_DIR RESULTS_DIR CANDIDATES DEFAULT_SUMMARY
   SCRATCH_DIR/{constrained,unconstrained}_<N>/  tunes on N training plants
   SCRATCH_DIR/family_<weight>/                  the default tune with --weight-tracking <weight>
-                                                (family_8: the default tune itself)
+                                                at CANDIDATES evaluations
+  DEFAULT_SUMMARY                               the default tune's summary.json
 """
 import glob
 import json
@@ -13,9 +14,9 @@ import sys
 
 import studylib as L
 
-scratch, out, candidates = sys.argv[1], sys.argv[2], sys.argv[3]
+scratch, out, candidates, default_summary = sys.argv[1:5]
 REGENERATE = "regenerate: studies/generalisation.sh"
-DEFAULT_WEIGHT = 8.0  # The default tune's tracking weight: family_8 is the default tune.
+DEFAULT_WEIGHT = 8.0  # The default tune's tracking weight.
 
 
 def summary(d):
@@ -52,7 +53,17 @@ columns = ["training_plants", "constraints", "rollouts", "held_out_plants", "flo
            "rms_published_median_m", "rms_best_median_both_m", "rms_published_median_both_m",
            "saturation_best_median", "nominal_rms_m", "nominal_saturation",
            "nominal_chattering", "nominal_commanded_tilt_p99_deg",
-           "nominal_commanded_tilt_max_deg"]
+           "nominal_commanded_tilt_max_deg", "over_tilt_limit_best"]
+TILT_LIMIT, TILT_PEAK = 40.0, 60.0  # The default constraint's limits (deg).
+
+
+def over_tilt(r):
+    """A flown held-out flight whose command breaks the default constraint's limits (measured
+    against 40 and 60 deg whatever limits its tune had)."""
+    return r["status"] == "ok" and (r["commanded_tilt_p99_deg"] > TILT_LIMIT
+                                    or r["commanded_tilt_max_deg"] >= TILT_PEAK)
+
+
 rows = []
 for kind in ("constrained", "unconstrained"):
     dirs = tune_dirs(f"{scratch}/{kind}_*")
@@ -69,7 +80,8 @@ for kind in ("constrained", "unconstrained"):
                      median([p["rms_position_error_m"] for _, p in both]),
                      v["saturation_best_median"], nominal["rms_position_error_m"],
                      nominal["saturation_fraction"], nominal["chattering"],
-                     nominal["commanded_tilt_p99_deg"], nominal["commanded_tilt_max_deg"]])
+                     nominal["commanded_tilt_p99_deg"], nominal["commanded_tilt_max_deg"],
+                     sum(map(over_tilt, sets["best"]))])
 L.write_csv(f"{out}/training_plants.csv", columns, rows,
             [REGENERATE, f"each tune: {candidates} evaluations of every training plant, "
              "validated on the held-out plants of its validation.csv (runs/studies/generalisation)"])
@@ -86,7 +98,8 @@ family.sort()
 L.write_csv(f"{out}/family.csv", ["weight_tracking", "nominal_rms_m", "nominal_saturation",
                                   "nominal_chattering", "nominal_commanded_tilt_p99_deg",
                                   "nominal_rms_z_m"], family, [REGENERATE])
-default = summary(f"{scratch}/family_{DEFAULT_WEIGHT:g}")["validation"]["nominal"]
+with open(default_summary) as f:
+    default = json.load(f)["validation"]["nominal"]
 published, tuned = default["published"], default["best"]
 
 # --- Figures ---------------------------------------------------------------------------------
@@ -114,7 +127,7 @@ axes[0].set_ylim(0, 105)
 axes[1].set_ylabel("median RMS error on the held-out\nplants both sets fly (mm, log)")
 axes[1].set_yscale("log")
 axes[0].legend(loc="lower right")
-axes[0].set_title("flown share of 64 held-out plants")
+axes[0].set_title(f"flown share of {table['held_out_plants'][0]} held-out plants")
 axes[1].set_title("tracking on them")
 fig.suptitle("Generalisation of the default tune against its training plants")
 L.footer(fig, REGENERATE)
@@ -135,7 +148,7 @@ for ax, column, label in ((axes[0], 2, "saturation (% of control steps)"),
     ax.plot(scale * published[key], 1e3 * published["rms_position_error_m"], "^", ms=9,
             color=L.set_colour("published"), label=L.set_label("published"))
     ax.plot(scale * tuned[key], 1e3 * tuned["rms_position_error_m"], "*", ms=12,
-            color="black", label=f"the default tune (W = {DEFAULT_WEIGHT:g})")
+            color="black", label=f"the default tune (W = {DEFAULT_WEIGHT:g}, 16000 rollouts)")
     ax.set_xlabel(label)
     ax.set_ylabel("RMS 3-D position error (mm, log)")
     ax.set_yscale("log")
@@ -155,16 +168,19 @@ for r in rows:
                     f"{d['flown_best']} / {d['flown_published']}",
                     f"{100 * d['dominates_share']:.0f} %" if d["both_flown"] else "-",
                     f"{L.mm(d['rms_best_median_both_m'])} / {L.mm(d['rms_published_median_both_m'])}",
+                    str(d["over_tilt_limit_best"]),
                     L.mm(d["nominal_rms_m"]), L.pct(d["nominal_saturation"]),
                     L.sig(d["nominal_commanded_tilt_max_deg"], 3)])
 text = L.md_table(["training plants", "tilt constraints", "rollouts",
                    "held-out flown (tuned / published)", "tuned tracks better on",
-                   "median RMS where both fly (mm)", "nominal RMS (mm)", "nominal saturation (%)",
-                   "nominal commanded tilt max (deg)"], md_rows)
+                   "median RMS where both fly (mm, tuned / published)",
+                   "held-out flown with the command over 40° (p99) or 60°", "nominal RMS (mm)",
+                   "nominal saturation (%)", "nominal commanded tilt max (deg)"], md_rows)
 text += "\n" + L.md_table(["tracking weight", "nominal RMS (mm)", "saturation (%)",
                            "chattering (rad/s^2)", "commanded tilt p99 (deg)"],
-                          [[L.sig(f[0], 2), L.mm(f[1]), L.pct(f[2]), L.sig(f[3], 3),
-                            L.sig(f[4], 3)] for f in family])
+                          [[L.sig(f[0], 2) + (" (the default's)" if f[0] == DEFAULT_WEIGHT else ""),
+                            L.mm(f[1]), L.pct(f[2]), L.sig(f[3], 3), L.sig(f[4], 3)]
+                           for f in family])
 L.write_text(f"{out}/summary.md", text)
 print(text)
 
@@ -177,4 +193,23 @@ for r in rows:
     values[f"{key}_dominates"] = f"{100 * d['dominates_share']:.0f}" if d["both_flown"] else "-"
     values[f"{key}_nominal_rms_mm"] = L.mm(d["nominal_rms_m"])
     values[f"{key}_tilt_max"] = L.sig(d["nominal_commanded_tilt_max_deg"], 3)
+    values[f"{key}_flown_share"] = f"{100 * d['flown_best'] / d['held_out_plants']:.0f} %"
+    values[f"{key}_rms_both"] = L.mm(d["rms_best_median_both_m"]) + " mm"
+    values[f"{key}_rms_published_both"] = L.mm(d["rms_published_median_both_m"]) + " mm"
+    values[f"{key}_rms_held"] = L.mm(d["rms_best_median_m"]) + " mm"
+    values[f"{key}_over_tilt"] = str(d["over_tilt_limit_best"])
+    values[f"{key}_nominal_sat"] = L.pct(d["nominal_saturation"]) + " %"
+for f in family:
+    key = "w" + L.sig(f[0], 2).replace(".", "_")
+    values[f"{key}_rms"] = L.mm(f[1]) + " mm"
+    values[f"{key}_sat"] = L.pct(f[2]) + " %"
+    values[f"{key}_chatter"] = L.sig(f[3], 3) + " rad/s²"
+    values[f"{key}_tilt_p99"] = L.sig(f[4], 3) + "°"
+values["def_nominal_rms"] = L.mm(tuned["rms_position_error_m"]) + " mm"
+values["def_nominal_sat"] = L.pct(tuned["saturation_fraction"]) + " %"
+values["def_nominal_chatter"] = L.sig(tuned["chattering"], 3) + " rad/s²"
+values["family_budget"] = str(8 * int(candidates))
+values["pub_nominal_rms"] = L.mm(published["rms_position_error_m"]) + " mm"
+values["pub_nominal_sat"] = L.pct(published["saturation_fraction"]) + " %"
+values["pub_nominal_chatter"] = L.sig(published["chattering"], 3) + " rad/s²"
 L.write_values(out, values)

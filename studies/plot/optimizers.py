@@ -189,6 +189,10 @@ values = {
     "max_reflown_gap": f"{100 * max(abs(reflown[f'{a}-{s}']['cost'] / curves[(a, s)][-1] - 1) for a in algorithms for s in seeds):.1f} %",
     "median_reflown_gap": f"{100 * np.median([abs(reflown[f'{a}-{s}']['cost'] / curves[(a, s)][-1] - 1) for a in algorithms for s in seeds]):.1f} %",
     "never_below": L.names(NAMES[a] for a in order if stats[a]["reached"] == 0) or "none",
+    "same_every_seed": L.names(NAMES[a] for a in order if stats[a]["best"].min() == stats[a]["best"].max())
+    or "none",
+    "differ_by_seed": L.names(NAMES[a] for a in order if stats[a]["best"].min() != stats[a]["best"].max())
+    or "none",
     "worst": NAMES[order[-1]],
     "worst_final": f"{stats[order[-1]]['q'][1]:.2f}",
 }

@@ -19,6 +19,12 @@ by = {(r["gains"], r["plant"]): r for r in nominal}
 by_mean = {r["gains"]: r for r in mean}
 by_worst = {r["gains"]: r for r in worst}
 HOVER = 2272.8  # rad/s on the controller's model.
+
+
+def hover_of(r):
+    """The rotor speed a flight's plant needs to hover."""
+    return HOVER * (r["scenario_mass_scale"] / r["scenario_thrust_coefficient_scale"]) ** 0.5
+
 PERFORMANCE = ["cost_tracking", "cost_heading", "cost_saturation", "cost_chattering"]
 
 
@@ -30,7 +36,10 @@ def flights_of(rows):
     return out
 
 
-train, held = flights_of(training), flights_of(held_out)
+# The validation stream starts with the two nominal plants (training plants 0 and 1); the
+# held-out plants are its perturbed ones, those of every tune's validation.csv.
+train = flights_of(training)
+held = flights_of([r for r in held_out if r["scenario_kind"] == "perturbed"])
 
 
 def ok(r):
@@ -110,7 +119,7 @@ plants_table = L.md_table(
 def plant_rows(flights):
     rows = []
     for r in flights[sets[0]]:
-        hover = HOVER * (r["scenario_mass_scale"] / r["scenario_thrust_coefficient_scale"]) ** 0.5
+        hover = hover_of(r)
         rows.append([str(r["scenario"]), r["scenario_kind"].replace("_", " "),
                      L.sig(r["scenario_mass_scale"], 3), L.sig(r["scenario_inertia_scale"], 3),
                      L.sig(r["scenario_thrust_coefficient_scale"], 3),
@@ -208,7 +217,7 @@ def heat(ax, flights, title):
                                              ec="#d62728", lw=1.6))
     labels = []
     for r in flights[sets[0]]:
-        hover = HOVER * (r["scenario_mass_scale"] / r["scenario_thrust_coefficient_scale"]) ** 0.5
+        hover = hover_of(r)
         kind = {"nominal": "nom.", "nominal_with_sensor_noise": "+noise"}.get(r["scenario_kind"], "")
         labels.append(f"{r['scenario']} {kind}\nm×{r['scenario_mass_scale']:.2f}\n"
                       f"kF×{r['scenario_thrust_coefficient_scale']:.2f}\n"
@@ -244,7 +253,8 @@ summary = "\n".join([
     "commanded tilt: the constraint allows a 99th percentile up to 40° and a maximum under 60°):",
     "", nominal_table,
     f"On the default tune's {n_train} training plants (`--scenarios {n_train}`) and on {n_held} "
-    f"held-out plants (`--scenarios {n_held} --scenario-stream validation`):", "", plants_table,
+    f"held-out plants (`--scenarios {n_held + 2} --scenario-stream validation`, without its "
+    "first two plants, the nominal ones):", "", plants_table,
     f"The {n_train} training plants (hover speed = 2272.8 rad/s × sqrt(mass × / kF ×), against the "
     "2618 rad/s limit):", "", plant_rows(train),
     f"The {n_held} held-out plants:", "", plant_rows(held), *lines]) + "\n"
@@ -269,6 +279,14 @@ for s in sets:
         f"{k}_tilt_p99": f"{c['commanded_tilt_p99_deg']:.0f}°",
         f"{k}_tilt_max": f"{c['commanded_tilt_max_deg']:.0f}°",
         f"{k}_cost": f"{c['cost']:.2f}",
+        f"{k}_yaw": f"{np.degrees(c['rms_yaw_error_rad']):.1f}°",
+        f"{k}_terms": ", ".join(f"{name} {c[term]:.2f}" for name, term in
+                                zip(["tracking", "heading", "saturation", "chattering"], PERFORMANCE)),
+        f"{k}_noisy_over": L.sig(100 * train[s][1]["commanded_tilt_over_limit_fraction"], 2) + " %",
+        f"{k}_train_failures": L.names(f"{r['scenario']} ({L.status_text(r)})"
+                                       for r in train[s] if not ok(r)) or "none",
+        f"{k}_held_tilt_p99": L.span([r["commanded_tilt_p99_deg"] for r in held[s] if violates(r)],
+                                     lambda v: f"{v:.0f}", "°") if any(map(violates, held[s])) else "–",
         f"{k}_design": L.mm(by[(s, "design")]["rms_position_error_m"]) + " mm" if ok(by[(s, "design")])
         else L.status_text(by[(s, "design")]),
         f"{k}_train_flown": train_flown(s),
@@ -288,6 +306,11 @@ for s in sets:
         pub = crazys["published"]
         values[f"{k}_rms_ratio"] = f"{c['rms_position_error_m'] / pub['rms_position_error_m']:.2f}"
         values[f"{k}_chatter_factor"] = f"{c['chattering'] / pub['chattering']:.1f}"
+values["train_max_hover"] = f"{max(hover_of(r) for r in train['published']):.0f} rad/s"
+over = [hover_of(r) for r in held["default_tune"] if violates(r)]
+within = [hover_of(r) for r in held["default_tune"] if ok(r) and not violates(r)]
+values["def_held_violating_hover"] = f"{min(over):.0f}–{max(over):.0f} rad/s" if over else "–"
+values["def_held_within_hover"] = f"{min(within):.0f}–{max(within):.0f} rad/s" if within else "–"
 values["public_rms"] = L.span([1000 * crazys[s]["rms_position_error_m"] for s in public], unit=" mm")
 values["public_clamped"] = L.span([100 * crazys[s]["saturation_fraction"] for s in public], unit=" %")
 values["public_tilt_p99"] = L.span([crazys[s]["commanded_tilt_p99_deg"] for s in public],

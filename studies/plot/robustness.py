@@ -150,7 +150,9 @@ for s in sets:
     last = max((r for r in combined if r["gains"] == s and r["status"] == "ok"
                 and (first_bad is None or r["wind-x"] < first_bad)), key=lambda r: r["wind-x"])
     values[f"{k}_wind_last"] = f"{L.sig(last['wind-x'], 2)} m/s"
-    values[f"{k}_wind_growth"] = f"{last['rms_position_error_m'] / calm['rms_position_error_m']:.0f}"
+    beyond = sorted(w for w in ok_w if first_bad is not None and w > first_bad)
+    values[f"{k}_wind_beyond"] = (L.names(L.sig(w, 2) for w in beyond) + " m/s") if beyond else "none"
+    values[f"{k}_wind_growth"] = L.sig(last["rms_position_error_m"] / calm["rms_position_error_m"], 2)
     light = next(r for r in mass if r["gains"] == s and r["mass-scale"] == min(mass_values))
     values[f"{k}_rms_light"] = (L.mm(light["rms_position_error_m"]) + " mm"
                                 if light["status"] == "ok" else f"fails ({light['failure_reason']})")

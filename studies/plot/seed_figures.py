@@ -213,6 +213,8 @@ for s, r in zip(sets, metrics):
         f"{key}_desired_tilt_median": f"{DEG * np.median(t['tilt_des_rad'][flying]):.0f}°",
         f"{key}_over_40": L.sig(100 * np.mean(t["tilt_des_rad"] > np.radians(40)), 2) + " %",
         f"{key}_actual_tilt": f"{DEG * t['tilt_rad'][flying].max():.0f}°",
+        f"{key}_max_yaw": f"{DEG * np.abs(t['yaw_rad']).max():.0f}°",
+        f"{key}_rms_yaw": f"{DEG * r['rms_yaw_error_rad']:.1f}°",
         f"{key}_peak_rotor": f"{r['peak_rotor_speed_rad_s']:.0f} rad/s",
         f"{key}_chatter": L.sig(r["chattering"], 2) + " rad/s²",
         f"{key}_climb_spread": f"{climb_spread:.0f} rad/s",

@@ -48,6 +48,20 @@ text = (run_table + "\nThe held-out columns are each tune's own validation (summ
 L.write_text(f"{root}/summary.md", text)
 print(text)
 
+def at_bounds(n):
+    """The gains of set n within 25 % of an end of tune's default search range (the published
+    value / 20 to x 20, boundary layers / 100 to x 100), tied roll/pitch gains once."""
+    near = []
+    for g in GAINS:
+        if g in ("k3", "lambda3", "b3"):
+            continue
+        factor = 100.0 if g.startswith("b") else 20.0
+        ratio = columns[n][g] / PUBLISHED[g]
+        if ratio < 1.25 / factor or ratio > factor / 1.25:
+            near.append(g)
+    return near
+
+
 values = {}
 for n in names:
     values[f"{n}_cost"] = f"{summaries[n]['best_cost']:.3f}"
@@ -58,4 +72,5 @@ for n in names:
     values[f"{n}_verdict"] = v["verdict"]
     for g in GAINS:
         values[f"{n}_{g}"] = L.sig(columns[n][g], 3)
+    values[f"{n}_at_bounds"] = L.names(f"{g} = {L.sig(columns[n][g], 3)}" for g in at_bounds(n)) or "none"
 L.write_values(root, values)
