@@ -99,7 +99,8 @@ L.write_csv(f"{out}/family.csv", ["weight_tracking", "nominal_rms_m", "nominal_s
                                   "nominal_chattering", "nominal_commanded_tilt_p99_deg",
                                   "nominal_rms_z_m"], family, [REGENERATE])
 with open(default_summary) as f:
-    default = json.load(f)["validation"]["nominal"]
+    default_run = json.load(f)
+default = default_run["validation"]["nominal"]
 published, tuned = default["published"], default["best"]
 
 # --- Figures ---------------------------------------------------------------------------------
@@ -139,7 +140,8 @@ for ax, column, label in ((axes[0], 2, "saturation (% of control steps)"),
                           (axes[1], 3, "chattering (rad/s^2, log)")):
     x = [100 * f[2] if column == 2 else f[3] for f in family]
     y = [1e3 * f[1] for f in family]
-    ax.plot(x, y, "-o", color="#1f77b4", label="--weight-tracking W (W beside each point)")
+    ax.plot(x, y, "-o", color="#1f77b4",
+            label=f"--weight-tracking W, {candidates} evaluations (W beside each point)")
     for f, xi, yi in zip(family, x, y):
         ax.annotate(L.sig(f[0], 2), (xi, yi), textcoords="offset points", xytext=(4, 4),
                     fontsize=7)
@@ -148,13 +150,14 @@ for ax, column, label in ((axes[0], 2, "saturation (% of control steps)"),
     ax.plot(scale * published[key], 1e3 * published["rms_position_error_m"], "^", ms=9,
             color=L.set_colour("published"), label=L.set_label("published"))
     ax.plot(scale * tuned[key], 1e3 * tuned["rms_position_error_m"], "*", ms=12,
-            color="black", label=f"the default tune (W = {DEFAULT_WEIGHT:g}, 16000 rollouts)")
+            color="black", label=f"the default tune (W = {DEFAULT_WEIGHT:g}, "
+            f"{default_run['evaluations']} evaluations)")
     ax.set_xlabel(label)
     ax.set_ylabel("RMS 3-D position error (mm, log)")
     ax.set_yscale("log")
     if column == 3:
         ax.set_xscale("log")
-axes[0].legend(loc="upper right")
+axes[0].legend(loc="best")
 fig.suptitle("The nominal plant (noise-free, as the seed flew it): tracking against rotor use")
 L.footer(fig, REGENERATE)
 fig.tight_layout(rect=(0, 0.03, 1, 1))
@@ -199,8 +202,13 @@ for r in rows:
     values[f"{key}_rms_held"] = L.mm(d["rms_best_median_m"]) + " mm"
     values[f"{key}_over_tilt"] = str(d["over_tilt_limit_best"])
     values[f"{key}_nominal_sat"] = L.pct(d["nominal_saturation"]) + " %"
+at_clamp = [d["training_plants"] for d in (dict(zip(columns, r)) for r in rows)
+            if not d["constraints"] and d["nominal_commanded_tilt_max_deg"] >= 89.0]
+values["u_at_clamp"] = L.names(str(n) for n in at_clamp) or "none"
+values["u_not_at_clamp"] = L.names(str(d["training_plants"]) for d in (dict(zip(columns, r)) for r in rows)
+                                   if not d["constraints"] and d["training_plants"] not in at_clamp) or "none"
 for f in family:
-    key = "w" + L.sig(f[0], 2).replace(".", "_")
+    key = "w" + f"{f[0]:g}".replace(".", "_")
     values[f"{key}_rms"] = L.mm(f[1]) + " mm"
     values[f"{key}_sat"] = L.pct(f[2]) + " %"
     values[f"{key}_chatter"] = L.sig(f[3], 3) + " rad/s²"
@@ -209,6 +217,9 @@ values["def_nominal_rms"] = L.mm(tuned["rms_position_error_m"]) + " mm"
 values["def_nominal_sat"] = L.pct(tuned["saturation_fraction"]) + " %"
 values["def_nominal_chatter"] = L.sig(tuned["chattering"], 3) + " rad/s²"
 values["family_budget"] = str(8 * int(candidates))
+tight = [f for f in family if f[2] > 0.01]  # The tunes that clamp rotors: the tight basin.
+values["tight_factor"] = L.span([published["rms_position_error_m"] / f[1] for f in tight],
+                                lambda v: f"{v:.1f}") if tight else "–"
 values["pub_nominal_rms"] = L.mm(published["rms_position_error_m"]) + " mm"
 values["pub_nominal_sat"] = L.pct(published["saturation_fraction"]) + " %"
 values["pub_nominal_chatter"] = L.sig(published["chattering"], 3) + " rad/s²"
