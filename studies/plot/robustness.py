@@ -52,7 +52,7 @@ for col, (rows, column, title, xscale, xshift, xlabel) in enumerate(panels):
         ax.set_ylabel("RMS 3-D position error (mm, log;\nover the flown part)")
         ax2.set_ylabel("steps with a clamped\nrotor command (%)")
 axes[0][2].legend(loc="lower right")
-fig.suptitle("Robustness on the CrazyS plant (x along the top edge: the flight failed at that value)")
+fig.suptitle("Robustness on the CrazyS plant, noise-free (x along the top edge: the flight failed at that value)")
 L.footer(fig, "regenerate: studies/robustness.sh")
 fig.tight_layout(rect=(0, 0.025, 1, 1))
 L.save(fig, f"{out}/robustness.png")
@@ -135,9 +135,8 @@ print(summary)
 
 # The numbers the README's prose quotes.
 values = {}
-short = {"published": "pub", "nominal_tune": "nom", "robust_worst": "worst", "robust_mean": "mean"}
 for s in sets:
-    k = short.get(s, s)
+    k = L.SET_KEYS.get(s, s)
     ok_m, bad_m = flyable(mass, "mass-scale", s)
     span_m = around_nominal([r["mass-scale"] for r in mass if r["gains"] == s], set(ok_m), 1.0)
     heavy_bad = [r["mass-scale"] for r in bad_m if r["mass-scale"] > 1.0]
@@ -151,7 +150,9 @@ for s in sets:
     last = max((r for r in combined if r["gains"] == s and r["status"] == "ok"
                 and (first_bad is None or r["wind-x"] < first_bad)), key=lambda r: r["wind-x"])
     values[f"{k}_wind_last"] = f"{L.sig(last['wind-x'], 2)} m/s"
-    values[f"{k}_wind_growth"] = f"{last['rms_position_error_m'] / calm['rms_position_error_m']:.0f}"
+    beyond = sorted(w for w in ok_w if first_bad is not None and w > first_bad)
+    values[f"{k}_wind_beyond"] = (L.names(L.sig(w, 2) for w in beyond) + " m/s") if beyond else "none"
+    values[f"{k}_wind_growth"] = L.sig(last["rms_position_error_m"] / calm["rms_position_error_m"], 2)
     light = next(r for r in mass if r["gains"] == s and r["mass-scale"] == min(mass_values))
     values[f"{k}_rms_light"] = (L.mm(light["rms_position_error_m"]) + " mm"
                                 if light["status"] == "ok" else f"fails ({light['failure_reason']})")
