@@ -155,12 +155,12 @@ const char* kHelp =
     "usage: quadtune tune [options]\n"
     "       quadtune tune --resume DIR [--threads N]\n\n"
     "Searches the 14 gains for the lowest cost over the training plants (by default eight:\n"
-    "the CrazyS plant, with and without a Crazyflie's sensor noise, and six perturbed copies),\n"
-    "flies the best and the published gains on held-out plants (16), and writes history.csv,\n"
-    "best_gains.ini, summary.json, config.ini, scenario.ini, validation.csv and validation.ini\n"
-    "into the output folder. SIGINT or SIGTERM stops it after the batch in flight with every\n"
-    "file complete (exit 130 or 143); --resume DIR then continues it and ends\n"
-    "with the files of the uninterrupted run.\n\n";
+    "the CrazyS plant, with and without a Crazyflie's sensor noise, the hardest corner of the\n"
+    "perturbation box and five random perturbed copies), flies the best and the published gains\n"
+    "on held-out plants (16), and writes history.csv, best_gains.ini, summary.json,\n"
+    "config.ini, scenario.ini, validation.csv and validation.ini into the output folder.\n"
+    "SIGINT or SIGTERM stops it after the batch in flight with every file complete (exit 130\n"
+    "or 143); --resume DIR then continues it and ends with the files of the uninterrupted run.\n\n";
 
 }  // namespace
 

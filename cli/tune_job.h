@@ -30,7 +30,8 @@ po::options_description gain_space_options();
 po::options_description tune_configurable_options();
 
 // The default tune's training plants: the nominal plant, the nominal plant with a Crazyflie's
-// sensor noise and six perturbed plants (README, "The default tune").
+// sensor noise, the hardest corner of the perturbation box and five random perturbed plants
+// (README, "The default tune").
 inline constexpr int kDefaultTrainingPlants = 8;
 
 struct TuneJob {

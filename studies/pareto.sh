@@ -9,7 +9,7 @@
 # with the largest final hypervolume, with the published set and the knee) and summary.md. The
 # runs are in runs/studies/pareto/budget<B>/ and are reused when complete (pareto is
 # deterministic).
-#   BUDGET=16000 SEEDS=3: 12 runs, 192000 rollouts, some 15 minutes on 2 idle cores; BUDGET=4000
+#   BUDGET=16000 SEEDS=3: 12 runs, 192000 rollouts, 6.5 minutes on 2 cores; BUDGET=4000
 #   SEEDS=2 for a quicker look (8 runs, 32000 rollouts).
 set -euo pipefail
 source "$(dirname "$0")/common.sh"

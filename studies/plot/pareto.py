@@ -68,6 +68,24 @@ def main():
     with open(os.path.join(out, "summary.md"), "w") as f:
         f.write("\n".join(lines))
 
+    # The numbers results/README.md's prose quotes.
+    def median(xs):
+        xs = sorted(xs)
+        n = len(xs)
+        return xs[n // 2] if n % 2 else 0.5 * (xs[n // 2 - 1] + xs[n // 2])
+    medians = {a: median([runs[(a, seed)]["hypervolume"]["value"] for seed in range(1, seeds + 1)])
+               for a in algorithms}
+    order = sorted(algorithms, key=lambda a: -medians[a])
+    values = {"budget": str(budget), "seeds": str(seeds),
+              "ranking": ", ".join(NAMES.get(a, a) for a in order),
+              "best_run": f"{NAMES.get(best[0], best[0])} seed {best[1]}",
+              "best_front_points": str(runs[best]["front_points"])}
+    for a in algorithms:
+        values[f"{a.replace('-', '_')}_median"] = f"{medians[a]:.0f}"
+    with open(os.path.join(out, "values.json"), "w") as f:
+        json.dump(values, f, indent=1, sort_keys=True)
+        f.write("\n")
+
 
 if __name__ == "__main__":
     sys.exit(main())
