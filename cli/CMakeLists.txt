@@ -16,6 +16,7 @@ add_library(quadtune_cli
   json.cc
   option_parsing.cc
   run_folder.cc
+  run_lock.cc
   optbench_command.cc
   pareto_command.cc
   pareto_job.cc

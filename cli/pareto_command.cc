@@ -35,6 +35,7 @@
 #include "cli/pareto_outputs.h"
 #include "cli/pareto_pick.h"
 #include "cli/run_folder.h"
+#include "cli/run_lock.h"
 #include "cli/stop_signal.h"
 #include "cli/tune_outputs.h"
 #include "cli/tune_report.h"
@@ -161,9 +162,11 @@ int run_pareto(const CommandContext& context) {
   ParetoJob job = read_pareto_job(vm);
   const TuneJob& base = job.base;
   const SearchSpace space = make_search_space(base);
+  prepare_output_folder(base.out);
+  // Before anything is read or written there: a run still writing the folder refuses this one.
+  const RunLock lock(folder_lock_path(base.out), base.out, "pareto", *context.err);
   if (!resuming)
     refuse_to_replace_a_run(base.out, vm["overwrite"].as<bool>(), kOutputFiles, "pareto");
-  prepare_output_folder(base.out);
   const std::string dir = base.out + "/";
   const std::string config = format_config(vm, configurable);
   std::vector<std::string> header = {"quadtune pareto all evaluations",

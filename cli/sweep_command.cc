@@ -11,6 +11,7 @@
 #include "cli/commands.h"
 #include "cli/cost_options.h"
 #include "cli/flight_options.h"
+#include "cli/run_lock.h"
 #include "cli/scenario_options.h"
 #include "cli/sweep_grid.h"
 #include "cli/sweep_table.h"
@@ -179,6 +180,9 @@ int run_sweep(const CommandContext& context) {
                                    parent.string(), ec.message()));
     }
   }
+
+  // A second sweep into the same table is refused while this one flies.
+  const RunLock lock(file_lock_path(out), out, "sweep", *context.err);
 
   const std::size_t points = settings.grid.size();
   const int scenarios = settings.scenarios.count;

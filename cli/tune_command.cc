@@ -36,6 +36,7 @@
 #include "cli/cost_options.h"
 #include "cli/json.h"
 #include "cli/run_folder.h"
+#include "cli/run_lock.h"
 #include "cli/stop_signal.h"
 #include "cli/tune_job.h"
 #include "cli/tune_outputs.h"
@@ -187,8 +188,10 @@ int run_tune(const CommandContext& context) {
 
   TuneJob job = read_job(vm);
   const SearchSpace space = make_search_space(job);
-  if (!resuming) refuse_to_replace_a_run(job.out, vm["overwrite"].as<bool>(), kOutputFiles, "tune");
   prepare_output_folder(job.out);
+  // Before anything is read or written there: a run still writing the folder refuses this one.
+  const RunLock lock(folder_lock_path(job.out), job.out, "tune", *context.err);
+  if (!resuming) refuse_to_replace_a_run(job.out, vm["overwrite"].as<bool>(), kOutputFiles, "tune");
   const std::string dir = job.out + "/";
   // Options that do not change the result (--out, --threads) stay out of the files, so that runs
   // on any thread count, in any folder, resumed or not, write identical files.
