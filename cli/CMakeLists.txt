@@ -40,3 +40,7 @@ target_link_libraries(quadtune_cli PUBLIC quadtune_build_info quadtune_bench qua
 
 add_executable(quadtune main.cc)
 target_link_libraries(quadtune PRIVATE quadtune_cli)
+if(quadtune_build_mpi)
+  target_link_libraries(quadtune PRIVATE quadtune_cluster)
+  target_compile_definitions(quadtune PRIVATE QUADTUNE_WITH_MPI)
+endif()

@@ -1,6 +1,7 @@
 // quadtune: tune the gains of a quadrotor sliding-mode controller on a fast simulator.
 #include <exception>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,9 @@
 #include "cli/commands.h"
 #include "cli/usage_error.h"
 #include "core/build_info.h"
+#ifdef QUADTUNE_WITH_MPI
+#include "cluster/mpi_job.h"
+#endif
 
 namespace {
 
@@ -28,7 +32,38 @@ Exit codes: 0 success, 1 failure at run time, 2 usage error.
 
 }  // namespace
 
+namespace {
+
+int run(int argc, char** argv);
+
+}  // namespace
+
 int main(int argc, char** argv) {
+#ifdef QUADTUNE_WITH_MPI
+  // Under mpirun or srun: rank 0 runs the command, the other ranks fly its batches.
+  if (quadtune::MpiJob::launched_by_mpi()) {
+    quadtune::MpiJob job(&argc, &argv);
+    if (job.rank() != 0) return job.serve();
+    quadtune::install_flight_runner(&job.runner());
+    const int code = run(argc, argv);
+    quadtune::install_flight_runner(nullptr);
+    const quadtune::MpiRunnerStats& s = job.stats();
+    if (job.size() > 1 && s.batches > 0) {
+      fmt::print(stderr,
+                 "quadtune: {} MPI ranks flew {} rollouts in {} batches, {:.1f} kB to the other "
+                 "ranks and {:.1f} kB back per batch; the busiest rank flew {:.2f}x the mean\n",
+                 job.size(), s.flights, s.batches, s.bytes_sent / s.batches / 1e3,
+                 s.bytes_received / s.batches / 1e3, s.busiest_s / s.mean_busy_s);
+    }
+    return code;
+  }
+#endif
+  return run(argc, argv);
+}
+
+namespace {
+
+int run(int argc, char** argv) {
   using namespace quadtune;
   const std::vector<std::string> words(argv + 1, argv + argc);
   std::string command_line = "quadtune";
@@ -57,3 +92,5 @@ int main(int argc, char** argv) {
     return 1;
   }
 }
+
+}  // namespace

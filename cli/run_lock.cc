@@ -98,7 +98,7 @@ std::string folder_lock_path(const std::string& dir) { return dir + "/.quadtune-
 
 std::string file_lock_path(const std::string& file) {
   const std::filesystem::path p(file);
-  return (p.parent_path() / ("." + p.filename().string() + ".quadtune-lock")).string();
+  return (p.parent_path() / fmt::format(".{}.quadtune-lock", p.filename().string())).string();
 }
 
 }  // namespace quadtune

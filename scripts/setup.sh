@@ -8,7 +8,8 @@ cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake git pkg-config libeigen3-dev libnlopt-dev libnlopt-cxx-dev
           libceres-dev libpagmo-dev libboost-program-options-dev libfmt-dev libgtest-dev libbenchmark-dev
-          python3 python3-yaml python3-dev pybind11-dev python3-numpy python3-matplotlib)
+          python3 python3-yaml python3-dev pybind11-dev python3-numpy python3-matplotlib
+          libopenmpi-dev openmpi-bin)
 if [[ "${1:-}" == "--studies" ]]; then
   packages+=(python3-cmaes)
 fi

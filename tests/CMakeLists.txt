@@ -103,3 +103,19 @@ quadtune_test(gain_objectives_test quadtune_pareto)
 quadtune_test(pareto_test)
 target_compile_definitions(pareto_test PRIVATE QUADTUNE_BINARY="$<TARGET_FILE:quadtune>")
 add_dependencies(pareto_test quadtune)
+
+if(TARGET quadtune_cluster)
+  quadtune_test(flight_wire_test quadtune_cluster)
+endif()
+# Under mpirun: 2 ranks, and 3 on this machine's cores (uneven splits); skipped without MPI.
+foreach(ranks 2 3)
+  set(mpi_options)
+  if(ranks GREATER 2)
+    set(mpi_options --oversubscribe)
+  endif()
+  add_test(NAME mpi.identity_${ranks}_ranks
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_identity.sh $<TARGET_FILE:quadtune>
+                   ${quadtune_build_mpi} "${MPIEXEC_EXECUTABLE}" ${ranks} ${mpi_options})
+  set_tests_properties(mpi.identity_${ranks}_ranks PROPERTIES SKIP_RETURN_CODE 77
+                       ENVIRONMENT "TMPDIR=${QUADTUNE_TEST_TMPDIR}")
+endforeach()

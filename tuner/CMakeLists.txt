@@ -3,6 +3,7 @@ add_library(quadtune_tuner
   cmaes.cc
   cost.cc
   evaluator.cc
+  flight_runner.cc
   nlopt_optimizer.cc
   optbench.cc
   optimizer.cc

@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include "core/random.h"
+#include "tuner/flight_runner.h"
 
 namespace quadtune {
 
@@ -34,8 +35,8 @@ std::vector<RolloutResult> Evaluator::fly_batch(const std::vector<Gains>& candid
   // Flights are independent. Untraced flights go in lanes of kBatchWidth, flown together
   // (bit-identical to flying them one by one): scenario by scenario, the candidates side by
   // side, so that with common random numbers a batch's lanes share one noise and gust seed,
-  // drawn once for all of them (LaneNormals). Dynamic scheduling balances batches whose flights
-  // end early. Every flight writes only its own slot.
+  // drawn once for all of them (LaneNormals). fly_rollouts flies them here or spreads them over
+  // an MPI job's ranks (tuner/flight_runner.h); every flight's result lands in its own slot.
   std::vector<Scenario> scenarios(n_flights);
   std::vector<RolloutInputs> inputs;
   inputs.reserve(n_flights);
@@ -51,25 +52,23 @@ std::vector<RolloutResult> Evaluator::fly_batch(const std::vector<Gains>& candid
   }
   std::vector<const RolloutInputs*> pointers(n_flights);
   for (long k = 0; k < n_flights; ++k) pointers[k] = &inputs[order[k]];
-  const long width = traces != nullptr ? 1 : static_cast<long>(kBatchWidth);
-  const long groups = (n_flights + width - 1) / width;
+  if (traces != nullptr) {
+    // Traced flights stay in this process, where their sinks are, one by one.
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
-  for (long g = 0; g < groups; ++g) {
-    const long begin = g * width, count = std::min(width, n_flights - begin);
-    try {
-      if (traces != nullptr) {
-        results[order[begin]] = fly(*pointers[begin], traces[order[begin]]);
-      } else {
-        RolloutResult batch[kBatchWidth];
-        quadtune::fly_batch(&pointers[begin], static_cast<std::size_t>(count), batch);
-        for (long k = 0; k < count; ++k) results[order[begin + k]] = batch[k];
+    for (long k = 0; k < n_flights; ++k) {
+      try {
+        results[order[k]] = fly(*pointers[k], traces[order[k]]);
+      } catch (...) {
+        errors[order[k]] = std::current_exception();
       }
-    } catch (...) {
-      errors[order[begin]] = std::current_exception();
     }
-  }
-  for (const std::exception_ptr& e : errors) {
-    if (e) std::rethrow_exception(e);
+    for (const std::exception_ptr& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
+  } else {
+    std::vector<RolloutResult> in_order(n_flights);
+    fly_rollouts(pointers.data(), pointers.size(), in_order.data(), threads_);
+    for (long k = 0; k < n_flights; ++k) results[order[k]] = in_order[k];
   }
   rollouts_ += n_flights;
   return results;
