@@ -119,3 +119,8 @@ foreach(ranks 2 3)
   set_tests_properties(mpi.identity_${ranks}_ranks PROPERTIES SKIP_RETURN_CODE 77
                        ENVIRONMENT "TMPDIR=${QUADTUNE_TEST_TMPDIR}")
 endforeach()
+add_test(NAME mpi.signals_and_a_dead_rank
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_signals.sh $<TARGET_FILE:quadtune>
+                 ${quadtune_build_mpi} "${MPIEXEC_EXECUTABLE}")
+set_tests_properties(mpi.signals_and_a_dead_rank PROPERTIES SKIP_RETURN_CODE 77
+                     ENVIRONMENT "TMPDIR=${QUADTUNE_TEST_TMPDIR}")

@@ -5,25 +5,10 @@
 # binary was built without MPI or mpirun is missing.
 # usage: tests/mpi_identity.sh QUADTUNE_BINARY MPI_BUILD(ON|OFF) MPIEXEC RANKS [mpirun options ...]
 set -euo pipefail
-binary=$1 built=$2 mpiexec=$3 ranks=$4
-shift 4
-if [[ $built != ON || ! -x $mpiexec ]]; then
-  echo "mpi_identity: skipped: quadtune was built without MPI (QUADTUNE_MPI, libopenmpi-dev)"
-  exit 77
-fi
-# What OpenMPI needs here: root is refused without --allow-run-as-root, and a container's
-# shared-memory transport cannot map the other rank's memory (single-copy off).
-launcher=("$mpiexec" -n "$ranks" "$@")
-if [[ $(id -u) -eq 0 ]]; then launcher+=(--allow-run-as-root); fi
-export OMPI_MCA_btl_vader_single_copy_mechanism=none
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+binary=$1 ranks=$4
+source "$(dirname "$0")/mpi_common.sh"
+mpi_setup "mpi_identity ($ranks ranks)" "${@:2}"
 
-fail() {
-  echo "mpi_identity ($ranks ranks): $*" >&2
-  exit 1
-}
-comparable() { grep -v -e '"wall_time_s"' -e '"threads"' "$1"; }
 # Every file of folder $1 is in folder $2 with the same bytes, and nothing else is there.
 same_folder() {
   local a=$1 b=$2 name
