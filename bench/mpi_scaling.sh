@@ -38,10 +38,10 @@ echo "$stats"
 
 # The model. A batch of the default tune is 16 candidates x 8 plants = 128 flights, 16 lane
 # groups (eight lanes with AVX-512). On P ranks a batch takes
-#   T(P) = t_batch / min(P, G) x imbalance + (P - 1) alpha + bytes / beta + t_rank0
-# with G the lane groups, alpha the cost of a message (5 us), beta the link (5 GB/s), t_rank0 the
-# optimiser's step between batches (taken from the 1-process run as the part that did not
-# scale); efficiency E = t_batch / (P T(P)).
+#   T(P) = t_batch / min(P, G) x imbalance + (P - 1) alpha + bytes / beta
+# with t_batch one thread's time for the batch (from the 1-process rate), G the lane groups, the
+# imbalance measured at 2 ranks, alpha the cost of a message (5 us), beta the link (5 GB/s);
+# efficiency E = t_batch / (P T(P)). Rank 0's work between batches is left out (small here).
 kb_out=$(sed -n 's/.* \([0-9.]*\) kB to the other ranks.*/\1/p' <<< "$stats")
 kb_back=$(sed -n 's/.* and \([0-9.]*\) kB back.*/\1/p' <<< "$stats")
 busiest=$(sed -n 's/.*flew \([0-9.]*\)x the mean.*/\1/p' <<< "$stats")
