@@ -19,8 +19,8 @@ void BM_Rollout(benchmark::State& state, PlantKind plant) {
   state.SetItemsProcessed(state.iterations() * flight.plant_steps());
 }
 
-void BM_BatchRollout(benchmark::State& state, PlantKind plant) {
-  const BenchmarkFlight flight(plant);
+void BM_BatchRollout(benchmark::State& state, PlantKind plant, BenchNoise noise) {
+  const BenchmarkFlight flight(plant, noise);
   const RolloutInputs in = flight.inputs();
   std::vector<const RolloutInputs*> inputs(kBatchWidth, &in);
   std::vector<RolloutResult> results(kBatchWidth);
@@ -39,8 +39,12 @@ void BM_ReferenceDesign(benchmark::State& state) {
 
 BENCHMARK_CAPTURE(BM_Rollout, crazys, PlantKind::kCrazyS)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Rollout, design, PlantKind::kDesign)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_BatchRollout, crazys, PlantKind::kCrazyS)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_BatchRollout, design, PlantKind::kDesign)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BatchRollout, crazys, PlantKind::kCrazyS, BenchNoise::kNone)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BatchRollout, crazys_noisy, PlantKind::kCrazyS, BenchNoise::kTypicalOdometry)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BatchRollout, design, PlantKind::kDesign, BenchNoise::kNone)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReferenceDesign)->Unit(benchmark::kMillisecond);
 
 }  // namespace

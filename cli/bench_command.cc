@@ -93,7 +93,7 @@ int run_bench(const CommandContext& context) {
         .add("robust_tune_s", r.robust_tune_s)
         .add("robust_tune_fraction", s.robust_tune_fraction)
         .add("peak_memory_mb", r.peak_memory_mb)
-        .add("batch_width", static_cast<std::int64_t>(kBatchWidth))
+        .add("batch_width", static_cast<std::int64_t>(batch_width()))
         .add("repetitions", s.repetitions)
         .add("revision", kGitRevision);
     *context.out << json.str() << '\n';
@@ -103,7 +103,7 @@ int run_bench(const CommandContext& context) {
       *context.out,
       "65 s flights (the handout's trajectory, without the 5 s hold of simulate and tune), 1 kHz "
       "control, 1 ms RK4; median of {} timings, one thread, batches of {}\n",
-      s.repetitions, kBatchWidth);
+      s.repetitions, batch_width());
   fmt::print(*context.out,
              "  crazys  batch {:7.2f} ms ({:5.1f} M steps/s)   alone {:7.2f} ms   {:.0f}x Gazebo\n",
              r.rollout_ms_crazys, r.steps_per_second_crazys / 1e6, r.rollout_ms_crazys_scalar,

@@ -79,6 +79,7 @@ class OdometryNoiseSource {
       lane(sigma_[3], l) = noise[l]->rate_rad_s;
       any_ = any_ || noise[l]->any();
     }
+    for (int c = 0; c < 4; ++c) on_[c] = sigma_[c] > 0.0;
   }
   bool any() const { return any_; }
 
@@ -88,15 +89,14 @@ class OdometryNoiseSource {
     random_.next(n);
     Vec3<T>* channels[4] = {&y.position_m, &y.velocity_m_s, &y.euler_rad, &y.euler_rate_rad_s};
     for (int c = 0; c < 4; ++c) {
-      const MaskOf<T> on = sigma_[c] > 0.0;
       for (int i = 0; i < 3; ++i) {
         T& v = (*channels[c])[i];
-        v = select(on, T(v + sigma_[c] * n[3 * c + i]), v);
+        v = select(on_[c], T(v + sigma_[c] * n[3 * c + i]), v);
       }
     }
     // Where the angles moved, the plant's tilt cosine no longer belongs to them. Per lane, so a
     // lane without attitude noise keeps the plant's value whatever its neighbours draw.
-    const MaskOf<T> tilted = sigma_[2] > 0.0;
+    const MaskOf<T>& tilted = on_[2];
     if (y.has_tilt_cosine && quadtune::any(tilted)) {
       y.tilt_cosine =
           select(tilted, T(math::cos(y.euler_rad[0]) * math::cos(y.euler_rad[1])), y.tilt_cosine);
@@ -106,8 +106,19 @@ class OdometryNoiseSource {
  private:
   LaneNormals<T> random_;
   T sigma_[4];
+  MaskOf<T> on_[4];  // Where sigma_ > 0: the channels a lane perturbs.
   bool any_ = false;
 };
+
+// The largest double x with sqrt(x) <= limit (limit > 0, finite): since sqrt is correctly
+// rounded and monotone, sqrt(e2) > limit exactly where e2 > x (NaN neither), so the failure test
+// on the position error needs no square root per step.
+inline double largest_square_within(double limit) {
+  double x = limit * limit;
+  while (std::sqrt(x) > limit) x = std::nextafter(x, 0.0);
+  while (std::sqrt(std::nextafter(x, HUGE_VAL)) <= limit) x = std::nextafter(x, HUGE_VAL);
+  return x;
+}
 
 template <typename T>
 Eigen::Vector4d lane_of(const Vec4<T>& v, int l) {
@@ -158,8 +169,9 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, Trace
                    shared.trajectory.sample(0.0).position_m);
   SmcController<T> controller(shared.model, LawGains<T>::gather(gains_ptr));
   MetricsAccumulator<T> metrics(final_window_start, hover_rotor_speed(shared.model),
-                                 opt.max_commanded_tilt_rad, opt.max_commanded_tilt_peak_rad);
+                                opt.max_commanded_tilt_rad, opt.max_commanded_tilt_peak_rad);
   const double min_tilt_cosine = std::cos(limits.max_tilt_rad);
+  const double max_squared_error = largest_square_within(limits.max_position_error_m);
   const double min_speed = shared.model.min_rotor_speed_rad_s;
   const double max_speed = shared.model.max_rotor_speed_rad_s;
 
@@ -192,7 +204,7 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, Trace
     const Vec3<T> position_error(truth.position_m[0] - ref.position_m[0],
                                  truth.position_m[1] - ref.position_m[1],
                                  truth.position_m[2] - ref.position_m[2]);
-    const T error_norm = norm(position_error);
+    const T squared_error = squared_norm(position_error);
     const T tilt_cosine = flight.tilt_cosine();
     // A vehicle that stays on the ground (never took off, or sat down gently) while the
     // reference flies keeps a bounded error and would pass the other checks.
@@ -200,14 +212,15 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, Trace
     const MaskOf<T> sitting = reference_airborne ? flight.on_ground() : uniform_mask<T>(false);
     grounded_s = select(sitting, T(grounded_s + period), T(0.0));
     const MaskOf<T> grounded = grounded_s > kMaxGroundedS;
-    const MaskOf<T> failing = active && (!finite || error_norm > limits.max_position_error_m ||
+    const MaskOf<T> failing = active && (!finite || squared_error > max_squared_error ||
                                          tilt_cosine < min_tilt_cosine || grounded);
     for (int l = 0; l < kW && any(failing); ++l) {
       if (!lane(failing, l)) continue;
       if (!lane(finite, l)) {
         fail(l, RolloutStatus::kNonFinite, FailureReason::kNonFinite, t, 0.0, k);
-      } else if (lane(error_norm, l) > limits.max_position_error_m) {
-        fail(l, RolloutStatus::kDiverged, FailureReason::kPositionError, t, lane(error_norm, l), k);
+      } else if (lane(squared_error, l) > max_squared_error) {
+        fail(l, RolloutStatus::kDiverged, FailureReason::kPositionError, t,
+             std::sqrt(lane(squared_error, l)), k);
       } else if (lane(tilt_cosine, l) < min_tilt_cosine) {
         fail(l, RolloutStatus::kDiverged, FailureReason::kTilt, t,
              std::acos(std::clamp(lane(tilt_cosine, l), -1.0, 1.0)), k);

@@ -14,8 +14,8 @@
 namespace quadtune {
 
 struct Metrics {
-  double rms_position_error_m = 0.0;  // sqrt(mean |p - p_d|^2)
-  double max_position_error_m = 0.0;  // max |p - p_d|
+  double rms_position_error_m = 0.0;                           // sqrt(mean |p - p_d|^2)
+  double max_position_error_m = 0.0;                           // max |p - p_d|
   Eigen::Vector3d rms_axis_error_m = Eigen::Vector3d::Zero();  // sqrt(mean e_x^2) etc.
   double rms_attitude_error_rad = 0.0;  // sqrt(mean of (phi-phi_d)^2 + (theta-theta_d)^2 + psi^2)
   double rms_yaw_error_rad = 0.0;       // sqrt(mean psi^2): the heading error (psi_d = 0).
@@ -50,9 +50,25 @@ class TiltHistogram {
  public:
   static constexpr int kBins = 1024;
 
-  void add(int lane_index, double sin2) {
-    const int bin = static_cast<int>(sin2 * kBins);
-    ++counts_[lane_index][std::clamp(bin, 0, kBins - 1)];
+  // One sample per lane where `active`: sin^2 in [0, 1] goes to bin floor(sin2 kBins), 1 to
+  // the last bin, NaN to bin 0. The bins are found for all lanes at once in vector arithmetic
+  // (a floor, a clamp, and the bin read off the low bits of bin + 2^52), so that only the
+  // increments are per lane.
+  template <typename T>
+  void add(const T& sin2, const MaskOf<T>& active) {
+    using std::floor;
+    constexpr double kTwoTo52 = 4503599627370496.0;
+    const T scaled = sin2 * static_cast<double>(kBins);
+    // NaN fails the comparison and lands in bin 0.
+    const T bin = select(scaled >= 1.0, min_of(floor(scaled), T(kBins - 1.0)), T(0.0));
+    const BitsOf<T> index = BitsTraits<T>::of(T(bin + kTwoTo52)) & (kBins - 1);
+    if (all(active)) {
+      for (int l = 0; l < Lanes; ++l) ++counts_[l][bit_lane(index, l)];
+    } else {
+      for (int l = 0; l < Lanes; ++l) {
+        if (lane(active, l)) ++counts_[l][bit_lane(index, l)];
+      }
+    }
   }
   // The `share` quantile of the lane's samples (as sin^2; the nearest-rank sample,
   // ceil(share n)), placed within its bin by linear interpolation of the count, or 0 without
@@ -75,6 +91,12 @@ class TiltHistogram {
   }
 
  private:
+  static std::uint64_t bit_lane(std::uint64_t bits, int) { return bits; }
+  template <typename Bits>
+  static std::uint64_t bit_lane(const Bits& bits, int l) {
+    return bits[l];
+  }
+
   std::array<std::array<std::uint32_t, kBins>, Lanes> counts_{};
 };
 
@@ -105,10 +127,9 @@ class MetricsAccumulator {
     max_tilt_sin2_ = select(active, max_of(max_tilt_sin2_, commanded_tilt_sin2), max_tilt_sin2_);
     accumulate(over_tilt_steps_, select(commanded_tilt_sin2 > tilt_limit_sin2_, T(1.0), T(0.0)));
     accumulate(over_peak_steps_, select(commanded_tilt_sin2 > tilt_peak_sin2_, T(1.0), T(0.0)));
-    for (int l = 0; l < kLaneCount<T>; ++l) {
-      if (lane(active, l)) tilt_histogram_.add(l, lane(commanded_tilt_sin2, l));
-    }
-    for (int i = 0; i < 3; ++i) accumulate(sum_sq_axis_[i], position_error_m[i] * position_error_m[i]);
+    tilt_histogram_.add(commanded_tilt_sin2, active);
+    for (int i = 0; i < 3; ++i)
+      accumulate(sum_sq_axis_[i], position_error_m[i] * position_error_m[i]);
     const T err2 = squared_norm(position_error_m);
     max_err2_ = select(active, max_of(max_err2_, err2), max_err2_);
     accumulate(sum_sq_attitude_, squared_norm(attitude_error_rad));
@@ -119,7 +140,8 @@ class MetricsAccumulator {
     peak_speed_ = select(active, max_of(peak_speed_, fastest), peak_speed_);
     if (started_) {
       T change = abs(T(rotor_command_rad_s[0] - previous_command_[0]));
-      for (int i = 1; i < 4; ++i) change = change + abs(T(rotor_command_rad_s[i] - previous_command_[i]));
+      for (int i = 1; i < 4; ++i)
+        change = change + abs(T(rotor_command_rad_s[i] - previous_command_[i]));
       accumulate(variation_, change);
     }
     for (int i = 0; i < 4; ++i) {
@@ -163,8 +185,8 @@ class MetricsAccumulator {
     m.control_effort_rad_s = std::sqrt(at(effort_sum_sq_) / (4.0 * n));
     const double max_tilt_sin2 = at(max_tilt_sin2_);
     m.commanded_tilt_max_deg = tilt_deg_of_sin2(max_tilt_sin2);
-    m.commanded_tilt_p99_deg = tilt_deg_of_sin2(
-        std::min(tilt_histogram_.quantile_sin2(lane_index, 0.99), max_tilt_sin2));
+    m.commanded_tilt_p99_deg =
+        tilt_deg_of_sin2(std::min(tilt_histogram_.quantile_sin2(lane_index, 0.99), max_tilt_sin2));
     m.commanded_tilt_over_limit_fraction = at(over_tilt_steps_) / n;
     m.commanded_tilt_over_peak_fraction = at(over_peak_steps_) / n;
     return m;

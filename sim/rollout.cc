@@ -169,6 +169,8 @@ void fly_group(const RolloutInputs* const* inputs, RolloutResult* results) {
 
 }  // namespace
 
+std::size_t batch_width() { return kBatchWidth; }
+
 void fly_batch(const RolloutInputs* const* inputs, std::size_t count, RolloutResult* results) {
   std::size_t i = 0;
   while (i < count) {

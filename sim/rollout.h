@@ -106,11 +106,18 @@ RolloutResult fly(const RolloutInputs& inputs, TraceSink* trace = nullptr);
 // A batch fills one vector register: eight lanes with AVX-512 (x86-64-v4), four with AVX2.
 // Measured, eight lanes on AVX2 are slower (the 64-byte vectors leave the registers), and with
 // AVX-512 they fly a rollout 1.5x faster than four (a CPU with full-width 512-bit units).
+//
+// kBatchWidth is the width for the instruction set this file is compiled for, a size for the
+// caller's arrays; batch_width() is the one the library was built with. No type here depends on
+// either and fly_batch takes any count, so a program compiled for another level than the
+// library (AVX2 against an AVX-512 build, say) gets the same results: only groups of the
+// library's width are flown fastest, so a caller grouping flights should use batch_width().
 #if defined(__AVX512F__)
 inline constexpr std::size_t kBatchWidth = 8;
 #else
 inline constexpr std::size_t kBatchWidth = 4;
 #endif
+std::size_t batch_width();
 void fly_batch(const RolloutInputs* const* inputs, std::size_t count, RolloutResult* results);
 
 }  // namespace quadtune

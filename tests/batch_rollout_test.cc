@@ -25,6 +25,12 @@ void expect_identical(const RolloutResult& a, const RolloutResult& b, int i) {
   EXPECT_EQ(m.final_rotor_speed_rad_s, n.final_rotor_speed_rad_s) << "flight " << i;
   EXPECT_EQ(m.chattering_rad_s2, n.chattering_rad_s2) << "flight " << i;
   EXPECT_EQ(m.control_effort_rad_s, n.control_effort_rad_s) << "flight " << i;
+  EXPECT_EQ(m.commanded_tilt_p99_deg, n.commanded_tilt_p99_deg) << "flight " << i;
+  EXPECT_EQ(m.commanded_tilt_max_deg, n.commanded_tilt_max_deg) << "flight " << i;
+  EXPECT_EQ(m.commanded_tilt_over_limit_fraction, n.commanded_tilt_over_limit_fraction)
+      << "flight " << i;
+  EXPECT_EQ(m.commanded_tilt_over_peak_fraction, n.commanded_tilt_over_peak_fraction)
+      << "flight " << i;
 }
 
 // Seven flights that differ in every per-lane respect: gains, mismatch, wind, gusts, noise,
