@@ -4,8 +4,21 @@ configure_file(front_plot_script.cc.in ${CMAKE_CURRENT_BINARY_DIR}/front_plot_sc
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${PROJECT_SOURCE_DIR}/scripts/plot_front.py)
 
+# The plant presets (plants/*.ini), compiled in for the same reason; the default first.
+set(QUADTUNE_PLANT_PRESET_NAMES crazys design crazyflie crazys-multibody)
+set(QUADTUNE_PLANT_PRESETS "")
+foreach(preset ${QUADTUNE_PLANT_PRESET_NAMES})
+  file(READ ${PROJECT_SOURCE_DIR}/plants/${preset}.ini preset_text)
+  string(APPEND QUADTUNE_PLANT_PRESETS
+         "      {\"${preset}\", R\"quadtune_plant(${preset_text})quadtune_plant\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+               ${PROJECT_SOURCE_DIR}/plants/${preset}.ini)
+endforeach()
+configure_file(plant_presets.cc.in ${CMAKE_CURRENT_BINARY_DIR}/plant_presets.cc @ONLY)
+
 add_library(quadtune_cli
   ${CMAKE_CURRENT_BINARY_DIR}/front_plot_script.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/plant_presets.cc
   bench_command.cc
   commands.cc
   cost_options.cc
@@ -21,6 +34,7 @@ add_library(quadtune_cli
   pareto_job.cc
   pareto_outputs.cc
   pareto_pick.cc
+  plant_file.cc
   scenario_options.cc
   simulate_command.cc
   stop_signal.cc

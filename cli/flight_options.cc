@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "cli/plant_file.h"
 #include "cli/usage_error.h"
 
 namespace quadtune {
@@ -106,8 +107,14 @@ po::options_description flight_options() {
   };
   // clang-format off
   d.add_options()
-    ("plant", one_of({"crazys", "design"})->default_value("crazys"),
-     "plant: crazys (the Gazebo plant the seed was tuned on) or design (eqs 1-6)")
+    ("plant", one_of(plant_preset_names()),
+     "plant preset (default crazys): crazys (the Gazebo plant the seed was tuned on), design "
+     "(eqs 1-6), crazyflie (a real Crazyflie, published identification), crazys-multibody "
+     "(crazys with Gazebo's multibody corrections); plants/*.ini hold them")
+    ("plant-file", text(), "plant file: every plant parameter as key = value (plants/*.ini)")
+    ("model-file", text(),
+     "the controller's model of the vehicle: a plant file or its model keys (default: the "
+     "handout's Crazyflie, the design preset's values)")
     ("gains", text(gains_check)->default_value("published"),
      "start gains: 'published' or a gains file (INI with kp ... b4)")
     ("waypoints", text(waypoints_check),
@@ -209,19 +216,26 @@ FlightSetup read_flight_setup(const po::variables_map& vm) {
                 .trajectory = std::nullopt,
                 .scenario = {},
                 .options = {},
-                .crazys = {}};
+                .crazys = {},
+                .plant_vehicle = std::nullopt,
+                .plant_name = "crazys"};
 
   // The values were checked as they were parsed (option_parsing.h); what is left are the checks
   // that involve more than one option, and those of callers that filled `vm` themselves.
-  const std::string plant = vm["plant"].as<std::string>();
-  if (plant == "crazys") {
-    s.scenario.plant = PlantKind::kCrazyS;
-  } else if (plant == "design") {
-    s.scenario.plant = PlantKind::kDesign;
-  } else {
-    throw UsageError(
-        fmt::format("option 'plant' = {}: must be 'crazys' or 'design'", quote(plant)));
+  if (vm.count("plant") && vm.count("plant-file")) {
+    throw UsageError(fmt::format(
+        "options 'plant' = {} and 'plant-file' = {} are both given: give a preset or a file",
+        quote(vm["plant"].as<std::string>()), quote(vm["plant-file"].as<std::string>())));
   }
+  const PlantDescription plant =
+      vm.count("plant-file")
+          ? read_plant_file(vm["plant-file"].as<std::string>())
+          : plant_preset(vm.count("plant") ? vm["plant"].as<std::string>() : "crazys");
+  s.scenario.plant = plant.dynamics;
+  s.plant_vehicle = plant.vehicle;
+  s.crazys = plant.crazys;
+  s.plant_name = plant.name;
+  if (vm.count("model-file")) s.model = read_model_file(vm["model-file"].as<std::string>());
 
   const std::string gains = vm["gains"].as<std::string>();
   if (gains.empty()) {

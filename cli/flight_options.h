@@ -16,7 +16,7 @@
 namespace quadtune {
 
 struct FlightSetup {
-  VehicleParams model;
+  VehicleParams model;  // The controller's model of the vehicle (--model-file).
   Gains gains;
   std::string
       gains_source;  // "published", a file name, with "+ overrides" when options changed it.
@@ -24,11 +24,16 @@ struct FlightSetup {
   Scenario scenario;
   SimulationOptions options;
   CrazySExtras crazys;
+  // The plant (--plant, --plant-file): its vehicle before mismatch and its name, a preset's or
+  // the file's; its dynamics are scenario.plant.
+  std::optional<VehicleParams> plant_vehicle;
+  std::string plant_name = "crazys";
 };
 
-// --plant, --gains, --kp ... --b4, --waypoints, --seed, mismatch, disturbances, simulation.
-// The odometry noise defaults to none, as CrazyS's odometry has (the seed's condition); the
-// scenario sets of tune and sweep add sensor noise to the plants they perturb.
+// --plant, --plant-file, --model-file, --gains, --kp ... --b4, --waypoints, --seed, mismatch,
+// disturbances, simulation. The odometry noise defaults to none, as CrazyS's odometry has (the
+// seed's condition); the scenario sets of tune and sweep add sensor noise to the plants they
+// perturb.
 po::options_description flight_options();
 
 // Reads and validates every flight option; throws UsageError naming the offending option.

@@ -291,7 +291,7 @@ int run_pareto(const CommandContext& context) {
         .add("algorithm", job.search.algorithm)
         .add("seed", job.search.seed)
         .add_raw("objectives", columns.str(false))
-        .add("plant", to_string(base.flight.scenario.plant))
+        .add("plant", base.flight.plant_name)
         .add("scenarios", scenarios)
         .add("aggregate", to_string(base.problem.aggregate))
         .add("population", job.search.population)

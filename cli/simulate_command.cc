@@ -11,6 +11,7 @@
 #include "cli/cost_options.h"
 #include "cli/flight_options.h"
 #include "cli/json.h"
+#include "cli/plant_file.h"
 #include "cli/stop_signal.h"
 #include "cli/usage_error.h"
 #include "core/atomic_file.h"
@@ -41,7 +42,8 @@ std::string metrics_json(const FlightSetup& setup, const RolloutResult& r, const
       .add("failure_reason", to_string(r.reason))
       .add("failure_time_s", r.failure_time_s)
       .add("description", describe(r, setup.options.limits))
-      .add("plant", to_string(setup.scenario.plant))
+      .add("plant", setup.plant_name)
+      .add("dynamics", plant_dynamics_name(setup.scenario.plant))
       .add("gains_source", setup.gains_source)
       .add_raw("gains", gains_json(setup.gains))
       .add("seed", setup.scenario.seed)
@@ -90,8 +92,8 @@ std::string gains_text(const Gains& gains) {
 void print_table(std::ostream& out, const FlightSetup& setup, const RolloutResult& r,
                  const CostTerms& cost) {
   const Metrics& m = r.metrics;
-  fmt::print(out, "plant {}, gains {}, seed {}\n", to_string(setup.scenario.plant),
-             setup.gains_source, setup.scenario.seed);
+  fmt::print(out, "plant {}, gains {}, seed {}\n", setup.plant_name, setup.gains_source,
+             setup.scenario.seed);
   fmt::print(out, "gains flown       {}\n", gains_text(setup.gains));
   fmt::print(out, "status            {} ({})\n", to_string(r.status),
              describe(r, setup.options.limits));
@@ -156,8 +158,8 @@ int run_simulate(const CommandContext& context) {
   }
   const FlightSetup setup = read_flight_setup(vm);
   const CostWeights weights = read_cost_weights(vm);
-  const RolloutInputs inputs{setup.model,    setup.gains,   *setup.trajectory,
-                             setup.scenario, setup.options, setup.crazys};
+  const RolloutInputs inputs{setup.model,   setup.gains,  *setup.trajectory,  setup.scenario,
+                             setup.options, setup.crazys, setup.plant_vehicle};
 
   RolloutResult result;
   if (vm.count("trace")) {
@@ -178,8 +180,8 @@ int run_simulate(const CommandContext& context) {
     CsvTraceWriter writer(
         file->stream(),
         {fmt::format("quadtune trace: {}", recorded_command("simulate", context.args, {"--trace"})),
-         fmt::format("plant {}, gains {}, seed {}", to_string(setup.scenario.plant),
-                     setup.gains_source, setup.scenario.seed),
+         fmt::format("plant {}, gains {}, seed {}", setup.plant_name, setup.gains_source,
+                     setup.scenario.seed),
          fmt::format("gains flown {}", gains_text(setup.gains)),
          fmt::format("revision {}", kGitRevision)});
     InterruptibleTrace sink(writer);

@@ -149,7 +149,7 @@ int run_sweep(const CommandContext& context) {
     }
   }
   settings.base = {flight.gains, flight.scenario, flight.options};
-  settings.common = {flight.model, *flight.trajectory, flight.crazys};
+  settings.common = {flight.model, *flight.trajectory, flight.crazys, flight.plant_vehicle};
   settings.scenarios = read_scenario_set_options(vm);
   settings.seed = flight.scenario.seed;
   settings.weights = read_cost_weights(vm);

@@ -273,7 +273,7 @@ int run_tune(const CommandContext& context) {
         .add("complete", state == State::kComplete)
         .add("algorithm", job.settings.algorithm)
         .add("seed", job.settings.seed)
-        .add("plant", to_string(job.flight.scenario.plant))
+        .add("plant", job.flight.plant_name)
         .add("scenarios", scenarios)
         .add("aggregate", to_string(job.problem.aggregate))
         .add("budget", job.settings.budget_rollouts)

@@ -196,6 +196,7 @@ TuneJob read_gain_job(const po::variables_map& vm) {
   p.trajectory = *job.flight.trajectory;
   p.options = job.flight.options;
   p.crazys = job.flight.crazys;
+  p.plant_vehicle = job.flight.plant_vehicle;
   p.scenarios =
       make_scenarios(job.flight.scenario, job.scenario_count, job.settings.seed, scenarios.ranges);
   p.weights = read_cost_weights(vm);

@@ -125,7 +125,8 @@ SweepSettings validation_sweep(const TuneJob& job, const std::vector<std::string
   gains.gain_sets.push_back(published_gains());
   s.grid = SweepGrid(std::vector<SweepAxis>{gains});
   s.base = {job.flight.gains, job.flight.scenario, job.flight.options};
-  s.common = {job.flight.model, *job.flight.trajectory, job.flight.crazys};
+  s.common = {job.flight.model, *job.flight.trajectory, job.flight.crazys,
+              job.flight.plant_vehicle};
   s.scenarios = job.scenario_set;
   const int nominal = job.scenario_set.ranges.sensor_noise > 0.0 ? 2 : 1;
   scenarios = nominal + job.validation_plants;

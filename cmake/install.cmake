@@ -16,6 +16,9 @@ foreach(library core sim tuner)
           PATTERN "build_info.h" EXCLUDE)  # The CLI's revision stamp, not a library's.
 endforeach()
 install(TARGETS quadtune RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The plant presets as files to copy and edit (the binary has them compiled in).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/plants/ DESTINATION ${CMAKE_INSTALL_DATADIR}/quadtune/plants
+        FILES_MATCHING PATTERN "*.ini")
 install(TARGETS quadtune_core quadtune_sim quadtune_tuner EXPORT quadtuneTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT quadtuneTargets NAMESPACE quadtune:: DESTINATION ${QUADTUNE_INSTALL_CMAKEDIR})

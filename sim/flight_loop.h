@@ -139,7 +139,7 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, Trace
   bool any_delay = false;
   for (int l = 0; l < kW; ++l) {
     const Scenario& sc = inputs[l]->scenario;
-    plant[l] = perturbed_plant(shared.model, shared.crazys, sc.mismatch);
+    plant[l] = perturbed_plant(shared.plant_preset(), shared.crazys, sc.mismatch);
     plant_ptr[l] = &plant[l];
     gains_ptr[l] = &inputs[l]->gains;
     wind_ptr[l] = &sc.disturbances.wind;

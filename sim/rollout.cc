@@ -154,8 +154,8 @@ bool same_trajectory(const QuinticTrajectory& a, const QuinticTrajectory& b) {
 
 bool can_share_lanes(const RolloutInputs& a, const RolloutInputs& b) {
   return a.scenario.plant == b.scenario.plant && same_bytes(a.model, b.model) &&
-         same_bytes(a.options, b.options) && same_bytes(a.crazys, b.crazys) &&
-         same_trajectory(a.trajectory, b.trajectory);
+         same_bytes(a.plant_preset(), b.plant_preset()) && same_bytes(a.options, b.options) &&
+         same_bytes(a.crazys, b.crazys) && same_trajectory(a.trajectory, b.trajectory);
 }
 
 template <typename T>

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -91,6 +92,11 @@ struct RolloutInputs {
   const Scenario& scenario;
   const SimulationOptions& options;
   CrazySExtras crazys = {};  // CrazyS-only plant constants.
+  // The plant's vehicle before mismatch, when it is not the controller's model (a plant preset
+  // or file: cli/plant_file.h); the mismatch scales it.
+  std::optional<VehicleParams> plant_vehicle = std::nullopt;
+
+  const VehicleParams& plant_preset() const { return plant_vehicle ? *plant_vehicle : model; }
 };
 
 // A sentence for people, e.g. "diverged at t = 12.3 s: position error 2.01 m over the limit".

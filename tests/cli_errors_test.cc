@@ -83,7 +83,7 @@ TEST(CliErrors, WrongTypesNameTheOptionTheValueAndTheType) {
       {"tune --no-ties maybe", {"option 'no-ties' = 'maybe'", "true or false"}},
       {"simulate --seed -3", {"option 'seed' = '-3'", "unsigned integer"}},
       {"simulate --kd ''", {"option 'kd' = ''", "finite number"}},
-      {"simulate --plant gazebo", {"option 'plant' = 'gazebo'", "'crazys' or 'design'"}},
+      {"simulate --plant gazebo", {"option 'plant' = 'gazebo'", "'crazys', 'design'"}},
       {"tune --algo simplex", {"option 'algo' = 'simplex'", "'cmaes'", "'bobyqa'"}},
       {"tune --aggregate median", {"option 'aggregate' = 'median'", "'mean', 'worst' or 'cvar'"}},
       {"tune --noise-streams fresh", {"option 'noise-streams' = 'fresh'", "'per-candidate'"}},

@@ -17,8 +17,8 @@ std::vector<RolloutResult> fly_flights(const FlightCommon& common,
   std::vector<RolloutInputs> inputs;
   inputs.reserve(n);
   for (const FlightCase& f : flights) {
-    inputs.push_back(
-        {common.model, f.gains, common.trajectory, f.scenario, f.options, common.crazys});
+    inputs.push_back({common.model, f.gains, common.trajectory, f.scenario, f.options,
+                      common.crazys, common.plant_vehicle});
   }
   std::vector<const RolloutInputs*> pointers(n);
   for (long i = 0; i < n; ++i) pointers[i] = &inputs[i];

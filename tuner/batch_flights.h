@@ -7,6 +7,7 @@
 // are bit-identical for every thread count.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "core/gains.h"
@@ -23,11 +24,12 @@ struct FlightCase {
 };
 
 // What every flight of a batch shares: the controller's model, the trajectory, the CrazyS
-// constants.
+// constants, the plant's vehicle.
 struct FlightCommon {
   VehicleParams model = crazyflie2();
   QuinticTrajectory trajectory = default_trajectory();
   CrazySExtras crazys;
+  std::optional<VehicleParams> plant_vehicle;  // None: the model.
 };
 
 // result[i] is flights[i] flown. `threads` >= 1 (OpenMP, the calling thread included). Inputs must

@@ -42,7 +42,7 @@ std::vector<RolloutResult> Evaluator::fly_batch(const std::vector<Gains>& candid
   for (long j = 0; j < n_flights; ++j) {
     scenarios[j] = scenario_for(static_cast<int>(j % n_scenarios), first_index + j / n_scenarios);
     inputs.push_back({problem_.model, candidates[j / n_scenarios], problem_.trajectory,
-                      scenarios[j], problem_.options, problem_.crazys});
+                      scenarios[j], problem_.options, problem_.crazys, problem_.plant_vehicle});
   }
   std::vector<long> order;  // Flight indices, scenario-major.
   order.reserve(n_flights);

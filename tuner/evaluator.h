@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -31,6 +32,7 @@ struct TuningProblem {
   QuinticTrajectory trajectory = default_trajectory();
   SimulationOptions options;
   CrazySExtras crazys;
+  std::optional<VehicleParams> plant_vehicle;  // The plant's vehicle; none: the model.
   std::vector<Scenario> scenarios;
   CostWeights weights;
   Aggregate aggregate = Aggregate::kMean;
