@@ -26,6 +26,7 @@ add_library(quadtune_cli
   flight_options.cc
   front_plot.cc
   gains_export.cc
+  identify_command.cc
   json.cc
   option_parsing.cc
   run_folder.cc
@@ -47,7 +48,7 @@ add_library(quadtune_cli
   tune_report.cc
   tune_validation.cc
 )
-target_link_libraries(quadtune_cli PUBLIC quadtune_build_info quadtune_bench quadtune_pareto quadtune_tuner quadtune_sim
+target_link_libraries(quadtune_cli PUBLIC quadtune_build_info quadtune_bench quadtune_pareto quadtune_tuner quadtune_identify quadtune_sim
                       Boost::program_options
                       OpenMP::OpenMP_CXX)
 

@@ -20,8 +20,10 @@ int run_command(const std::string& name, const CommandContext& context) {
   if (name == "sweep") return run_sweep(context);
   if (name == "bench") return run_bench(context);
   if (name == "export") return run_export(context);
+  if (name == "identify") return run_identify(context);
   throw UsageError(fmt::format(
-      "unknown command '{}'; commands: tune, simulate, optbench, sweep, bench, export, pareto",
+      "unknown command '{}'; commands: tune, simulate, optbench, sweep, bench, export, pareto, "
+      "identify",
       name));
 }
 

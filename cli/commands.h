@@ -39,6 +39,7 @@ int run_optbench(const CommandContext& context);
 int run_sweep(const CommandContext& context);
 int run_bench(const CommandContext& context);
 int run_export(const CommandContext& context);
+int run_identify(const CommandContext& context);
 
 // The command called `name`; throws UsageError naming the commands for any other name.
 int run_command(const std::string& name, const CommandContext& context);

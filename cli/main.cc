@@ -22,6 +22,7 @@ commands:
   sweep      fly a grid over gains, plants and disturbances into a CSV table
   bench      time rollouts and tuning on this machine
   export     write gains as a ROS parameter file, Python constants, JSON or C++
+  identify   fit plant parameters to a recorded flight and write the plant file
 
 Exit codes: 0 success, 1 failure at run time, 2 usage error.
 )";

@@ -19,3 +19,5 @@ target_link_libraries(quadtune_tuner
   PUBLIC quadtune_core quadtune_sim Eigen3::Eigen fmt::fmt Boost::headers
   PRIVATE NLopt::nlopt Ceres::ceres OpenMP::OpenMP_CXX
 )
+
+add_subdirectory(identify)

@@ -1,0 +1,236 @@
+// quadtune identify: fit plant parameters to a recorded flight (tuner/identify/identification.h)
+// and write the identified plant as a plant file.
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include "cli/commands.h"
+#include "cli/json.h"
+#include "cli/option_parsing.h"
+#include "cli/plant_file.h"
+#include "cli/usage_error.h"
+#include "core/atomic_file.h"
+#include "core/build_info.h"
+#include "tuner/identify/identification.h"
+
+namespace quadtune {
+
+namespace {
+
+constexpr const char* kDefaultFit = "mass,inertia,motor-time-constant,drag";
+
+po::options_description identify_options() {
+  const IdentifyOptions d;
+  po::options_description o("Identify");
+  // clang-format off
+  o.add_options()
+    ("trace", text(), "the recorded flight, CSV (quadtune simulate --trace writes one); required")
+    ("fit", text()->default_value(kDefaultFit),
+     "parameters to fit: plant file keys (mass, inertia-xx, ..., rotor-height) or the groups "
+     "inertia, motor-time-constant, drag, rolling-moment")
+    ("out", text(), "write the identified plant here (a plant file: the start plant with the "
+     "fitted values)")
+    ("plant", one_of(plant_preset_names()),
+     "start plant preset (default crazys): the fit's start point and every value not fitted")
+    ("plant-file", text(), "start plant file instead of a preset")
+    ("columns", text(), "column map QUANTITY=COLUMN,... over the trace's names (time, x, y, z, "
+     "vx, vy, vz, roll, pitch, yaw, roll_rate, pitch_rate, yaw_rate, w1..w4, w_cmd1..w_cmd4)")
+    ("horizon", integer(1, 10000)->default_value(d.horizon), "samples per prediction window")
+    ("stride", integer(0, 10000)->default_value(d.stride),
+     "samples between window starts (0: the horizon)")
+    ("min-height", number(Range::at_least(0.0))->default_value(d.min_height_m),
+     "windows lower than this above the lowest sample are on the ground and left out (m)")
+    ("sigma-position", number(Range::above(0.0))->default_value(d.sigma_position_m),
+     "position noise level (m)")
+    ("sigma-velocity", number(Range::above(0.0))->default_value(d.sigma_velocity_m_s),
+     "velocity noise level (m/s)")
+    ("sigma-attitude", number(Range::above(0.0))->default_value(d.sigma_attitude_rad),
+     "attitude noise level (rad)")
+    ("sigma-rate", number(Range::above(0.0))->default_value(d.sigma_rate_rad_s),
+     "angular rate noise level (rad/s)")
+    ("sigma-rotor-speed", number(Range::above(0.0))->default_value(d.sigma_rotor_speed_rad_s),
+     "rotor speed noise level (rad/s)")
+    ("loss", one_of({"huber", "cauchy", "none"})->default_value("huber"),
+     "robust loss on each window's residual")
+    ("loss-scale", number(Range::above(0.0))->default_value(d.loss_scale),
+     "where the loss leaves the quadratic (the window residual's norm, in noise levels)")
+    ("max-iterations", integer(1, 10000)->default_value(d.max_iterations),
+     "Levenberg-Marquardt iterations at most")
+    ("json", switch_value(), "print the report as one JSON object");
+  // clang-format on
+  return o;
+}
+
+std::string report_text(const IdentifyReport& r, const std::string& source,
+                        const std::string& plant_name) {
+  std::string out;
+  auto line = [&](const std::string& s) { out += s + "\n"; };
+  line(fmt::format(
+      "quadtune identify: {}, {} samples, {} windows in the air ({} on the ground "
+      "left out), driven by {}",
+      source, r.samples, r.windows, r.skipped_windows,
+      r.used_commands ? "the rotor commands through the motor lag" : "the recorded rotor speeds"));
+  line(fmt::format("start plant {}; Ceres: {} iterations, {}; cost {:.6g} -> {:.6g}", plant_name,
+                   r.iterations, r.termination, r.initial_cost, r.final_cost));
+  line(fmt::format("{:<28} {:>14} {:>14} {:>12} {:>9}", "parameter", "start", "fitted", "std dev",
+                   "rel"));
+  for (const FittedParameter& p : r.parameters) {
+    line(fmt::format("{:<28} {:>14.6g} {:>14.6g} {:>12.3g} {:>8.3g}%{}", p.key, p.start, p.value,
+                     p.std_dev, 100.0 * p.std_dev / std::abs(p.value),
+                     p.identifiable ? "" : "  (not identifiable)"));
+  }
+  std::string rms;
+  for (int i = 0; i < IdentifyReport::kStates; ++i) {
+    if (std::isnan(r.residual_rms[i])) continue;
+    rms += fmt::format("{}{} {:.3g}", rms.empty() ? "" : ", ", IdentifyReport::state_names()[i],
+                       r.residual_rms[i]);
+  }
+  line("residual RMS per state: " + rms);
+  if (r.unidentifiable.empty()) {
+    line("identifiable: every fitted parameter");
+  } else {
+    for (const std::string& s : r.unidentifiable) line("not identifiable from this flight: " + s);
+  }
+  if (!r.covariance_ok) line("Ceres could not compute the covariance: no standard deviations");
+  return out;
+}
+
+std::string report_json(const IdentifyReport& r, const std::string& source,
+                        const std::string& plant_name) {
+  JsonObject j;
+  j.add("trace", source)
+      .add("start_plant", plant_name)
+      .add("samples", r.samples)
+      .add("windows", r.windows)
+      .add("skipped_windows", r.skipped_windows)
+      .add("used_commands", r.used_commands)
+      .add("iterations", r.iterations)
+      .add("termination", r.termination)
+      .add("converged", r.converged)
+      .add("initial_cost", r.initial_cost)
+      .add("final_cost", r.final_cost)
+      .add("covariance_ok", r.covariance_ok);
+  JsonObject parameters;
+  for (const FittedParameter& p : r.parameters) {
+    JsonObject one;
+    one.add("start", p.start)
+        .add("value", p.value)
+        .add("std_dev", p.std_dev)
+        .add("identifiable", p.identifiable);
+    parameters.add_raw(p.key, one.str(false));
+  }
+  j.add_raw("parameters", parameters.str());
+  JsonObject rms;
+  for (int i = 0; i < IdentifyReport::kStates; ++i) {
+    if (!std::isnan(r.residual_rms[i]))
+      rms.add(IdentifyReport::state_names()[i], r.residual_rms[i]);
+  }
+  j.add_raw("residual_rms", rms.str(false));
+  std::string list = "[";
+  for (std::size_t i = 0; i < r.unidentifiable.size(); ++i) {
+    list += (i ? ", " : "") + json_quote(r.unidentifiable[i]);
+  }
+  j.add_raw("unidentifiable", list + "]");
+  return j.str() + "\n";
+}
+
+}  // namespace
+
+int run_identify(const CommandContext& context) {
+  po::options_description cli("Options");
+  cli.add_options()("help", "this help");
+  const po::options_description options = identify_options();
+  const po::variables_map vm = parse_arguments(context.args, cli, options);
+  if (vm.count("help")) {
+    *context.out << "usage: quadtune identify --trace FLIGHT.csv [--fit LIST] [--out PLANT.ini]\n\n"
+                    "Fits plant parameters to a recorded flight (Ceres, prediction error over\n"
+                    "short windows, robust loss) and writes the identified plant file.\n\n"
+                 << cli << '\n'
+                 << options << '\n';
+    return 0;
+  }
+  if (vm.count("trace") == 0) {
+    throw UsageError("option 'trace' is required: the recorded flight, a CSV file");
+  }
+  if (vm.count("plant") && vm.count("plant-file")) {
+    throw UsageError("options 'plant' and 'plant-file' are both given: give a preset or a file");
+  }
+  const PlantDescription start =
+      vm.count("plant-file")
+          ? read_plant_file(vm["plant-file"].as<std::string>())
+          : plant_preset(vm.count("plant") ? vm["plant"].as<std::string>() : "crazys");
+  if (start.dynamics != PlantKind::kCrazyS) {
+    throw UsageError(fmt::format(
+        "start plant {} has dynamics = design: identify fits the rigid-body plant (motor lag, "
+        "rotor drag); start from a rigid-body plant",
+        start.name));
+  }
+  IdentifyOptions o;
+  try {
+    o.fit = parse_fit_list(vm["fit"].as<std::string>());
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(
+        fmt::format("option 'fit' = {}: {}", quote(vm["fit"].as<std::string>()), e.what()));
+  }
+  o.horizon = vm["horizon"].as<int>();
+  o.stride = vm["stride"].as<int>();
+  o.min_height_m = vm["min-height"].as<double>();
+  o.sigma_position_m = vm["sigma-position"].as<double>();
+  o.sigma_velocity_m_s = vm["sigma-velocity"].as<double>();
+  o.sigma_attitude_rad = vm["sigma-attitude"].as<double>();
+  o.sigma_rate_rad_s = vm["sigma-rate"].as<double>();
+  o.sigma_rotor_speed_rad_s = vm["sigma-rotor-speed"].as<double>();
+  const std::string loss = vm["loss"].as<std::string>();
+  o.loss = loss == "none"     ? IdentifyLoss::kNone
+           : loss == "cauchy" ? IdentifyLoss::kCauchy
+                              : IdentifyLoss::kHuber;
+  o.loss_scale = vm["loss-scale"].as<double>();
+  o.max_iterations = vm["max-iterations"].as<int>();
+
+  std::map<std::string, std::string> columns = default_flight_columns();
+  if (vm.count("columns")) {
+    try {
+      columns = parse_column_map(vm["columns"].as<std::string>());
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(fmt::format("option 'columns' = {}: {}",
+                                   quote(vm["columns"].as<std::string>()), e.what()));
+    }
+  }
+  const std::string path = vm["trace"].as<std::string>();
+  FlightRecord record;
+  IdentifyReport report;
+  try {
+    record = read_flight_record(path, columns);
+    report = identify_plant(record, PlantParams{start.vehicle, start.crazys}, o);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());  // The record cannot answer what was asked: the input's fault.
+  }
+
+  if (vm.count("out")) {
+    PlantDescription identified = start;
+    identified.vehicle = report.plant.vehicle;
+    identified.crazys = report.plant.crazys;
+    std::vector<std::string> comments = {
+        fmt::format("quadtune identify: {} from {} (start plant {})", vm["fit"].as<std::string>(),
+                    record.source, start.name),
+        fmt::format("revision {}", kGitRevision)};
+    for (const FittedParameter& p : report.parameters) {
+      comments.push_back(fmt::format("{} = {} +- {} (start {}){}", p.key, p.value, p.std_dev,
+                                     p.start, p.identifiable ? "" : ", not identifiable"));
+    }
+    write_file_atomically(vm["out"].as<std::string>(), format_plant_ini(identified, comments));
+  }
+  if (vm["json"].as<bool>()) {
+    *context.out << report_json(report, record.source, start.name);
+  } else {
+    *context.out << report_text(report, record.source, start.name);
+    if (vm.count("out")) {
+      fmt::print(*context.out, "plant file: {}\n", vm["out"].as<std::string>());
+    }
+  }
+  return 0;
+}
+
+}  // namespace quadtune

@@ -1,0 +1,222 @@
+// Identification: known parameters of a perturbed plant come back from its simulated flight,
+// within 1 % without noise and within the reported standard deviations with sensor noise; the
+// flight's blind directions are named; bad records are clear errors.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "sim/rollout.h"
+#include "sim/trace_csv.h"
+#include "tuner/identify/identification.h"
+
+namespace quadtune {
+namespace {
+
+using namespace identify;
+
+// The nominal CrazyS plant, and the "true" one: 10-30 % off.
+PlantParams nominal() { return PlantParams{crazyflie2(), CrazySExtras{}}; }
+PlantParams perturbed() {
+  PlantParams p = nominal();
+  p.vehicle.mass_kg *= 1.15;
+  p.vehicle.inertia_xx_kg_m2 *= 0.8;
+  p.vehicle.inertia_yy_kg_m2 *= 0.85;
+  p.vehicle.inertia_zz_kg_m2 *= 1.2;
+  p.crazys.motor_time_constant_up_s *= 1.3;
+  p.crazys.motor_time_constant_down_s *= 0.8;
+  p.crazys.rotor_drag_coefficient *= 1.25;
+  return p;
+}
+
+// An 8.5 s flight of the published set on `plant`, through quadtune's trace file.
+std::string trace_file(const PlantParams& plant, const std::string& name) {
+  const VehicleParams model = crazyflie2();
+  const Gains gains = published_gains();
+  const QuinticTrajectory trajectory(std::vector<Waypoint>{
+      {0.0, {0, 0, 0}}, {2.0, {0, 0, 1}}, {5.0, {1, 0, 1}}, {8.0, {1, 1, 1.3}}});
+  Scenario scenario;
+  SimulationOptions options;
+  options.hold_s = 0.5;
+  const RolloutInputs in{model, gains, trajectory, scenario, options, plant.crazys, plant.vehicle};
+  const std::string path = (std::filesystem::temp_directory_path() / name).string();
+  std::ofstream out(path);
+  CsvTraceWriter writer(out, {"identify test"});
+  const RolloutResult r = fly(in, &writer);
+  EXPECT_EQ(r.status, RolloutStatus::kOk);
+  return path;
+}
+
+const std::string& perturbed_trace() {
+  static const std::string path = trace_file(perturbed(), "identify_perturbed.csv");
+  return path;
+}
+
+IdentifyOptions fit(const std::string& names) {
+  IdentifyOptions o;
+  o.fit = parse_fit_list(names);
+  return o;
+}
+
+double true_value(PlantParameter k) {
+  PlantParams p = perturbed();
+  switch (k) {
+    case kMass:
+      return p.vehicle.mass_kg;
+    case kInertiaXx:
+      return p.vehicle.inertia_xx_kg_m2;
+    case kInertiaYy:
+      return p.vehicle.inertia_yy_kg_m2;
+    case kInertiaZz:
+      return p.vehicle.inertia_zz_kg_m2;
+    case kMotorTimeConstantUp:
+      return p.crazys.motor_time_constant_up_s;
+    case kMotorTimeConstantDown:
+      return p.crazys.motor_time_constant_down_s;
+    case kRotorDragCoefficient:
+      return p.crazys.rotor_drag_coefficient;
+    default:
+      return NAN;
+  }
+}
+
+TEST(Identify, RecoversKnownParametersWithinOnePercentWithoutNoise) {
+  const FlightRecord record = read_flight_record(perturbed_trace(), default_flight_columns());
+  ASSERT_TRUE(record.has_commands);
+  const IdentifyReport r =
+      identify_plant(record, nominal(), fit("mass,inertia,motor-time-constant,drag"));
+  EXPECT_TRUE(r.converged) << r.termination;
+  ASSERT_EQ(r.parameters.size(), 7u);
+  for (const FittedParameter& p : r.parameters) {
+    const double truth = true_value(p.parameter);
+    // Each started 10-30 % away.
+    EXPECT_GT(std::abs(p.start / truth - 1.0), 0.09) << p.key;
+    EXPECT_NEAR(p.value / truth, 1.0, 0.01) << p.key << " fitted " << p.value << " true " << truth;
+    EXPECT_TRUE(p.identifiable) << p.key;
+  }
+  EXPECT_TRUE(r.unidentifiable.empty());
+  EXPECT_GT(r.skipped_windows, 0);     // The take-off from the ground is left out.
+  EXPECT_LT(r.residual_rms[0], 1e-6);  // m: the plant's own model predicts it exactly.
+}
+
+// The sensor noise of the tune's noisy plants on position, attitude and rates; velocities,
+// rotor speeds and commands as recorded. What the one-window prediction cannot take, measured
+// on this flight with one seed (README, identify): the sensor's 5 mm/s on the velocities makes
+// Ixx 3.4 times too large, since a window's start velocity is a regressor of CrazyS's large
+// drag moment (errors in variables, the fit shrinks the spurious torque by a larger inertia),
+// and 1 rad/s on the rotor speeds 12 times (at hover the rotors' differential speeds are a
+// fraction of a rad/s); Izz, which this flight hardly excites, comes out 43 % low under the rate
+// noise, so it is held here.
+TEST(Identify, StandardDeviationsCoverTheErrorWithSensorNoise) {
+  const FlightRecord clean = read_flight_record(perturbed_trace(), default_flight_columns());
+  const IdentifyOptions o = fit("mass,inertia-xx,inertia-yy,motor-time-constant,drag");
+  int within = 0, total = 0;
+  for (int seed = 1; seed <= 4; ++seed) {
+    FlightRecord noisy = clean;
+    std::mt19937_64 engine(seed);
+    std::normal_distribution<double> normal;
+    for (FlightSample& s : noisy.samples) {
+      for (int i = 0; i < 3; ++i) {
+        s.position_m[i] += o.sigma_position_m * normal(engine);
+        s.euler_rad[i] += o.sigma_attitude_rad * normal(engine);
+        s.euler_rate_rad_s[i] += o.sigma_rate_rad_s * normal(engine);
+      }
+      for (int i = 0; i < 4; ++i)
+        s.rotor_speed_rad_s[i] += o.sigma_rotor_speed_rad_s * normal(engine);
+    }
+    const IdentifyReport r = identify_plant(noisy, nominal(), o);
+    ASSERT_TRUE(r.covariance_ok);
+    for (const FittedParameter& p : r.parameters) {
+      const double error = p.value - true_value(p.parameter);
+      within += std::abs(error) <= 1.96 * p.std_dev;
+      ++total;
+      EXPECT_LT(p.std_dev / std::abs(p.value), 0.02) << p.key;  // Informative, not vacuous.
+    }
+  }
+  // Nominal 95 %; over 24 draws at least 20 (a binomial's 3 sigma below 95 % is 20.4).
+  EXPECT_GE(within, 20) << within << " of " << total;
+}
+
+TEST(Identify, NamesWhatTheFlightCannotIdentify) {
+  // Mass, kF, the drag and rolling moment coefficients, the inertia and Ip scaled together move
+  // nothing (every force over the mass, every torque over the inertia stays the same): with all
+  // of them free the flight fixes only their ratios. (With the rotor drag held, CrazyS's large
+  // drag tells the mass apart from kF: mass and kF alone are identifiable here.)
+  const FlightRecord record = read_flight_record(perturbed_trace(), default_flight_columns());
+  const IdentifyReport r = identify_plant(
+      record, nominal(), fit("mass,thrust-coefficient,drag,rolling-moment,inertia,rotor-inertia"));
+  ASSERT_FALSE(r.unidentifiable.empty());
+  bool named = false;
+  for (const std::string& s : r.unidentifiable) {
+    named = named || (s.find("mass") != std::string::npos &&
+                      s.find("thrust-coefficient") != std::string::npos);
+  }
+  EXPECT_TRUE(named) << r.unidentifiable.front();
+}
+
+TEST(Identify, ReadsAnyCsvThroughAColumnMapWithNonUniformTimes) {
+  // Another logger's names, every other sample dropped after 6 s (2 ms steps there).
+  const FlightRecord ours = read_flight_record(perturbed_trace(), default_flight_columns());
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "identify_other_logger.csv").string();
+  {
+    std::ofstream out(path);
+    out << "# another logger\nt,px,py,pz,qx,qy,qz,r,p,yw,dr,dp,dy,m1,m2,m3,m4\n";
+    for (std::size_t i = 0; i < ours.samples.size(); ++i) {
+      const FlightSample& s = ours.samples[i];
+      if (s.time_s > 6.0 && i % 2 == 1) continue;
+      out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", s.time_s,
+                         s.position_m[0], s.position_m[1], s.position_m[2], s.velocity_m_s[0],
+                         s.velocity_m_s[1], s.velocity_m_s[2], s.euler_rad[0], s.euler_rad[1],
+                         s.euler_rad[2], s.euler_rate_rad_s[0], s.euler_rate_rad_s[1],
+                         s.euler_rate_rad_s[2], s.rotor_speed_rad_s[0], s.rotor_speed_rad_s[1],
+                         s.rotor_speed_rad_s[2], s.rotor_speed_rad_s[3]);
+    }
+  }
+  const FlightRecord other = read_flight_record(
+      path, parse_column_map("time=t,x=px,y=py,z=pz,vx=qx,vy=qy,vz=qz,roll=r,pitch=p,yaw=yw,"
+                             "roll_rate=dr,pitch_rate=dp,yaw_rate=dy,w1=m1,w2=m2,w3=m3,w4=m4"));
+  EXPECT_FALSE(other.has_commands);
+  // Without commands the rotor speeds drive the body (linear between samples): the inertia and
+  // drag still come back, to the interpolation's accuracy.
+  const IdentifyReport r = identify_plant(other, nominal(), fit("mass,inertia,drag"));
+  for (const FittedParameter& p : r.parameters) {
+    EXPECT_NEAR(p.value / true_value(p.parameter), 1.0, 0.02) << p.key;
+  }
+  // Without commands the motor lag is not identifiable: a clear error.
+  try {
+    identify_plant(other, nominal(), fit("motor-time-constant"));
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no rotor commands"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Identify, AMissingColumnAndATooShortFlightAreClearErrors) {
+  try {
+    read_flight_record(perturbed_trace(), parse_column_map("vz=climb_rate"));
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no column 'climb_rate' (the vz)"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("--columns vz=NAME"), std::string::npos);
+  }
+  FlightRecord record = read_flight_record(perturbed_trace(), default_flight_columns());
+  record.samples.resize(400);  // The first 0.4 s: barely off the ground.
+  try {
+    identify_plant(record, nominal(), fit("mass,inertia,motor-time-constant,drag"));
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("too short to identify 7 parameter(s)"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(parse_fit_list("mass,wingspan"), std::invalid_argument);
+  EXPECT_THROW(parse_column_map("height=h"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace quadtune

@@ -1,0 +1,186 @@
+#include "tuner/identify/flight_record.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace quadtune {
+
+namespace {
+
+std::string trimmed(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t\r");
+  if (first == std::string::npos) return "";
+  return s.substr(first, s.find_last_not_of(" \t\r") - first + 1);
+}
+
+std::vector<std::string> split(const std::string& line, char separator) {
+  std::vector<std::string> out;
+  std::stringstream in(line);
+  std::string field;
+  while (std::getline(in, field, separator)) out.push_back(trimmed(field));
+  if (!line.empty() && line.back() == separator) out.emplace_back();
+  return out;
+}
+
+bool is_command(const std::string& quantity) { return quantity.rfind("w_cmd", 0) == 0; }
+
+}  // namespace
+
+const std::vector<std::string>& flight_quantity_names() {
+  static const std::vector<std::string> names = {
+      "time", "x",     "y",   "z",         "vx",         "vy",       "vz",
+      "roll", "pitch", "yaw", "roll_rate", "pitch_rate", "yaw_rate", "w1",
+      "w2",   "w3",    "w4",  "w_cmd1",    "w_cmd2",     "w_cmd3",   "w_cmd4"};
+  return names;
+}
+
+const std::map<std::string, std::string>& default_flight_columns() {
+  static const std::map<std::string, std::string> columns = {
+      {"time", "time_s"},
+      {"x", "x_m"},
+      {"y", "y_m"},
+      {"z", "z_m"},
+      {"vx", "vx_m_s"},
+      {"vy", "vy_m_s"},
+      {"vz", "vz_m_s"},
+      {"roll", "roll_rad"},
+      {"pitch", "pitch_rad"},
+      {"yaw", "yaw_rad"},
+      {"roll_rate", "roll_rate_rad_s"},
+      {"pitch_rate", "pitch_rate_rad_s"},
+      {"yaw_rate", "yaw_rate_rad_s"},
+      {"w1", "w1_rad_s"},
+      {"w2", "w2_rad_s"},
+      {"w3", "w3_rad_s"},
+      {"w4", "w4_rad_s"},
+      {"w_cmd1", "w_cmd1_rad_s"},
+      {"w_cmd2", "w_cmd2_rad_s"},
+      {"w_cmd3", "w_cmd3_rad_s"},
+      {"w_cmd4", "w_cmd4_rad_s"},
+  };
+  return columns;
+}
+
+std::map<std::string, std::string> parse_column_map(const std::string& text) {
+  std::map<std::string, std::string> columns = default_flight_columns();
+  const std::string allowed = fmt::format("entries are QUANTITY=COLUMN, QUANTITY one of {}",
+                                          fmt::join(flight_quantity_names(), ", "));
+  for (const std::string& entry : split(text, ',')) {
+    if (entry.empty()) continue;
+    const auto eq = entry.find('=');
+    if (eq == std::string::npos) {
+      throw std::invalid_argument(fmt::format("'{}' has no '=': {}", entry, allowed));
+    }
+    const std::string quantity = trimmed(entry.substr(0, eq));
+    const std::string column = trimmed(entry.substr(eq + 1));
+    if (columns.count(quantity) == 0) {
+      throw std::invalid_argument(fmt::format("'{}' is not a quantity: {}", quantity, allowed));
+    }
+    if (column.empty()) {
+      throw std::invalid_argument(fmt::format("'{}' maps to no column: {}", entry, allowed));
+    }
+    columns[quantity] = column;
+  }
+  return columns;
+}
+
+FlightRecord read_flight_record(const std::string& path,
+                                const std::map<std::string, std::string>& columns) {
+  FlightRecord record;
+  record.source = fmt::format("trace '{}'", path);
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(fmt::format("{} cannot be read", record.source));
+  std::string line;
+  long line_number = 0;
+  std::vector<std::string> header;
+  while (std::getline(in, line)) {
+    ++line_number;
+    const std::string t = trimmed(line);
+    if (t.empty() || t[0] == '#') continue;
+    header = split(t, ',');
+    break;
+  }
+  if (header.empty()) {
+    throw std::invalid_argument(
+        fmt::format("{} has no header row (CSV, columns named)", record.source));
+  }
+  // Where each quantity sits in a row (-1: not there).
+  std::map<std::string, int> index;
+  for (const std::string& quantity : flight_quantity_names()) {
+    const std::string& column = columns.at(quantity);
+    const auto at = std::find(header.begin(), header.end(), column);
+    index[quantity] = at == header.end() ? -1 : static_cast<int>(at - header.begin());
+  }
+  int commands = 0;
+  for (const std::string& quantity : flight_quantity_names()) {
+    if (index[quantity] >= 0) {
+      commands += is_command(quantity);
+      continue;
+    }
+    if (is_command(quantity)) continue;
+    throw std::invalid_argument(fmt::format(
+        "{} has no column '{}' (the {}): map it with --columns {}=NAME (its header: {})",
+        record.source, columns.at(quantity), quantity, quantity,
+        header.size() > 12
+            ? fmt::format("{}, ...", fmt::join(header.begin(), header.begin() + 12, ", "))
+            : fmt::format("{}", fmt::join(header, ", "))));
+  }
+  if (commands != 0 && commands != 4) {
+    throw std::invalid_argument(fmt::format(
+        "{} has {} of the four rotor command columns w_cmd1..w_cmd4: give all four or none",
+        record.source, commands));
+  }
+  record.has_commands = commands == 4;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  while (std::getline(in, line)) {
+    ++line_number;
+    const std::string t = trimmed(line);
+    if (t.empty() || t[0] == '#') continue;
+    const std::vector<std::string> fields = split(t, ',');
+    if (fields.size() != header.size()) {
+      throw std::invalid_argument(fmt::format("{} line {}: {} fields, the header has {}",
+                                              record.source, line_number, fields.size(),
+                                              header.size()));
+    }
+    auto value = [&](const std::string& quantity) {
+      const int i = index[quantity];
+      if (i < 0) return nan;
+      const std::string& text = fields[i];
+      double v = 0.0;
+      const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+      if (text.empty() || ec != std::errc() || ptr != text.data() + text.size() ||
+          !std::isfinite(v)) {
+        throw std::invalid_argument(
+            fmt::format("{} line {} column '{}' = '{}': must be a finite "
+                        "number",
+                        record.source, line_number, header[i], text));
+      }
+      return v;
+    };
+    FlightSample s;
+    s.time_s = value("time");
+    s.position_m = {value("x"), value("y"), value("z")};
+    s.velocity_m_s = {value("vx"), value("vy"), value("vz")};
+    s.euler_rad = {value("roll"), value("pitch"), value("yaw")};
+    s.euler_rate_rad_s = {value("roll_rate"), value("pitch_rate"), value("yaw_rate")};
+    s.rotor_speed_rad_s = {value("w1"), value("w2"), value("w3"), value("w4")};
+    s.rotor_command_rad_s = {value("w_cmd1"), value("w_cmd2"), value("w_cmd3"), value("w_cmd4")};
+    if (!record.samples.empty() && !(s.time_s > record.samples.back().time_s)) {
+      throw std::invalid_argument(fmt::format(
+          "{} line {}: time {} s does not come after the previous sample's {} s: timestamps "
+          "must strictly increase",
+          record.source, line_number, s.time_s, record.samples.back().time_s));
+    }
+    record.samples.push_back(s);
+  }
+  return record;
+}
+
+}  // namespace quadtune
