@@ -60,11 +60,25 @@ std::uint32_t index_of(std::vector<const T*>& seen, const T* p) {
   return static_cast<std::uint32_t>(seen.size() - 1);
 }
 
+// The index of a plant vehicle equal (byte for byte) to `v` in `seen`, added at the end if new:
+// the flights of a batch carry copies of a few plants.
+std::uint32_t index_of_value(std::vector<VehicleParams>& seen, const VehicleParams& v) {
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    if (std::memcmp(static_cast<const void*>(&seen[i]), static_cast<const void*>(&v),
+                    sizeof(VehicleParams)) == 0) {
+      return static_cast<std::uint32_t>(i);
+    }
+  }
+  seen.push_back(v);
+  return static_cast<std::uint32_t>(seen.size() - 1);
+}
+
 }  // namespace
 
 std::vector<char> encode_flights(const RolloutInputs* const* inputs, std::size_t count) {
   std::vector<const VehicleParams*> models;
   std::vector<const QuinticTrajectory*> trajectories;
+  std::vector<VehicleParams> plants;
   std::vector<DecodedFlights::Flight> flights(count);
   for (std::size_t i = 0; i < count; ++i) {
     const RolloutInputs& in = *inputs[i];
@@ -73,12 +87,16 @@ std::vector<char> encode_flights(const RolloutInputs* const* inputs, std::size_t
                   in.options,
                   in.crazys,
                   index_of(models, &in.model),
-                  index_of(trajectories, &in.trajectory)};
+                  index_of(trajectories, &in.trajectory),
+                  in.plant_vehicle ? index_of_value(plants, *in.plant_vehicle)
+                                   : DecodedFlights::kModelPlant};
   }
   std::vector<char> out;
   out.reserve(64 + models.size() * sizeof(VehicleParams) + count * sizeof(flights[0]));
   put<std::uint64_t>(out, models.size());
   for (const VehicleParams* m : models) put(out, *m);
+  put<std::uint64_t>(out, plants.size());
+  for (const VehicleParams& p : plants) put(out, p);
   put<std::uint64_t>(out, trajectories.size());
   for (const QuinticTrajectory* t : trajectories) {
     put<std::uint64_t>(out, t->waypoints().size());
@@ -93,6 +111,8 @@ DecodedFlights::DecodedFlights(std::span<const char> bytes) {
   Reader in(bytes);
   const auto n_models = in.get<std::uint64_t>();
   for (std::uint64_t i = 0; i < n_models; ++i) models_.push_back(in.get<VehicleParams>());
+  const auto n_plants = in.get<std::uint64_t>();
+  for (std::uint64_t i = 0; i < n_plants; ++i) plants_.push_back(in.get<VehicleParams>());
   const auto n_trajectories = in.get<std::uint64_t>();
   for (std::uint64_t i = 0; i < n_trajectories; ++i) {
     std::vector<Waypoint> waypoints(in.get<std::uint64_t>());
@@ -105,11 +125,15 @@ DecodedFlights::DecodedFlights(std::span<const char> bytes) {
   if (!in.done()) throw std::runtime_error("a batch of flights has bytes after its last flight");
   inputs_.reserve(flights_.size());
   for (const Flight& f : flights_) {
-    if (f.model >= models_.size() || f.trajectory >= trajectories_.size()) {
-      throw std::runtime_error("a flight of a batch names a model or trajectory it does not hold");
+    if (f.model >= models_.size() || f.trajectory >= trajectories_.size() ||
+        (f.plant != kModelPlant && f.plant >= plants_.size())) {
+      throw std::runtime_error(
+          "a flight of a batch names a model, trajectory or plant it does not hold");
     }
-    inputs_.push_back(
-        {models_[f.model], f.gains, trajectories_[f.trajectory], f.scenario, f.options, f.crazys});
+    inputs_.push_back({models_[f.model], f.gains, trajectories_[f.trajectory], f.scenario,
+                       f.options, f.crazys,
+                       f.plant == kModelPlant ? std::nullopt
+                                              : std::optional<VehicleParams>(plants_[f.plant])});
   }
   for (const RolloutInputs& i : inputs_) pointers_.push_back(&i);
 }

@@ -35,10 +35,14 @@ class DecodedFlights {
     SimulationOptions options;
     CrazySExtras crazys;
     std::uint32_t model = 0, trajectory = 0;  // Indices into the shared pieces.
+    // Index of the plant's vehicle among the batch's plant vehicles; kModelPlant: the model.
+    std::uint32_t plant = kModelPlant;
   };
+  static constexpr std::uint32_t kModelPlant = 0xffffffffu;
 
  private:
   std::vector<VehicleParams> models_;
+  std::vector<VehicleParams> plants_;
   std::vector<QuinticTrajectory> trajectories_;
   std::vector<Flight> flights_;
   std::vector<RolloutInputs> inputs_;
