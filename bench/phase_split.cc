@@ -47,7 +47,7 @@ PhaseTimes split(const RolloutInputs& in) {
   const CrazySPlant<T> plant(plant_params, opt.plant_step_s);
   CrazySState<T> state = CrazySPlant<T>::initial_state(in.trajectory.sample(0.0).position_m);
   CrazySOdometry<T> odometry;
-  SmcController<T> controller(in.model, LawGains<T>::gather(gains));
+  SmcController<T> controller(in.model, gains, 1.0 / opt.control_rate_hz);
   detail::OdometryNoiseSource<T> noise(noise_config, noise_seed);
   const double final_window_start =
       opt.hold_s > 0.0 ? in.trajectory.end_time() : std::max(0.0, duration - 1.0);

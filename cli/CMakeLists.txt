@@ -8,6 +8,7 @@ add_library(quadtune_cli
   ${CMAKE_CURRENT_BINARY_DIR}/front_plot_script.cc
   bench_command.cc
   commands.cc
+  controller_options.cc
   cost_options.cc
   export_command.cc
   flight_options.cc

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "cli/controller_options.h"
 #include "cli/usage_error.h"
 
 namespace quadtune {
@@ -28,6 +29,14 @@ po::options_description gain_options() {
                     number(boundary_layer ? Range::above(0.0) : Range::at_least(0.0)),
                     fmt::format("gain {}", name).c_str());
   }
+  std::vector<std::string> controllers;
+  for (const ControllerKind kind : all_controller_kinds())
+    controllers.emplace_back(to_string(kind));
+  d.add_options()("controller", one_of(controllers),
+                  "the law on the four surfaces: seed (the default: eqs 10-13), sigmoid (the "
+                  "seed's section VII law), super-twisting, smooth (a smooth saturation); a gains "
+                  "file names its own, which must be this one");
+  d.add(extra_gain_options());
   return d;
 }
 
@@ -191,7 +200,9 @@ Gains read_gains_file(const std::string& path) {
     throw UsageError(fmt::format("gains file {} lacks {}: a gains file gives all 14 gains",
                                  quote(path), missing));
   }
-  return Gains::from_array(values);
+  Gains gains = Gains::from_array(values);
+  read_extra_gains_from_file(vm, path, gains);
+  return gains;
 }
 
 std::string format_gains_ini(const Gains& gains, const std::vector<std::string>& comment_lines) {
@@ -199,7 +210,7 @@ std::string format_gains_ini(const Gains& gains, const std::vector<std::string>&
   for (const std::string& line : comment_lines) out += "# " + line + "\n";
   const auto values = gains.to_array();
   for (int i = 0; i < kGainCount; ++i) out += fmt::format("{} = {}\n", gain_names()[i], values[i]);
-  return out;
+  return out + format_extra_gains_ini(gains);
 }
 
 FlightSetup read_flight_setup(const po::variables_map& vm) {
@@ -228,9 +239,19 @@ FlightSetup read_flight_setup(const po::variables_map& vm) {
     throw UsageError(
         "option 'gains' = '': must be 'published' or a gains file (INI with kp ... b4)");
   }
+  const ControllerKind controller =
+      vm.count("controller") ? read_controller_option(vm) : ControllerKind::kSeed;
+  s.gains = default_gains(controller);
   if (gains != "published") {
     s.gains = read_gains_file(gains);
     s.gains_source = gains;
+    if (s.gains.controller != controller) {
+      throw UsageError(
+          fmt::format("gains file {} is for the {} controller, not for the {} controller that "
+                      "--controller names{}; fly it with --controller {}",
+                      quote(gains), to_string(s.gains.controller), to_string(controller),
+                      vm.count("controller") ? "" : " by default", to_string(s.gains.controller)));
+    }
   }
   auto values = s.gains.to_array();
   bool overridden = false;
@@ -241,7 +262,8 @@ FlightSetup read_flight_setup(const po::variables_map& vm) {
       overridden = true;
     }
   }
-  s.gains = Gains::from_array(values);
+  assign_shared_gains(s.gains, values);
+  if (apply_extra_gain_options(vm, s.gains)) overridden = true;
   if (overridden) s.gains_source += " + options";
 
   s.scenario.seed = parse_unsigned(vm["seed"].as<std::string>(), "seed");

@@ -80,8 +80,11 @@ std::string JsonObject::str(bool pretty) const {
 
 std::string gains_json(const Gains& gains) {
   JsonObject o;
-  const auto values = gains.to_array();
-  for (int i = 0; i < kGainCount; ++i) o.add(gain_names()[i], values[i]);
+  // The seed's gains as they always were; another law names itself and adds its own gains.
+  if (gains.controller != ControllerKind::kSeed) o.add("controller", to_string(gains.controller));
+  const auto names = gain_names(gains.controller);
+  const auto values = gain_values(gains);
+  for (std::size_t i = 0; i < names.size(); ++i) o.add(names[i], values[i]);
   return o.str(false);
 }
 

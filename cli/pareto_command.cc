@@ -175,7 +175,8 @@ int run_pareto(const CommandContext& context) {
   if (resuming) {
     if (fs::exists(dir + "all.csv")) {
       try {
-        log = read_pareto_log(dir + "all.csv", job.objectives, base.problem.weights);
+        log = read_pareto_log(dir + "all.csv", job.objectives, base.problem.weights,
+                              base.flight.gains.controller);
       } catch (const std::runtime_error& e) {
         throw std::runtime_error(
             fmt::format("cannot resume {}: {}; start the run again without --resume",
@@ -204,7 +205,8 @@ int run_pareto(const CommandContext& context) {
   write_file_atomically(dir + "scenario.ini",
                         "# flight options of this run: quadtune simulate --config scenario.ini\n" +
                             format_config(vm, refly, {"gains"}));
-  const std::string all_header = pareto_header_row(job.objectives, false);
+  const std::string all_header =
+      pareto_header_row(job.objectives, false, base.flight.gains.controller);
   HistoryWriter all = log.rows.empty() ? HistoryWriter(dir + "all.csv", header, all_header)
                                        : HistoryWriter::continuing(
                                              dir + "all.csv", static_cast<long>(log.rows.size()));
@@ -245,7 +247,7 @@ int run_pareto(const CommandContext& context) {
     // front.csv: one row per point, validation figures once the run is complete.
     std::string table;
     for (const std::string& line : header) table += "# " + line + "\n";
-    table += pareto_header_row(job.objectives, true);
+    table += pareto_header_row(job.objectives, true, base.flight.gains.controller);
     for (std::size_t k = 0; k < front.size(); ++k) {
       table += pareto_row(*front[k], validation.empty() ? nullptr : &validation[k], true);
     }

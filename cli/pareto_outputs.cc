@@ -34,11 +34,12 @@ std::size_t evaluation_field_count() {
 
 }  // namespace
 
-std::string pareto_header_row(const std::vector<GainObjective>& objectives, bool front) {
+std::string pareto_header_row(const std::vector<GainObjective>& objectives, bool front,
+                              ControllerKind controller) {
   std::string row = "index,generation,feasibility";
   for (const GainObjective o : objectives) row += fmt::format(",fitness_{}", to_string(o));
   row += ",worst_rms_position_error_m,cvar_rms_position_error_m,";
-  row += evaluation_header() + "," + gains_header();
+  row += evaluation_header() + "," + gains_header(controller);
   if (front) row += fmt::format(",{}", kValidationColumns);
   return row + "\n";
 }
@@ -64,12 +65,12 @@ std::string pareto_row(const ParetoRecord& r, const ValidationSummary* v, bool f
 }
 
 ParetoLog read_pareto_log(const std::string& path, const std::vector<GainObjective>& objectives,
-                          const CostWeights& weights) {
+                          const CostWeights& weights, ControllerKind controller) {
   const std::size_t m = objectives.size();
   const std::size_t evaluation_fields = evaluation_field_count();
   const std::size_t columns =
-      kLeadingColumns + m + kRobustnessColumns + evaluation_fields + kGainCount;
-  CsvLog csv = read_csv_log(path, pareto_header_row(objectives, false), columns,
+      kLeadingColumns + m + kRobustnessColumns + evaluation_fields + gain_names(controller).size();
+  CsvLog csv = read_csv_log(path, pareto_header_row(objectives, false, controller), columns,
                             "a pareto all.csv with these objectives");
   ParetoLog log;
   log.comments = std::move(csv.comments);
@@ -78,6 +79,7 @@ ParetoLog read_pareto_log(const std::string& path, const std::vector<GainObjecti
     ParetoRecord record;
     GainPoint& p = record.point;
     p.index = static_cast<long>(r);
+    p.evaluation.gains.controller = controller;
     bool ok = std::from_chars(f[1].data(), f[1].data() + f[1].size(), record.generation).ec ==
               std::errc();
     p.fitness.resize(m);

@@ -22,7 +22,8 @@ struct ParetoRecord {
   int generation = 0;
 };
 
-std::string pareto_header_row(const std::vector<GainObjective>& objectives, bool front);
+std::string pareto_header_row(const std::vector<GainObjective>& objectives, bool front,
+                              ControllerKind controller = ControllerKind::kSeed);
 // `validation` only for a front row; null leaves its columns empty (an interrupted run).
 std::string pareto_row(const ParetoRecord& record, const ValidationSummary* validation, bool front);
 
@@ -33,6 +34,7 @@ struct ParetoLog {
   std::vector<ParetoRecord> rows;
 };
 ParetoLog read_pareto_log(const std::string& path, const std::vector<GainObjective>& objectives,
-                          const CostWeights& weights);
+                          const CostWeights& weights,
+                          ControllerKind controller = ControllerKind::kSeed);
 
 }  // namespace quadtune

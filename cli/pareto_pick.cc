@@ -184,7 +184,16 @@ int run_pareto_pick(const CommandContext& context) {
   for (int i = 0; i < kGainCount; ++i) {
     values[i] = front.rows[row][front.column(std::string(gain_names()[i]))];
   }
-  const Gains gains = Gains::from_array(values);
+  Gains gains = Gains::from_array(values);
+  // The extra gains' names are unique across the laws, so the columns name the controller.
+  for (const ControllerKind kind : all_controller_kinds()) {
+    const auto specs = extra_gain_specs(kind);
+    if (specs.empty() || front.column(std::string(specs[0].name)) < 0) continue;
+    gains.controller = kind;
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+      gains.extra[i] = front.rows[row][front.column(std::string(specs[i].name))];
+    }
+  }
   const std::vector<double>& r = front.rows[row];
   const int index = static_cast<int>(r[front.column("index")]);
   const std::string rule = fmt::format(

@@ -77,12 +77,17 @@ std::string metrics_json(const FlightSetup& setup, const RolloutResult& r, const
   return json.str();
 }
 
-// "kp 40, kd 1, k1 15, ..., b4 1": the 14 gains flown, each in its shortest round-trip form.
+// "kp 40, kd 1, k1 15, ..., b4 1": the 14 gains flown (and a law's own after them), each in its
+// shortest round-trip form.
 std::string gains_text(const Gains& gains) {
   std::string text;
-  const auto values = gains.to_array();
-  for (int i = 0; i < kGainCount; ++i) {
-    text += fmt::format("{}{} {}", i == 0 ? "" : ", ", gain_names()[i], values[i]);
+  if (gains.controller != ControllerKind::kSeed) {
+    text = fmt::format("controller {}: ", to_string(gains.controller));
+  }
+  const auto names = gain_names(gains.controller);
+  const auto values = gain_values(gains);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    text += fmt::format("{}{} {}", i == 0 ? "" : ", ", names[i], values[i]);
   }
   return text;
 }

@@ -20,7 +20,7 @@ template <int I>
 void set_gain(SweepPoint& p, double v) {
   auto values = p.gains.to_array();
   values[I] = v;
-  p.gains = Gains::from_array(values);
+  assign_shared_gains(p.gains, values);
 }
 
 // The numeric variables. Gains first, in index order, then the flight options under their

@@ -203,7 +203,7 @@ int run_tune(const CommandContext& context) {
   if (resuming) {
     if (fs::exists(dir + "history.csv")) {
       try {
-        log = read_history(dir + "history.csv");
+        log = read_history(dir + "history.csv", job.flight.gains.controller);
       } catch (const std::runtime_error& e) {
         throw std::runtime_error(
             fmt::format("cannot resume {}: {}; start the run again without --resume",
@@ -240,7 +240,8 @@ int run_tune(const CommandContext& context) {
                             format_config(vm, refly, {"gains"}));
   HistoryWriter history =
       log.rows.empty()
-          ? HistoryWriter(dir + "history.csv", header)
+          ? HistoryWriter(dir + "history.csv", header,
+                          history_header_row(job.flight.gains.controller))
           : HistoryWriter::continuing(dir + "history.csv", static_cast<long>(log.rows.size()));
   history.checkpoint();  // A new history exists from the start, rows or not.
 

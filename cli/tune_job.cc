@@ -35,16 +35,23 @@ std::string bound_problem(const std::string& entry) {
     return fmt::format("{}, e.g. kd=0.5:20", kForm);
   }
   const std::string name = entry.substr(0, eq);
-  if (gain_index(name) < 0) {
-    return fmt::format("{}: '{}' is not a gain (kp, kd, k1..k4, lambda1..lambda4, b1..b4)", kForm,
-                       name);
+  const ExtraGainSpec* extra = find_extra_gain(name);
+  if (gain_index(name) < 0 && extra == nullptr) {
+    return fmt::format(
+        "{}: '{}' is not a gain (kp, kd, k1..k4, lambda1..lambda4, b1..b4, or a controller's own)",
+        kForm, name);
   }
   double lo = 0.0, hi = 0.0;
   if (!parse_bound(entry.substr(eq + 1, colon - eq - 1), lo) ||
       !parse_bound(entry.substr(colon + 1), hi)) {
     return fmt::format("{}: LOWER and UPPER must be finite numbers", kForm);
   }
-  if (!(lo > 0.0 && lo < hi)) return kForm;
+  // An offset (the sigmoid's p) is searched linearly and may be of either sign.
+  const bool offset = extra != nullptr && !extra->log_scaled;
+  if (!((lo > 0.0 || offset) && lo < hi)) {
+    return offset ? fmt::format("{}: {} is an offset, LOWER < UPPER of either sign", kForm, name)
+                  : kForm;
+  }
   return "";
 }
 
@@ -61,7 +68,7 @@ std::string free_problem(const std::string& list) {
   bool any = false;
   for (std::string entry; std::getline(in, entry, ',');) {
     if (entry.empty()) return fmt::format("an entry is empty; {}", kAllowed);
-    if (gain_index(entry) < 0) {
+    if (gain_index(entry) < 0 && find_extra_gain(entry) == nullptr) {
       const std::string nearest = nearest_option(entry, gains);
       return fmt::format("entry '{}' is not a gain{}; {}", entry,
                          nearest.empty() ? "" : fmt::format(" (did you mean '{}'?)", nearest),
@@ -211,31 +218,43 @@ TuneJob read_gain_job(const po::variables_map& vm) {
                                  quote(streams)));
   }
 
-  job.bounds = default_gain_bounds();
+  const ControllerKind controller = job.flight.gains.controller;
+  job.bounds = default_gain_bounds(controller);
   if (vm.count("bounds")) {
-    std::array<bool, kGainCount> seen{};
+    std::vector<std::string> seen;
     for (const std::string& entry : vm["bounds"].as<std::vector<std::string>>()) {
       const std::string problem = bound_problem(entry);
       require(problem.empty(), fmt::format("option 'bounds' = {}: {}", quote(entry), problem));
-      const int i = gain_index(entry.substr(0, entry.find('=')));
-      require(!seen[i], fmt::format("option 'bounds' = {}: {} has bounds already: give each "
-                                    "gain's bounds once",
-                                    quote(entry), gain_names()[i]));
-      seen[i] = true;
-      apply_bound_override(entry, job.bounds);
+      const std::string name = entry.substr(0, entry.find('='));
+      require(std::find(seen.begin(), seen.end(), name) == seen.end(),
+              fmt::format("option 'bounds' = {}: {} has bounds already: give each "
+                          "gain's bounds once",
+                          quote(entry), name));
+      seen.push_back(name);
+      try {
+        apply_bound_override(entry, job.bounds);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(fmt::format("option 'bounds' = {}: {}", quote(entry), e.what()));
+      }
     }
   }
   const std::string free = vm["free"].as<std::string>();
   try {
-    job.free = parse_free_gains(free);
-  } catch (const std::invalid_argument&) {
-    throw UsageError(fmt::format("option 'free' = {}: {}", quote(free), free_problem(free)));
+    job.free = parse_free_gains(free, controller);
+  } catch (const std::invalid_argument& e) {
+    const std::string problem = free_problem(free);
+    throw UsageError(
+        fmt::format("option 'free' = {}: {}", quote(free), problem.empty() ? e.what() : problem));
   }
   job.ties = !vm["no-ties"].as<bool>();
   bool any_searched = false;
-  for (int i = 0; i < kGainCount; ++i) {
-    const std::string_view name = gain_names()[i];
-    const bool follows_roll = job.ties && (name == "k3" || name == "lambda3" || name == "b3");
+  const auto names = gain_names(controller);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const bool extra_pitch =
+        i >= kGainCount && extra_gain_specs(controller)[i - kGainCount].law == 2;
+    const std::string_view name = names[i];
+    const bool follows_roll =
+        job.ties && (name == "k3" || name == "lambda3" || name == "b3" || extra_pitch);
     any_searched = any_searched || (job.free[i] && !follows_roll);
   }
   if (!any_searched) {

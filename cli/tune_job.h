@@ -3,6 +3,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "cli/flight_options.h"
 #include "cli/option_parsing.h"
@@ -39,7 +40,7 @@ struct TuneJob {
   TuningProblem problem;
   TuneSettings settings;
   GainBounds bounds;
-  std::array<bool, kGainCount> free{};
+  std::vector<bool> free;  // Over gain_names(flight.gains.controller).
   bool ties = true;
   int scenario_count = 1;
   ScenarioSetOptions scenario_set;  // The training set's options; validation draws alike.

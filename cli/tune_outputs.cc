@@ -64,7 +64,9 @@ constexpr int kEvaluationColumnCount = std::size(kEvaluationColumns);
 // The evaluation's columns, failed_flights, violating_flights.
 constexpr std::size_t kEvaluationFieldCount = kEvaluationColumnCount + 2;
 // index, the evaluation's fields, the gains.
-constexpr std::size_t kHistoryColumns = 1 + kEvaluationFieldCount + kGainCount;
+std::size_t history_columns(ControllerKind controller) {
+  return 1 + kEvaluationFieldCount + gain_names(controller).size();
+}
 
 template <typename T>
 bool parse_field(const std::string& text, T& value) {
@@ -101,31 +103,32 @@ bool parse_evaluation_fields(const std::vector<std::string>& fields, std::size_t
   return ok;
 }
 
-std::string gains_header() {
+std::string gains_header(ControllerKind controller) {
   std::string row;
-  for (const std::string_view name : gain_names())
+  for (const std::string_view name : gain_names(controller))
     row += fmt::format("{}{}", row.empty() ? "" : ",", name);
   return row;
 }
 
 std::string gains_fields(const Gains& gains) {
   std::string row;
-  for (const double g : gains.to_array()) row += fmt::format("{}{}", row.empty() ? "" : ",", g);
+  for (const double g : gain_values(gains)) row += fmt::format("{}{}", row.empty() ? "" : ",", g);
   return row;
 }
 
 bool parse_gains_fields(const std::vector<std::string>& fields, std::size_t offset, Gains& gains) {
-  if (fields.size() < offset + kGainCount) return false;
-  std::array<double, kGainCount> values{};
-  for (int i = 0; i < kGainCount; ++i) {
+  const std::size_t count = gain_names(gains.controller).size();
+  if (fields.size() < offset + count) return false;
+  std::vector<double> values(count);
+  for (std::size_t i = 0; i < count; ++i) {
     if (!parse_field(fields[offset + i], values[i])) return false;
   }
-  gains = Gains::from_array(values);
+  set_gain_values(gains, values);
   return true;
 }
 
-std::string history_header_row() {
-  return "index," + evaluation_header() + "," + gains_header() + "\n";
+std::string history_header_row(ControllerKind controller) {
+  return "index," + evaluation_header() + "," + gains_header(controller) + "\n";
 }
 
 std::string polish_json(const PolishResult& p) {
@@ -238,12 +241,17 @@ CsvLog read_csv_log(const std::string& path, const std::string& header_row, std:
   return log;
 }
 
-HistoryLog read_history(const std::string& path) {
-  CsvLog csv = read_csv_log(path, history_header_row(), kHistoryColumns, "a tune history");
+HistoryLog read_history(const std::string& path, ControllerKind controller) {
+  CsvLog csv =
+      read_csv_log(path, history_header_row(controller), history_columns(controller),
+                   controller == ControllerKind::kSeed
+                       ? std::string("a tune history")
+                       : fmt::format("a tune history of the {} controller", to_string(controller)));
   HistoryLog log;
   log.comments = std::move(csv.comments);
   for (std::size_t r = 0; r < csv.rows.size(); ++r) {
     Evaluation e;
+    e.gains.controller = controller;
     if (!parse_evaluation_fields(csv.rows[r], 1, e) ||
         !parse_gains_fields(csv.rows[r], 1 + kEvaluationFieldCount, e.gains)) {
       throw std::runtime_error(

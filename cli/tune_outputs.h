@@ -21,7 +21,8 @@ namespace quadtune {
 // since the last checkpoint are held, and the caller checkpoints once rows_due() (as well as every
 // few seconds).
 
-std::string history_header_row();
+// The gains' columns are those of `controller` (the 14, then its own).
+std::string history_header_row(ControllerKind controller = ControllerKind::kSeed);
 
 class HistoryWriter {
  public:
@@ -62,8 +63,9 @@ std::string evaluation_header();
 std::string evaluation_fields(const Evaluation& evaluation);
 bool parse_evaluation_fields(const std::vector<std::string>& fields, std::size_t offset,
                              Evaluation& evaluation);
-// "kp,kd,...,b4" and the 14 values, likewise.
-std::string gains_header();
+// "kp,kd,...,b4" (and the controller's own gains) and their values, likewise; parse reads the
+// gains of gains.controller.
+std::string gains_header(ControllerKind controller = ControllerKind::kSeed);
 std::string gains_fields(const Gains& gains);
 bool parse_gains_fields(const std::vector<std::string>& fields, std::size_t offset, Gains& gains);
 
@@ -79,7 +81,7 @@ struct HistoryLog {
 };
 // Throws std::runtime_error naming the file and line for anything but a history as HistoryWriter
 // writes it.
-HistoryLog read_history(const std::string& path);
+HistoryLog read_history(const std::string& path, ControllerKind controller = ControllerKind::kSeed);
 
 // A CSV log as HistoryWriter writes it: comment lines, `header_row`, then rows of `columns`
 // fields whose first is the index 0, 1, 2, ... Throws std::runtime_error naming the file and line

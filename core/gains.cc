@@ -1,5 +1,6 @@
 #include "core/gains.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -35,6 +36,43 @@ int gain_index(std::string_view name) {
   return -1;
 }
 
+std::vector<std::string_view> gain_names(ControllerKind kind) {
+  std::vector<std::string_view> names(gain_names().begin(), gain_names().end());
+  for (const ExtraGainSpec& spec : extra_gain_specs(kind)) names.push_back(spec.name);
+  return names;
+}
+
+std::vector<double> gain_values(const Gains& gains) {
+  const auto base = gains.to_array();
+  std::vector<double> values(base.begin(), base.end());
+  const std::size_t extra = extra_gain_specs(gains.controller).size();
+  values.insert(values.end(), gains.extra.begin(), gains.extra.begin() + extra);
+  return values;
+}
+
+void assign_shared_gains(Gains& gains, const std::array<double, kGainCount>& values) {
+  const Gains shared = Gains::from_array(values);
+  gains.kp = shared.kp;
+  gains.kd = shared.kd;
+  gains.k = shared.k;
+  gains.lambda = shared.lambda;
+  gains.b = shared.b;
+}
+
+void set_gain_values(Gains& gains, const std::vector<double>& values) {
+  const std::size_t extra = extra_gain_specs(gains.controller).size();
+  if (values.size() != kGainCount + extra) {
+    throw std::invalid_argument(fmt::format("the {} controller has {} gains, not {}",
+                                            to_string(gains.controller), kGainCount + extra,
+                                            values.size()));
+  }
+  std::array<double, kGainCount> base;
+  std::copy(values.begin(), values.begin() + kGainCount, base.begin());
+  assign_shared_gains(gains, base);
+  gains.extra = {};
+  std::copy(values.begin() + kGainCount, values.end(), gains.extra.begin());
+}
+
 void validate(const Gains& gains) {
   const auto values = gains.to_array();
   for (int i = 0; i < kGainCount; ++i) {
@@ -46,6 +84,22 @@ void validate(const Gains& gains) {
                                               is_boundary_layer ? "> 0" : ">= 0"));
     }
   }
+  const auto specs = extra_gain_specs(gains.controller);
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const double v = gains.extra[i];
+    if (!std::isfinite(v) || (specs[i].log_scaled && v < 0.0)) {
+      throw std::invalid_argument(fmt::format("gain {} = {} of the {} controller: must be finite{}",
+                                              specs[i].name, v, to_string(gains.controller),
+                                              specs[i].log_scaled ? " and >= 0" : ""));
+    }
+  }
+}
+
+Gains default_gains(ControllerKind kind) {
+  Gains gains = published_gains();
+  gains.controller = kind;
+  gains.extra = default_extra_gains(kind);
+  return gains;
 }
 
 Gains published_gains() {

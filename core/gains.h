@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/controllers/controller_kind.h"
+
 namespace quadtune {
 
 inline constexpr int kGainCount = 14;
@@ -20,6 +22,10 @@ struct Gains {
   std::array<double, 4> k;       // Switching gains of the z, roll, pitch, yaw laws.
   std::array<double, 4> lambda;  // Surface slopes s = e_dot + lambda e (1/s).
   std::array<double, 4> b;       // Boundary-layer widths of sat(s / b), in units of s.
+  // The law on the four surfaces, and its own gains in the order of extra_gain_specs(controller)
+  // (zero past their count). The 14 above and to_array() are every law's.
+  ControllerKind controller = ControllerKind::kSeed;
+  std::array<double, kMaxExtraGains> extra{};
 
   std::array<double, kGainCount> to_array() const;
   static Gains from_array(const std::array<double, kGainCount>& values);
@@ -31,11 +37,26 @@ const std::array<std::string_view, kGainCount>& gain_names();
 // Index of a gain name, or -1.
 int gain_index(std::string_view name);
 
-// Throws std::invalid_argument naming the gain: every gain finite and >= 0, each b > 0.
+// Every gain `kind` flies, in file order: the 14 above, then its extra gains. The values are
+// `gains`' own (whose controller must be `kind` for the extra ones to mean anything).
+std::vector<std::string_view> gain_names(ControllerKind kind);
+std::vector<double> gain_values(const Gains& gains);
+// Sets the values of gain_names(gains.controller), in that order; throws std::invalid_argument
+// for a wrong count.
+void set_gain_values(Gains& gains, const std::vector<double>& values);
+
+// Sets the 14 gains every law shares, keeping the controller and its own gains.
+void assign_shared_gains(Gains& gains, const std::array<double, kGainCount>& values);
+
+// Throws std::invalid_argument naming the gain: every gain finite and >= 0, each b > 0; the
+// extra gains finite, the scales among them >= 0.
 void validate(const Gains& gains);
 
 // The set the seed paper published (section V.B), tuned by hand on the CrazyS plant.
 Gains published_gains();
+
+// The published set flown by `kind` with its default extra gains.
+Gains default_gains(ControllerKind kind);
 
 // A named gain set for comparisons: the published set and the other public sets on the
 // reference sheet.

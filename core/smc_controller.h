@@ -7,6 +7,10 @@
 // pure sign switch. Desired yaw, desired angular rates and accelerations are zero (seed IV.B),
 // so the surfaces are s2 = phi_dot + lambda2 wrap(phi - phi_d) and likewise.
 //
+// The reaching term is a policy (core/controllers/reaching_laws.h): SeedLaw is eqs (10)-(13) as
+// printed; the others are the seed's section VII sigmoid law, super-twisting and a smooth
+// saturation, chosen once per rollout as a template argument, never per step.
+//
 // Omega feedback: eqs (11)-(12) cancel the rotor gyroscopic term Ip Omega with the Omega of the
 // rotor speeds this controller commanded last, the only rotor information odometry gives.
 #pragma once
@@ -14,6 +18,7 @@
 #include <array>
 #include <cmath>
 
+#include "core/controllers/reaching_laws.h"
 #include "core/gains.h"
 #include "core/lane_math.h"
 #include "core/lanes.h"
@@ -75,27 +80,35 @@ struct LawGains {
   }
 };
 
-template <typename T>
+template <typename T, typename Law = SeedLaw<T>>
 class SmcController {
  public:
   // `model` is what the controller believes about the vehicle; the plant may differ from it.
-  SmcController(const VehicleParams& model, const LawGains<T>& gains)
-      : model_(model), gains_(gains), allocation_(model) {
+  // gains[i] belongs to lane i; the law integrates its state (if any) over `period_s`.
+  SmcController(const VehicleParams& model, const Gains* const* gains, double period_s)
+      : model_(model),
+        gains_(LawGains<T>::gather(gains)),
+        allocation_(model),
+        law_(gains, law_scales(model), period_s) {
     const double ix = model.inertia_xx_kg_m2, iy = model.inertia_yy_kg_m2,
                  iz = model.inertia_zz_kg_m2;
     const double inertia[3] = {ix, iy, iz};
     for (int i = 0; i < 3; ++i) {
-      inertia_k_[i] = inertia[i] * gains.k[i + 1];
-      inertia_lambda_[i] = inertia[i] * gains.lambda[i + 1];
+      inertia_k_[i] = inertia[i] * gains_.k[i + 1];
+      inertia_lambda_[i] = inertia[i] * gains_.lambda[i + 1];
     }
     coupling_ = {-(iy - iz), -(iz - ix), -(ix - iy)};
     min_tilt_thrust_ = 0.5 * model.mass_kg * model.gravity_m_s2;
   }
-  SmcController(const VehicleParams& model, const Gains& gains)
-      : SmcController(model, broadcast(gains)) {}
+  SmcController(const VehicleParams& model, const Gains& gains, double period_s = 1e-3)
+      : SmcController(model, broadcast(gains).data(), period_s) {}
 
-  // Forgets the rotor speeds commanded so far (Omega feedback starts from rest).
-  void reset() { last_differential_speed_ = T(0.0); }
+  // Forgets the rotor speeds commanded so far (Omega feedback starts from rest) and the law's
+  // state.
+  void reset() {
+    last_differential_speed_ = T(0.0);
+    law_.reset();
+  }
 
   ControlOutput<T> update(const Measurement<T>& y, const ReferencePoint& ref) {
     using std::sqrt;
@@ -115,9 +128,13 @@ class SmcController {
     const T tilt_cosine = y.has_tilt_cosine ? y.tilt_cosine : T(math::cos(roll) * math::cos(pitch));
     const T safe_tilt_cosine = select(tilt_cosine >= 0.0, max_of(tilt_cosine, T(kMinTiltCosine)),
                                       min_of(tilt_cosine, T(-kMinTiltCosine)));
-    const T u1 = (m.mass_kg / safe_tilt_cosine) *
-                 ((m.gravity_m_s2 + ref.acceleration_m_s2[2]) - g.lambda[0] * e_z_dot -
-                  g.k[0] * boundary_layer_sat(out.surface[0], g.inverse_b[0]));
+    const T switch_z = law_.switching(0, out.surface[0], g.inverse_b[0]);
+    T bracket_z = (law_.weighted(0, LawTerm::kModel, T(m.gravity_m_s2), switch_z) +
+                   law_.weighted(0, LawTerm::kDesired, T(ref.acceleration_m_s2[2]), switch_z)) +
+                  law_.weighted(0, LawTerm::kSlope, T(-(g.lambda[0] * e_z_dot)), switch_z);
+    bracket_z = bracket_z - g.k[0] * switch_z;
+    if constexpr (Law::kAddsTerm) bracket_z = bracket_z + law_.added(0, out.surface[0]);
+    const T u1 = (m.mass_kg / safe_tilt_cosine) * bracket_z;
 
     // Outer loop (IV.B): desired horizontal force, then the tilt that points u1 along it.
     const T e_x = y.position_m[0] - ref.position_m[0];
@@ -150,14 +167,22 @@ class SmcController {
     out.surface[1] = roll_rate + g.lambda[1] * wrap_angle(T(roll - out.roll_desired_rad));
     out.surface[2] = pitch_rate + g.lambda[2] * wrap_angle(T(pitch - out.pitch_desired_rad));
     out.surface[3] = yaw_rate + g.lambda[3] * wrap_angle(yaw);
-    const T u2 = ((coupling_[0] * pitch_rate * yaw_rate + ip * omega * pitch_rate) -
-                  inertia_lambda_[0] * roll_rate) -
-                 inertia_k_[0] * boundary_layer_sat(out.surface[1], g.inverse_b[1]);
-    const T u3 = ((coupling_[1] * roll_rate * yaw_rate - ip * omega * roll_rate) -
-                  inertia_lambda_[1] * pitch_rate) -
-                 inertia_k_[1] * boundary_layer_sat(out.surface[2], g.inverse_b[2]);
-    const T u4 = (coupling_[2] * roll_rate * pitch_rate - inertia_lambda_[2] * yaw_rate) -
-                 inertia_k_[2] * boundary_layer_sat(out.surface[3], g.inverse_b[3]);
+    // (x - y is x + (-y) in IEEE arithmetic, so the signed terms below are the seed's bits.)
+    const T model_terms[3] = {coupling_[0] * pitch_rate * yaw_rate + ip * omega * pitch_rate,
+                              coupling_[1] * roll_rate * yaw_rate - ip * omega * roll_rate,
+                              coupling_[2] * roll_rate * pitch_rate};
+    const T rates[3] = {roll_rate, pitch_rate, yaw_rate};
+    T u_attitude[3];
+    for (int i = 0; i < 3; ++i) {
+      const int j = i + 1;
+      const T switch_j = law_.switching(j, out.surface[j], g.inverse_b[j]);
+      T u = law_.weighted(j, LawTerm::kModel, model_terms[i], switch_j) +
+            law_.weighted(j, LawTerm::kSlope, T(-(inertia_lambda_[i] * rates[i])), switch_j);
+      u = u - inertia_k_[i] * switch_j;
+      if constexpr (Law::kAddsTerm) u = u + law_.added(j, out.surface[j]);
+      u_attitude[i] = u;
+    }
+    const T u2 = u_attitude[0], u3 = u_attitude[1], u4 = u_attitude[2];
     // Allocation, then the rotor clamp: a negative w^2 becomes 0, w is capped at w_max. (From
     // the local wrench, not out.wrench: reading back the output just written stalled on
     // store-to-load forwarding.)
@@ -178,14 +203,20 @@ class SmcController {
   }
 
   const VehicleParams& model() const { return model_; }
+  const Law& law() const { return law_; }
 
  private:
   static constexpr double kMinTiltCosine = 1e-6;
 
-  static LawGains<T> broadcast(const Gains& gains) {
-    const Gains* each[kLaneCount<T>];
-    for (auto& g : each) g = &gains;
-    return LawGains<T>::gather(each);
+  static std::array<const Gains*, kLaneCount<T>> broadcast(const Gains& gains) {
+    std::array<const Gains*, kLaneCount<T>> each;
+    each.fill(&gains);
+    return each;
+  }
+  // What each law's bracket is multiplied by: 1 for z (the mass is applied outside it), the
+  // inertia for the attitude laws, whose products carry it.
+  static std::array<double, 4> law_scales(const VehicleParams& m) {
+    return {1.0, m.inertia_xx_kg_m2, m.inertia_yy_kg_m2, m.inertia_zz_kg_m2};
   }
 
   VehicleParams model_;
@@ -197,6 +228,7 @@ class SmcController {
   std::array<double, 3> coupling_;
   double min_tilt_thrust_;  // The least u1 the outer loop divides by: half the weight (N).
   T last_differential_speed_ = T(0.0);
+  Law law_;
 };
 
 }  // namespace quadtune

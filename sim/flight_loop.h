@@ -114,9 +114,10 @@ Eigen::Vector4d lane_of(const Vec4<T>& v, int l) {
   return {lane(v[0], l), lane(v[1], l), lane(v[2], l), lane(v[3], l)};
 }
 
-// Flies kLaneCount<T> rollouts that share model, trajectory, options, CrazyS constants and plant
-// kind; inputs[l] and results[l] belong to lane l. `trace` is only for a single rollout.
-template <typename T, template <typename> class Flight>
+// Flies kLaneCount<T> rollouts that share model, trajectory, options, CrazyS constants, plant
+// kind and controller (Law, which inputs[l]->gains.controller names); inputs[l] and results[l]
+// belong to lane l. `trace` is only for a single rollout.
+template <typename T, template <typename> class Flight, template <typename> class Law>
 void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, TraceSink* trace) {
   constexpr int kW = kLaneCount<T>;
   const RolloutInputs& shared = *inputs[0];
@@ -156,7 +157,7 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, Trace
 
   Flight<T> flight(plant[0], LaneConstants<T>::gather(plant_ptr), opt.plant_step_s,
                    shared.trajectory.sample(0.0).position_m);
-  SmcController<T> controller(shared.model, LawGains<T>::gather(gains_ptr));
+  SmcController<T, Law<T>> controller(shared.model, gains_ptr, period);
   MetricsAccumulator<T> metrics(final_window_start, hover_rotor_speed(shared.model),
                                  opt.max_commanded_tilt_rad, opt.max_commanded_tilt_peak_rad);
   const double min_tilt_cosine = std::cos(limits.max_tilt_rad);

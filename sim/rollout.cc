@@ -121,14 +121,36 @@ void validate(const SimulationOptions& o) {
   positive(o.limits.max_all_rotors_at_limit_s, "max-runaway-time");
 }
 
+namespace {
+
+// The one place a rollout's plant and controller become template arguments.
+template <typename T>
+void fly_dispatch(const RolloutInputs* const* inputs, RolloutResult* results, TraceSink* trace) {
+  const auto fly_plant = [&]<template <typename> class Law>() {
+    if (inputs[0]->scenario.plant == PlantKind::kDesign) {
+      detail::fly_lanes<T, DesignFlight, Law>(inputs, results, trace);
+    } else {
+      detail::fly_lanes<T, CrazySFlight, Law>(inputs, results, trace);
+    }
+  };
+  switch (inputs[0]->gains.controller) {
+    case ControllerKind::kSeed:
+      return fly_plant.template operator()<SeedLaw>();
+    case ControllerKind::kSigmoid:
+      return fly_plant.template operator()<SigmoidLaw>();
+    case ControllerKind::kSuperTwisting:
+      return fly_plant.template operator()<SuperTwistingLaw>();
+    case ControllerKind::kSmooth:
+      return fly_plant.template operator()<SmoothLaw>();
+  }
+}
+
+}  // namespace
+
 RolloutResult fly(const RolloutInputs& in, TraceSink* trace) {
   const RolloutInputs* lane_inputs[1] = {&in};
   RolloutResult result;
-  if (in.scenario.plant == PlantKind::kDesign) {
-    detail::fly_lanes<double, DesignFlight>(lane_inputs, &result, trace);
-  } else {
-    detail::fly_lanes<double, CrazySFlight>(lane_inputs, &result, trace);
-  }
+  fly_dispatch<double>(lane_inputs, &result, trace);
   return result;
 }
 
@@ -153,18 +175,9 @@ bool same_trajectory(const QuinticTrajectory& a, const QuinticTrajectory& b) {
 }
 
 bool can_share_lanes(const RolloutInputs& a, const RolloutInputs& b) {
-  return a.scenario.plant == b.scenario.plant && same_bytes(a.model, b.model) &&
-         same_bytes(a.options, b.options) && same_bytes(a.crazys, b.crazys) &&
-         same_trajectory(a.trajectory, b.trajectory);
-}
-
-template <typename T>
-void fly_group(const RolloutInputs* const* inputs, RolloutResult* results) {
-  if (inputs[0]->scenario.plant == PlantKind::kDesign) {
-    detail::fly_lanes<T, DesignFlight>(inputs, results, nullptr);
-  } else {
-    detail::fly_lanes<T, CrazySFlight>(inputs, results, nullptr);
-  }
+  return a.scenario.plant == b.scenario.plant && a.gains.controller == b.gains.controller &&
+         same_bytes(a.model, b.model) && same_bytes(a.options, b.options) &&
+         same_bytes(a.crazys, b.crazys) && same_trajectory(a.trajectory, b.trajectory);
 }
 
 }  // namespace
@@ -182,7 +195,7 @@ void fly_batch(const RolloutInputs* const* inputs, std::size_t count, RolloutRes
       const RolloutInputs* lane_inputs[kBatchWidth];
       RolloutResult lane_results[kBatchWidth];
       for (std::size_t l = 0; l < kBatchWidth; ++l) lane_inputs[l] = inputs[i + std::min(l, n - 1)];
-      fly_group<Lanes<kBatchWidth>>(lane_inputs, lane_results);
+      fly_dispatch<Lanes<kBatchWidth>>(lane_inputs, lane_results, nullptr);
       for (std::size_t l = 0; l < n; ++l) results[i + l] = lane_results[l];
     }
     i += n;
