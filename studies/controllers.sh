@@ -9,8 +9,9 @@
 # against saturation) and <law>/best_gains.ini (the law's best tune by cost, loadable with
 # `quadtune simulate --controller <law> --gains ...`). The runs are in
 # runs/studies/controllers/ and are reused when complete (tune and pareto are deterministic).
-#   BUDGET=16000 SEEDS=2 PARETO_BUDGET=4000: 8 tunes and 4 fronts, 144000 rollouts, about 9
-#   minutes on 2 cores (a rollout of the other laws costs up to 3 % more than the seed's);
+#   BUDGET=16000 SEEDS=2 PARETO_BUDGET=4000: 8 tunes and 4 fronts, 144000 rollouts; estimated
+#   from the default tune's 32 s on a quiet 2-core machine at 5-6 minutes (a rollout of the
+#   other laws costs up to 4 % more than the seed's), not yet measured at that budget;
 #   BUDGET=400 SEEDS=1 PARETO_BUDGET=200 EXTRA="--validation-plants 2" for a smoke test.
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
