@@ -21,6 +21,7 @@ add_library(quadtune_cli
   ${CMAKE_CURRENT_BINARY_DIR}/plant_presets.cc
   bench_command.cc
   commands.cc
+  controller_options.cc
   cost_options.cc
   export_command.cc
   flight_options.cc
