@@ -37,6 +37,12 @@ po::options_description cost_options() {
      "a constraint: gains whose flights clamp a rotor command in more than this share of "
      "control steps (their mean over the scenarios) rank below all gains within it "
      "(1: no constraint)")
+    ("nominal-saturation-limit", number(Range::closed(0.0, 1.0))->default_value(w.nominal_saturation_limit),
+     "rotor-limit budget of scenario 0, the nominal plant: its saturation fraction above this "
+     "costs --weight-nominal-saturation-excess per saturation scale (1: no budget)")
+    ("weight-nominal-saturation-excess", number(weight)->default_value(w.nominal_saturation_excess),
+     "price of the nominal plant's saturation above --nominal-saturation-limit, per saturation "
+     "scale")
     ("constraint-base", number(penalty)->default_value(w.constraint_base),
      "cost added to a flight that violates a constraint (commanded tilt, saturation)")
     ("constraint-per-violation", number(penalty)->default_value(w.constraint_per_violation),
@@ -64,6 +70,8 @@ CostWeights read_cost_weights(const po::variables_map& vm) {
   w.chattering = vm["weight-chattering"].as<double>();
   w.chattering_scale_rad_s2 = vm["chattering-scale"].as<double>();
   w.max_saturation_fraction = vm["max-saturation-fraction"].as<double>();
+  w.nominal_saturation_limit = vm["nominal-saturation-limit"].as<double>();
+  w.nominal_saturation_excess = vm["weight-nominal-saturation-excess"].as<double>();
   w.constraint_base = vm["constraint-base"].as<double>();
   w.constraint_per_violation = vm["constraint-per-violation"].as<double>();
   w.failure_base = vm["failure-base"].as<double>();

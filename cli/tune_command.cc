@@ -293,6 +293,14 @@ int run_tune(const CommandContext& context) {
     if (state == State::kComplete) {
       s.add("stop_reason", to_string(outcome->search.stop_reason))
           .add("optimizer_detail", outcome->search.detail);
+      if (outcome->refine) {
+        JsonObject r;
+        r.add("algorithm", job.settings.refine_algorithm)
+            .add("evaluations", outcome->refine->evaluations)
+            .add("stop_reason", to_string(outcome->refine->stop_reason))
+            .add("detail", outcome->refine->detail);
+        s.add_raw("refine", r.str(false));
+      }
       if (outcome->polish) s.add_raw("polish", polish_json(*outcome->polish));
       if (validation) s.add_raw("validation", validation_json(*validation));
     } else if (state == State::kInterrupted) {
@@ -339,15 +347,22 @@ int run_tune(const CommandContext& context) {
              complete ? "" : " (interrupted)");
   fmt::print(out,
              "best cost {:.5g} on the training plants (tracking {:.4g}, heading {:.4g}, "
-             "saturation {:.4g}, chattering {:.4g}, constraint {:.4g}, failure {:.4g})\n",
+             "saturation {:.4g}, chattering {:.4g}, nominal saturation budget {:.4g}, constraint "
+             "{:.4g}, failure {:.4g})\n",
              best.cost, best.terms.tracking, best.terms.heading, best.terms.saturation,
-             best.terms.chattering, best.terms.constraint, best.terms.failure);
+             best.terms.chattering, best.nominal_excess, best.terms.constraint,
+             best.terms.failure);
   fmt::print(out, "{}\n", published_comparison_line(best, published, static_cast<int>(scenarios)));
   if (complete) {
     const OptimizerResult& search = outcome->search;
     fmt::print(out, "search stopped: {} ({}) after {} of {} rollouts\n",
                to_string(search.stop_reason), search.detail, search.evaluations * scenarios,
                job.settings.budget_rollouts);
+    if (outcome->refine) {
+      fmt::print(out, "refined by {} from the search's best: {} ({}) after {} rollouts\n",
+                 job.settings.refine_algorithm, to_string(outcome->refine->stop_reason),
+                 outcome->refine->detail, outcome->refine->evaluations * scenarios);
+    }
   }
   if (complete && outcome->polish) fmt::print(out, "{}\n", polish_summary_line(*outcome->polish));
   if (std::isfinite(best.cost)) {

@@ -18,6 +18,11 @@ namespace quadtune {
 
 namespace {
 
+// The local searches a refinement may use (NLopt's derivative-free local algorithms), or none.
+std::vector<std::string> refine_names() {
+  return {"sbplx", "bobyqa", "neldermead", "cobyla", "praxis", "none"};
+}
+
 constexpr long kMaxBudget = 1000000000;  // Rollouts; keeps every count within an int.
 
 bool parse_bound(const std::string& text, double& value) {
@@ -123,6 +128,12 @@ po::options_description search_options() {
      "CMA-ES population (0: 4 + floor(3 ln n)); ignored by the other algorithms")
     ("initial-step", number(Range::open_closed(0.0, 1.0))->default_value(t.initial_step_fraction),
      "initial step (CMA-ES sigma0) as a share of the log-bounds range")
+    ("refine", one_of(refine_names())->default_value(t.refine_algorithm.empty() ? "none" : t.refine_algorithm),
+     "local search from the global search's best on the whole cost, the nominal plant's "
+     "saturation budget included (the global search leaves that out): an NLopt local algorithm, "
+     "or none")
+    ("refine-share", number(Range::open(0.0, 1.0))->default_value(t.refine_share),
+     "share of the budget kept for the refinement")
     ("polish", switch_value(false), "polish the best point with Ceres Levenberg-Marquardt")
     ("polish-share", number(Range::open(0.0, 1.0))->default_value(t.polish_share),
      "share of the budget kept for the polish")
@@ -271,6 +282,9 @@ TuneJob read_job(const po::variables_map& vm) {
   require(t.initial_step_fraction > 0.0 && t.initial_step_fraction <= 1.0,
           fmt::format("option 'initial-step' = {}: must be a number in (0, 1]",
                       t.initial_step_fraction));
+  const std::string refine = vm["refine"].as<std::string>();
+  t.refine_algorithm = refine == "none" ? "" : refine;
+  t.refine_share = vm["refine-share"].as<double>();
   t.polish = vm["polish"].as<bool>();
   t.polish_share = vm["polish-share"].as<double>();
   require(t.polish_share > 0.0 && t.polish_share < 1.0,
@@ -280,16 +294,26 @@ TuneJob read_job(const po::variables_map& vm) {
           fmt::format("option 'polish-step' = {}: must be a number in (0, 0.5)",
                       t.polish_settings.step));
 
+  const double kept = (t.polish ? t.polish_share : 0.0) +
+                      (t.refine_algorithm.empty() ? 0.0 : t.refine_share);
+  require(kept < 1.0, fmt::format("options 'polish-share' and 'refine-share' keep {} of the "
+                                  "budget: together they must be less than 1",
+                                  kept));
   const long polish_rollouts =
       t.polish ? static_cast<long>(std::floor(t.polish_share * t.budget_rollouts)) : 0;
-  const long search_evaluations = (t.budget_rollouts - polish_rollouts) / job.scenario_count;
+  const long refine_rollouts =
+      t.refine_algorithm.empty()
+          ? 0
+          : static_cast<long>(std::floor(t.refine_share * t.budget_rollouts));
+  const long search_evaluations =
+      (t.budget_rollouts - polish_rollouts - refine_rollouts) / job.scenario_count;
   require(search_evaluations >= 1,
           fmt::format(
               "option 'budget' = {}: less than one evaluation of {} scenario(s){}; must be "
               "at least {}",
-              t.budget_rollouts, job.scenario_count, t.polish ? " after the polish share" : "",
-              t.polish ? static_cast<long>(std::ceil(job.scenario_count / (1.0 - t.polish_share)))
-                       : job.scenario_count));
+              t.budget_rollouts, job.scenario_count,
+              kept > 0.0 ? " after the refine and polish shares" : "",
+              static_cast<long>(std::ceil(job.scenario_count / (1.0 - kept)))));
 
   return job;
 }

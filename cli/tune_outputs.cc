@@ -31,6 +31,7 @@ constexpr HistoryColumn kEvaluationColumns[] = {
     {"chattering", [](Evaluation& e) -> double& { return e.terms.chattering; }},
     {"constraint", [](Evaluation& e) -> double& { return e.terms.constraint; }},
     {"failure", [](Evaluation& e) -> double& { return e.terms.failure; }},
+    {"nominal_saturation_excess", [](Evaluation& e) -> double& { return e.nominal_excess; }},
     // Every metric, so that a replayed evaluation is the evaluation flown, bit for bit.
     {"rms_position_error_m",
      [](Evaluation& e) -> double& { return e.metrics.rms_position_error_m; }},

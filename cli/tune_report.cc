@@ -94,6 +94,7 @@ std::string evaluation_json(const Evaluation& e) {
       .add("heading", e.terms.heading)
       .add("saturation", e.terms.saturation)
       .add("chattering", e.terms.chattering)
+      .add("nominal_saturation_excess", e.nominal_excess)
       .add("constraint", e.terms.constraint)
       .add("failure", e.terms.failure)
       .add("failed_flights", e.failed_flights)

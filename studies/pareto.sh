@@ -5,8 +5,9 @@
 # budget of BUDGET rollouts, over SEEDS seeds (1..SEEDS), on the default scenario (the eight
 # training plants, the default objectives tracking, heading, chattering, saturation, the
 # hypervolume up to 10 scales per objective). Writes results/pareto/: hypervolume.csv (every
-# generation of every run), final.csv (per run), hypervolume.png, front.png (the front of the run
-# with the largest final hypervolume, with the published set and the knee) and summary.md. The
+# generation of every run), final.csv (per run), hypervolume.png, summary.md, front.png (the
+# front of the default scenario with every set marked), recommended.ini and recommended.md (the
+# point to fly, validated on held-out plants, beside the default tune). The
 # runs are in runs/studies/pareto/budget<B>/ and are reused when complete (pareto is
 # deterministic).
 #   BUDGET=16000 SEEDS=3: 12 runs, 192000 rollouts, 6.5 minutes on 2 cores; BUDGET=4000
@@ -47,7 +48,36 @@ printf '%s\n' "${jobs[@]+"${jobs[@]}"}" | xargs -r -P "$THREADS" -L 1 bash -c '
   echo "pareto: $algo seed $seed done" >&2'
 
 run "$PYTHON" "$STUDIES/plot/pareto.py" "$out" "$scratch" "$BUDGET" "$SEEDS" $ALGORITHMS
-# The picture of the best run's front, drawn by the script pareto itself uses.
-best=$(cat "$out/best_run.txt")
-run "$PYTHON" scripts/plot_front.py "$scratch/$best"
-cp "$scratch/$best/front.png" "$out/front.png"
+
+# The front a user picks from: the best algorithm's search again with every set of the project
+# marked on it (the published set, the other public sets, the tuned sets of studies/tuned_sets.sh)
+# and every front point validated on VALIDATION held-out plants; then the point to fly, picked
+# by a rule (RECOMMEND: within the published set's saturation on the training plants and twice
+# its chattering, the lowest RMS error) and re-flown on the held-out plants beside the default.
+VALIDATION=${VALIDATION:-16}
+RECOMMEND_ALGO=${RECOMMEND_ALGO:-moead}
+ensure_tuned_sets
+marks="default=$DEFAULT_GAINS,nominal=$NOMINAL_GAINS,robust_worst=$ROBUST_WORST_GAINS"
+marks+=",public_95_6,public_100_5,public_90_10"
+marked=$scratch/marked-$RECOMMEND_ALGO-1
+key="quadtune pareto --algo $RECOMMEND_ALGO --seed 1 --budget $BUDGET --validation-plants $VALIDATION --mark $marks $EXTRA | $revision | $(cat "$DEFAULT_GAINS" "$NOMINAL_GAINS" "$ROBUST_WORST_GAINS" | cksum)"
+if ! run_is_current "$marked" "$key" pareto_command.txt; then
+  rm -rf "$marked"
+  # shellcheck disable=SC2086
+  run "$QUADTUNE" pareto --algo "$RECOMMEND_ALGO" --seed 1 --budget "$BUDGET" \
+    --validation-plants "$VALIDATION" --mark "$marks" --threads "$THREADS" $EXTRA \
+    --out "$marked" > "$marked.log"
+  echo "$key" > "$marked/pareto_command.txt"
+fi
+cp "$marked/front.png" "$out/front.png"
+# shellcheck disable=SC2046
+run "$QUADTUNE" pareto --pick "$marked" $("$PYTHON" "$STUDIES/plot/pareto_pick.py" bounds "$marked") \
+  --prefer tracking --out "$out/recommended.ini"
+cp "$marked/knee.ini" "$scratch/knee.ini"
+# The recommended point, the knee, the default tune and the published set on plants neither the
+# tunes nor the front's validation drew (seed 7 of the validation stream), and the nominal one.
+run "$QUADTUNE" sweep --vary "gains=published,default=$DEFAULT_GAINS,recommended=$out/recommended.ini,knee=$scratch/knee.ini" \
+  --scenarios $((VALIDATION + 1)) --scenario-stream validation --seed 7 --per-scenario \
+  --threads "$THREADS" --out "$out/recommended_flights.csv" \
+  --comment "regenerate: studies/pareto.sh (the recommended point against the default, the knee and the published set)"
+run "$PYTHON" "$STUDIES/plot/pareto_pick.py" report "$out" "$marked"

@@ -138,12 +138,11 @@ TEST(Cost, ConstraintsRankEveryViolationBelowEveryFlightWithinThem) {
 
 TEST(Cost, SaturationViolationIsTheShareAboveTheLimit) {
   CostWeights w;
-  EXPECT_EQ(saturation_violation(0.3, w), 0.0);  // Default: no saturation limit.
-  w.max_saturation_fraction = 0.2;
+  EXPECT_EQ(saturation_violation(0.3, w.max_saturation_fraction), 0.0);  // Default: no limit.
   // (0.3 - 0.2) / (1 - 0.2) of the way from the limit to every step saturated.
-  EXPECT_DOUBLE_EQ(saturation_violation(0.3, w), 0.1 / 0.8);
-  EXPECT_EQ(saturation_violation(0.2, w), 0.0);  // At the limit is within it.
-  EXPECT_EQ(saturation_violation(std::nan(""), w), 1.0);
+  EXPECT_DOUBLE_EQ(saturation_violation(0.3, 0.2), 0.1 / 0.8);
+  EXPECT_EQ(saturation_violation(0.2, 0.2), 0.0);  // At the limit is within it.
+  EXPECT_EQ(saturation_violation(std::nan(""), 0.2), 1.0);
   // cost_terms prices the tilt of one flight; the saturation is judged on a candidate's flights.
   EXPECT_EQ(cost_terms(ok_flight(0.05, 0.01, 0.3, 10.0), w).constraint, 0.0);
 }
@@ -169,6 +168,36 @@ TEST(Cost, JudgeAppliesTheSaturationLimitToTheMeanOfTheFlights) {
                    w.constraint_base + w.constraint_per_violation * (0.15 / 0.85));
 }
 
+// The nominal budget prices scenario 0's saturation above its limit, and only scenario 0's: the
+// other plants may saturate as they do. It is a performance term, not a constraint.
+TEST(Cost, JudgePricesTheNominalSaturationAboveItsBudget) {
+  CostWeights w;
+  w.nominal_saturation_limit = 0.2;
+  const Gains g = published_gains();
+  const std::vector<RolloutResult> heavy_other = {ok_flight(0.05, 0.01, 0.1, 10.0),
+                                                  ok_flight(0.05, 0.01, 0.9, 10.0)};
+  const Evaluation within = judge(g, heavy_other, w, Aggregate::kMean, 1.0);
+  EXPECT_EQ(within.nominal_excess, 0.0);
+  const std::vector<RolloutResult> heavy_nominal = {heavy_other[1], heavy_other[0]};
+  const Evaluation over = judge(g, heavy_nominal, w, Aggregate::kMean, 1.0);
+  EXPECT_DOUBLE_EQ(over.nominal_excess, w.nominal_saturation_excess * 0.7 / w.saturation_scale);
+  EXPECT_EQ(over.terms.saturation, within.terms.saturation);  // Outside the terms.
+  EXPECT_EQ(over.terms.constraint, 0.0);
+  EXPECT_EQ(over.cost, over.terms.total() + over.nominal_excess);
+  EXPECT_GT(over.cost, within.cost);
+  // At the limit is within it; a limit of 1 never binds.
+  const std::vector<RolloutResult> at_limit = {ok_flight(0.05, 0.01, 0.2, 10.0)};
+  EXPECT_EQ(judge(g, at_limit, w, Aggregate::kMean, 1.0).nominal_excess, 0.0);
+  w.nominal_saturation_limit = 1.0;
+  EXPECT_EQ(judge(g, heavy_nominal, w, Aggregate::kMean, 1.0).nominal_excess, 0.0);
+  // A failed nominal flight is priced as a failure only.
+  w.nominal_saturation_limit = 0.2;
+  std::vector<RolloutResult> failed_nominal = heavy_nominal;
+  failed_nominal[0] = failed_at(30.0);
+  failed_nominal[0].metrics.saturation_fraction = 0.9;
+  EXPECT_EQ(judge(g, failed_nominal, w, Aggregate::kMean, 1.0).nominal_excess, 0.0);
+}
+
 TEST(Cost, FailedFlightsCarryNoConstraintTerm) {
   RolloutResult r = failed_at(30.0);
   r.metrics.commanded_tilt_over_limit_fraction = 0.9;
@@ -189,6 +218,9 @@ TEST(Cost, PenaltiesMustKeepTheRanking) {
   }
   w = CostWeights{};
   w.max_saturation_fraction = 1.5;
+  EXPECT_THROW(validate(w), std::invalid_argument);
+  w = CostWeights{};
+  w.nominal_saturation_limit = -0.1;
   EXPECT_THROW(validate(w), std::invalid_argument);
 }
 

@@ -131,6 +131,43 @@ TEST(Tune, PolishHonoursItsShareAndNeverWorsens) {
   EXPECT_EQ(out.best.cost, best);
 }
 
+// The refinement spends its share from the global search's best, and the global search is
+// answered the cost without the nominal budget: with a budget every flight breaks (a limit of
+// 0), a search that saw the whole cost would be answered the same ranking plus a term that
+// differs between candidates, and its history would differ from one without the budget only in
+// that term; the refinement then starts from the search's best by that ranking.
+TEST(Tune, TheRefinementStartsFromTheSearchesBestAndPricesTheNominalBudget) {
+  TuningProblem problem = default_problem(1);
+  TuningProblem unbudgeted = problem;
+  problem.weights.nominal_saturation_limit = 0.0;
+  unbudgeted.weights.nominal_saturation_limit = 1.0;
+  TuneSettings settings;
+  settings.budget_rollouts = 120;
+  settings.refine_share = 0.25;
+  Evaluator with_budget(problem, 2), without_budget(unbudgeted, 2);
+  Recorder a, b;
+  const TuneOutcome out = run_tune(with_budget, full_space(), settings, a);
+  run_tune(without_budget, full_space(), settings, b);
+  ASSERT_TRUE(out.refine.has_value());
+  EXPECT_EQ(out.search.evaluations, 90);  // (120 - 30) rollouts of one scenario.
+  EXPECT_GT(out.refine->evaluations, 0);
+  EXPECT_LE(out.rollouts, 120);
+  ASSERT_EQ(a.evaluations.size(), b.evaluations.size());
+  // The global search asked for the same candidates with and without the budget.
+  for (long i = 0; i < out.search.evaluations; ++i) {
+    EXPECT_EQ(a.evaluations[i].gains, b.evaluations[i].gains) << i;
+  }
+  // Every cost holds the budget's part, and the best is the lowest of them.
+  double best = 1e300;
+  bool priced = false;
+  for (const Evaluation& e : a.evaluations) {
+    best = std::min(best, e.cost);
+    priced = priced || e.nominal_excess > 0.0;
+  }
+  EXPECT_TRUE(priced);
+  EXPECT_EQ(out.best.cost, best);
+}
+
 // A 6 s flight (a 1 m climb and a step aside, then a 2 s hold) and three searched gains: the
 // polish's batches are small and quick, with a Jacobian of 2 n + 1 = 7 flights.
 TuningProblem short_problem() {

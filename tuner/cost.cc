@@ -34,14 +34,18 @@ void validate(const CostWeights& w) {
   weight(w.heading, "weight-heading");
   weight(w.saturation, "weight-saturation");
   weight(w.chattering, "weight-chattering");
+  weight(w.nominal_saturation_excess, "weight-nominal-saturation-excess");
   weight(w.constraint_base, "constraint-base");
   weight(w.constraint_per_violation, "constraint-per-violation");
   weight(w.failure_base, "failure-base");
   weight(w.failure_per_unflown, "failure-per-unflown");
-  if (!(w.max_saturation_fraction >= 0.0 && w.max_saturation_fraction <= 1.0)) {
-    throw std::invalid_argument(fmt::format("max-saturation-fraction = {}: must be in [0, 1]",
-                                            w.max_saturation_fraction));
-  }
+  auto limit = [](double v, const char* name) {
+    if (!(v >= 0.0 && v <= 1.0)) {
+      throw std::invalid_argument(fmt::format("{} = {}: must be in [0, 1]", name, v));
+    }
+  };
+  limit(w.max_saturation_fraction, "max-saturation-fraction");
+  limit(w.nominal_saturation_limit, "nominal-saturation-limit");
   scale(w.tracking_scale_m, "tracking-scale");
   scale(w.heading_scale_rad, "heading-scale");
   scale(w.saturation_scale, "saturation-scale");
@@ -62,16 +66,18 @@ void validate(const CostWeights& w) {
   }
 }
 
-double saturation_violation(double saturation_fraction, const CostWeights& w) {
-  if (!(saturation_fraction <= w.max_saturation_fraction)) {
+double saturation_violation(double saturation_fraction, double limit) {
+  if (!(saturation_fraction <= limit)) {
     if (!std::isfinite(saturation_fraction)) return 1.0;
-    return (saturation_fraction - w.max_saturation_fraction) / (1.0 - w.max_saturation_fraction);
+    return (saturation_fraction - limit) / (1.0 - limit);
   }
   return 0.0;
 }
 
 double performance_cap(const CostWeights& w) {
-  return kTermCap * (((w.tracking + w.heading) + w.saturation) + w.chattering);
+  // The nominal plant's excess is a performance cost too, where its limit can bind.
+  const double excess = w.nominal_saturation_limit < 1.0 ? w.nominal_saturation_excess : 0.0;
+  return kTermCap * ((((w.tracking + w.heading) + w.saturation) + w.chattering) + excess);
 }
 
 double max_flown_cost(const CostWeights& w) {

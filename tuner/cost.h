@@ -67,6 +67,21 @@ struct CostWeights {
   // A candidate whose flights have rotor commands clamped in more than this share of control
   // steps (on their mean) violates a constraint; 1 (the default) never does.
   double max_saturation_fraction = 1.0;
+  // The rotor-limit budget of the nominal plant as configured (scenario 0; for the default tune
+  // the plant as the seed flew it, noise-free): its saturation above nominal_saturation_limit
+  // costs nominal_saturation_excess per saturation_scale, on top of the terms (judge() in
+  // tuner/evaluator.h; Evaluation::nominal_excess). A soft,
+  // exact penalty rather than a constraint: with a price above what the other terms pay for the
+  // last points of saturation the optimum lies within the limit, while the landscape stays
+  // continuous, so a search is not pushed out of the tight basin as a hard rank would push it
+  // (README, "The default tune"). The default budget, 16.5 %, is half a point below the
+  // published set's 17.0 % on the seed's flight, so that tuned gains hold the rotors at their
+  // limits no longer than the seed's own design; its price, 40 per saturation scale (2.7 cost
+  // units per point), is several times what the heading term pays for the last points (a
+  // measured 0.4 per point along k4), so the limit holds at the optimum. A limit of 1 never
+  // binds.
+  double nominal_saturation_limit = 0.165;
+  double nominal_saturation_excess = 40.0;
   // The penalties: far above any performance cost (see validate()), each class of the ranking
   // an order of magnitude apart so that a report reads which class a cost is in.
   double constraint_base = 1e5;
@@ -79,8 +94,8 @@ struct CostWeights {
 double performance_cap(const CostWeights& weights);
 
 // How far a saturation fraction (a flight's, or the mean of a candidate's flights) lies above
-// max_saturation_fraction, as a share of what is left up to 1; 0 within it.
-double saturation_violation(double saturation_fraction, const CostWeights& weights);
+// `limit`, as a share of what is left up to 1; 0 within it (and for a limit of 1).
+double saturation_violation(double saturation_fraction, double limit);
 
 // The most a flight that is not failed can cost under these weights: every performance term at
 // its cap and the constraints violated all the time. failure_base must lie above it, and
@@ -88,7 +103,7 @@ double saturation_violation(double saturation_fraction, const CostWeights& weigh
 double max_flown_cost(const CostWeights& weights);
 
 // Throws std::invalid_argument naming the weight unless weights are finite and >= 0, scales
-// finite and > 0, max_saturation_fraction in [0, 1], constraint_base >= performance_cap and
+// finite and > 0, the saturation limits in [0, 1], constraint_base >= performance_cap and
 // failure_base >= max_flown_cost (so the ranking above holds).
 void validate(const CostWeights& weights);
 

@@ -1,6 +1,7 @@
 #include "tuner/evaluator.h"
 
 #include <algorithm>
+#include <cmath>
 #include <exception>
 #include <stdexcept>
 
@@ -116,6 +117,17 @@ Metrics mean_metrics(std::span<const RolloutResult> flights, const std::vector<i
   return m;
 }
 
+double nominal_saturation_excess(std::span<const RolloutResult> flights,
+                                 const CostWeights& weights) {
+  if (flights.empty()) return 0.0;
+  const double fraction = flights.front().metrics.saturation_fraction;
+  const double excess = std::isfinite(fraction) ? fraction - weights.nominal_saturation_limit
+                                                : kTermCap * weights.saturation_scale;
+  if (!(excess > 0.0)) return 0.0;
+  return weights.nominal_saturation_excess *
+         std::min(excess / weights.saturation_scale, kTermCap);
+}
+
 Evaluation judge(const Gains& gains, std::span<const RolloutResult> flights,
                  const CostWeights& weights, Aggregate how, double cvar_alpha) {
   std::vector<CostTerms> per_scenario(flights.size());
@@ -131,12 +143,14 @@ Evaluation judge(const Gains& gains, std::span<const RolloutResult> flights,
   e.metrics = mean_metrics(flights, aggregated_scenarios(per_scenario, how, cvar_alpha));
   // The saturation constraint bounds the mean saturation of the flights combined, so that a
   // heavy plant of a set may saturate more than a light one (a failure outranks it).
-  const double saturation = saturation_violation(e.metrics.saturation_fraction, weights);
+  const double saturation =
+      saturation_violation(e.metrics.saturation_fraction, weights.max_saturation_fraction);
+  if (e.terms.failure == 0.0) e.nominal_excess = nominal_saturation_excess(flights, weights);
   if (saturation > 0.0 && e.terms.failure == 0.0) {
     e.terms.constraint = (e.terms.constraint > 0.0 ? e.terms.constraint : weights.constraint_base) +
                          weights.constraint_per_violation * saturation;
   }
-  e.cost = e.terms.total();
+  e.cost = e.terms.total() + e.nominal_excess;
   return e;
 }
 

@@ -39,12 +39,16 @@ struct TuningProblem {
 };
 
 struct Evaluation {
-  double cost = 0.0;  // terms.total()
+  double cost = 0.0;  // terms.total() + nominal_excess
   Gains gains{};
   CostTerms terms;  // Aggregated over the scenarios.
   // The mean of each metric over the flights the aggregate combines (all of them for the mean,
   // the costliest for the worst, ...): what the cost was computed from, in physical units.
   Metrics metrics;
+  // What the nominal plant's saturation above its budget costs (CostWeights::
+  // nominal_saturation_limit), the one part of the cost outside terms: the global search of a
+  // tune minimises terms.total(), the refinement the cost (tuner/tune.h).
+  double nominal_excess = 0.0;
   int failed_flights = 0;     // Scenarios on which the flight did not end ok.
   int violating_flights = 0;  // Scenarios on which a flown flight violated a constraint.
 };
@@ -54,6 +58,11 @@ struct Evaluation {
 // constraint on their mean saturation (tuner/cost.h).
 Evaluation judge(const Gains& gains, std::span<const RolloutResult> flights,
                  const CostWeights& weights, Aggregate how, double cvar_alpha);
+
+// What the nominal plant's saturation above its limit costs (CostWeights::
+// nominal_saturation_limit): flights[0] is the nominal plant.
+double nominal_saturation_excess(std::span<const RolloutResult> flights,
+                                 const CostWeights& weights);
 
 // The mean of each metric over flights[used[0]], flights[used[1]], ... (one flight: its values).
 Metrics mean_metrics(std::span<const RolloutResult> flights, const std::vector<int>& used);

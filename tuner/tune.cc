@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -42,6 +43,7 @@ std::string evaluation_difference(const Evaluation& flown, const Evaluation& log
       {{"chattering", flown.terms.chattering}, {"", logged.terms.chattering}},
       {{"constraint", flown.terms.constraint}, {"", logged.terms.constraint}},
       {{"failure", flown.terms.failure}, {"", logged.terms.failure}},
+      {{"nominal saturation excess", flown.nominal_excess}, {"", logged.nominal_excess}},
   };
   for (const auto& f : fields) {
     if (!same_bits(f[0].second, f[1].second)) {
@@ -90,11 +92,16 @@ TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneS
       settings.polish
           ? static_cast<long>(std::floor(settings.polish_share * settings.budget_rollouts))
           : 0;
-  const long search_evaluations = (settings.budget_rollouts - polish_budget) / scenarios;
+  const long refine_budget =
+      settings.refine_algorithm.empty()
+          ? 0
+          : static_cast<long>(std::floor(settings.refine_share * settings.budget_rollouts));
+  const long search_evaluations =
+      (settings.budget_rollouts - polish_budget - refine_budget) / scenarios;
   if (search_evaluations < 1) {
     throw std::invalid_argument(fmt::format(
         "budget {} rollouts is less than one evaluation ({} scenarios{})", settings.budget_rollouts,
-        scenarios, settings.polish ? " after the polish share" : ""));
+        scenarios, settings.polish || refine_budget > 0 ? " after the refine and polish shares" : ""));
   }
   CmaesOptions cmaes_options;
   cmaes_options.population_size = settings.population;
@@ -118,11 +125,23 @@ TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneS
   TuneOutcome outcome;
   outcome.best = unevaluated();
   long next_index = 0;
+  // What the optimiser is answered: the global search, the cost without the nominal saturation
+  // budget; the refinement, the cost.
+  bool price_nominal_budget = false;
+  auto answer = [&](const Evaluation& e) {
+    return price_nominal_budget ? e.cost : e.terms.total();
+  };
+  double search_best = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd search_best_point;
   auto record = [&](long index, const Evaluation& e, const Eigen::VectorXd& point) {
     observer.on_evaluation(index, e.gains, e);
     if (e.cost < outcome.best.cost) {
       outcome.best = e;
       outcome.best_point = point;
+    }
+    if (!price_nominal_budget && answer(e) < search_best) {
+      search_best = answer(e);
+      search_best_point = point;
     }
   };
 
@@ -151,7 +170,7 @@ TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneS
     outcome.replayed += logged;
     for (long i = 0; i < n; ++i) {
       const Evaluation& e = i < logged ? replay[next_index] : flown[i - logged];
-      costs[i] = e.cost;
+      costs[i] = answer(e);
       record(next_index++, e, points[i]);
     }
     observer.on_progress(next_index, outcome.best);
@@ -168,6 +187,16 @@ TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneS
   };
   os.stop_requested = stop_requested;
   outcome.search = optimizer->minimize(objective, space.start_coordinates(), space.unit_box(), os);
+  const long refine_evaluations =
+      std::min(refine_budget, settings.budget_rollouts - polish_budget - next_index * scenarios) /
+      scenarios;
+  if (refine_evaluations >= 1 && !stopped && std::isfinite(search_best)) {
+    price_nominal_budget = true;
+    OptimizerSettings rs = os;
+    rs.max_evaluations = refine_evaluations;
+    outcome.refine = make_optimizer(settings.refine_algorithm)
+                         ->minimize(objective, search_best_point, space.unit_box(), rs);
+  }
   // Every search evaluation flies every scenario, replayed ones counted as the original run flew
   // them: the same count whether or not the run was resumed.
   const long search_rollouts = next_index * scenarios;

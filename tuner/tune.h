@@ -31,6 +31,16 @@ struct TuneSettings {
   int population = 16;
   std::uint64_t seed = 1;
   double initial_step_fraction = 0.15;  // Of each coordinate's [0, 1] range.
+  // The refinement: after the global search, a local search (an NLopt algorithm; "" for none)
+  // from the search's best point with refine_share of the budget, on the whole cost. The global
+  // search minimises the cost without the nominal plant's saturation budget
+  // (Evaluation::nominal_excess) and the refinement with it: priced from the start, the budget
+  // steers CMA-ES away from the tight, saturating basin where the best gains lie (into gains
+  // five times worse at tracking); priced once that basin is found, a local search trades the
+  // last points of saturation inside it (README, "The default tune"). Every evaluation's cost,
+  // and so the best, includes the budget.
+  std::string refine_algorithm = "sbplx";
+  double refine_share = 0.2;
   bool polish = false;
   double polish_share = 0.2;             // Of the budget, kept for the polish.
   PolishSettings polish_settings;        // Its max_rollouts is set from the share.
@@ -69,6 +79,7 @@ struct TuneOutcome {
   long rollouts = 0;  // Flights of the search and polish, replayed ones included.
   long replayed = 0;  // Evaluations answered from settings.replay.
   OptimizerResult search;
+  std::optional<OptimizerResult> refine;
   std::optional<PolishResult> polish;
   bool stopped_early = false;  // stop_requested() ended the run.
 };
