@@ -59,8 +59,12 @@ TEST(Cost, TheMostAFlightWithinTheConstraintsCostsIsEveryCappedTermAtTheCap) {
   heavy.saturation_scale = 1e-3;  // So that full saturation reaches the cap too.
   heavy.constraint_base = 1e9;
   heavy.failure_base = 1e10;
+  heavy.nominal_saturation_limit = 1.0;  // One flight's terms; the budget is judge()'s.
   EXPECT_DOUBLE_EQ(cost_terms(ok_flight(1e9, 1e9, 1.0, 1e12), heavy).total(), performance_cap(heavy));
   EXPECT_EQ(performance_cap(heavy), kTermCap * 4e6);
+  // With the nominal budget in force its price joins the bound.
+  heavy.nominal_saturation_limit = 0.165;
+  EXPECT_EQ(performance_cap(heavy), kTermCap * (4e6 + heavy.nominal_saturation_excess));
   // total() is the capped terms, then the penalties, bit for bit in declaration order.
   const CostTerms t{0.1, 0.2, 0.3, 0.4, 120.25, 1000.5};
   EXPECT_EQ(t.total(), ((0.1 + 0.2 + 0.3 + 0.4) + 120.25) + 1000.5);
@@ -76,9 +80,9 @@ TEST(Cost, ValidationRejectsAFailureBaseBelowTheMostAFlownFlightCosts) {
     FAIL() << "failure-base 0 accepted";
   } catch (const std::invalid_argument& e) {
     const std::string message = e.what();
-    // 14 weights' worth of metrics at 100 scales, the constraint base 1e5 and three violations
-    // of up to 1e5.
-    EXPECT_NE(message.find("failure-base = 0: must be at least 401400"), std::string::npos)
+    // 14 weights' worth of metrics and the nominal budget's 40 at 100 scales, the constraint
+    // base 1e5 and three violations of up to 1e5.
+    EXPECT_NE(message.find("failure-base = 0: must be at least 405400"), std::string::npos)
         << message;
     EXPECT_NE(message.find("never costs less than a flown one"), std::string::npos) << message;
   }
@@ -129,6 +133,7 @@ TEST(Cost, ConstraintsRankEveryViolationBelowEveryFlightWithinThem) {
   worst_violation.metrics.commanded_tilt_over_peak_fraction = 1.0;
   CostWeights saturating = w;
   saturating.max_saturation_fraction = 0.0;
+  saturating.nominal_saturation_limit = 0.0;
   saturating.saturation_scale = 0.01;  // So that full saturation reaches the term's cap.
   EXPECT_DOUBLE_EQ(
       judge(published_gains(), {&worst_violation, 1}, saturating, Aggregate::kMean, 1.0).cost,

@@ -126,7 +126,13 @@ TEST_F(Resume, BobyqaResumesToTheFilesOfTheUninterruptedRun) {
 
 TEST_F(Resume, APolishInterruptedHalfwayResumes) {
   // 70 search evaluations, then the polish: stopped inside it.
-  interrupt_and_resume("--budget 100 --polish --polish-share 0.3 --free kp,kd,k1", 73, "polish");
+  interrupt_and_resume("--budget 100 --refine none --polish --polish-share 0.3 --free kp,kd,k1",
+                       73, "polish");
+}
+
+TEST_F(Resume, ARefinementInterruptedHalfwayResumes) {
+  // 80 search evaluations, then 20 of Sbplx: stopped inside them.
+  interrupt_and_resume("--budget 100 --free kp,kd,k1", 85, "refine");
 }
 
 TEST_F(Resume, PerCandidateNoiseOnSeveralScenariosResumes) {

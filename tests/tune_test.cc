@@ -143,6 +143,7 @@ TEST(Tune, TheRefinementStartsFromTheSearchesBestAndPricesTheNominalBudget) {
   unbudgeted.weights.nominal_saturation_limit = 1.0;
   TuneSettings settings;
   settings.budget_rollouts = 120;
+  settings.refine_algorithm = "sbplx";
   settings.refine_share = 0.25;
   Evaluator with_budget(problem, 2), without_budget(unbudgeted, 2);
   Recorder a, b;
@@ -199,6 +200,7 @@ TuneOutcome short_polished_tune(long budget, double share, TuneObserver& observe
   Evaluator evaluator(problem, 2);
   TuneSettings settings;
   settings.budget_rollouts = budget;
+  settings.refine_algorithm = "";  // The polish straight after the search.
   settings.polish = true;
   settings.polish_share = share;
   return run_tune(evaluator, outer_loop_space(), settings, observer);

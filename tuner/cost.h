@@ -77,9 +77,8 @@ struct CostWeights {
   // (README, "The default tune"). The default budget, 16.5 %, is half a point below the
   // published set's 17.0 % on the seed's flight, so that tuned gains hold the rotors at their
   // limits no longer than the seed's own design; its price, 40 per saturation scale (2.7 cost
-  // units per point), is several times what the heading term pays for the last points (a
-  // measured 0.4 per point along k4), so the limit holds at the optimum. A limit of 1 never
-  // binds.
+  // units per point), is several times what the heading term pays for the last points (about
+  // 0.4 per point along k4), so the limit holds at the optimum. A limit of 1 never binds.
   double nominal_saturation_limit = 0.165;
   double nominal_saturation_excess = 40.0;
   // The penalties: far above any performance cost (see validate()), each class of the ranking

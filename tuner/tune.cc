@@ -156,6 +156,17 @@ TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneS
     while (logged < n && next_index + logged < replay_size) {
       const long index = next_index + logged;
       const std::string difference = gains_difference(gains[logged], replay[index].gains);
+      // The global search is answered the terms, not the cost, so a logged cost that is not
+      // theirs would go unnoticed: flying the log again up to this row names the row.
+      const Evaluation& row = replay[index];
+      if (difference.empty() && !same_bits(row.cost, row.terms.total() + row.nominal_excess)) {
+        std::string flown_again = first_differing_row(evaluator, replay, index + 1);
+        if (flown_again.empty()) {
+          flown_again = fmt::format("evaluation {} holds cost {}, not the sum of its terms",
+                                    index, row.cost);
+        }
+        throw ReplayMismatch(fmt::format("{}: {}", flown_again, kReplayAdvice));
+      }
       if (!difference.empty()) {
         std::string row = first_differing_row(evaluator, replay, index);
         if (row.empty()) row = fmt::format("evaluation {} asks for {}", index, difference);
