@@ -62,9 +62,9 @@ def report(out, marked):
 
     n = len(held_out["published"])
     lines = [
-        "# The point to fly",
+        "# A point picked by a rule, against the default tune",
         "",
-        f"Picked from the marked front (`{os.path.basename(marked)}`, front.csv index {index}) by "
+        f"The rule's point (recommended.ini) was picked from the marked front (`{os.path.basename(marked)}`, front.csv index {index}) by "
         "the rule: saturation no more than the published set's and chattering at most twice its "
         "on the training plants, then the lowest RMS error "
         f"(`{header.splitlines()[1].lstrip('# ')}`). Re-flown with `quadtune sweep` on the "
