@@ -135,7 +135,8 @@ po::options_description search_options() {
      "CMA-ES population (0: 4 + floor(3 ln n)); ignored by the other algorithms")
     ("initial-step", number(Range::open_closed(0.0, 1.0))->default_value(t.initial_step_fraction),
      "initial step (CMA-ES sigma0) as a share of the log-bounds range")
-    ("refine", one_of(refine_names())->default_value(t.refine_algorithm.empty() ? "none" : t.refine_algorithm),
+    ("refine",
+     one_of(refine_names())->default_value(t.refine_algorithm.empty() ? "none" : t.refine_algorithm),
      "local search from the global search's best on the whole cost, the nominal plant's "
      "saturation budget included (the global search leaves that out): an NLopt local algorithm, "
      "or none")

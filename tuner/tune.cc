@@ -101,7 +101,8 @@ TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneS
   if (search_evaluations < 1) {
     throw std::invalid_argument(fmt::format(
         "budget {} rollouts is less than one evaluation ({} scenarios{})", settings.budget_rollouts,
-        scenarios, settings.polish || refine_budget > 0 ? " after the refine and polish shares" : ""));
+        scenarios,
+        settings.polish || refine_budget > 0 ? " after the refine and polish shares" : ""));
   }
   CmaesOptions cmaes_options;
   cmaes_options.population_size = settings.population;
