@@ -5,17 +5,9 @@
 
 #include <fmt/format.h>
 
+#include "core/value_checks.h"
+
 namespace quadtune {
-
-namespace {
-
-void require_positive(double value, const char* what) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    throw std::invalid_argument(fmt::format("{} = {}: must be finite and > 0", what, value));
-  }
-}
-
-}  // namespace
 
 void validate(const PlantMismatch& m) {
   require_positive(m.mass_scale, "mass-scale");

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "core/lanes.h"
+#include "core/value_checks.h"
 #include "sim/flight_loop.h"
 
 namespace quadtune {
@@ -80,11 +81,7 @@ std::string describe(const RolloutResult& r, const FailureLimits& limits) {
 }
 
 void validate(const SimulationOptions& o) {
-  auto positive = [](double v, const char* name) {
-    if (!std::isfinite(v) || v <= 0.0) {
-      throw std::invalid_argument(fmt::format("{} = {}: must be finite and > 0", name, v));
-    }
-  };
+  const auto positive = require_positive;
   positive(o.plant_step_s, "plant-step");
   positive(o.control_rate_hz, "control-rate");
   if (!std::isfinite(o.hold_s) || o.hold_s < 0.0) {

@@ -6,6 +6,8 @@
 
 #include <fmt/format.h>
 
+#include "core/value_checks.h"
+
 namespace quadtune {
 
 namespace {
@@ -25,11 +27,7 @@ void validate(const CostWeights& w) {
       throw std::invalid_argument(fmt::format("{} = {}: must be finite and >= 0", name, v));
     }
   };
-  auto scale = [](double v, const char* name) {
-    if (!std::isfinite(v) || v <= 0.0) {
-      throw std::invalid_argument(fmt::format("{} = {}: must be finite and > 0", name, v));
-    }
-  };
+  const auto scale = require_positive;
   weight(w.tracking, "weight-tracking");
   weight(w.heading, "weight-heading");
   weight(w.saturation, "weight-saturation");

@@ -10,6 +10,8 @@
 #include <ceres/ceres.h>
 #include <fmt/format.h>
 
+#include "core/value_checks.h"
+
 namespace quadtune {
 
 using namespace identify;
@@ -179,11 +181,7 @@ void check_options(const IdentifyOptions& o) {
   if (o.fit.empty()) throw std::invalid_argument("fit: name at least one parameter");
   if (o.horizon < 1) throw std::invalid_argument("horizon must be at least 1 sample");
   if (o.stride < 0) throw std::invalid_argument("stride must be at least 0");
-  auto positive = [](double v, const char* name) {
-    if (!std::isfinite(v) || v <= 0.0) {
-      throw std::invalid_argument(fmt::format("{} = {}: must be finite and > 0", name, v));
-    }
-  };
+  const auto positive = require_positive;
   positive(o.max_step_s, "max-step");
   positive(o.sigma_position_m, "sigma-position");
   positive(o.sigma_velocity_m_s, "sigma-velocity");
