@@ -6,17 +6,26 @@
 
 namespace quadtune {
 
-namespace {
-
-void check_belongs(const std::string& name, ControllerKind controller, const std::string& where) {
-  ControllerKind owner;
-  if (find_extra_gain(name, &owner) != nullptr && owner != controller) {
-    throw UsageError(fmt::format("{}: {} is a gain of the {} controller, not of the {} controller",
-                                 where, name, to_string(owner), to_string(controller)));
+std::string own_gains_sentence(ControllerKind controller) {
+  const auto specs = extra_gain_specs(controller);
+  if (specs.empty()) {
+    return fmt::format("the {} controller has no gains beyond the 14", to_string(controller));
   }
+  std::string names;
+  for (const ExtraGainSpec& spec : specs)
+    names += fmt::format("{}{}", names.empty() ? "" : ", ", spec.name);
+  return fmt::format("the {} controller's own gains are {}", to_string(controller), names);
 }
 
-}  // namespace
+void check_gain_belongs(const std::string& name, ControllerKind controller,
+                        const std::string& where) {
+  ControllerKind owner;
+  if (find_extra_gain(name, &owner) != nullptr && owner != controller) {
+    throw UsageError(
+        fmt::format("{}: {} is a gain of the {} controller, not of the {} controller; {}", where,
+                    name, to_string(owner), to_string(controller), own_gains_sentence(controller)));
+  }
+}
 
 po::options_description extra_gain_options() {
   po::options_description d("Extra gains of the controllers (each overrides --gains)");
@@ -53,7 +62,7 @@ void read_extra_gains_from_file(const po::variables_map& vm, const std::string& 
       throw UsageError(fmt::format("{}: {}", where, e.what()));
     }
   }
-  for (const auto& [name, value] : vm) check_belongs(name, gains.controller, where);
+  for (const auto& [name, value] : vm) check_gain_belongs(name, gains.controller, where);
   const auto specs = extra_gain_specs(gains.controller);
   std::string missing;
   gains.extra = {};
@@ -78,7 +87,7 @@ bool apply_extra_gain_options(const po::variables_map& vm, Gains& gains) {
   bool given = false;
   for (const auto& [name, value] : vm) {
     if (value.defaulted()) continue;
-    check_belongs(name, gains.controller, fmt::format("option '{}'", name));
+    check_gain_belongs(name, gains.controller, fmt::format("option '{}'", name));
   }
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const std::string name(specs[i].name);

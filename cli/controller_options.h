@@ -22,6 +22,16 @@ ControllerKind read_controller_option(const po::variables_map& vm);
 // file's keys.
 void read_extra_gains_from_file(const po::variables_map& vm, const std::string& path, Gains& gains);
 
+// What a law's own gains are called, for a message that names a gain of another law: "the
+// smooth controller's own gains are eps1, eps2, eps3, eps4" or "the seed controller has no gains
+// beyond the 14".
+std::string own_gains_sentence(ControllerKind controller);
+
+// Throws UsageError "<where>: <name> is a gain of the <owner> controller, not of the
+// <controller> controller; <own_gains_sentence>" if `name` is an extra gain of another law.
+void check_gain_belongs(const std::string& name, ControllerKind controller,
+                        const std::string& where);
+
 // Applies --<extra gain> options to `gains`; one that belongs to another controller is an error.
 // Returns whether any was given.
 bool apply_extra_gain_options(const po::variables_map& vm, Gains& gains);

@@ -39,7 +39,11 @@ Axes:
   gains=SET,...      whole gain sets: published, public_95_6, public_100_5, public_90_10, a gains
                      file, or LABEL=FILE (the label goes in the CSV)
   plant=design,crazys
-NAME is a gain (kp kd k1..k4 lambda1..lambda4 b1..b4) or one of
+NAME is a gain (kp kd k1..k4 lambda1..lambda4 b1..b4), an extra gain of the law every point
+flies (--controller, or a gains axis' files): sigmoid tl1 pl1 ta1 pa1 tf1 pf1 tl2 ... pf4,
+super-twisting alpha1..alpha4 beta1..beta4, smooth eps1..eps4 (the table then has the law's
+gains after the 14, as it has whenever --controller names a law other than the seed's and no
+gains axis replaces it), or one of
   mass-scale inertia-scale thrust-coefficient-scale moment-coefficient-scale
   motor-time-constant-scale wind-x wind-y wind-z gust-intensity gust-time-constant
   noise-position noise-velocity noise-attitude noise-rate control-delay control-rate
@@ -140,11 +144,15 @@ int run_sweep(const CommandContext& context) {
       split_names(vm.count("log") ? vm["log"].as<std::vector<std::string>>()
                                   : std::vector<std::string>{}));
   if (settings.grid.varies_gains()) {
-    for (const std::string_view name : gain_names()) {
+    std::vector<std::string_view> names(gain_names().begin(), gain_names().end());
+    for (const ControllerKind kind : all_controller_kinds()) {
+      for (const ExtraGainSpec& spec : extra_gain_specs(kind)) names.push_back(spec.name);
+    }
+    for (const std::string_view name : names) {
       if (vm.count(std::string(name))) {
         throw UsageError(fmt::format(
-            "option '{}' with a gains axis: the axis replaces all 14 gains; vary {} on an axis "
-            "of its own instead",
+            "option '{}' with a gains axis: the axis replaces all 14 gains and the law with its "
+            "own gains; vary {} on an axis of its own instead",
             name, name));
       }
     }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -23,8 +24,35 @@ void set_gain(SweepPoint& p, double v) {
   assign_shared_gains(p.gains, values);
 }
 
-// The numeric variables. Gains first, in index order, then the flight options under their
-// option names.
+template <std::size_t I>
+void set_extra_gain(SweepPoint& p, double v) {
+  p.gains.extra[I] = v;
+}
+
+template <std::size_t... I>
+constexpr std::array<void (*)(SweepPoint&, double), sizeof...(I)> extra_gain_setters(
+    std::index_sequence<I...>) {
+  return {&set_extra_gain<I>...};
+}
+
+// Every law's own gains, as the options call them. Which law a point flies is known only per
+// point (a gains axis may change it), so validate_sweep checks that each point has the gain.
+std::vector<SweepVariable> extra_gain_variables() {
+  constexpr auto setters = extra_gain_setters(std::make_index_sequence<kMaxExtraGains>());
+  std::vector<SweepVariable> v;
+  for (const ControllerKind kind : all_controller_kinds()) {
+    const auto specs = extra_gain_specs(kind);
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+      v.push_back({specs[i].name.data(),
+                   fmt::format("{} controller: {}", to_string(kind), specs[i].name), false, false,
+                   setters[i], &specs[i], kind});
+    }
+  }
+  return v;
+}
+
+// The numeric variables. Gains first, in index order, then every law's extra gains, then the
+// flight options under their option names.
 std::vector<SweepVariable> make_variables() {
   std::vector<SweepVariable> v = {
       {"kp", "outer-loop proportional gain", false, false, set_gain<0>},
@@ -84,6 +112,8 @@ std::vector<SweepVariable> make_variables() {
      [](SweepPoint& p, double x) { p.options.hold_s = x; }},
   };
   // clang-format on
+  const std::vector<SweepVariable> extra = extra_gain_variables();
+  v.insert(v.end(), extra.begin(), extra.end());
   v.insert(v.end(), flight.begin(), flight.end());
   return v;
 }
@@ -113,7 +143,7 @@ std::vector<std::string> split(const std::string& s, char separator) {
 // Every name an axis may take, for suggestions.
 po::options_description known_names() {
   po::options_description d;
-  for (const SweepVariable& v : sweep_variables()) d.add_options()(v.name, v.what);
+  for (const SweepVariable& v : sweep_variables()) d.add_options()(v.name, v.what.c_str());
   d.add_options()("gains", "gain sets")("plant", "plants");
   return d;
 }
@@ -398,6 +428,15 @@ SweepPoint SweepGrid::point(std::size_t index, const SweepPoint& base) const {
 bool SweepGrid::varies_gains() const {
   return std::any_of(axes_.begin(), axes_.end(),
                      [](const SweepAxis& a) { return a.kind == SweepAxis::Kind::kGains; });
+}
+
+std::optional<ControllerKind> SweepGrid::varied_controller() const {
+  for (const SweepAxis& a : axes_) {
+    for (const SweepVariable* v : a.variables) {
+      if (v->extra_gain != nullptr) return v->controller;
+    }
+  }
+  return std::nullopt;
 }
 
 bool SweepGrid::varies(const std::string& variable) const {

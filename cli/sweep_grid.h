@@ -6,7 +6,8 @@
 //   NAME=v            one value
 //   A+B=...           the same values set on several variables at once (b2+b3=0.1:10:9 keeps
 //                     roll and pitch tied)
-// where NAME is a gain (kp ... b4), a plant mismatch, a disturbance or a simulation option (see
+// where NAME is a gain (kp ... b4), an extra gain of a law (alpha1 ... of super-twisting, which
+// every point must then fly), a plant mismatch, a disturbance or a simulation option (see
 // sweep_variables()), or one of two categorical axes:
 //   gains=published,public_95_6,tuned=runs/tune/best_gains.ini
 //                     whole gain sets: a public set's name, a gains file, or LABEL=FILE
@@ -17,6 +18,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,13 +37,17 @@ struct SweepPoint {
 // A numeric variable an axis can set.
 struct SweepVariable {
   const char* name;  // As the option is called: "kd", "mass-scale", "control-rate", ...
-  const char* what;
+  std::string what;
   bool whole;        // Takes whole numbers only (control-delay).
   bool crazys_only;  // Has no effect on the design plant (wind, gusts, motor lag).
   void (*set)(SweepPoint& point, double value);
+  // An extra gain of one law (`controller`), which only a point flying that law may set; null
+  // for the variables every law has.
+  const ExtraGainSpec* extra_gain = nullptr;
+  ControllerKind controller = ControllerKind::kSeed;
 };
 
-// Every numeric variable, gains first.
+// Every numeric variable: the 14 gains, every law's extra gains, then the flight options.
 const std::vector<SweepVariable>& sweep_variables();
 // The variable called `name`, or null.
 const SweepVariable* find_sweep_variable(const std::string& name);
@@ -91,6 +97,8 @@ class SweepGrid {
   // `base` with point `index`'s values set.
   SweepPoint point(std::size_t index, const SweepPoint& base) const;
   bool varies_gains() const;  // Has a gains axis.
+  // The law whose extra gains an axis sets (the first such axis'), or null if none does.
+  std::optional<ControllerKind> varied_controller() const;
   bool varies(const std::string& variable) const;
 
  private:

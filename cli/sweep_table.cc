@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "cli/controller_options.h"
 #include "cli/usage_error.h"
 #include "tuner/evaluator.h"
 
@@ -51,6 +52,17 @@ void validate_sweep(const SweepSettings& s) {
   }
   for (std::size_t i = 0; i < points; ++i) {
     const SweepPoint p = s.grid.point(i, s.base);
+    // An extra gain means something to its own law only; a gains axis may change the law.
+    for (const SweepAxis& axis : s.grid.axes()) {
+      for (const SweepVariable* v : axis.variables) {
+        if (v->extra_gain == nullptr || v->controller == p.gains.controller) continue;
+        const std::string at = s.grid.varies_gains() ? fmt::format(" at sweep point {} ({})", i,
+                                                                   point_description(s.grid, i))
+                                                     : "";
+        check_gain_belongs(v->name, p.gains.controller,
+                           fmt::format("option 'vary' = '{}'{}", axis.spec, at));
+      }
+    }
     try {
       validate(p.gains);
       validate(p.scenario.mismatch);
@@ -119,7 +131,17 @@ std::vector<SweepRow> fly_sweep(const SweepSettings& s, int threads,
   return rows;
 }
 
-std::vector<std::string> sweep_columns(const SweepGrid& grid, bool per_scenario) {
+std::optional<ControllerKind> table_controller(const SweepSettings& s) {
+  if (const auto varied = s.grid.varied_controller()) return varied;
+  if (!s.grid.varies_gains() && s.base.gains.controller != ControllerKind::kSeed) {
+    return s.base.gains.controller;
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> sweep_columns(const SweepSettings& s) {
+  const SweepGrid& grid = s.grid;
+  const bool per_scenario = s.per_scenario;
   std::vector<std::string> columns = {"point"};
   for (const SweepAxis& a : grid.axes()) columns.push_back(a.column);
   if (per_scenario) {
@@ -164,6 +186,11 @@ std::vector<std::string> sweep_columns(const SweepGrid& grid, bool per_scenario)
     columns.emplace_back(name);
   }
   for (const std::string_view g : gain_names()) columns.push_back(fmt::format("gain_{}", g));
+  if (const auto law = table_controller(s)) {
+    for (const ExtraGainSpec& spec : extra_gain_specs(*law)) {
+      columns.push_back(fmt::format("gain_{}", spec.name));
+    }
+  }
   return columns;
 }
 
@@ -171,7 +198,9 @@ std::string sweep_csv(const SweepSettings& s, const std::vector<SweepRow>& rows,
                       const std::vector<std::string>& comment_lines) {
   std::string out;
   for (const std::string& line : comment_lines) out += "# " + line + "\n";
-  out += fmt::format("{}\n", fmt::join(sweep_columns(s.grid, s.per_scenario), ","));
+  out += fmt::format("{}\n", fmt::join(sweep_columns(s), ","));
+  const auto law = table_controller(s);
+  const std::size_t extra = law ? extra_gain_specs(*law).size() : 0;
   const std::size_t per_row = s.per_scenario ? static_cast<std::size_t>(s.scenarios.count) : 1;
   for (std::size_t j = 0; j < rows.size(); ++j) {
     const SweepRow& r = rows[j];
@@ -205,6 +234,7 @@ std::string sweep_csv(const SweepSettings& s, const std::vector<SweepRow>& rows,
     out += fmt::format(",{},{},{},{},{},{},{}", r.cost.total(), r.cost.tracking, r.cost.heading,
                        r.cost.saturation, r.cost.chattering, r.cost.constraint, r.cost.failure);
     for (const double g : r.gains.to_array()) out += fmt::format(",{}", g);
+    for (std::size_t k = 0; k < extra; ++k) out += fmt::format(",{}", r.gains.extra[k]);
     out += "\n";
   }
   return out;

@@ -21,6 +21,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,7 +43,7 @@ struct SweepSettings {
   ScenarioSetOptions scenarios;
   std::uint64_t seed = 0;  // Run seed: the perturbed plants and their random streams.
   CostWeights weights;
-  bool per_scenario = false;  // A row per flight instead of per point.
+  bool per_scenario = false;                          // A row per flight instead of per point.
   ScenarioStream stream = ScenarioStream::kTraining;  // Which plants the scenario set draws.
 };
 
@@ -81,7 +82,12 @@ std::vector<SweepRow> fly_sweep(const SweepSettings& settings, int threads,
 std::string sweep_csv(const SweepSettings& settings, const std::vector<SweepRow>& rows,
                       const std::vector<std::string>& comment_lines);
 
+// The law whose own gains the table shows after the 14 (gain_alpha1 ...): the one an axis varies
+// the gains of, or the sweep's --controller when no gains axis replaces it (a gains axis may mix
+// laws); none for the seed's law, whose tables stay as they were (tune's validation.csv too).
+std::optional<ControllerKind> table_controller(const SweepSettings& settings);
+
 // The header row's column names.
-std::vector<std::string> sweep_columns(const SweepGrid& grid, bool per_scenario);
+std::vector<std::string> sweep_columns(const SweepSettings& settings);
 
 }  // namespace quadtune

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <string>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
 #include "cli/flight_options.h"
@@ -97,6 +99,50 @@ TEST(SweepGrid, EveryFlightVariableSetsItsField) {
   EXPECT_EQ(p.scenario.disturbances.noise.rate_rad_s, 0.01);
 }
 
+TEST(SweepGrid, EveryExtraGainOfEveryLawIsAnAxisThatSetsOnlyItself) {
+  int count = 0;
+  for (const ControllerKind kind : all_controller_kinds()) {
+    const auto specs = extra_gain_specs(kind);
+    for (std::size_t i = 0; i < specs.size(); ++i, ++count) {
+      const std::string name(specs[i].name);
+      const SweepVariable* v = find_sweep_variable(name);
+      ASSERT_NE(v, nullptr) << name;
+      EXPECT_EQ(v->controller, kind) << name;
+      EXPECT_EQ(v->extra_gain, &specs[i]) << name;
+      SweepPoint p = short_flight_base();
+      p.gains = default_gains(kind);
+      const Gains before = p.gains;
+      const SweepAxis axis = parse_axis(name + "=0.125", false);
+      axis.apply(0, p);
+      for (std::size_t k = 0; k < specs.size(); ++k) {
+        EXPECT_EQ(p.gains.extra[k], k == i ? 0.125 : before.extra[k]) << name << " set " << k;
+      }
+      EXPECT_EQ(p.gains.to_array(), before.to_array()) << name;
+      EXPECT_EQ(p.gains.controller, kind);
+    }
+  }
+  EXPECT_EQ(count, 18 + 8 + 4);  // sigmoid, super-twisting, smooth.
+
+  const SweepAxis tied = parse_axis("beta2+beta3=20,40", false);
+  SweepPoint p = short_flight_base();
+  p.gains = default_gains(ControllerKind::kSuperTwisting);
+  tied.apply(1, p);
+  EXPECT_EQ(p.gains.extra[5], 40.0);  // beta2
+  EXPECT_EQ(p.gains.extra[6], 40.0);  // beta3
+  EXPECT_EQ(p.gains.extra[4], 1.0);   // beta1, untouched.
+
+  const SweepGrid grid({"alpha1=1,2,3", "kd=1,2"}, {});
+  ASSERT_TRUE(grid.varied_controller().has_value());
+  EXPECT_EQ(*grid.varied_controller(), ControllerKind::kSuperTwisting);
+  EXPECT_FALSE(SweepGrid({"kd=1,2"}, {}).varied_controller().has_value());
+  try {
+    parse_axis("alpha5=1", false);
+    ADD_FAILURE() << "alpha5 is no gain";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'alpha1'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SweepGrid, GainSetsAndPlantsAreAxesToo) {
   const SweepGrid grid({"gains=published,public_90_10", "plant=design,crazys", "kd=2,3"}, {});
   ASSERT_EQ(grid.size(), 8u);
@@ -165,9 +211,102 @@ TEST(SweepTable, InvalidPointsAndOversizedSweepsAreRefusedBeforeFlying) {
   EXPECT_THROW(validate_sweep(s), UsageError);
 }
 
+TEST(SweepTable, AGainOfAnotherLawIsAUsageErrorNamingBothLawsAndTheAllowedNames) {
+  struct Case {
+    ControllerKind base;
+    std::vector<std::string> vary;
+    std::vector<std::string> expect;
+  };
+  for (const Case& c : std::initializer_list<Case>{
+           {ControllerKind::kSeed,
+            {"alpha1=1,2,3"},
+            {"option 'vary' = 'alpha1=1,2,3': alpha1 is a gain of the super-twisting controller, "
+             "not of the seed controller; the seed controller has no gains beyond the 14"}},
+           {ControllerKind::kSigmoid,
+            {"kd=1", "eps2+eps3=0.1"},
+            {"eps2 is a gain of the smooth controller, not of the sigmoid controller",
+             "the sigmoid controller's own gains are tl1, pl1, ta1, pa1, tf1, pf1, tl2,"}},
+           {ControllerKind::kSmooth,
+            {"tl1=0.1"},
+            {"tl1 is a gain of the sigmoid controller, not of the smooth controller; the smooth "
+             "controller's own gains are eps1, eps2, eps3, eps4"}},
+           // A gains axis sets the law per point: the published set is the seed's.
+           {ControllerKind::kSuperTwisting,
+            {"gains=published", "beta1=2"},
+            {"option 'vary' = 'beta1=2' at sweep point 0 (gains = published, beta1 = 2): beta1 "
+             "is a gain of the super-twisting controller, not of the seed controller",
+             "the seed controller has no gains beyond the 14"}},
+           // The 14 gains' checks hold for the extra ones: a scale is not negative.
+           {ControllerKind::kSuperTwisting,
+            {"alpha2=1,-1"},
+            {"sweep point 1 (alpha2 = -1): gain alpha2 = -1 of the super-twisting controller"}},
+       }) {
+    SweepSettings s = settings_for(c.vary);
+    s.base.gains = default_gains(c.base);
+    try {
+      validate_sweep(s);
+      ADD_FAILURE() << "no error for " << c.vary.back();
+    } catch (const UsageError& e) {
+      for (const std::string& piece : c.expect) {
+        EXPECT_NE(std::string(e.what()).find(piece), std::string::npos) << e.what();
+      }
+    }
+  }
+  // The sigmoid's offsets take either sign.
+  SweepSettings s = settings_for({"pl2=-0.5,0.5"});
+  s.base.gains = default_gains(ControllerKind::kSigmoid);
+  EXPECT_NO_THROW(validate_sweep(s));
+}
+
+TEST(SweepTable, AnExtraGainAxisFliesItsValuesAndTheTableShowsTheLawsGains) {
+  SweepSettings s = settings_for({"alpha2+alpha3=0,30"});
+  s.base.gains = default_gains(ControllerKind::kSuperTwisting);
+  validate_sweep(s);
+  const std::vector<SweepRow> rows = fly_sweep(s, 2);
+  ASSERT_EQ(rows.size(), 2u);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const SweepPoint p = s.grid.point(i, s.base);
+    EXPECT_EQ(p.gains.extra[1], i == 0 ? 0.0 : 30.0);
+    EXPECT_EQ(rows[i].gains, p.gains);
+    const RolloutResult one =
+        fly({s.common.model, p.gains, s.common.trajectory, p.scenario, p.options, s.common.crazys});
+    EXPECT_EQ(rows[i].metrics.rms_position_error_m, one.metrics.rms_position_error_m);
+    EXPECT_EQ(rows[i].metrics.chattering_rad_s2, one.metrics.chattering_rad_s2);
+  }
+  // The gain reaches the law: ten times the default alpha flies another flight.
+  EXPECT_NE(rows[0].metrics.chattering_rad_s2, rows[1].metrics.chattering_rad_s2);
+
+  const std::string csv = sweep_csv(s, rows, {});
+  EXPECT_NE(csv.find(",gain_b4,gain_alpha1,gain_alpha2,gain_alpha3,gain_alpha4,gain_beta1,"
+                     "gain_beta2,gain_beta3,gain_beta4\n"),
+            std::string::npos)
+      << csv;
+  // Row 1: the 14 published gains end with b4 = 1, then alpha 1, 30, 30, 1 and beta 1, 10, 10, 1.
+  EXPECT_NE(csv.find(",1,1,30,30,1,1,10,10,1\n"), std::string::npos) << csv;
+}
+
+TEST(SweepTable, TheLawsGainsAreColumnsWhenEveryPointFliesIt) {
+  const std::string seed_header = "gain_b1,gain_b2,gain_b3,gain_b4\n";
+  SweepSettings s = settings_for({"kd=1"});
+  const auto header = [&] { return fmt::format("{}", fmt::join(sweep_columns(s), ",")) + "\n"; };
+  EXPECT_FALSE(table_controller(s).has_value());
+  EXPECT_TRUE(header().ends_with(seed_header)) << header();  // The seed's tables as they were.
+  s.base.gains = default_gains(ControllerKind::kSmooth);
+  ASSERT_TRUE(table_controller(s).has_value());
+  EXPECT_TRUE(header().ends_with("gain_b4,gain_eps1,gain_eps2,gain_eps3,gain_eps4\n")) << header();
+  // A gains axis may mix laws (tune's validation: its best against the published set), so its
+  // table keeps the 14 columns...
+  s.grid = SweepGrid({"gains=published", "kd=1"}, {});
+  EXPECT_FALSE(table_controller(s).has_value());
+  EXPECT_TRUE(header().ends_with(seed_header)) << header();
+  // ...unless an axis varies a law's own gain, which every point then flies.
+  s.grid = SweepGrid({"gains=published", "eps4=1"}, {});
+  EXPECT_EQ(table_controller(s), ControllerKind::kSmooth);
+}
+
 TEST(SweepTable, AggregatedScenariosMatchTheTunersAggregate) {
-  std::vector<CostTerms> per = {{1, 0, 0, 0, 0, 0}, {3, 0, 0, 0, 0, 0}, {2, 0, 0, 0, 0, 0},
-                                {3, 1, 0, 0, 0, 0}};
+  std::vector<CostTerms> per = {
+      {1, 0, 0, 0, 0, 0}, {3, 0, 0, 0, 0, 0}, {2, 0, 0, 0, 0, 0}, {3, 1, 0, 0, 0, 0}};
   EXPECT_EQ(aggregated_scenarios(per, Aggregate::kMean, 0.25), (std::vector<int>{0, 1, 2, 3}));
   EXPECT_EQ(aggregated_scenarios(per, Aggregate::kWorst, 0.25), (std::vector<int>{3}));
   EXPECT_EQ(aggregated_scenarios(per, Aggregate::kCvar, 0.5), (std::vector<int>{3, 1}));
@@ -309,6 +448,30 @@ TEST(SweepCli, ConfigFileHoldsTheAxes) {
   EXPECT_NE(csv.find("\n1,2,design,"), std::string::npos) << csv;
 }
 
+TEST(SweepCli, SweepsAnExtraGainOfTheControllerItFlies) {
+  const auto dir = std::filesystem::temp_directory_path() / "quadtune_sweep_test_extra";
+  std::filesystem::remove_all(dir);
+  const std::string out = (dir / "alpha.csv").string();
+  const CommandResult r = quadtune(std::string("sweep ") + kShortFlight +
+                                   " --controller super-twisting --vary alpha1=1,2,3 --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const std::string csv = read_file(out);
+  EXPECT_NE(csv.find("\npoint,alpha1,status,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",gain_b4,gain_alpha1,gain_alpha2,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n2,3,ok,"), std::string::npos) << csv;
+  // Each row is the flight simulate flies with the same gain.
+  const CommandResult one = quadtune(std::string("simulate ") + kShortFlight +
+                                     " --controller super-twisting --alpha1 3 --json");
+  ASSERT_EQ(one.exit_code, 0) << one.out;
+  const std::string key = "\"rms_position_error_m\": ";
+  const std::size_t at = one.out.find(key);
+  ASSERT_NE(at, std::string::npos) << one.out;
+  const std::string rms =
+      one.out.substr(at + key.size(), one.out.find_first_of(",\n}", at) - at - key.size());
+  EXPECT_NE(csv.find("\n2,3,ok,none,0,0,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("," + rms + ","), std::string::npos) << rms << "\n" << csv;
+}
+
 TEST(SweepCli, UsageErrorsExitTwo) {
   struct Case {
     std::string args, expect;
@@ -318,6 +481,13 @@ TEST(SweepCli, UsageErrorsExitTwo) {
            {"sweep --vary kdd=1:2:2 --out /tmp/x.csv", "did you mean 'kd'"},
            {"sweep --vary kd=0:2:3 --log kd --out /tmp/x.csv", "--log needs lo > 0"},
            {"sweep --vary gains=published --kd 3 --out /tmp/x.csv", "replaces all 14 gains"},
+           {"sweep --controller smooth --vary gains=published --eps1 0.2 --out /tmp/x.csv",
+            "option 'eps1' with a gains axis: the axis replaces all 14 gains"},
+           {"sweep --vary alpha1=1,2 --out /tmp/x.csv",
+            "alpha1 is a gain of the super-twisting controller, not of the seed controller; the "
+            "seed controller has no gains beyond the 14"},
+           {"sweep --controller sigmoid --vary beta4=1 --out /tmp/x.csv",
+            "beta4 is a gain of the super-twisting controller, not of the sigmoid controller"},
            {"sweep --vary kd=1 --aggregate median --out /tmp/x.csv", "aggregate"},
            {"sweep --vary kd=1 --threads 0 --out /tmp/x.csv", "threads"},
        }) {
