@@ -2,6 +2,7 @@
 // Commands run through the CLI's own command functions (python/command_call.h); gains files are
 // read and written by the CLI's own reader and writer, and traces are read back from the CSV the
 // command wrote, so that nothing here can disagree with the `quadtune` binary.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "cli/controller_options.h"
 #include "cli/flight_options.h"
 #include "cli/tune_job.h"
 #include "cli/usage_error.h"
@@ -28,24 +30,62 @@ namespace quadtune::python {
 
 namespace {
 
+// The gains as simulate --json writes them: the 14, and for a law other than the seed's its
+// name under "controller" and its own gains after them.
 py::dict gains_dict(const Gains& gains) {
   py::dict d;
-  const auto values = gains.to_array();
-  for (int i = 0; i < kGainCount; ++i) d[py::str(std::string(gain_names()[i]))] = values[i];
+  if (gains.controller != ControllerKind::kSeed) {
+    d["controller"] = py::str(std::string(to_string(gains.controller)));
+  }
+  const auto names = gain_names(gains.controller);
+  const auto values = gain_values(gains);
+  for (std::size_t i = 0; i < names.size(); ++i) d[py::str(std::string(names[i]))] = values[i];
   return d;
 }
 
-// Exactly the 14 gains, each a number; throws ValueError naming what is wrong.
+// The law called `name`; ValueError naming the choices.
+ControllerKind controller_named(const std::string& name) {
+  try {
+    return parse_controller_kind(name);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
+}
+
+// The law a dict of gains names under "controller" (the seed's without the key).
+ControllerKind controller_of(const py::dict& d) {
+  if (!d.contains("controller")) return ControllerKind::kSeed;
+  const py::object value = d["controller"];
+  if (!py::isinstance<py::str>(value)) {
+    throw py::value_error(fmt::format("controller {}: must be one of {}",
+                                      std::string(py::str(py::repr(value))),
+                                      controller_kind_choices()));
+  }
+  return controller_named(py::cast<std::string>(value));
+}
+
+// Exactly the gains of the law the dict names (the 14 and its own), each a number; throws
+// ValueError naming what is wrong, with the CLI's words for a gain of another law.
 Gains gains_from_dict(const py::dict& d) {
-  std::array<double, kGainCount> values{};
-  std::array<bool, kGainCount> given{};
+  Gains gains = default_gains(controller_of(d));
+  const std::vector<std::string_view> names = gain_names(gains.controller);
+  std::vector<double> values(names.size());
+  std::vector<bool> given(names.size());
   for (const auto& [key, value] : d) {
     const std::string name = py::str(key);
-    const int i = gain_index(name);
-    if (i < 0) {
-      throw py::value_error(fmt::format(
-          "unknown gain {}: the gains are kp kd k1..k4 lambda1..lambda4 b1..b4", quote(name)));
+    if (name == "controller") continue;
+    const auto at = std::find(names.begin(), names.end(), name);
+    if (at == names.end()) {
+      try {
+        check_gain_belongs(name, gains.controller, "the gains");
+      } catch (const UsageError& e) {
+        throw py::value_error(e.what());
+      }
+      throw py::value_error(
+          fmt::format("unknown gain {}: the gains are kp kd k1..k4 lambda1..lambda4 b1..b4; {}",
+                      quote(name), own_gains_sentence(gains.controller)));
     }
+    const std::size_t i = static_cast<std::size_t>(at - names.begin());
     try {
       values[i] = py::cast<double>(value);
     } catch (const py::cast_error&) {
@@ -55,12 +95,15 @@ Gains gains_from_dict(const py::dict& d) {
     given[i] = true;
   }
   std::string missing;
-  for (int i = 0; i < kGainCount; ++i) {
-    if (!given[i]) missing += (missing.empty() ? "" : ", ") + std::string(gain_names()[i]);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (!given[i]) missing += (missing.empty() ? "" : ", ") + std::string(names[i]);
   }
-  if (!missing.empty()) throw py::value_error("the gains lack " + missing + ": give all 14");
-  const Gains gains = Gains::from_array(values);
+  if (!missing.empty()) {
+    throw py::value_error(fmt::format("the gains lack {}: give all {} of the {} controller",
+                                      missing, names.size(), to_string(gains.controller)));
+  }
   try {
+    set_gain_values(gains, values);
     validate(gains);
   } catch (const std::invalid_argument& e) {
     throw py::value_error(e.what());
@@ -138,11 +181,43 @@ PYBIND11_MODULE(_quadtune, m) {
 
   m.def(
       "gain_names",
-      [] {
-        std::vector<std::string> names(gain_names().begin(), gain_names().end());
-        return names;
+      [](const std::string& controller) {
+        const auto names = gain_names(controller_named(controller));
+        return std::vector<std::string>(names.begin(), names.end());
       },
-      "The 14 gain names in index order.");
+      py::arg("controller") = "seed",
+      "The gains of a law in file order: the 14 in index order, then the law's own.");
+
+  m.def(
+      "controllers",
+      [] {
+        py::dict laws;
+        for (const ControllerKind kind : all_controller_kinds()) {
+          py::dict gains;
+          for (const ExtraGainSpec& spec : extra_gain_specs(kind)) {
+            py::dict d;
+            d["default"] = spec.default_value;
+            d["neutral"] = spec.neutral_value;
+            d["lower"] = spec.lower;
+            d["upper"] = spec.upper;
+            d["log_scaled"] = spec.log_scaled;
+            d["law"] = spec.law + 1;
+            gains[py::str(std::string(spec.name))] = d;
+          }
+          laws[py::str(std::string(to_string(kind)))] = gains;
+        }
+        return laws;
+      },
+      "Each law of --controller -> its own gains -> default, neutral value, the tuner's bounds, "
+      "log_scaled and the surface (1..4: z, roll, pitch, yaw).");
+
+  m.def(
+      "default_gains",
+      [](const std::string& controller) {
+        return gains_dict(default_gains(controller_named(controller)));
+      },
+      py::arg("controller") = "seed",
+      "The published set flown by a law with its default gains, as simulate --controller flies.");
 
   m.def(
       "gain_sets",
@@ -162,7 +237,9 @@ PYBIND11_MODULE(_quadtune, m) {
           throw py::value_error(one_line(e.what()));
         }
       },
-      py::arg("path"), "Reads a gains file (the 14 keys kp ... b4) as a dict.");
+      py::arg("path"),
+      "Reads a gains file as a dict: the 14 gains, and for another law than the seed's its name "
+      "under 'controller' and its own gains.");
 
   m.def(
       "write_gains",
@@ -177,7 +254,8 @@ PYBIND11_MODULE(_quadtune, m) {
         write_file_atomically(path, text);
       },
       py::arg("path"), py::arg("gains"), py::arg("comments") = std::vector<std::string>{},
-      "Writes the 14 gains as a gains file, atomically.");
+      "Writes the gains (the 14, or a law's under 'controller' with its own) as a gains file, "
+      "atomically.");
 
   m.def("read_trace", &read_trace, py::arg("path"),
         "A trace CSV as a dict of column -> float64 array.");

@@ -10,6 +10,10 @@ Options are the CLI's with underscores for dashes; True gives a switch alone (`p
 `--polish`), False gives `--name=false`, a list or tuple repeats the option (`vary=[...]`), None
 leaves it out, and floats are passed in their shortest round-trip form. Usage errors raise
 ValueError and failures at run time RuntimeError, each with the CLI's message.
+
+The law on the four surfaces is the CLI's too: `simulate(controller="super-twisting", alpha1=2)`.
+A dict of gains is the `gains` object of simulate's JSON: the 14, and for a law other than the
+seed's its name under "controller" and its own gains (`controllers()` lists them).
 """
 
 import csv
@@ -25,8 +29,8 @@ from . import _quadtune
 __version__ = _quadtune.version
 revision = _quadtune.revision
 
-__all__ = ["simulate", "sweep", "tune", "run", "gain_sets", "gain_names", "read_gains",
-           "write_gains", "read_trace", "read_sweep", "arguments"]
+__all__ = ["simulate", "sweep", "tune", "run", "gain_sets", "gain_names", "controllers",
+           "default_gains", "read_gains", "write_gains", "read_trace", "read_sweep", "arguments"]
 
 
 def _word(value):
@@ -53,14 +57,23 @@ def arguments(**options):
     return words
 
 
-def _gain_options(gains):
-    """A dict of the 14 gains as the per-gain options (which win over --gains); else --gains."""
-    if isinstance(gains, dict):
-        missing = [name for name in gain_names() if name not in gains]
-        if missing:
-            raise ValueError(f"the gains lack {', '.join(missing)}: give all 14")
-        return dict(gains)
-    return {"gains": gains}
+def _gain_options(gains, options):
+    """`options` with the gains: a dict of a law's gains as the per-gain options (which win over
+    --gains) and its "controller", which must agree with a controller= option; else --gains."""
+    if gains is None:
+        return dict(options)
+    if not isinstance(gains, dict):
+        return dict(options, gains=gains)
+    law = gains.get("controller", "seed")
+    missing = [name for name in gain_names(law) if name not in gains]
+    if missing:
+        raise ValueError(f"the gains lack {', '.join(missing)}: give all {len(gain_names(law))} "
+                         f"of the {law} controller")
+    asked = options.get("controller")
+    if asked is not None and asked != law:
+        raise ValueError(f"the gains are for the {law} controller, not for the {asked} controller "
+                         f"that controller= names")
+    return dict(options, **gains)
 
 
 def _run(command, words, progress=None):
@@ -98,12 +111,13 @@ def simulate(plant=None, gains=None, *, trace=False, **options):
     """Flies once; returns the dict of `quadtune simulate --json`.
 
     plant: "crazys" or "design" (None: the CLI's default, crazys). gains: "published", a gains
-    file, or a dict of the 14 gains (None: the CLI's default, published); left out unless given,
-    so that a config= file can set them as on the command line. trace: True, or a file name to
-    keep the CSV there, adds "trace": {column: float64 array} to the result.
+    file, or a dict of gains (the 14, or a law's with "controller"; None: the CLI's default,
+    published); left out unless given, so that a config= file can set them as on the command
+    line. controller= and the laws' own gains (alpha1=...) are options as on the command line.
+    trace: True, or a file name to keep the CSV there, adds "trace": {column: float64 array} to
+    the result.
     """
-    words = arguments(plant=plant, **(_gain_options(gains) if gains is not None else {}),
-                      **options)
+    words = arguments(plant=plant, **_gain_options(gains, options))
     with tempfile.TemporaryDirectory(prefix="quadtune-") as scratch:
         trace_path = None
         if trace is not False and trace is not None:
@@ -150,18 +164,20 @@ def read_sweep(path):
     return _typed_columns([dict(row) for row in csv.DictReader(lines)])
 
 
-def sweep(*, out=None, progress=None, **options):
-    """Flies a grid (`vary=["kd=0.5:20:9", ...]`); returns its rows as dicts, as `quadtune sweep`
-    writes them, and keeps the CSV at `out` when given. progress(points_done, points, nan) is
+def sweep(*, out=None, progress=None, gains=None, **options):
+    """Flies a grid (`vary=["kd=0.5:20:9", ...]`, a law's own gains too: `controller="smooth",
+    vary=["eps1=0.1,1"]`); returns its rows as dicts, as `quadtune sweep` writes them, and keeps
+    the CSV at `out` when given. gains as for simulate. progress(points_done, points, nan) is
     called after each batch; an exception from it (or Ctrl-C) abandons the sweep."""
     with tempfile.TemporaryDirectory(prefix="quadtune-") as scratch:
         path = os.fspath(out) if out is not None else os.path.join(scratch, "sweep.csv")
-        _run("sweep", arguments(out=path, **options), progress)
+        _run("sweep", arguments(out=path, **_gain_options(gains, options)), progress)
         return read_sweep(path)
 
 
-def tune(*, progress=None, **options):
-    """Tunes; returns the run's summary.json as a dict (best_gains among its keys).
+def tune(*, progress=None, gains=None, **options):
+    """Tunes; returns the run's summary.json as a dict (best_gains among its keys). gains (the
+    start) as for simulate; controller= tunes another law with its own gains.
 
     progress(evaluations, planned, best_cost) is called after each batch. Ctrl-C (SIGINT), or an
     exception raised by progress, stops the run as the CLI's SIGINT does: the batch in flight
@@ -170,14 +186,26 @@ def tune(*, progress=None, **options):
     run.
     """
     folder = options.get("resume") or options.get("out") or _quadtune.tune_default_out()
-    _run("tune", arguments(**options), progress)
+    _run("tune", arguments(**_gain_options(gains, options)), progress)
     with open(os.path.join(os.fspath(folder), "summary.json")) as f:
         return json.load(f)
 
 
-def gain_names():
-    """The 14 gain names in index order: kp, kd, k1..k4, lambda1..lambda4, b1..b4."""
-    return _quadtune.gain_names()
+def gain_names(controller="seed"):
+    """The gains of a law in file order: the 14 in index order (kp, kd, k1..k4, lambda1..lambda4,
+    b1..b4), then the law's own (super-twisting: alpha1..alpha4, beta1..beta4)."""
+    return _quadtune.gain_names(controller)
+
+
+def controllers():
+    """The laws of controller=: name -> its own gains -> {"default", "neutral", "lower", "upper"
+    (the tuner's bounds), "log_scaled", "law" (1..4: z, roll, pitch, yaw)}; the seed's has none."""
+    return _quadtune.controllers()
+
+
+def default_gains(controller="seed"):
+    """The gains `simulate(controller=...)` flies: the published set and the law's defaults."""
+    return _quadtune.default_gains(controller)
 
 
 def gain_sets():
@@ -186,10 +214,12 @@ def gain_sets():
 
 
 def read_gains(path):
-    """A gains file (as tune's best_gains.ini) as a dict of the 14 gains."""
+    """A gains file (as tune's best_gains.ini) as a dict: the 14 gains, and for a law other than
+    the seed's its "controller" and its own gains."""
     return _quadtune.read_gains(os.fspath(path))
 
 
 def write_gains(path, gains, comments=()):
-    """Writes a dict of the 14 gains as a gains file (atomically), readable by --gains."""
+    """Writes a dict of gains (the 14, or a law's with "controller") as a gains file
+    (atomically), readable by --gains (with that --controller)."""
     _quadtune.write_gains(os.fspath(path), dict(gains), list(comments))
