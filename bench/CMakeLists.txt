@@ -1,4 +1,5 @@
 add_library(quadtune_bench
+  controller_rollouts.cc
   phase_split.cc
   reference_design_flight.cc
   throughput.cc

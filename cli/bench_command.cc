@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include "bench/controller_rollouts.h"
 #include "bench/throughput.h"
 #include "cli/commands.h"
 #include "cli/json.h"
@@ -13,6 +14,37 @@
 
 namespace quadtune {
 
+namespace {
+
+// {"seed": {"rollout_ms_crazys": ..., "over_seed_crazys": 1, ...}, "sigmoid": {...}, ...}
+std::string controllers_json(const std::vector<ControllerRolloutTimes>& laws) {
+  JsonObject json;
+  for (const ControllerRolloutTimes& t : laws) {
+    JsonObject law;
+    law.add("rollout_ms_crazys", t.rollout_ms_crazys)
+        .add("rollout_ms_design", t.rollout_ms_design)
+        .add("over_seed_crazys", t.over_seed_crazys)
+        .add("over_seed_design", t.over_seed_design);
+    json.add_raw(to_string(t.controller), law.str(false));
+  }
+  return json.str(false);
+}
+
+void print_controllers(std::ostream& out, const std::vector<ControllerRolloutTimes>& laws,
+                       int repetitions) {
+  fmt::print(out,
+             "laws of --controller, batch rollout with their default gains (ms, and the median "
+             "over {} repetitions of the ratio to the seed's law in the same repetition):\n",
+             repetitions);
+  for (const ControllerRolloutTimes& t : laws) {
+    fmt::print(out, "  {:<15} crazys {:6.2f} ms ({:.3f}x)   design {:6.2f} ms ({:.3f}x)\n",
+               to_string(t.controller), t.rollout_ms_crazys, t.over_seed_crazys,
+               t.rollout_ms_design, t.over_seed_design);
+  }
+}
+
+}  // namespace
+
 int run_bench(const CommandContext& context) {
   po::options_description cli("bench");
   po::options_description options("Benchmark");
@@ -21,7 +53,9 @@ int run_bench(const CommandContext& context) {
   cli.add_options()
     ("help,h", "show this help")
     ("config", text_list(), "INI file with any bench option")
-    ("json", switch_value(), "print one JSON object instead of a table");
+    ("json", switch_value(), "print one JSON object instead of a table")
+    ("controllers-only", switch_value(),
+     "time the laws of --controller against the seed's only (the 'controllers' figures)");
   options.add_options()
     ("repetitions", integer(1, 1000)->default_value(defaults.repetitions),
      "timings per figure (the median is reported)")
@@ -51,6 +85,21 @@ int run_bench(const CommandContext& context) {
   s.scaling_pairs = vm["scaling-pairs"].as<int>();
   s.robust_tune_fraction = vm["robust-tune-fraction"].as<double>();
 
+  const std::vector<ControllerRolloutTimes> laws =
+      time_controller_rollouts(s.repetitions, s.batch_flights);
+  if (vm["controllers-only"].as<bool>()) {
+    if (vm["json"].as<bool>()) {
+      JsonObject json;
+      json.add_raw("controllers", controllers_json(laws))
+          .add("batch_width", static_cast<std::int64_t>(batch_width()))
+          .add("repetitions", s.repetitions)
+          .add("revision", kGitRevision);
+      *context.out << json.str() << '\n';
+    } else {
+      print_controllers(*context.out, laws, s.repetitions);
+    }
+    return 0;
+  }
   const BenchReport r = run_benchmarks(s);
   const double gazebo_ms = 65000.0;  // Gazebo flies the 65 s trajectory in real time.
   const PhaseTimes& p = r.phases;
@@ -93,6 +142,7 @@ int run_bench(const CommandContext& context) {
         .add("robust_tune_s", r.robust_tune_s)
         .add("robust_tune_fraction", s.robust_tune_fraction)
         .add("peak_memory_mb", r.peak_memory_mb)
+        .add_raw("controllers", controllers_json(laws))
         .add("batch_width", static_cast<std::int64_t>(batch_width()))
         .add("repetitions", s.repetitions)
         .add("revision", kGitRevision);
@@ -142,6 +192,7 @@ int run_bench(const CommandContext& context) {
   fmt::print(*context.out,
              "robust tune, {} plants x {} candidates on 2 threads: {:.1f} s ({:g} of it timed)\n",
              kRobustTuneScenarios, kRobustTuneCandidates, r.robust_tune_s, s.robust_tune_fraction);
+  print_controllers(*context.out, laws, s.repetitions);
   fmt::print(*context.out, "peak memory {:.1f} MB\n", r.peak_memory_mb);
   return 0;
 }

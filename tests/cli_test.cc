@@ -45,6 +45,26 @@ TEST(Cli, HelpShowsDefaultsInTheirShortestForm) {
   EXPECT_NE(tune.find("--heading-scale arg (=0.05)"), std::string::npos) << tune;
 }
 
+TEST(Cli, BenchTimesEveryControllerAgainstTheSeedsLawInTheSameRun) {
+  const CommandResult json = quadtune("bench --controllers-only --repetitions 1 --json");
+  ASSERT_EQ(json.exit_code, 0) << json.out;
+  // The seed's law against itself, in the same repetition, is exactly 1.
+  EXPECT_NE(json.out.find("\"controllers\": {\"seed\":{\"rollout_ms_crazys\":"), std::string::npos)
+      << json.out;
+  EXPECT_NE(json.out.find("\"over_seed_crazys\":1,\"over_seed_design\":1}"), std::string::npos)
+      << json.out;
+  for (const char* law : {"sigmoid", "super-twisting", "smooth"}) {
+    EXPECT_NE(json.out.find(std::string("\"") + law + "\":{\"rollout_ms_crazys\":"),
+              std::string::npos)
+        << law << "\n"
+        << json.out;
+  }
+  const CommandResult table = quadtune("bench --controllers-only --repetitions 1");
+  ASSERT_EQ(table.exit_code, 0) << table.out;
+  EXPECT_NE(table.out.find("  super-twisting  crazys "), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("(1.000x)   design "), std::string::npos) << table.out;
+}
+
 TEST(Cli, SimulateJsonHasTheDocumentedKeys) {
   const CommandResult r = quadtune("simulate --plant design --kd 5 --json");
   ASSERT_EQ(r.exit_code, 0) << r.out;
