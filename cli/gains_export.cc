@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cli/json.h"
 
@@ -18,6 +20,33 @@ std::string comments(const std::vector<std::string>& lines, std::string_view mar
   return out;
 }
 
+// Every gain the law flies, named: the 14 for the seed's law (so its files keep their form),
+// then a law's own gains after them.
+std::vector<std::pair<std::string_view, double>> named_values(const Gains& gains) {
+  const std::vector<std::string_view> names = gain_names(gains.controller);
+  const std::vector<double> values = gain_values(gains);
+  std::vector<std::pair<std::string_view, double>> out;
+  for (std::size_t i = 0; i < names.size(); ++i) out.emplace_back(names[i], values[i]);
+  return out;
+}
+
+bool is_seed_law(const Gains& gains) { return gains.controller == ControllerKind::kSeed; }
+
+// The C++ enumerator of a law, as controller_kind.h spells it.
+std::string_view enumerator(ControllerKind kind) {
+  switch (kind) {
+    case ControllerKind::kSeed:
+      return "kSeed";
+    case ControllerKind::kSigmoid:
+      return "kSigmoid";
+    case ControllerKind::kSuperTwisting:
+      return "kSuperTwisting";
+    case ControllerKind::kSmooth:
+      return "kSmooth";
+  }
+  throw std::logic_error("unhandled controller kind");
+}
+
 std::string ros_yaml(const Gains& gains, const ExportOptions& options) {
   const std::string node = options.name.empty() ? kDefaultRosNode : options.name;
   std::string out = comments(options.comment_lines, "#");
@@ -26,9 +55,9 @@ std::string ros_yaml(const Gains& gains, const ExportOptions& options) {
       "# file=\"FILE\"/> at the top of a launch file; the node reads rospy.get_param(\"~kp\").\n"
       "{0}:\n",
       node);
-  const auto values = gains.to_array();
-  for (int i = 0; i < kGainCount; ++i) {
-    out += fmt::format("  {}: {}\n", gain_names()[i], float_literal(values[i]));
+  if (!is_seed_law(gains)) out += fmt::format("  controller: {}\n", to_string(gains.controller));
+  for (const auto& [name, value] : named_values(gains)) {
+    out += fmt::format("  {}: {}\n", name, float_literal(value));
   }
   return out;
 }
@@ -38,17 +67,19 @@ std::string python_constants(const Gains& gains, const ExportOptions& options) {
   out +=
       "# Tuning parameters of the sliding-mode controller: kp, kd of the x/y PD loop; k, lambda "
       "and\n# the boundary layer b of the z (1), roll (2), pitch (3) and yaw (4) laws.\n";
-  const auto values = gains.to_array();
-  for (int i = 0; i < kGainCount; ++i) {
-    out += fmt::format("{} = {}\n", gain_names()[i], float_literal(values[i]));
+  if (!is_seed_law(gains)) out += fmt::format("controller = \"{}\"\n", to_string(gains.controller));
+  for (const auto& [name, value] : named_values(gains)) {
+    out += fmt::format("{} = {}\n", name, float_literal(value));
   }
   return out;
 }
 
 std::string json_object(const Gains& gains) {
   JsonObject json;
-  const auto values = gains.to_array();
-  for (int i = 0; i < kGainCount; ++i) json.add_raw(gain_names()[i], float_literal(values[i]));
+  if (!is_seed_law(gains)) json.add("controller", to_string(gains.controller));
+  for (const auto& [name, value] : named_values(gains)) {
+    json.add_raw(std::string(name), float_literal(value));
+  }
   return json.str() + "\n";
 }
 
@@ -58,6 +89,18 @@ std::string cpp_header(const Gains& g, const ExportOptions& options) {
     return fmt::format("{}, {}, {}, {}", float_literal(v[0]), float_literal(v[1]),
                        float_literal(v[2]), float_literal(v[3]));
   };
+  // A law's own gains, in the order of extra_gain_specs(controller), after its enumerator.
+  std::string law;
+  if (!is_seed_law(g)) {
+    std::vector<std::string> extra;
+    for (std::size_t i = 0; i < extra_gain_specs(g.controller).size(); ++i) {
+      extra.push_back(float_literal(g.extra[i]));
+    }
+    law = fmt::format(
+        "    .controller = quadtune::ControllerKind::{},\n"
+        "    .extra = {{{}}},\n",
+        enumerator(g.controller), fmt::join(extra, ", "));
+  }
   std::string out = comments(options.comment_lines, "//");
   out += fmt::format(
       "#pragma once\n\n#include \"core/gains.h\"\n\n"
@@ -68,8 +111,9 @@ std::string cpp_header(const Gains& g, const ExportOptions& options) {
       "    .k = {{{}}},\n"
       "    .lambda = {{{}}},\n"
       "    .b = {{{}}},\n"
+      "{}"
       "}};\n",
-      name, float_literal(g.kp), float_literal(g.kd), four(g.k), four(g.lambda), four(g.b));
+      name, float_literal(g.kp), float_literal(g.kd), four(g.k), four(g.lambda), four(g.b), law);
   return out;
 }
 

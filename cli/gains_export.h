@@ -1,4 +1,4 @@
-// The 14 gains written where they are used: a ROS parameter file, Python constants, JSON and a
+// The gains written where they are used: a ROS parameter file, Python constants, JSON and a
 // C++ initializer. Every number is written in its shortest form that reads back to the same
 // double, as a floating-point literal of every one of those languages (see float_literal), so
 // each format parses back to the gains bit for bit.
@@ -13,7 +13,7 @@
 namespace quadtune {
 
 enum class ExportFormat {
-  // ROS 1 parameters of one node: the node's name as the top-level key and the 14 gains under it,
+  // ROS 1 parameters of one node: the node's name as the top-level key and the gains under it,
   // as `rosparam load` and a launch file's <rosparam command="load"> read them. ROS 1 because the
   // seed flew a rospy node on CrazyS, which runs on ROS 1; the node reads `~kp` ... `~b4`.
   kRosYaml,
@@ -21,7 +21,7 @@ enum class ExportFormat {
   // parameters at the top of the script (the paper names no variables, so the names are the
   // gains').
   kPython,
-  // One object with the 14 gains as keys, nothing else.
+  // One object with the gains as keys (and the law's name, for a law other than the seed's).
   kJson,
   // A header defining an `inline constexpr quadtune::Gains` with designated initializers.
   kCpp,

@@ -111,6 +111,60 @@ class ExportRoundTrip(unittest.TestCase):
         self.assertTrue(math.isclose(other["b1"], 0.9))
 
 
+class ExportOtherLaw(unittest.TestCase):
+    """A gains file of another law comes out with its law and its own gains, in every format."""
+
+    EXTRA = {"alpha1": 0.25, "alpha2": 1.5, "alpha3": 1.5, "alpha4": 0.125,
+             "beta1": 0.75, "beta2": 0.5, "beta3": 0.5, "beta4": 0.3333333333333333}
+
+    def setUp(self):
+        self.dir = tempfile.TemporaryDirectory()
+        self.addCleanup(self.dir.cleanup)
+        self.gains_file = os.path.join(self.dir.name, "super_twisting.ini")
+        with open(self.gains_file, "w") as f:
+            f.writelines(f"{name} = {value}\n" for name, value in AWKWARD.items())
+            f.write("controller = super-twisting\n")
+            f.writelines(f"{name} = {value!r}\n" for name, value in self.EXTRA.items())
+
+    def export(self, fmt, *extra):
+        result = run("export", "--gains", self.gains_file, "--format", fmt, *extra)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        return result.stdout
+
+    def assert_law(self, values):
+        self.assertEqual(list(values), ["controller", *NAMES, *self.EXTRA])
+        self.assertEqual(values["controller"], "super-twisting")
+        for name, value in self.EXTRA.items():
+            self.assertEqual(bits(values[name]), bits(value), name)
+        self.assertEqual(bits(values["kd"]), bits(float(AWKWARD["kd"])))
+
+    def test_every_text_format_names_the_law(self):
+        self.assert_law(yaml.safe_load(self.export("ros-yaml"))["smc_controller"])
+        namespace = {}
+        exec(compile(self.export("python"), "gains.py", "exec"), {}, namespace)
+        self.assert_law(namespace)
+        self.assert_law(json.loads(self.export("json")))
+
+    def test_cpp_header_holds_the_law(self):
+        header = os.path.join(self.dir.name, "exported_gains.h")
+        self.export("cpp", "--out", header)
+        program = os.path.join(self.dir.name, "print_law.cc")
+        with open(program, "w") as f:
+            f.write('#include <cstdio>\n#include "exported_gains.h"\n'
+                    "static_assert(kExportedGains.controller ==\n"
+                    "              quadtune::ControllerKind::kSuperTwisting);\n"
+                    "int main() {\n"
+                    '  for (int i = 0; i < 8; ++i) std::printf("%a\\n", kExportedGains.extra[i]);\n'
+                    "}\n")
+        executable = os.path.join(self.dir.name, "print_law")
+        subprocess.run([CXX, "-std=c++20", "-Wall", "-Werror", "-I", SOURCE_DIR, "-I",
+                        self.dir.name, program, "-o", executable], check=True)
+        printed = subprocess.run([executable], capture_output=True, text=True,
+                                 check=True).stdout.split()
+        for (name, value), text in zip(self.EXTRA.items(), printed):
+            self.assertEqual(bits(float.fromhex(text)), bits(value), name)
+
+
 class ExportErrors(unittest.TestCase):
     """Exit 2 and one line that names the option and what is allowed."""
 
