@@ -178,6 +178,17 @@ bool can_share_lanes(const RolloutInputs& a, const RolloutInputs& b) {
          same_trajectory(a.trajectory, b.trajectory);
 }
 
+// n <= W flights in W lanes, the short group padded with copies of its last flight (their
+// results are dropped).
+template <std::size_t W>
+void fly_group(const RolloutInputs* const* inputs, std::size_t n, RolloutResult* results) {
+  const RolloutInputs* lane_inputs[W];
+  RolloutResult lane_results[W];
+  for (std::size_t l = 0; l < W; ++l) lane_inputs[l] = inputs[std::min(l, n - 1)];
+  fly_dispatch<Lanes<W>>(lane_inputs, lane_results, nullptr);
+  for (std::size_t l = 0; l < n; ++l) results[l] = lane_results[l];
+}
+
 }  // namespace
 
 std::size_t batch_width() { return kBatchWidth; }
@@ -190,13 +201,10 @@ void fly_batch(const RolloutInputs* const* inputs, std::size_t count, RolloutRes
     while (i + n < count && n < kBatchWidth && can_share_lanes(*inputs[i], *inputs[i + n])) ++n;
     if (n == 1) {
       results[i] = fly(*inputs[i]);
+    } else if (n <= kNarrowBatchWidth) {
+      fly_group<kNarrowBatchWidth>(inputs + i, n, results + i);
     } else {
-      // Pad a short batch with copies of its last flight; their results are dropped.
-      const RolloutInputs* lane_inputs[kBatchWidth];
-      RolloutResult lane_results[kBatchWidth];
-      for (std::size_t l = 0; l < kBatchWidth; ++l) lane_inputs[l] = inputs[i + std::min(l, n - 1)];
-      fly_dispatch<Lanes<kBatchWidth>>(lane_inputs, lane_results, nullptr);
-      for (std::size_t l = 0; l < n; ++l) results[i + l] = lane_results[l];
+      fly_group<kBatchWidth>(inputs + i, n, results + i);
     }
     i += n;
   }

@@ -118,10 +118,16 @@ RolloutResult fly(const RolloutInputs& inputs, TraceSink* trace = nullptr);
 // either and fly_batch takes any count, so a program compiled for another level than the
 // library (AVX2 against an AVX-512 build, say) gets the same results: only groups of the
 // library's width are flown fastest, so a caller grouping flights should use batch_width().
+// A group of at most kNarrowBatchWidth flights flies in vectors of that width (half a register
+// on AVX-512): measured, four lanes so take 0.80-0.85 the time of eight, where a short group
+// padded to eight lanes takes all of it. This is for a batch cut into narrow groups to keep more
+// workers busy (tuner/flight_runner.h); it gives the same bits, as four lanes do on AVX2.
 #if defined(__AVX512F__)
 inline constexpr std::size_t kBatchWidth = 8;
+inline constexpr std::size_t kNarrowBatchWidth = 4;
 #else
 inline constexpr std::size_t kBatchWidth = 4;
+inline constexpr std::size_t kNarrowBatchWidth = 4;
 #endif
 std::size_t batch_width();
 void fly_batch(const RolloutInputs* const* inputs, std::size_t count, RolloutResult* results);

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "sim/disturbances.h"
 #include "sim/rollout.h"
 
 namespace quadtune {
@@ -61,19 +62,64 @@ void check_plant(PlantKind plant) {
   std::vector<const RolloutInputs*> pointers;
   for (const RolloutInputs& in : inputs) pointers.push_back(&in);
 
-  std::vector<RolloutResult> batch(7);
+  std::vector<RolloutResult> alone, batch(7);
+  for (const RolloutInputs& in : inputs) alone.push_back(fly(in));
   fly_batch(pointers.data(), pointers.size(), batch.data());
   int failed = 0;
   for (int i = 0; i < 7; ++i) {
-    expect_identical(batch[i], fly(inputs[i]), i);
+    expect_identical(batch[i], alone[i], i);
     failed += batch[i].status != RolloutStatus::kOk;
   }
   EXPECT_GE(failed, 1);  // The batch did lose lanes on the way.
   EXPECT_LT(failed, 7);
+  // Short groups, as a batch split over workers has them (tuner/flight_runner.h): every count
+  // from every start, so each flight flies in a narrow group (kNarrowBatchWidth lanes, padded)
+  // and next to the failing ones.
+  for (std::size_t first = 0; first < 7; ++first) {
+    for (std::size_t count = 2; first + count <= 7 && count <= kNarrowBatchWidth; ++count) {
+      fly_batch(pointers.data() + first, count, batch.data());
+      for (std::size_t i = 0; i < count; ++i) {
+        expect_identical(batch[i], alone[first + i], static_cast<int>(first + i));
+      }
+    }
+  }
 }
 
 TEST(BatchRollout, CrazySLanesMatchLoneFlights) { check_plant(PlantKind::kCrazyS); }
 TEST(BatchRollout, DesignLanesMatchLoneFlights) { check_plant(PlantKind::kDesign); }
+
+// A tune's candidates on one scenario: every lane has the same seed, so the lanes share one
+// noise stream (LaneNormals), in full and in short groups alike; one candidate diverges.
+TEST(BatchRollout, LanesSharingANoiseSeedMatchLoneFlightsInShortGroups) {
+  const VehicleParams model = crazyflie2();
+  const QuinticTrajectory trajectory({{0, {0, 0, 0}}, {3, {0, 0, 1}}, {8, {0.6, -0.3, 1}}});
+  SimulationOptions options;
+  options.hold_s = 1.0;
+  Scenario scenario;
+  scenario.plant = PlantKind::kDesign;
+  scenario.seed = 77;
+  scenario.disturbances.noise = crazyflie_sensor_noise();
+  std::vector<Gains> gains(kBatchWidth, published_gains());
+  for (std::size_t i = 0; i < gains.size(); ++i) {
+    gains[i].kd = 5.0;  // The published kd diverges on the design plant.
+    gains[i].k[1] = 60.0 + 15.0 * i;
+  }
+  gains[2].kp = 200.0;  // Diverges early.
+  std::vector<RolloutInputs> inputs;
+  for (const Gains& g : gains) inputs.push_back({model, g, trajectory, scenario, options});
+  std::vector<const RolloutInputs*> pointers;
+  for (const RolloutInputs& in : inputs) pointers.push_back(&in);
+  std::vector<RolloutResult> alone;
+  for (const RolloutInputs& in : inputs) alone.push_back(fly(in));
+  EXPECT_NE(alone[2].status, RolloutStatus::kOk);
+  EXPECT_EQ(alone[0].status, RolloutStatus::kOk);
+  std::vector<RolloutResult> batch(inputs.size());
+  for (std::size_t count : {std::size_t{2}, std::size_t{3}, kNarrowBatchWidth, kBatchWidth}) {
+    fly_batch(pointers.data(), count, batch.data());
+    for (std::size_t i = 0; i < count; ++i)
+      expect_identical(batch[i], alone[i], static_cast<int>(i));
+  }
+}
 
 TEST(BatchRollout, MixedPlantsAreSplitCorrectly) {
   const VehicleParams model = crazyflie2();
