@@ -67,12 +67,9 @@ class MpiJob::Runner : public FlightRunner {
            int threads) override {
     if (count == 0) return;
     const auto start = std::chrono::steady_clock::now();
-    // Block r: lane groups [groups r / P, groups (r + 1) / P).
-    const std::size_t width = kBatchWidth;
-    const std::size_t groups = (count + width - 1) / width;
-    auto block_begin = [&](int r) {
-      return std::min(count, groups * static_cast<std::size_t>(r) / size_ * width);
-    };
+    // Narrower lane groups where the batch has fewer full ones than ranks x threads.
+    const std::vector<std::size_t> bounds = block_bounds(count, size_, threads);
+    auto block_begin = [&](int r) { return bounds[r]; };
     std::vector<std::vector<char>> messages(size_);
     std::vector<MPI_Request> requests;
     for (int r = 1; r < size_; ++r) {

@@ -4,9 +4,10 @@
 // sweep spread each batch over the ranks without knowing it.
 //
 // Split: each batch is cut into one contiguous block of lane groups per rank, sizes within one
-// group of each other (static blocks; see README, Running on a cluster, for the measured balance),
-// and rank 0 flies the first block while the others fly theirs. Results come back into the slots
-// of their flights, so every file is byte for byte what one process writes.
+// group of each other, the groups narrower where the batch has fewer full ones than ranks x
+// threads (block_bounds, tuner/flight_runner.h; static blocks: see README, Many processes, for
+// the measured balance), and rank 0 flies the first block while the others fly theirs. Results come
+// back into the slots of their flights, so every file is byte for byte what one process writes.
 //
 // Signals: rank 0 handles SIGINT and SIGTERM as a single process does (after the batch in flight,
 // with every file complete); the other ranks ignore them, so that the batch in flight finishes

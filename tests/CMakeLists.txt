@@ -53,6 +53,7 @@ target_compile_definitions(plant_file_test PRIVATE QUADTUNE_BINARY="$<TARGET_FIL
 add_dependencies(plant_file_test quadtune)
 quadtune_test(identify_test quadtune_identify)
 quadtune_test(rollout_faults_test quadtune_tuner)
+quadtune_test(flight_runner_test quadtune_tuner)
 quadtune_test(memory_test quadtune_tuner quadtune_cli)
 target_compile_definitions(memory_test PRIVATE QUADTUNE_BINARY="$<TARGET_FILE:quadtune>")
 add_dependencies(memory_test quadtune)

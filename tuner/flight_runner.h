@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 #include "sim/rollout.h"
 
@@ -23,9 +24,25 @@ class FlightRunner {
                    int threads) = 0;
 };
 
-// Flies in this process: groups of kBatchWidth neighbours in lanes on `threads` OpenMP threads,
-// the calling thread included, scheduled dynamically (flights that fail end early, so groups are
-// uneven). Rethrows the first exception a group threw, in input order.
+// How many neighbours of a batch of `count` flights on `workers` (threads, or ranks x threads)
+// fly together in lanes: kBatchWidth, unless that leaves workers idle. A narrower group flies in
+// less time but at fewer flights per second (measured on the 8-lane build, one CPU thread per
+// group: four lanes in 0.80-0.85 the time of eight, one flight alone in 0.55-0.65), so a batch
+// with fewer full groups than workers (a sequential optimiser's one candidate on the training
+// plants) is cut into the narrowest groups that still give no worker more than one: one flight
+// each when there are workers enough, else kNarrowBatchWidth. That cuts the batch's wall time
+// and never lengthens it. Results do not depend on it (lanes are bit-identical to lone flights).
+std::size_t lane_group_width(std::size_t count, long workers);
+
+// The contiguous blocks of a batch of `count` flights for `parts` processes of `threads` each:
+// part p flies [bounds[p], bounds[p + 1]), whole lane groups of lane_group_width(count,
+// parts x threads), the group counts within one of each other (static blocks: see README, Many
+// processes).
+std::vector<std::size_t> block_bounds(std::size_t count, int parts, int threads);
+
+// Flies in this process: groups of lane_group_width(count, threads) neighbours in lanes on
+// `threads` OpenMP threads, the calling thread included, scheduled dynamically (flights that fail
+// end early, so groups are uneven). Rethrows the first exception a group threw, in input order.
 void fly_here(const RolloutInputs* const* inputs, std::size_t count, RolloutResult* results,
               int threads);
 
