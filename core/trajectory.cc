@@ -39,27 +39,13 @@ QuinticTrajectory::QuinticTrajectory(std::vector<Waypoint> waypoints)
 }
 
 ReferencePoint QuinticTrajectory::sample(double t) const {
-  if (t <= waypoints_.front().time_s) {
-    return {waypoints_.front().position_m, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  }
-  if (t >= waypoints_.back().time_s) {
-    return {waypoints_.back().position_m, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
-  }
+  if (t <= waypoints_.front().time_s) return hold(waypoints_.front());
+  if (t >= waypoints_.back().time_s) return hold(waypoints_.back());
   // First waypoint strictly after t; the segment is [it - 1, it].
   const auto after =
       std::upper_bound(waypoints_.begin(), waypoints_.end(), t,
                        [](double time, const Waypoint& w) { return time < w.time_s; });
-  const Segment& g = segments_[static_cast<std::size_t>(after - waypoints_.begin()) - 1];
-  const double rate = g.inverse_duration;  // ds/dt
-  const double s = (t - g.start_s) * rate;
-  const double s2 = s * s;
-  const double s3 = s2 * s;
-  // Shape h(s) = 10 s^3 - 15 s^4 + 6 s^5 and its derivatives with respect to s.
-  const double h = s3 * (10.0 + s * (-15.0 + 6.0 * s));
-  const double dh = s2 * (30.0 + s * (-60.0 + 30.0 * s));
-  const double ddh = s * (60.0 + s * (-180.0 + 120.0 * s));
-  const Eigen::Vector3d& delta = g.displacement_m;
-  return {g.start_m + h * delta, (dh * rate) * delta, (ddh * (rate * rate)) * delta};
+  return evaluate(segments_[static_cast<std::size_t>(after - waypoints_.begin()) - 1], t);
 }
 
 QuinticTrajectory default_trajectory() {

@@ -9,6 +9,7 @@
 // reference holds the first position, after the last one it holds the last.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include <Eigen/Core>
@@ -35,6 +36,29 @@ class QuinticTrajectory {
 
   ReferencePoint sample(double time_s) const;
 
+  // sample() for a caller whose times mostly increase, as a rollout's do: the segment of the
+  // last sample is carried to the next instead of searched for (the search was a twentieth of a
+  // design-plant batch rollout). The same values as sample() at any time, in any order: an
+  // earlier time than the last starts again from the first segment.
+  class Cursor {
+   public:
+    // Keep `trajectory` alive while the cursor is used.
+    explicit Cursor(const QuinticTrajectory& trajectory) : trajectory_(&trajectory) {}
+    ReferencePoint sample(double time_s) {
+      const std::vector<Waypoint>& w = trajectory_->waypoints_;
+      if (time_s <= w.front().time_s) return trajectory_->hold(w.front());
+      if (time_s >= w.back().time_s) return trajectory_->hold(w.back());
+      if (time_s < w[segment_].time_s) segment_ = 0;
+      // To the segment [w_i, w_i+1) that holds the time; the bound only matters for a NaN.
+      while (segment_ + 2 < w.size() && !(time_s < w[segment_ + 1].time_s)) ++segment_;
+      return trajectory_->evaluate(trajectory_->segments_[segment_], time_s);
+    }
+
+   private:
+    const QuinticTrajectory* trajectory_;
+    std::size_t segment_ = 0;  // Index of the last sample's segment.
+  };
+
   double start_time() const { return waypoints_.front().time_s; }
   double end_time() const { return waypoints_.back().time_s; }
   const std::vector<Waypoint>& waypoints() const { return waypoints_; }
@@ -48,6 +72,24 @@ class QuinticTrajectory {
     Eigen::Vector3d start_m;         // p_a
     Eigen::Vector3d displacement_m;  // p_b - p_a
   };
+
+  // The reference resting at `w`, before the first waypoint or after the last.
+  static ReferencePoint hold(const Waypoint& w) {
+    return {w.position_m, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  }
+  // The reference at time t within segment g.
+  static ReferencePoint evaluate(const Segment& g, double t) {
+    const double rate = g.inverse_duration;  // ds/dt
+    const double s = (t - g.start_s) * rate;
+    const double s2 = s * s;
+    const double s3 = s2 * s;
+    // Shape h(s) = 10 s^3 - 15 s^4 + 6 s^5 and its derivatives with respect to s.
+    const double h = s3 * (10.0 + s * (-15.0 + 6.0 * s));
+    const double dh = s2 * (30.0 + s * (-60.0 + 30.0 * s));
+    const double ddh = s * (60.0 + s * (-180.0 + 120.0 * s));
+    const Eigen::Vector3d& delta = g.displacement_m;
+    return {g.start_m + h * delta, (dh * rate) * delta, (ddh * (rate * rate)) * delta};
+  }
 
   std::vector<Waypoint> waypoints_;
   std::vector<Segment> segments_;  // segments_[i] runs from waypoint i to waypoint i + 1.

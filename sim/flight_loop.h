@@ -195,12 +195,13 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, Trace
     --active_count;
   };
 
+  QuinticTrajectory::Cursor reference(shared.trajectory);
   T all_at_limit_s = T(0.0);
   T grounded_s = T(0.0);  // Time on the ground while the reference is in the air.
   for (long k = 0; k < control_steps && active_count > 0; ++k) {
     const double t = k * period;
     const MaskOf<T> finite = flight.finite();
-    const ReferencePoint ref = shared.trajectory.sample(t);
+    const ReferencePoint ref = reference.sample(t);
     const Measurement<T> truth = flight.measure();
     const Vec3<T> position_error(truth.position_m[0] - ref.position_m[0],
                                  truth.position_m[1] - ref.position_m[1],

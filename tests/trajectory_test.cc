@@ -1,5 +1,6 @@
 #include "core/trajectory.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include <Eigen/Dense>
@@ -87,6 +88,23 @@ TEST(Trajectory, HoldsBeforeStartAndAfterEnd) {
   EXPECT_EQ(after.position_m, Eigen::Vector3d(0, 0, 1));
   EXPECT_EQ(after.velocity_m_s, Eigen::Vector3d::Zero());
   EXPECT_EQ(traj.sample(-1.0).position_m, Eigen::Vector3d::Zero());
+}
+
+// The cursor carries its segment; it must give sample()'s bits at rising times (across every
+// waypoint, as a rollout samples), at a time earlier than the last, and outside the waypoints.
+TEST(Trajectory, CursorGivesSamplesBits) {
+  const QuinticTrajectory traj = default_trajectory();
+  QuinticTrajectory::Cursor cursor(traj);
+  auto same = [&](double t) {
+    const ReferencePoint a = cursor.sample(t), b = traj.sample(t);
+    EXPECT_EQ(a.position_m, b.position_m) << "t = " << t;
+    EXPECT_EQ(a.velocity_m_s, b.velocity_m_s) << "t = " << t;
+    EXPECT_EQ(a.acceleration_m_s2, b.acceleration_m_s2) << "t = " << t;
+  };
+  for (long k = 0; k <= 70000; ++k) same(k * 1e-3);
+  for (const double t : {64.999, 20.0, 19.999, 5.0, 4.0, -1.0, 35.5, 35.0, 50.0, 49.0, 70.0, 0.5})
+    same(t);
+  for (const Waypoint& w : traj.waypoints()) same(std::nextafter(w.time_s, -1.0));
 }
 
 TEST(Trajectory, RejectsBadWaypoints) {
