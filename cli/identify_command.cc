@@ -39,11 +39,12 @@ po::options_description identify_options() {
      "vx, vy, vz, roll, pitch, yaw, roll_rate, pitch_rate, yaw_rate, w1..w4, w_cmd1..w_cmd4)")
     ("horizon", integer(1, 10000)->default_value(d.horizon), "samples per prediction window")
     ("stride", integer(0, 10000)->default_value(d.stride),
-     "samples between window starts (0: the horizon)")
+     "samples between window starts (0: horizon + 1, windows share no sample; a smaller stride "
+     "counts samples twice and understates the standard deviations)")
     ("min-height", number(Range::at_least(0.0))->default_value(d.min_height_m),
      "windows lower than this above the lowest sample are on the ground and left out (m)")
     ("sigma-position", number(Range::above(0.0))->default_value(d.sigma_position_m),
-     "position noise level (m)")
+     "assumed position noise level (m); the second solve weighs by the measured one")
     ("sigma-velocity", number(Range::above(0.0))->default_value(d.sigma_velocity_m_s),
      "velocity noise level (m/s)")
     ("sigma-attitude", number(Range::above(0.0))->default_value(d.sigma_attitude_rad),
@@ -55,7 +56,7 @@ po::options_description identify_options() {
     ("loss", one_of({"huber", "cauchy", "none"})->default_value("huber"),
      "robust loss on each window's residual")
     ("loss-scale", number(Range::above(0.0))->default_value(d.loss_scale),
-     "where the loss leaves the quadratic (the window residual's norm, in noise levels)")
+     "where the loss leaves the quadratic (a residual block's RMS, in noise levels)")
     ("max-iterations", integer(1, 10000)->default_value(d.max_iterations),
      "Levenberg-Marquardt iterations at most")
     ("json", switch_value(), "print the report as one JSON object");
@@ -67,11 +68,18 @@ std::string report_text(const IdentifyReport& r, const std::string& source,
                         const std::string& plant_name) {
   std::string out;
   auto line = [&](const std::string& s) { out += s + "\n"; };
+  const char* drive = !r.used_commands ? "the recorded rotor speeds"
+                      : r.used_speeds  ? "the rotor commands through the motor lag"
+                                       : "the rotor commands through the motor lag (no speeds "
+                                         "recorded: from the commands' history)";
   line(fmt::format(
-      "quadtune identify: {}, {} samples, {} windows in the air ({} on the ground "
-      "left out), driven by {}",
+      "quadtune identify: {}, {} samples, {} windows in the air ({} on the ground left out{}), "
+      "each start state a shooting node of {} unknowns, driven by {}",
       source, r.samples, r.windows, r.skipped_windows,
-      r.used_commands ? "the rotor commands through the motor lag" : "the recorded rotor speeds"));
+      r.windows_without_history > 0
+          ? fmt::format(", {} before the motor history", r.windows_without_history)
+          : "",
+      r.node_size, drive));
   line(fmt::format("start plant {}; Ceres: {} iterations, {}; cost {:.6g} -> {:.6g}", plant_name,
                    r.iterations, r.termination, r.initial_cost, r.final_cost));
   line(fmt::format("{:<28} {:>14} {:>14} {:>12} {:>9}", "parameter", "start", "fitted", "std dev",
@@ -88,6 +96,11 @@ std::string report_text(const IdentifyReport& r, const std::string& source,
                        r.residual_rms[i]);
   }
   line("residual RMS per state: " + rms);
+  line(fmt::format(
+      "noise levels weighed by (measured): position {:.3g} m, velocity {:.3g} m/s, attitude "
+      "{:.3g} rad, body rate {:.3g} rad/s, rotor speed {:.3g} rad/s",
+      r.noise_levels[0], r.noise_levels[1], r.noise_levels[2], r.noise_levels[3],
+      r.noise_levels[4]));
   if (r.unidentifiable.empty()) {
     line("identifiable: every fitted parameter");
   } else {
@@ -105,7 +118,10 @@ std::string report_json(const IdentifyReport& r, const std::string& source,
       .add("samples", r.samples)
       .add("windows", r.windows)
       .add("skipped_windows", r.skipped_windows)
+      .add("windows_without_history", r.windows_without_history)
+      .add("node_size", r.node_size)
       .add("used_commands", r.used_commands)
+      .add("used_speeds", r.used_speeds)
       .add("iterations", r.iterations)
       .add("termination", r.termination)
       .add("converged", r.converged)
@@ -128,6 +144,11 @@ std::string report_json(const IdentifyReport& r, const std::string& source,
       rms.add(IdentifyReport::state_names()[i], r.residual_rms[i]);
   }
   j.add_raw("residual_rms", rms.str(false));
+  JsonObject noise;
+  const char* groups[] = {"position_m", "velocity_m_s", "attitude_rad", "rate_rad_s",
+                          "rotor_speed_rad_s"};
+  for (int g = 0; g < 5; ++g) noise.add(groups[g], r.noise_levels[g]);
+  j.add_raw("noise_levels", noise.str(false));
   std::string list = "[";
   for (std::size_t i = 0; i < r.unidentifiable.size(); ++i) {
     list += (i ? ", " : "") + json_quote(r.unidentifiable[i]);
@@ -145,7 +166,7 @@ int run_identify(const CommandContext& context) {
   const po::variables_map vm = parse_arguments(context.args, cli, options);
   if (vm.count("help")) {
     *context.out << "usage: quadtune identify --trace FLIGHT.csv [--fit LIST] [--out PLANT.ini]\n\n"
-                    "Fits plant parameters to a recorded flight (Ceres, prediction error over\n"
+                    "Fits plant parameters to a recorded flight (Ceres, multiple shooting over\n"
                     "short windows, robust loss) and writes the identified plant file.\n\n"
                  << cli << '\n'
                  << options << '\n';

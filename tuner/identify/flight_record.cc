@@ -30,6 +30,15 @@ std::vector<std::string> split(const std::string& line, char separator) {
 }
 
 bool is_command(const std::string& quantity) { return quantity.rfind("w_cmd", 0) == 0; }
+bool is_speed(const std::string& quantity) {
+  return quantity.size() == 2 && quantity[0] == 'w' && quantity[1] >= '1' && quantity[1] <= '4';
+}
+
+std::string header_excerpt(const std::vector<std::string>& header) {
+  return header.size() > 12
+             ? fmt::format("{}, ...", fmt::join(header.begin(), header.begin() + 12, ", "))
+             : fmt::format("{}", fmt::join(header, ", "));
+}
 
 }  // namespace
 
@@ -118,26 +127,39 @@ FlightRecord read_flight_record(const std::string& path,
     const auto at = std::find(header.begin(), header.end(), column);
     index[quantity] = at == header.end() ? -1 : static_cast<int>(at - header.begin());
   }
-  int commands = 0;
+  // The rotor speeds and the rotor commands are groups: each all there or all missing, and at
+  // least one of them there (something must drive the rotors).
+  int commands = 0, speeds = 0;
   for (const std::string& quantity : flight_quantity_names()) {
     if (index[quantity] >= 0) {
       commands += is_command(quantity);
+      speeds += is_speed(quantity);
       continue;
     }
-    if (is_command(quantity)) continue;
+    if (is_command(quantity) || is_speed(quantity)) continue;
     throw std::invalid_argument(fmt::format(
         "{} has no column '{}' (the {}): map it with --columns {}=NAME (its header: {})",
-        record.source, columns.at(quantity), quantity, quantity,
-        header.size() > 12
-            ? fmt::format("{}, ...", fmt::join(header.begin(), header.begin() + 12, ", "))
-            : fmt::format("{}", fmt::join(header, ", "))));
+        record.source, columns.at(quantity), quantity, quantity, header_excerpt(header)));
   }
   if (commands != 0 && commands != 4) {
     throw std::invalid_argument(fmt::format(
         "{} has {} of the four rotor command columns w_cmd1..w_cmd4: give all four or none",
         record.source, commands));
   }
+  if (speeds != 0 && speeds != 4) {
+    throw std::invalid_argument(
+        fmt::format("{} has {} of the four rotor speed columns w1..w4: give all four or none",
+                    record.source, speeds));
+  }
+  if (commands == 0 && speeds == 0) {
+    throw std::invalid_argument(fmt::format(
+        "{} has neither rotor speeds ('{}' ... for w1..w4) nor rotor commands ('{}' ... for "
+        "w_cmd1..w_cmd4): one of the two must drive the rotors; map them with --columns "
+        "w1=NAME,... or w_cmd1=NAME,... (its header: {})",
+        record.source, columns.at("w1"), columns.at("w_cmd1"), header_excerpt(header)));
+  }
   record.has_commands = commands == 4;
+  record.has_speeds = speeds == 4;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   while (std::getline(in, line)) {
     ++line_number;

@@ -18,8 +18,9 @@ namespace quadtune {
 // The quantities a record holds, by the names --columns maps (e.g. "x=pos_x").
 //   time (s); x, y, z (m, world, z up); vx, vy, vz (m/s, world); roll, pitch, yaw (rad, ZYX);
 //   roll_rate, pitch_rate, yaw_rate (rad/s, Euler-angle rates); w1..w4 (rad/s, rotor speeds);
-//   w_cmd1..w_cmd4 (rad/s, rotor speed commands; optional: without them the motor lag is not
-//   fitted and the rotor speeds are interpolated between samples).
+//   w_cmd1..w_cmd4 (rad/s, rotor speed commands). The speeds and the commands are each optional,
+//   but not both: with commands the motor model turns them into speeds (the motor lag can be
+//   fitted), with speeds alone they are interpolated between samples.
 // Default column names: those of `quadtune simulate --trace` (time_s, x_m, ..., w1_rad_s).
 const std::vector<std::string>& flight_quantity_names();
 const std::map<std::string, std::string>& default_flight_columns();
@@ -31,7 +32,7 @@ std::map<std::string, std::string> parse_column_map(const std::string& text);
 struct FlightSample {
   double time_s;
   Eigen::Vector3d position_m, velocity_m_s, euler_rad, euler_rate_rad_s;
-  Eigen::Vector4d rotor_speed_rad_s;
+  Eigen::Vector4d rotor_speed_rad_s;    // NaN when not recorded.
   Eigen::Vector4d rotor_command_rad_s;  // NaN when not recorded.
 };
 
@@ -39,10 +40,12 @@ struct FlightRecord {
   std::string source;  // "trace 'PATH'".
   std::vector<FlightSample> samples;
   bool has_commands = false;
+  bool has_speeds = false;
 };
 
 // Reads `path`; throws std::invalid_argument naming the file, the line and the column: a missing
-// file, a missing column (with the --columns entry that would map it), a value that is not a
+// file, a missing column (with the --columns entry that would map it), neither rotor speeds nor
+// rotor commands, a value that is not a
 // finite number, a row of the wrong width, timestamps that do not increase.
 FlightRecord read_flight_record(const std::string& path,
                                 const std::map<std::string, std::string>& columns);

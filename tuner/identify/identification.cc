@@ -6,11 +6,13 @@
 #include <memory>
 #include <stdexcept>
 
-#include <Eigen/SVD>
+#include <Eigen/Eigenvalues>
 #include <ceres/ceres.h>
 #include <fmt/format.h>
 
 #include "core/value_checks.h"
+#include "tuner/identify/marginal_information.h"
+#include "tuner/identify/shooting_window.h"
 
 namespace quadtune {
 
@@ -73,110 +75,6 @@ struct ParameterScaling {
   }
 };
 
-struct Window {
-  int first;  // Sample index of the window's start.
-  int last;   // ... and its end.
-};
-
-// The residual of one window: the predicted state at its last sample minus the recorded one,
-// each over its noise level.
-class WindowResidual {
- public:
-  static constexpr int kResiduals = IdentifyReport::kStates;
-
-  WindowResidual(const FlightRecord& record, Window window, const ParameterScaling& scaling,
-                 const IdentifyOptions& options, double gravity, double max_speed)
-      : record_(record),
-        window_(window),
-        scaling_(scaling),
-        options_(options),
-        gravity_(gravity),
-        max_speed_(max_speed) {}
-
-  template <typename T>
-  bool operator()(const T* theta, T* residual) const {
-    const Params<T> p = scaling_.physical(theta);
-    const std::vector<FlightSample>& samples = record_.samples;
-    const FlightSample& first = samples[window_.first];
-    BodyState<T> s;
-    const Eigen::Vector4d q = quaternion_of(first.euler_rad);
-    const Eigen::Vector3d rates = body_rates_of(first.euler_rad, first.euler_rate_rad_s);
-    for (int i = 0; i < 3; ++i) {
-      s[i] = T(first.position_m[i]);
-      s[3 + i] = T(first.velocity_m_s[i]);
-      s[10 + i] = T(rates[i]);
-    }
-    for (int i = 0; i < 4; ++i) s[6 + i] = T(q[i]);
-    Eigen::Matrix<T, 4, 1> speed = first.rotor_speed_rad_s.cast<T>();
-    for (int j = window_.first; j < window_.last; ++j) {
-      const double interval = samples[j + 1].time_s - samples[j].time_s;
-      const int steps =
-          std::max(1, static_cast<int>(std::ceil(interval / options_.max_step_s - 1e-9)));
-      const double dt = interval / steps;
-      for (int n = 0; n < steps; ++n) {
-        if (record_.has_commands) {
-          const RotorSpeedsOverStep<T> w =
-              motor_step(speed, samples[j].rotor_command_rad_s, p, max_speed_, dt);
-          body_step(s, w, p, gravity_, dt);
-          speed = w.end;
-        } else {
-          // Without commands: the recorded speeds, linear between samples.
-          const Eigen::Vector4d& a = samples[j].rotor_speed_rad_s;
-          const Eigen::Vector4d& b = samples[j + 1].rotor_speed_rad_s;
-          auto at = [&](double f) { return Eigen::Vector4d(a + f * (b - a)); };
-          const RotorSpeedsOverStep<double> w{at(double(n) / steps), at((n + 0.5) / steps),
-                                              at(double(n + 1) / steps)};
-          body_step(s, w, p, gravity_, dt);
-        }
-      }
-    }
-    const FlightSample& last = samples[window_.last];
-    for (int i = 0; i < 3; ++i) {
-      residual[i] = (s[i] - last.position_m[i]) / options_.sigma_position_m;
-      residual[3 + i] = (s[3 + i] - last.velocity_m_s[i]) / options_.sigma_velocity_m_s;
-    }
-    // Attitude: the rotation from the recorded to the predicted attitude, as a small angle
-    // about the body axes, 2 vec(q_rec^-1 q_pred).
-    const Eigen::Vector4d r = quaternion_of(last.euler_rad);
-    const T pw = s[6], px = s[7], py = s[8], pz = s[9];
-    const double rw = r[0], rx = -r[1], ry = -r[2], rz = -r[3];  // The conjugate.
-    const T ew = rw * pw - rx * px - ry * py - rz * pz;
-    const T sign = ew < T(0.0) ? T(-1.0) : T(1.0);  // The same rotation either way.
-    const T ex = rw * px + rx * pw + ry * pz - rz * py;
-    const T ey = rw * py - rx * pz + ry * pw + rz * px;
-    const T ez = rw * pz + rx * py - ry * px + rz * pw;
-    residual[6] = 2.0 * sign * ex / options_.sigma_attitude_rad;
-    residual[7] = 2.0 * sign * ey / options_.sigma_attitude_rad;
-    residual[8] = 2.0 * sign * ez / options_.sigma_attitude_rad;
-    const Eigen::Vector3d last_rates = body_rates_of(last.euler_rad, last.euler_rate_rad_s);
-    for (int i = 0; i < 3; ++i) {
-      residual[9 + i] = (s[10 + i] - last_rates[i]) / options_.sigma_rate_rad_s;
-    }
-    for (int i = 0; i < 4; ++i) {
-      residual[12 + i] =
-          record_.has_commands
-              ? T((speed[i] - last.rotor_speed_rad_s[i]) / options_.sigma_rotor_speed_rad_s)
-              : T(0.0);
-    }
-    return true;
-  }
-
-  double scale_of(int i) const {
-    if (i < 3) return options_.sigma_position_m;
-    if (i < 6) return options_.sigma_velocity_m_s;
-    if (i < 9) return options_.sigma_attitude_rad;
-    if (i < 12) return options_.sigma_rate_rad_s;
-    return options_.sigma_rotor_speed_rad_s;
-  }
-
- private:
-  const FlightRecord& record_;
-  Window window_;
-  const ParameterScaling& scaling_;
-  const IdentifyOptions& options_;
-  double gravity_, max_speed_;
-};
-
 void check_options(const IdentifyOptions& o) {
   if (o.fit.empty()) throw std::invalid_argument("fit: name at least one parameter");
   if (o.horizon < 1) throw std::invalid_argument("horizon must be at least 1 sample");
@@ -196,6 +94,154 @@ std::string joined_keys(const std::vector<int>& parameters, const std::vector<in
   for (std::size_t i = 0; i < parameters.size(); ++i) {
     out += (i == 0 ? "" : i + 1 == parameters.size() ? " and " : ", ");
     out += parameter_table()[free[parameters[i]]].key;
+  }
+  return out;
+}
+
+std::vector<Measurement> measurements_of(const FlightRecord& record) {
+  std::vector<Measurement> out;
+  out.reserve(record.samples.size());
+  for (const FlightSample& s : record.samples) {
+    out.push_back({s.time_s, s.position_m, s.velocity_m_s, quaternion_of(s.euler_rad),
+                   body_rates_of(s.euler_rad, s.euler_rate_rad_s), s.rotor_speed_rad_s,
+                   s.rotor_command_rad_s});
+  }
+  return out;
+}
+
+struct WindowPlan {
+  std::vector<WindowSpan> spans;
+  int on_ground = 0;
+  int without_history = 0;
+};
+
+// Windows of `horizon` intervals, `stride` samples apart; those that touch the ground are left
+// out (the prediction has no ground contact), and those without `warmup_s` of commands before
+// them when the rotor speed at their start comes from the commands' history.
+WindowPlan plan_windows(const std::vector<Measurement>& samples, const IdentifyOptions& o,
+                        double warmup_s) {
+  WindowPlan plan;
+  const int n = static_cast<int>(samples.size());
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const Measurement& m : samples) lowest = std::min(lowest, m.position_m.z());
+  const int stride = o.stride > 0 ? o.stride : o.horizon + 1;
+  int warmup_first = 0;
+  for (int first = 0; first + o.horizon < n; first += stride) {
+    const WindowSpan w{0, first, first + o.horizon};
+    bool airborne = true;
+    for (int j = w.first; j <= w.last; ++j) {
+      airborne = airborne && samples[j].position_m.z() > lowest + o.min_height_m;
+    }
+    if (!airborne) {
+      ++plan.on_ground;
+      continue;
+    }
+    if (warmup_s > 0.0) {
+      if (samples[first].time_s - samples[0].time_s < warmup_s) {
+        ++plan.without_history;
+        continue;
+      }
+      while (samples[first].time_s - samples[warmup_first + 1].time_s >= warmup_s) ++warmup_first;
+    }
+    plan.spans.push_back({warmup_s > 0.0 ? warmup_first : first, w.first, w.last});
+  }
+  return plan;
+}
+
+// A robust loss whose quadratic part holds a block of `residuals` whose RMS is below
+// `loss_scale` noise levels.
+ceres::LossFunction* loss_for(const IdentifyOptions& o, int residuals) {
+  const double a = o.loss_scale * std::sqrt(static_cast<double>(residuals));
+  if (o.loss == IdentifyLoss::kHuber) return new ceres::HuberLoss(a);
+  if (o.loss == IdentifyLoss::kCauchy) return new ceres::CauchyLoss(a);
+  return nullptr;
+}
+
+// Adds each window's node (started at the record), its prior and its prediction.
+template <int kNode>
+void add_windows(ceres::Problem& problem, const WindowContext& context,
+                 const std::vector<WindowSpan>& spans, const ParameterScaling& scaling,
+                 const IdentifyOptions& o, double* theta, std::vector<double>& nodes) {
+  nodes.assign(spans.size() * kNode, 0.0);
+  for (std::size_t k = 0; k < spans.size(); ++k) {
+    double* node = nodes.data() + k * kNode;
+    const Measurement& m = (*context.samples)[spans[k].first];
+    for (int i = 0; i < 3; ++i) {
+      node[i] = m.position_m[i];
+      node[3 + i] = m.velocity_m_s[i];
+      node[9 + i] = m.body_rate_rad_s[i];
+    }
+    for (int i = 12; i < kNode; ++i) node[i] = m.rotor_speed_rad_s[i - 12];
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<NodePrior<kNode>, kNode, kNode>(
+                                 new NodePrior<kNode>(context, spans[k].first)),
+                             loss_for(o, kNode), node);
+    using Window = ShootingWindow<kNode, ParameterScaling>;
+    auto* window = new Window(context, spans[k], scaling);
+    const int residuals = window->residual_count();
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<Window, ceres::DYNAMIC, kParameterCount, kNode>(window,
+                                                                                        residuals),
+        loss_for(o, residuals), theta, node);
+  }
+}
+
+ceres::Solver::Summary solve(ceres::Problem& problem, double* theta, std::vector<double>& nodes,
+                             int node_size, int max_iterations) {
+  ceres::Solver::Options solver;
+  // The nodes are independent of one another (no residual holds two), so the Schur complement
+  // eliminates them window by window and leaves a system as small as the parameters: the cost
+  // of an iteration grows with the flight's length, not with its cube.
+  solver.linear_solver_type = ceres::DENSE_SCHUR;
+  auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+  for (std::size_t k = 0; k < nodes.size(); k += node_size) {
+    ordering->AddElementToGroup(nodes.data() + k, 0);
+  }
+  ordering->AddElementToGroup(theta, 1);
+  solver.linear_solver_ordering = ordering;
+  solver.max_num_iterations = max_iterations;
+  // Converged when an iteration changes the cost by less than 1e-7 of it: at the cost of a noisy
+  // flight (about half its residual count, 2e4 on a 10 s flight at every third window) that
+  // moves the estimate by well under a tenth of its standard deviation (sqrt(2 dcost) sigma),
+  // and a noise-free flight's cost falls by orders of magnitude per iteration to its end.
+  solver.function_tolerance = 1e-7;
+  solver.gradient_tolerance = 1e-12;
+  // Relative to the whole vector, nodes included (rotor speeds of some 2000 rad/s): a step of
+  // 1e-8 of it still moves the parameters, so this test is kept out of the way.
+  solver.parameter_tolerance = 1e-14;
+  solver.num_threads = 1;  // Bit-identical results.
+  solver.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  return summary;
+}
+
+// The weighted residuals without the loss, and their Jacobian (columns: the free parameters,
+// then the nodes in order) when `jacobian` is given.
+std::vector<double> evaluate(ceres::Problem& problem, double* theta, std::vector<double>& nodes,
+                             int node_size, ceres::CRSMatrix* jacobian) {
+  ceres::Problem::EvaluateOptions evaluate;
+  evaluate.apply_loss_function = false;
+  evaluate.parameter_blocks.push_back(theta);
+  for (std::size_t k = 0; k < nodes.size(); k += node_size) {
+    evaluate.parameter_blocks.push_back(nodes.data() + k);
+  }
+  double cost = 0.0;
+  std::vector<double> residuals;
+  problem.Evaluate(evaluate, &cost, &residuals, nullptr, jacobian);
+  return residuals;
+}
+
+// Per channel group, sum r^2 and count over the residuals (each block a multiple of the node's
+// layout, so that a residual's channel is its index modulo the node size).
+struct ChannelSums {
+  std::array<double, 16> sum{};
+  std::array<long, 16> count{};
+};
+ChannelSums channel_sums(const std::vector<double>& residuals, int node_size) {
+  ChannelSums out;
+  for (std::size_t r = 0; r < residuals.size(); ++r) {
+    out.sum[r % node_size] += residuals[r] * residuals[r];
+    ++out.count[r % node_size];
   }
   return out;
 }
@@ -260,6 +306,11 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
   check_options(options);
   validate(start.vehicle);
   validate(start.crazys);
+  if (!record.has_commands && !record.has_speeds) {
+    throw std::invalid_argument(
+        fmt::format("{} has neither rotor speeds nor rotor commands: nothing drives the rotors",
+                    record.source));
+  }
   const bool fits_motor = std::any_of(options.fit.begin(), options.fit.end(), [](auto p) {
     return p == kMotorTimeConstantUp || p == kMotorTimeConstantDown;
   });
@@ -270,52 +321,51 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
         "motor-time-constant out of --fit",
         record.source));
   }
+  const RotorDrive drive = !record.has_commands ? RotorDrive::kRecordedSpeeds
+                           : record.has_speeds  ? RotorDrive::kCommandsFromNodeSpeeds
+                                                : RotorDrive::kCommandsFromHistory;
+  const int node_size = node_size_of(drive);
+  // Commands alone: the rotor speed at a window's start is the motor lag run over the commands
+  // of the 30 start time constants before it, from the command there (its start value is then
+  // forgotten to exp(-30); the fit's time constants stay within a few times the start's).
+  const double warmup_s = drive == RotorDrive::kCommandsFromHistory
+                              ? 30.0 * std::max(start.crazys.motor_time_constant_up_s,
+                                                start.crazys.motor_time_constant_down_s)
+                              : 0.0;
 
-  // Windows in the air.
-  const std::vector<FlightSample>& samples = record.samples;
+  const std::vector<Measurement> samples = measurements_of(record);
   const int n = static_cast<int>(samples.size());
-  double lowest = std::numeric_limits<double>::infinity();
-  for (const FlightSample& s : samples) lowest = std::min(lowest, s.position_m.z());
-  const int stride = options.stride > 0 ? options.stride : options.horizon;
-  std::vector<Window> windows;
-  int skipped = 0;
-  for (int first = 0; first + options.horizon < n; first += stride) {
-    const Window w{first, first + options.horizon};
-    bool airborne = true;
-    for (int j = w.first; j <= w.last; ++j) {
-      airborne = airborne && samples[j].position_m.z() > lowest + options.min_height_m;
-    }
-    if (airborne) {
-      windows.push_back(w);
-    } else {
-      ++skipped;
-    }
-  }
+  const WindowPlan plan = plan_windows(samples, options, warmup_s);
   const int free = static_cast<int>(options.fit.size());
   const int needed = std::max(10, 5 * free);
-  if (static_cast<int>(windows.size()) < needed) {
+  if (static_cast<int>(plan.spans.size()) < needed) {
     const double duration = n > 1 ? samples.back().time_s - samples.front().time_s : 0.0;
     throw std::invalid_argument(fmt::format(
         "{} is too short to identify {} parameter(s): {} samples ({:.3g} s), {} window(s) of {} "
-        "samples in the air (more than {} m above the lowest sample), at least {} needed; record "
-        "a longer flight or shorten --horizon",
-        record.source, free, n, duration, windows.size(), options.horizon, options.min_height_m,
-        needed));
+        "samples in the air (more than {} m above the lowest sample{}), at least {} needed; "
+        "record a longer flight or shorten --horizon",
+        record.source, free, n, duration, plan.spans.size(), options.horizon, options.min_height_m,
+        warmup_s > 0.0 ? fmt::format(", after {:.3g} s of rotor commands", warmup_s) : "", needed));
   }
 
   const ParameterScaling scaling(start);
   std::array<double, kParameterCount> theta{};
-  ceres::Problem::Options problem_options;
-  ceres::Problem problem(problem_options);
-  for (const Window& w : windows) {
-    auto* functor = new WindowResidual(record, w, scaling, options, start.crazys.gravity_m_s2,
-                                       start.vehicle.max_rotor_speed_rad_s);
-    auto* cost = new ceres::AutoDiffCostFunction<WindowResidual, WindowResidual::kResiduals,
-                                                 kParameterCount>(functor);
-    ceres::LossFunction* loss = nullptr;
-    if (options.loss == IdentifyLoss::kHuber) loss = new ceres::HuberLoss(options.loss_scale);
-    if (options.loss == IdentifyLoss::kCauchy) loss = new ceres::CauchyLoss(options.loss_scale);
-    problem.AddResidualBlock(cost, loss, theta.data());
+  const NoiseLevels assumed = {options.sigma_position_m, options.sigma_velocity_m_s,
+                               options.sigma_attitude_rad, options.sigma_rate_rad_s,
+                               options.sigma_rotor_speed_rad_s};
+  NoiseLevels noise = assumed;
+  const WindowContext context{&samples,
+                              &noise,
+                              drive,
+                              start.crazys.gravity_m_s2,
+                              start.vehicle.max_rotor_speed_rad_s,
+                              options.max_step_s};
+  ceres::Problem problem;
+  std::vector<double> nodes;
+  if (node_size == 16) {
+    add_windows<16>(problem, context, plan.spans, scaling, options, theta.data(), nodes);
+  } else {
+    add_windows<12>(problem, context, plan.spans, scaling, options, theta.data(), nodes);
   }
   std::vector<int> constant;
   for (int k = 0; k < kParameterCount; ++k) {
@@ -335,59 +385,72 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
     problem.SetParameterLowerBound(theta.data(), k, lower);
   }
 
-  ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::DENSE_QR;
-  solver.max_num_iterations = options.max_iterations;
-  solver.function_tolerance = 1e-12;
-  solver.gradient_tolerance = 1e-14;
-  solver.parameter_tolerance = 1e-12;
-  solver.num_threads = 1;  // Bit-identical results; the windows are cheap.
-  solver.logging_type = ceres::SILENT;
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver, &problem, &summary);
+  // Two solves: the first with the assumed noise levels, the second with each channel group's
+  // level measured from the first's residuals (a feasible generalised least squares), so that
+  // the weights, and the covariance, hold for the record's noise rather than the assumed one.
+  // The measured level is corrected for the unknowns' share of the residuals and kept above
+  // 1 % of the assumed one (a noise-free channel would otherwise weigh without limit).
+  const ceres::Solver::Summary first =
+      solve(problem, theta.data(), nodes, node_size, options.max_iterations);
+  {
+    const std::vector<double> residuals =
+        evaluate(problem, theta.data(), nodes, node_size, nullptr);
+    const ChannelSums sums = channel_sums(residuals, node_size);
+    const double rows = static_cast<double>(residuals.size());
+    const double dof = rows / std::max(1.0, rows - free - static_cast<double>(nodes.size()));
+    std::array<double, 5> sum{}, count{};
+    for (int i = 0; i < node_size; ++i) {
+      sum[group_of_channel(i)] += sums.sum[i];
+      count[group_of_channel(i)] += static_cast<double>(sums.count[i]);
+    }
+    for (int g = 0; g < 5; ++g) {
+      if (count[g] == 0.0) continue;
+      noise[g] = std::max(0.01 * assumed[g], noise[g] * std::sqrt(sum[g] / count[g] * dof));
+    }
+  }
+  const ceres::Solver::Summary summary =
+      solve(problem, theta.data(), nodes, node_size, options.max_iterations);
 
   IdentifyReport report;
-  report.windows = static_cast<int>(windows.size());
+  report.windows = static_cast<int>(plan.spans.size());
   report.samples = n;
-  report.skipped_windows = skipped;
-  report.used_commands = record.has_commands;
-  report.iterations = static_cast<int>(summary.iterations.size()) - 1;
-  report.initial_cost = summary.initial_cost;
+  report.skipped_windows = plan.on_ground;
+  report.windows_without_history = plan.without_history;
+  report.node_size = node_size;
+  report.used_commands = drive != RotorDrive::kRecordedSpeeds;
+  report.used_speeds = record.has_speeds;
+  report.noise_levels = noise;
+  report.iterations = static_cast<int>(first.iterations.size() + summary.iterations.size()) - 2;
+  report.initial_cost = first.initial_cost;
   report.final_cost = summary.final_cost;
   report.converged = summary.termination_type == ceres::CONVERGENCE;
   report.termination = fmt::format(
       "{}: {}", ceres::TerminationTypeToString(summary.termination_type), summary.message);
 
-  // The residuals' variance, for the covariance's scale: sum r^2 / (residuals - parameters).
-  double cost = 0.0;
-  std::vector<double> residuals;
   ceres::CRSMatrix jacobian;
-  ceres::Problem::EvaluateOptions evaluate;
-  evaluate.apply_loss_function = false;
-  problem.Evaluate(evaluate, &cost, &residuals, nullptr, &jacobian);
-  const int rows = static_cast<int>(residuals.size());
-  const int effective_rows = record.has_commands ? rows : rows / 16 * 12;
-  const double variance = 2.0 * cost / std::max(1, effective_rows - free);
-
-  // Residual RMS per state, physical units.
+  const std::vector<double> residuals =
+      evaluate(problem, theta.data(), nodes, node_size, &jacobian);
   {
-    const WindowResidual unit(record, windows[0], scaling, options, 0.0, 0.0);
-    std::array<double, IdentifyReport::kStates> sum{};
-    for (int r = 0; r < rows; ++r) sum[r % 16] += residuals[r] * residuals[r];
-    for (int i = 0; i < 16; ++i) {
-      report.residual_rms[i] = std::sqrt(sum[i] / report.windows) * unit.scale_of(i);
-      if (i >= 12 && !record.has_commands) {
-        report.residual_rms[i] = std::numeric_limits<double>::quiet_NaN();
-      }
+    const ChannelSums sums = channel_sums(residuals, node_size);
+    for (int i = 0; i < IdentifyReport::kStates; ++i) {
+      report.residual_rms[i] = i < node_size
+                                   ? std::sqrt(sums.sum[i] / static_cast<double>(sums.count[i])) *
+                                         noise[group_of_channel(i)]
+                                   : std::numeric_limits<double>::quiet_NaN();
     }
   }
 
   // Covariance of the free parameters (Ceres, in the manifold's tangent space: the free ones in
-  // order), scaled by the residuals' variance.
+  // order), the nodes' share taken out: Ceres inverts the whole J'J, nodes included, and
+  // returns the parameters' block. The weights are the measured noise levels, so no further
+  // scale. SPARSE_QR (SuiteSparse's SPQR on the sparse Jacobian) and not DENSE_SVD: J'J has
+  // 16 x windows + parameters columns (some 6000 on a 10 s flight), whose dense SVD takes
+  // minutes and gigabytes, while the sparse QR of this block-diagonal-plus-a-band structure
+  // takes a fraction of a second. SPARSE_QR gives no covariance where the flight cannot tell
+  // the parameters apart (rank deficiency): the report then says which, from the marginal
+  // information below.
   ceres::Covariance::Options covariance_options;
-  covariance_options.algorithm_type = ceres::DENSE_SVD;
-  covariance_options.null_space_rank = -1;  // A pseudo-inverse where the flight is blind.
-  covariance_options.min_reciprocal_condition_number = 1e-14;
+  covariance_options.algorithm_type = ceres::SPARSE_QR;
   covariance_options.num_threads = 1;
   ceres::Covariance covariance(covariance_options);
   const std::vector<std::pair<const double*, const double*>> blocks = {
@@ -398,31 +461,31 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
       covariance.Compute(blocks, &problem) &&
       covariance.GetCovarianceBlockInTangentSpace(theta.data(), theta.data(), c.data());
 
-  // Identifiability: the Jacobian's columns (tangent space: the free parameters) normalised.
-  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(rows, free);
-  for (int r = 0; r < jacobian.num_rows; ++r) {
-    for (int at = jacobian.rows[r]; at < jacobian.rows[r + 1]; ++at) {
-      j(r, jacobian.cols[at]) = jacobian.values[at];
-    }
-  }
+  // Identifiability: the information about the parameters once the nodes have absorbed what
+  // they can (tuner/identify/marginal_information.h), normalised to a unit diagonal; a relative
+  // eigenvalue below 1e-12 (a singular value of the Jacobian below 1e-6 of the largest) is a
+  // direction the flight cannot see.
+  Eigen::MatrixXd information = marginal_information(jacobian, free, node_size);
   std::vector<bool> identifiable(free, true);
   std::vector<int> free_index(options.fit.begin(), options.fit.end());
+  Eigen::VectorXd unit(free);
   for (int col = 0; col < free; ++col) {
-    const double norm = j.col(col).norm();
-    if (norm == 0.0) {
+    const double d = information(col, col);
+    unit[col] = d > 0.0 ? 1.0 / std::sqrt(d) : 0.0;
+    if (!(d > 0.0)) {
       identifiable[col] = false;
       report.unidentifiable.push_back(fmt::format("{}: the flight does not depend on it at all",
                                                   parameter_table()[free_index[col]].key));
-      j.col(col).setZero();
-    } else {
-      j.col(col) /= norm;
     }
   }
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(j, Eigen::ComputeThinV);
-  const Eigen::VectorXd& singular = svd.singularValues();
+  information = unit.asDiagonal() * information * unit.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(information);
+  const Eigen::VectorXd& values = eigen.eigenvalues();  // Increasing.
+  const double largest = values[free - 1];
   for (int k = 0; k < free; ++k) {
-    if (singular[0] == 0.0 || singular[k] / singular[0] >= 1e-6) continue;
-    const Eigen::VectorXd direction = svd.matrixV().col(k);
+    const double relative = largest > 0.0 ? std::max(0.0, values[k]) / largest : 0.0;
+    if (relative >= 1e-12) continue;
+    const Eigen::VectorXd direction = eigen.eigenvectors().col(k);
     std::vector<int> involved;
     for (int col = 0; col < free; ++col) {
       if (std::abs(direction[col]) > 0.1 && identifiable[col]) involved.push_back(col);
@@ -431,7 +494,7 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
     for (int col : involved) identifiable[col] = false;
     report.unidentifiable.push_back(fmt::format(
         "{}: the flight sees only a combination of them (relative singular value {:.2g})",
-        joined_keys(involved, free_index), singular[k] / singular[0]));
+        joined_keys(involved, free_index), std::sqrt(relative)));
   }
 
   report.plant = start;
@@ -443,7 +506,7 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
     f.start = scaling.start[k];
     f.value = scaling.start[k] + theta[k] * scaling.scale[k];
     const double var = c[static_cast<std::size_t>(col * free + col)];
-    f.std_dev = report.covariance_ok ? std::sqrt(std::max(0.0, var * variance)) * scaling.scale[k]
+    f.std_dev = report.covariance_ok ? std::sqrt(std::max(0.0, var)) * scaling.scale[k]
                                      : std::numeric_limits<double>::quiet_NaN();
     f.identifiable = identifiable[col];
     *parameter_table()[k].field(report.plant) = f.value;

@@ -1,25 +1,40 @@
 // System identification of the rigid-body plant from a recorded flight, with Ceres.
 //
-// Method: prediction error over short windows. From the recorded state at a window's first
-// sample, the plant (tuner/identify/rigid_body_prediction.h, differentiated by Ceres' Jets)
-// predicts the state `horizon` samples later, driven by the recorded rotor speeds, or by the
-// recorded rotor commands through the motor lag from the recorded speed at the window's start
-// when commands are there; the residual is the prediction minus the record (position, velocity,
-// attitude, body rates, rotor speeds), each over its noise level. Why this and not multiple
-// shooting: the record has the full state at every sample, so every window can start from a
-// measured state and there are no shooting nodes to fit (a 70 s flight would add 3500 x 17 of
-// them); why not one step: at 1 kHz a step's change of velocity is far below the sensor noise,
-// while over a 20-step window the signal grows with the window and the noise does not.
-// Windows are independent residual blocks, so a robust loss (Huber) down-weights the few a
-// glitch spoils. Windows that touch the ground (within `min_height_m` of the lowest sample) are
-// left out: the prediction has no ground contact.
+// Method: multiple shooting over short windows. The flight is cut into windows of `horizon`
+// sample intervals that share no sample; each window's start state (position, velocity,
+// attitude, body rates and, when the rotor commands drive the fit, the rotor speeds) is an
+// unknown of the fit, a shooting node (tuner/identify/shooting_window.h). A node has a prior
+// residual, itself against the record at its sample, and from it the plant
+// (tuner/identify/rigid_body_prediction.h, differentiated by Ceres' Jets) predicts every later
+// sample of the window, each compared with the record (position, velocity, attitude, body
+// rates, rotor speeds), each channel over its noise level. The rotors are driven by the
+// recorded commands through the motor lag (from the node's rotor speeds when speeds are
+// recorded, from the commands' own history when they are not) or, without commands, by the
+// recorded speeds.
 //
-// The report: the fitted values, their standard deviations from Ceres' covariance (scaled by the
-// residuals' variance, so that they hold for noise levels other than the assumed ones), the
-// residual RMS per state in physical units, and which fitted parameters the flight cannot
-// identify (directions of the Jacobian, its columns normalised, with a relative singular value
-// below 1e-6: e.g. mass together with the thrust coefficient, since only kF / m moves the
-// vehicle; a hover cannot identify the rotor drag).
+// Why nodes: starting each window at the *measured* state makes its noise a regressor (errors
+// in variables): CrazyS's rotor drag turns a start velocity 5 mm/s off into a moment that the
+// fit explains by a wrong inertia (Ixx came out 3.4 times too large that way). A node is
+// estimated from all the window's samples, so its error is what the data cannot tell, and the
+// parameters' covariance, taken with the nodes (Ceres' Covariance inverts the whole J'J), holds
+// their uncertainty too. Why windows that are not chained: with no residual holding two nodes
+// the nodes form an independent set, so a Schur solver (DENSE_SCHUR) eliminates them window by
+// window; a chain of continuity residuals would make the reduced system as large as the
+// flight. What the chain would add (the record's information across window boundaries) is one
+// interval in `horizon`. Why not one step: at 1 kHz a step's change of velocity is far below
+// the sensor noise, while over a 20-step window it grows with the window and the noise does not.
+//
+// Each window's prediction and each prior is one residual block under a robust loss (Huber), so
+// a glitch spoils one window only. Windows that touch the ground (within `min_height_m` of the
+// lowest sample) are left out: the prediction has no ground contact. Two solves: the second
+// weighs each channel group by the noise level the first one's residuals show.
+//
+// The report: the fitted values, their standard deviations from Ceres' covariance (with the
+// measured noise levels), the residual RMS per state in physical units, the noise levels, and
+// which fitted parameters the flight cannot identify (directions of the parameters' marginal
+// information, the nodes eliminated, with a relative singular value below 1e-6: e.g. mass
+// together with the thrust coefficient, since only kF / m moves the vehicle; a hover cannot
+// identify the rotor drag).
 #pragma once
 
 #include <array>
@@ -37,17 +52,18 @@ enum class IdentifyLoss { kHuber, kCauchy, kNone };
 struct IdentifyOptions {
   std::vector<identify::PlantParameter> fit;  // At least one.
   int horizon = 20;                           // Samples per prediction window.
-  int stride = 0;  // Samples between window starts; 0: the horizon (windows do not overlap).
+  int stride = 0;  // Samples between window starts; 0: horizon + 1 (windows share no sample).
   double max_step_s = 1e-3;    // RK4 steps at most this long (longer intervals are split).
   double min_height_m = 0.01;  // Windows below this above the lowest sample are on the ground.
-  // Noise levels: the residuals' scales (the tune's sensor noise, and 1 rad/s on rotor speeds).
+  // Assumed noise levels: the first solve's residual scales (the tune's sensor noise, and 1 rad/s
+  // on rotor speeds); the second solve's are measured.
   double sigma_position_m = 5e-4;
   double sigma_velocity_m_s = 5e-3;
   double sigma_attitude_rad = 1e-3;
   double sigma_rate_rad_s = 5e-3;
   double sigma_rotor_speed_rad_s = 1.0;
   IdentifyLoss loss = IdentifyLoss::kHuber;
-  double loss_scale = 10.0;  // Where the loss leaves the quadratic, in noise levels (block norm).
+  double loss_scale = 3.0;  // Where the loss leaves the quadratic: a block's RMS in noise levels.
   int max_iterations = 100;
 };
 
@@ -74,11 +90,19 @@ struct IdentifyReport {
   std::vector<std::string> unidentifiable;
   static constexpr int kStates = 16;
   static const std::array<const char*, kStates>& state_names();  // x_m ... w4_rad_s
-  std::array<double, kStates> residual_rms{};  // Physical units; rotor speeds NaN without commands.
+  // Physical units; rotor speeds NaN unless both speeds and commands are recorded.
+  std::array<double, kStates> residual_rms{};
+  // The noise levels the fit weighed by, measured from its residuals: position (m), velocity
+  // (m/s), attitude (rad), body rate (rad/s), rotor speed (rad/s; the assumed one unless both
+  // speeds and commands are recorded).
+  std::array<double, 5> noise_levels{};
   int windows = 0;
   int samples = 0;
-  int skipped_windows = 0;  // On the ground.
-  bool used_commands = false;
+  int skipped_windows = 0;          // On the ground.
+  int windows_without_history = 0;  // Commands alone: too early for the motor warm-up.
+  int node_size = 0;                // Unknowns per window's start state.
+  bool used_commands = false;       // The commands drive the rotors (through the motor lag).
+  bool used_speeds = false;         // Rotor speeds recorded.
   int iterations = 0;
   double initial_cost = 0.0, final_cost = 0.0;
   std::string termination;  // Ceres' termination type and message.
@@ -88,7 +112,7 @@ struct IdentifyReport {
 
 // Fits `options.fit` of `start` to `record`. Throws std::invalid_argument for a record that
 // cannot identify them: too short (fewer usable windows than needed), no commands when the motor
-// lag is fitted, a plant start point that is not valid.
+// lag is fitted, neither rotor speeds nor commands, a plant start point that is not valid.
 IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& start,
                               const IdentifyOptions& options);
 
