@@ -38,7 +38,8 @@ Axes:
   A+B=...            several variables set to the same values (b2+b3=0.1:10:9 ties roll, pitch)
   gains=SET,...      whole gain sets: published, public_95_6, public_100_5, public_90_10, a gains
                      file, or LABEL=FILE (the label goes in the CSV)
-  plant=design,crazys
+  plant=NAME,...     whole plants: crazys, design, crazyflie, crazys-multibody, a plant file, or
+                     LABEL=FILE (the plant's dynamics and parameters; not the controller's model)
 NAME is a gain (kp kd k1..k4 lambda1..lambda4 b1..b4) or one of
   mass-scale inertia-scale thrust-coefficient-scale moment-coefficient-scale
   motor-time-constant-scale wind-x wind-y wind-z gust-intensity gust-time-constant

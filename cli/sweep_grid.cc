@@ -210,15 +210,26 @@ void parse_gain_sets(const std::string& spec, const std::string& text, SweepAxis
 }
 
 void parse_plants(const std::string& spec, const std::string& text, SweepAxis& axis) {
+  const std::vector<std::string>& presets = plant_preset_names();
   for (const std::string& entry : split(text, ',')) {
-    if (entry == "crazys") {
-      axis.plants.push_back(PlantKind::kCrazyS);
-    } else if (entry == "design") {
-      axis.plants.push_back(PlantKind::kDesign);
+    const std::size_t equals = entry.find('=');
+    const std::string label = equals == std::string::npos ? entry : trim(entry.substr(0, equals));
+    const std::string what = equals == std::string::npos ? entry : trim(entry.substr(equals + 1));
+    if (label.empty() || what.empty()) fail(spec, fmt::format("'{}': write LABEL=FILE", entry));
+    if (std::find(presets.begin(), presets.end(), what) != presets.end()) {
+      axis.plants.push_back(plant_preset(what));
+    } else if (what.find_first_of("/.") == std::string::npos) {
+      fail(spec, fmt::format("plant '{}' is not a preset ({}) nor a plant file (a path)", what,
+                             fmt::join(presets, ", ")));
     } else {
-      fail(spec, fmt::format("plant '{}': must be 'crazys' or 'design'", entry));
+      try {
+        axis.plants.push_back(read_plant_file(what));
+      } catch (const std::exception& e) {
+        fail(spec, fmt::format("plant '{}' is not a preset ({}) nor a usable plant file: {}", what,
+                               fmt::join(presets, ", "), e.what()));
+      }
     }
-    axis.labels.push_back(entry);
+    axis.labels.push_back(label);
   }
 }
 
@@ -245,7 +256,8 @@ void SweepAxis::apply(std::size_t i, SweepPoint& point) const {
       point.gains = gain_sets[i];
       break;
     case Kind::kPlant:
-      point.scenario.plant = plants[i];
+      point.scenario.plant = plants[i].dynamics;
+      point.plant = &plants[i];
       break;
   }
 }

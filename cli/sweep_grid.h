@@ -10,7 +10,10 @@
 // sweep_variables()), or one of two categorical axes:
 //   gains=published,public_95_6,tuned=runs/tune/best_gains.ini
 //                     whole gain sets: a public set's name, a gains file, or LABEL=FILE
-//   plant=design,crazys
+//   plant=design,crazys,crazyflie,true=plant.ini
+//                     whole plants: a preset's name (crazys, design, crazyflie,
+//                     crazys-multibody), a plant file, or LABEL=FILE; each replaces the plant's
+//                     dynamics and parameters (not the controller's model, --model-file)
 // The product is ordered like nested loops: the first --vary is the outermost, the last one
 // changes fastest. A point's base is the flight the other options describe; the gains axis
 // replaces all 14 gains first, then every numeric axis sets its variables.
@@ -20,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/plant_file.h"
 #include "core/gains.h"
 #include "sim/rollout.h"
 
@@ -30,6 +34,8 @@ struct SweepPoint {
   Gains gains;
   Scenario scenario;
   SimulationOptions options;
+  // The plant of a plant axis (owned by the grid), or null: the flight's plant.
+  const PlantDescription* plant = nullptr;
 };
 
 // A numeric variable an axis can set.
@@ -55,10 +61,10 @@ struct SweepAxis {
   std::string column;                           // CSV column: "kd", "b2+b3", "gains", "plant".
   std::vector<const SweepVariable*> variables;  // kNumber: what it sets (one or tied several).
   bool log = false;
-  std::vector<double> values;       // kNumber.
-  std::vector<std::string> labels;  // Each value as the CSV writes it.
-  std::vector<Gains> gain_sets;     // kGains.
-  std::vector<PlantKind> plants;    // kPlant.
+  std::vector<double> values;            // kNumber.
+  std::vector<std::string> labels;       // Each value as the CSV writes it.
+  std::vector<Gains> gain_sets;          // kGains.
+  std::vector<PlantDescription> plants;  // kPlant.
 
   std::size_t size() const { return labels.size(); }
   void apply(std::size_t value_index, SweepPoint& point) const;

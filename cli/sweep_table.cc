@@ -81,6 +81,17 @@ SweepRow combine_point(const Gains& gains, const std::vector<RolloutResult>& fli
   return row;
 }
 
+// The plant parts of the flights' common inputs for a point: its plant axis's plant, or the
+// flight's.
+FlightCommon common_for(const SweepSettings& s, const SweepPoint& p) {
+  FlightCommon common = s.common;
+  if (p.plant != nullptr) {
+    common.crazys = p.plant->crazys;
+    common.plant_vehicle = p.plant->vehicle;
+  }
+  return common;
+}
+
 std::vector<SweepRow> fly_sweep(const SweepSettings& s, int threads,
                                 const std::function<void(std::size_t)>& progress) {
   const std::size_t points = s.grid.size();
@@ -88,15 +99,22 @@ std::vector<SweepRow> fly_sweep(const SweepSettings& s, int threads,
   const std::size_t batch_points = std::max<std::size_t>(1, kBatchFlights / per_point);
   std::vector<SweepRow> rows;
   rows.reserve(points);
-  for (std::size_t first = 0; first < points; first += batch_points) {
-    const std::size_t last = std::min(points, first + batch_points);
+  for (std::size_t first = 0, last = 0; first < points; first = last) {
+    // A batch shares one plant: it ends early where a plant axis changes the plant.
+    const PlantDescription* plant = s.grid.point(first, s.base).plant;
+    last = first + 1;
+    while (last < std::min(points, first + batch_points) &&
+           s.grid.point(last, s.base).plant == plant) {
+      ++last;
+    }
     std::vector<FlightCase> flights;
     flights.reserve((last - first) * per_point);
     for (std::size_t i = first; i < last; ++i) {
       const std::vector<FlightCase> f = point_flights(s, i);
       flights.insert(flights.end(), f.begin(), f.end());
     }
-    const std::vector<RolloutResult> results = fly_flights(s.common, flights, threads);
+    const std::vector<RolloutResult> results =
+        fly_flights(common_for(s, s.grid.point(first, s.base)), flights, threads);
     for (std::size_t i = first; i < last; ++i) {
       const std::size_t at = (i - first) * per_point;
       const auto begin = results.begin() + static_cast<long>(at);

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "cli/flight_options.h"
+#include "cli/plant_file.h"
 #include "cli/sweep_grid.h"
 #include "cli/sweep_table.h"
 #include "cli/usage_error.h"
@@ -138,7 +139,9 @@ TEST(SweepGrid, BadSpecsAreOneLineUsageErrors) {
            {{"b2+b2=1:2:2"}, {}, "named twice"},
            {{"kd=1:2:2"}, {"kp"}, "option 'log' = 'kp': no --vary axis varies 'kp'"},
            {{"gains=published,nosuchset"}, {}, "neither a public set"},
-           {{"plant=gazebo"}, {}, "must be 'crazys' or 'design'"},
+           {{"plant=gazebo"}, {}, "plant 'gazebo' is not a preset (crazys, design, crazyflie"},
+           {{"plant=no/such.ini"}, {}, "plant 'no/such.ini' is not a preset"},
+           {{"plant=label="}, {}, "write LABEL=FILE"},
            {{}, {}, "option 'vary' is required"},
        }) {
     try {
@@ -166,8 +169,8 @@ TEST(SweepTable, InvalidPointsAndOversizedSweepsAreRefusedBeforeFlying) {
 }
 
 TEST(SweepTable, AggregatedScenariosMatchTheTunersAggregate) {
-  std::vector<CostTerms> per = {{1, 0, 0, 0, 0, 0}, {3, 0, 0, 0, 0, 0}, {2, 0, 0, 0, 0, 0},
-                                {3, 1, 0, 0, 0, 0}};
+  std::vector<CostTerms> per = {
+      {1, 0, 0, 0, 0, 0}, {3, 0, 0, 0, 0, 0}, {2, 0, 0, 0, 0, 0}, {3, 1, 0, 0, 0, 0}};
   EXPECT_EQ(aggregated_scenarios(per, Aggregate::kMean, 0.25), (std::vector<int>{0, 1, 2, 3}));
   EXPECT_EQ(aggregated_scenarios(per, Aggregate::kWorst, 0.25), (std::vector<int>{3}));
   EXPECT_EQ(aggregated_scenarios(per, Aggregate::kCvar, 0.5), (std::vector<int>{3, 1}));
@@ -178,6 +181,31 @@ TEST(SweepTable, AggregatedScenariosMatchTheTunersAggregate) {
     EXPECT_DOUBLE_EQ(aggregate(per, how, 0.5, CostWeights{}).total(), sum / used.size())
         << to_string(how);
   }
+}
+
+// A plant axis takes the presets and plant files: each point flies that plant (its dynamics and
+// parameters), the controller's model unchanged, as simulate --plant NAME would.
+TEST(SweepTable, APlantAxisFliesPresetsAndPlantFiles) {
+  const std::string file =
+      (std::filesystem::temp_directory_path() / "sweep_test_crazyflie.ini").string();
+  std::ofstream(file) << plant_preset_text("crazyflie");
+  const SweepSettings s =
+      settings_for({"plant=crazys,design,crazyflie,crazys-multibody,mine=" + file});
+  ASSERT_EQ(s.grid.axes()[0].labels.back(), "mine");
+  const std::vector<SweepRow> rows = fly_sweep(s, 2);
+  ASSERT_EQ(rows.size(), 5u);
+  const char* presets[] = {"crazys", "design", "crazyflie", "crazys-multibody", "crazyflie"};
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const PlantDescription plant = plant_preset(presets[i]);
+    Scenario scenario = s.grid.point(i, s.base).scenario;
+    EXPECT_EQ(scenario.plant, plant.dynamics);
+    const RolloutResult one = fly({s.common.model, s.base.gains, s.common.trajectory, scenario,
+                                   s.base.options, plant.crazys, plant.vehicle});
+    EXPECT_EQ(rows[i].metrics.rms_position_error_m, one.metrics.rms_position_error_m) << presets[i];
+  }
+  // The presets differ: crazyflie's rotor drag is a hundredth of crazys'.
+  EXPECT_NE(rows[0].metrics.rms_position_error_m, rows[2].metrics.rms_position_error_m);
+  EXPECT_EQ(rows[2].metrics.rms_position_error_m, rows[4].metrics.rms_position_error_m);
 }
 
 TEST(SweepTable, RowsAreTheFlightsSimulateWouldFly) {
