@@ -8,9 +8,11 @@
 # inertia, motor time constants and rotor drag to that trace; a tune on the identified plant and
 # a tune on the nominal plant, at the same budget, then fly the true plant.
 # Writes $OUT (default results/identification/): cross_plant.csv, identified.ini,
-# identification.json, identify_then_tune.csv, summary.md. BUDGET (rollouts per tune, default
-# 16000, the default tune's) sets the cost: three tunes and one identification, some 3-5 minutes
-# on 2 idle cores.
+# identification.json, identify_then_tune.csv, summary.md, values.json (the numbers the
+# README's prose quotes). BUDGET (rollouts per tune, default
+# 16000, the default tune's) sets the cost: three tunes and one identification of the 70 s
+# flight, 216 s of CPU (measured: 15 min of wall time on 2 cores shared with other jobs; the
+# identification alone 41 s of CPU and 1.7 GB).
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 
@@ -111,6 +113,21 @@ for k, p in ident["parameters"].items():
 ilines += ["", f"Ceres: {ident['iterations']} iterations, {ident['termination']}; "
            f"{ident['windows']} windows. Not identifiable: "
            f"{'; '.join(ident['unidentifiable']) or 'none'}.", ""]
+short = {"published": "published", "tuned on crazys": "crazys_tune",
+         "tuned on crazyflie": "crazyflie_tune", "tuned on the identified plant": "identified_tune"}
+values = {"budget": int(budget), "windows": ident["windows"], "iterations": ident["iterations"]}
+for name in ("cross_plant", "identify_then_tune"):
+    for plant, gains, m in rows(name):
+        key = f"{plant}_{short[gains]}"
+        values[f"{key}_status"] = m["status"] if m["status"] == "ok" else \
+            f"{m['status']} at {m['flown_time_s']:.1f} s"
+        values[f"{key}_rms_mm"] = f"{1e3 * m['rms_position_error_m']:.1f}"
+        values[f"{key}_saturation"] = f"{100 * m['saturation_fraction']:.1f} %"
+for k, p in ident["parameters"].items():
+    key = k.replace("-", "_")
+    values[f"{key}_error_pct"] = f"{100 * (p['value'] / float(truth[k]) - 1):+.2g} %"
+    values[f"{key}_start_error_pct"] = f"{100 * (p['start'] / float(truth[k]) - 1):+.0f} %"
+json.dump(values, open(f"{out}/values.json", "w"), indent=1, sort_keys=True)
 text = [f"# Tune for the vehicle you have (studies/identification.sh, BUDGET={budget})", ""]
 text += table("cross_plant", "cross_plant.csv", "Gains across plants")
 text += ilines
