@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Study 9: tune for the vehicle you have. (1) Gains tuned on the crazys plant flown on the
+# Study 10: tune for the vehicle you have. (1) Gains tuned on the crazys plant flown on the
 # crazyflie plant (a real Crazyflie's published identification: a hundredth of CrazyS's rotor
 # drag, 0.072 s motors, thrust-to-weight 1.95) and the other way round, beside the published
 # set. On each plant the controller's model is that plant's vehicle (--model-file), as a user
@@ -10,9 +10,9 @@
 # Writes $OUT (default results/identification/): cross_plant.csv, identified.ini,
 # identification.json, identify_then_tune.csv, summary.md, values.json (the numbers the
 # README's prose quotes). BUDGET (rollouts per tune, default
-# 16000, the default tune's) sets the cost: three tunes and one identification of the 70 s
-# flight, 216 s of CPU (measured: 15 min of wall time on 2 cores shared with other jobs; the
-# identification alone 41 s of CPU and 1.7 GB).
+# 16000, the default tune's) sets the cost: four tunes and one identification of the 70 s
+# flight (the identification alone 41 s of CPU and 1.7 GB; see results/README.md for the
+# study's run time).
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 
@@ -65,8 +65,13 @@ run "$QUADTUNE" simulate --plant-file "$work/true_plant.ini" --trace "$work/true
 run "$QUADTUNE" identify --trace "$work/true_flight.csv" --fit mass,inertia,motor-time-constant,drag \
   --out "$OUT/identified.ini" --json > "$OUT/identification.json"
 tune identified --plant-file "$OUT/identified.ini"
+# The default's rotor-limit budget (16.5 % of steps on the nominal plant) was set for crazys; a
+# heavier vehicle cannot track as tightly within it. The same tune without the budget shows what
+# the identified plant buys at the saturation the nominal tune runs into on the true plant.
+tune identified_no_budget --plant-file "$OUT/identified.ini" --nominal-saturation-limit 1
 {
-  for gains in published "$work/crazys/best_gains.ini" "$work/identified/best_gains.ini"; do
+  for gains in published "$work/crazys/best_gains.ini" "$work/identified/best_gains.ini" \
+               "$work/identified_no_budget/best_gains.ini"; do
     echo "true $gains $(fly "$gains" --plant-file "$work/true_plant.ini")"
     echo "true_noisy $gains $(fly "$gains" --plant-file "$work/true_plant.ini" "${SENSOR_NOISE[@]}")"
   done
@@ -77,7 +82,9 @@ import json, sys
 work, out, budget = sys.argv[1], sys.argv[2], sys.argv[3]
 label = {"published": "published", f"{work}/crazys/best_gains.ini": "tuned on crazys",
          f"{work}/crazyflie/best_gains.ini": "tuned on crazyflie",
-         f"{work}/identified/best_gains.ini": "tuned on the identified plant"}
+         f"{work}/identified/best_gains.ini": "tuned on the identified plant",
+         f"{work}/identified_no_budget/best_gains.ini":
+             "tuned on the identified plant, no rotor-limit budget"}
 def rows(name):
     for line in open(f"{work}/{name}.jsonl"):
         plant, gains, text = line.split(" ", 2)
@@ -114,7 +121,8 @@ ilines += ["", f"Ceres: {ident['iterations']} iterations, {ident['termination']}
            f"{ident['windows']} windows. Not identifiable: "
            f"{'; '.join(ident['unidentifiable']) or 'none'}.", ""]
 short = {"published": "published", "tuned on crazys": "crazys_tune",
-         "tuned on crazyflie": "crazyflie_tune", "tuned on the identified plant": "identified_tune"}
+         "tuned on crazyflie": "crazyflie_tune", "tuned on the identified plant": "identified_tune",
+         "tuned on the identified plant, no rotor-limit budget": "identified_no_budget_tune"}
 values = {"budget": int(budget), "windows": ident["windows"], "iterations": ident["iterations"]}
 for name in ("cross_plant", "identify_then_tune"):
     for plant, gains, m in rows(name):

@@ -40,6 +40,18 @@ def run(*args):
     return subprocess.run([BINARY, *args], capture_output=True, text=True, check=False)
 
 
+def compile_and_run(folder, name, source):
+    """Builds `source` against the library's headers and an exported header in `folder`, runs
+    it and returns the words it prints."""
+    program = os.path.join(folder, f"{name}.cc")
+    with open(program, "w") as f:
+        f.write(source)
+    executable = os.path.join(folder, name)
+    subprocess.run([CXX, "-std=c++20", "-Wall", "-Werror", "-I", SOURCE_DIR, "-I", folder,
+                    program, "-o", executable], check=True)
+    return subprocess.run([executable], capture_output=True, text=True, check=True).stdout.split()
+
+
 class ExportRoundTrip(unittest.TestCase):
     def setUp(self):
         self.dir = tempfile.TemporaryDirectory()
@@ -78,22 +90,17 @@ class ExportRoundTrip(unittest.TestCase):
     def test_cpp_header_compiles_to_the_same_bits(self):
         header = os.path.join(self.dir.name, "exported_gains.h")
         self.export("cpp", "--name", "kAwkward", "--out", header)
-        program = os.path.join(self.dir.name, "print_gains.cc")
-        with open(program, "w") as f:
-            f.write('#include <cstdio>\n#include "exported_gains.h"\n'
-                    "static_assert(kAwkward.kd > 0.0);  // A constant expression.\n"
-                    "int main() {\n"
-                    "  const quadtune::Gains& g = kAwkward;\n"
-                    '  std::printf("%a\\n%a\\n", g.kp, g.kd);\n'
-                    '  for (double v : g.k) std::printf("%a\\n", v);\n'
-                    '  for (double v : g.lambda) std::printf("%a\\n", v);\n'
-                    '  for (double v : g.b) std::printf("%a\\n", v);\n'
-                    "}\n")
-        executable = os.path.join(self.dir.name, "print_gains")
-        subprocess.run([CXX, "-std=c++20", "-Wall", "-Werror", "-I", SOURCE_DIR, "-I",
-                        self.dir.name, program, "-o", executable], check=True)
-        printed = subprocess.run([executable], capture_output=True, text=True,
-                                 check=True).stdout.split()
+        printed = compile_and_run(
+            self.dir.name, "print_gains",
+            '#include <cstdio>\n#include "exported_gains.h"\n'
+            "static_assert(kAwkward.kd > 0.0);  // A constant expression.\n"
+            "int main() {\n"
+            "  const quadtune::Gains& g = kAwkward;\n"
+            '  std::printf("%a\\n%a\\n", g.kp, g.kd);\n'
+            '  for (double v : g.k) std::printf("%a\\n", v);\n'
+            '  for (double v : g.lambda) std::printf("%a\\n", v);\n'
+            '  for (double v : g.b) std::printf("%a\\n", v);\n'
+            "}\n")
         self.assert_same_bits(dict(zip(NAMES, map(float.fromhex, printed))))
 
     def test_out_writes_the_same_text_as_stdout(self):
@@ -148,19 +155,14 @@ class ExportOtherLaw(unittest.TestCase):
     def test_cpp_header_holds_the_law(self):
         header = os.path.join(self.dir.name, "exported_gains.h")
         self.export("cpp", "--out", header)
-        program = os.path.join(self.dir.name, "print_law.cc")
-        with open(program, "w") as f:
-            f.write('#include <cstdio>\n#include "exported_gains.h"\n'
-                    "static_assert(kExportedGains.controller ==\n"
-                    "              quadtune::ControllerKind::kSuperTwisting);\n"
-                    "int main() {\n"
-                    '  for (int i = 0; i < 8; ++i) std::printf("%a\\n", kExportedGains.extra[i]);\n'
-                    "}\n")
-        executable = os.path.join(self.dir.name, "print_law")
-        subprocess.run([CXX, "-std=c++20", "-Wall", "-Werror", "-I", SOURCE_DIR, "-I",
-                        self.dir.name, program, "-o", executable], check=True)
-        printed = subprocess.run([executable], capture_output=True, text=True,
-                                 check=True).stdout.split()
+        printed = compile_and_run(
+            self.dir.name, "print_law",
+            '#include <cstdio>\n#include "exported_gains.h"\n'
+            "static_assert(kExportedGains.controller ==\n"
+            "              quadtune::ControllerKind::kSuperTwisting);\n"
+            "int main() {\n"
+            '  for (int i = 0; i < 8; ++i) std::printf("%a\\n", kExportedGains.extra[i]);\n'
+            "}\n")
         for (name, value), text in zip(self.EXTRA.items(), printed):
             self.assertEqual(bits(float.fromhex(text)), bits(value), name)
 
