@@ -91,20 +91,23 @@ def rows(name):
         yield plant, label[gains], json.loads(text)
 def table(name, csv, title):
     lines = [f"### {title}", "",
-             "| plant | gains | status | RMS (mm) | z (mm) | yaw (rad) | saturation | chattering |",
-             "|---|---|---|---|---|---|---|---|"]
+             "| plant | gains | status | RMS (mm) | z (mm) | yaw (rad) | saturation | chattering | "
+             "commanded tilt p99 (deg) |",
+             "|---|---|---|---|---|---|---|---|---|"]
     with open(f"{out}/{csv}", "w") as f:
         f.write(f"# regenerate: studies/identification.sh (BUDGET={budget})\n")
         f.write("plant,gains,status,flown_s,rms_position_error_m,rms_z_m,rms_yaw_error_rad,"
-                "saturation_fraction,chattering_rad_s2\n")
+                "saturation_fraction,chattering_rad_s2,commanded_tilt_p99_deg\n")
         for plant, gains, m in rows(name):
             z = m["rms_error_z_m"]
             f.write(f"{plant},{gains},{m['status']},{m['flown_time_s']},{m['rms_position_error_m']},"
-                    f"{z},{m['rms_yaw_error_rad']},{m['saturation_fraction']},{m['chattering']}\n")
+                    f"{z},{m['rms_yaw_error_rad']},{m['saturation_fraction']},{m['chattering']},"
+                    f"{m['commanded_tilt_p99_deg']}\n")
             status = m["status"] if m["status"] == "ok" else f"{m['status']} at {m['flown_time_s']:.1f} s"
             lines.append(f"| {plant} | {gains} | {status} | {1e3 * m['rms_position_error_m']:.1f} | "
                          f"{1e3 * z:.1f} | {m['rms_yaw_error_rad']:.3f} | "
-                         f"{100 * m['saturation_fraction']:.1f} % | {m['chattering']:.3g} |")
+                         f"{100 * m['saturation_fraction']:.1f} % | {m['chattering']:.3g} | "
+                         f"{m['commanded_tilt_p99_deg']:.1f} |")
     return lines + [""]
 ident = json.load(open(f"{out}/identification.json"))
 truth = {}
@@ -131,6 +134,8 @@ for name in ("cross_plant", "identify_then_tune"):
             f"{m['status']} at {m['flown_time_s']:.1f} s"
         values[f"{key}_rms_mm"] = f"{1e3 * m['rms_position_error_m']:.1f}"
         values[f"{key}_saturation"] = f"{100 * m['saturation_fraction']:.1f} %"
+        values[f"{key}_yaw_rad"] = f"{m['rms_yaw_error_rad']:.3f}"
+        values[f"{key}_tilt_p99_deg"] = f"{m['commanded_tilt_p99_deg']:.1f}"
 for k, p in ident["parameters"].items():
     key = k.replace("-", "_")
     values[f"{key}_error_pct"] = f"{100 * (p['value'] / float(truth[k]) - 1):+.2g} %"
