@@ -33,7 +33,7 @@ def value(match):
         values = json.load(f)
     if key not in values:
         raise SystemExit(f"make_readme: {study}/values.json has no '{key}'")
-    return values[key]
+    return str(values[key])  # Counts are numbers in values.json, the rest strings.
 
 
 PLACEHOLDER = re.compile(r"\{\{([a-z_]+)\.([a-z0-9_]+)\}\}")
