@@ -146,7 +146,13 @@ class ShootingWindow {
     BodyState<T> s = body_state_of_node(node, samples[span_.first]);
     Eigen::Matrix<T, 4, 1> speed;
     if (c_.drive == RotorDrive::kCommandsFromNodeSpeeds) {
-      for (int i = 0; i < 4; ++i) speed[i] = node[12 + i];
+      // Only a node of 16 holds rotor speeds (node_size_of); a 12-value window never has this
+      // drive, and the guard keeps its instantiation from indexing past the node.
+      if constexpr (kNode >= 16) {
+        for (int i = 0; i < 4; ++i) speed[i] = node[12 + i];
+      } else {
+        return false;
+      }
     } else if (c_.drive == RotorDrive::kCommandsFromHistory) {
       speed = samples[span_.warmup_first]
                   .rotor_command_rad_s.cwiseMin(c_.max_rotor_speed_rad_s)
