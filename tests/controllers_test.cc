@@ -61,12 +61,13 @@ Gains base_gains(PlantKind plant) {
 
 class NeutralReduction : public ::testing::TestWithParam<PlantKind> {};
 
-TEST_P(NeutralReduction, SigmoidAndSuperTwistingAreTheSeedBitForBit) {
+TEST_P(NeutralReduction, EveryLawIsTheSeedBitForBit) {
   const Gains seed = base_gains(GetParam());
   RowRecorder reference;
   const RolloutResult r = fly_on(GetParam(), seed, &reference);
   ASSERT_EQ(r.status, RolloutStatus::kOk);
-  for (const ControllerKind kind : {ControllerKind::kSigmoid, ControllerKind::kSuperTwisting}) {
+  for (const ControllerKind kind :
+       {ControllerKind::kSigmoid, ControllerKind::kSuperTwisting, ControllerKind::kSmooth}) {
     RowRecorder flown;
     fly_on(GetParam(), with_law(seed, kind, neutral_extra_gains(kind)), &flown);
     SCOPED_TRACE(std::string(to_string(kind)));
@@ -74,39 +75,65 @@ TEST_P(NeutralReduction, SigmoidAndSuperTwistingAreTheSeedBitForBit) {
   }
 }
 
-// eps = 0 computes (|x + 1| - |x - 1|) / 2, which is sat(x) up to the rounding of x + 1 and
-// x - 1 (1e-16 of 1): the flight agrees to far below any metric's resolution, 1e-9 relative.
-TEST_P(NeutralReduction, SmoothIsTheSeedToRounding) {
-  const Gains seed = base_gains(GetParam());
-  const RolloutResult a = fly_on(GetParam(), seed);
-  const RolloutResult b =
-      fly_on(GetParam(),
-             with_law(seed, ControllerKind::kSmooth, neutral_extra_gains(ControllerKind::kSmooth)));
-  ASSERT_EQ(b.status, RolloutStatus::kOk);
-  EXPECT_NEAR(b.metrics.rms_position_error_m, a.metrics.rms_position_error_m,
-              1e-9 * a.metrics.rms_position_error_m);
-  EXPECT_NEAR(b.metrics.chattering_rad_s2, a.metrics.chattering_rad_s2,
-              1e-9 * a.metrics.chattering_rad_s2);
-  EXPECT_EQ(b.metrics.saturation_fraction, a.metrics.saturation_fraction);
-}
-
 INSTANTIATE_TEST_SUITE_P(BothPlants, NeutralReduction,
                          ::testing::Values(PlantKind::kCrazyS, PlantKind::kDesign));
 
-TEST(SmoothLaw, IsASmoothSaturation) {
-  Gains g = with_law(published_gains(), ControllerKind::kSmooth, {0.3, 0.3, 0.3, 0.3});
+TEST(SmoothLaw, IsAContinuouslyDifferentiableSaturation) {
+  const double eps = 0.3;
+  Gains g = with_law(published_gains(), ControllerKind::kSmooth, {eps, eps, eps, eps});
   const Gains* each[1] = {&g};
   const SmoothLaw<double> law(each, {1, 1, 1, 1}, 1e-3);
-  const double eps = 0.3;
-  for (double x = -4.0; x <= 4.0; x += 0.125) {
-    const double v = law.switching(0, x, 1.0);
-    EXPECT_NEAR(v, -law.switching(0, -x, 1.0), 1e-15);  // Odd.
-    EXPECT_LT(std::abs(v), 1.0);
-    // Within eps / 2 of sat(x) (the hyperbola's distance to its asymptotes at the corner).
-    EXPECT_LE(std::abs(v - std::clamp(x, -1.0, 1.0)), eps / 2 + 1e-15) << x;
+  auto sigma = [&](double x) { return law.switching(0, x, 1.0); };
+  auto slope = [&](double x) { return (sigma(x + 1e-7) - sigma(x - 1e-7)) / 2e-7; };
+  double previous = -2.0;
+  for (double x = -4.0; x <= 4.0; x += 1.0 / 64) {
+    const double v = sigma(x);
+    EXPECT_EQ(v, -sigma(-x)) << x;  // Odd.
+    EXPECT_LE(std::abs(v), 1.0);
+    EXPECT_GE(v, previous) << x;  // Increasing.
+    previous = v;
+    const double sat = std::clamp(x, -1.0, 1.0);
+    // The seed's sat outside the arc, within eps / 4 of it on the arc (the gap at |x| = 1).
+    if (std::abs(std::abs(x) - 1.0) >= eps) {
+      EXPECT_EQ(v, sat) << x;
+    }
+    EXPECT_LE(std::abs(v - sat), eps / 4 + 1e-15) << x;
   }
-  EXPECT_NEAR((law.switching(0, 1e-6, 1.0) - law.switching(0, -1e-6, 1.0)) / 2e-6,
-              1.0 / std::sqrt(1.0 + eps * eps), 1e-9);
+  EXPECT_NEAR(std::abs(sigma(1.0) - 1.0), eps / 4, 1e-15);
+  // The slope: 1 at 0 and up to the arc, continuous where the arc meets the line and the
+  // ceiling (the seed's sat jumps from 1 to 0 at |x| = 1), 1/2 half-way along the arc.
+  EXPECT_NEAR(slope(0.0), 1.0, 1e-9);
+  for (const double x : {1.0 - eps, 1.0 + eps}) {
+    EXPECT_NEAR(slope(x - 1e-5), slope(x + 1e-5), 1e-4) << x;
+  }
+  EXPECT_NEAR(slope(1.0), 0.5, 1e-6);
+  EXPECT_NEAR(slope(-1.0), 0.5, 1e-6);
+}
+
+TEST(SigmoidLaw, WeightsATermBySg) {
+  // S_g(a) = 1 + c (2 - |c|), c = clamp(a / 2, -1, 1); with t = 1, p = 0 and sat = -1 the
+  // argument of a term T is a = T, so weighted(T) / T is S_g(T).
+  Gains g = with_law(published_gains(), ControllerKind::kSigmoid,
+                     default_extra_gains(ControllerKind::kSigmoid));
+  for (double& x : g.extra) x = 0.0;
+  g.extra[0] = 1.0;  // tl1.
+  const Gains* each[1] = {&g};
+  const SigmoidLaw<double> law(each, {1, 1, 1, 1}, 1e-3);
+  auto sg = [&](double a) { return law.weighted(0, LawTerm::kSlope, a, -1.0) / a; };
+  EXPECT_EQ(sg(1.0), 1.75);
+  EXPECT_EQ(sg(-1.0), 0.25);
+  EXPECT_EQ(sg(2.0), 2.0);
+  EXPECT_EQ(sg(-3.0), 0.0);
+  EXPECT_EQ(sg(5.0), 2.0);
+  // Slope 1 at 0: the central difference over +-h is 1 - h / 4.
+  EXPECT_NEAR((sg(1e-6) - sg(-1e-6)) / 2e-6, 1.0 - 0.25e-6, 1e-9);
+  double previous = -1.0;
+  for (double a = -3.0; a <= 3.0; a += 1.0 / 32) {
+    if (a == 0.0) continue;
+    EXPECT_GE(sg(a), previous) << a;
+    EXPECT_EQ(sg(a) > 1.0, a > 0.0) << a;  // The sign of S_g - 1 is the sign of a.
+    previous = sg(a);
+  }
 }
 
 // The sliding condition of eq (9) on the design plant for every law, as in
@@ -340,18 +367,20 @@ INSTANTIATE_TEST_SUITE_P(
                              0.16988571428571428, 31.379875079335832},
                       Golden{ControllerKind::kSeed, PlantKind::kDesign, 1.5062229015225326e-05, 0,
                              1.5415194159329497},
-                      Golden{ControllerKind::kSigmoid, PlantKind::kCrazyS, 0.07847633754660335,
-                             0.1699, 31.383907809904695},
-                      Golden{ControllerKind::kSigmoid, PlantKind::kDesign, 1.5061991749635032e-05,
-                             0, 1.5415213253931352},
+                      Golden{ControllerKind::kSigmoid, PlantKind::kCrazyS, 0.07847632724155594,
+                             0.1699, 31.383901659629302},
+                      Golden{ControllerKind::kSigmoid, PlantKind::kDesign, 1.5061991749673469e-05,
+                             0, 1.5415213253919693},
                       Golden{ControllerKind::kSuperTwisting, PlantKind::kCrazyS,
                              0.09830296993890107, 0.21484285714285714, 167.4640517696621},
                       Golden{ControllerKind::kSuperTwisting, PlantKind::kDesign,
                              1.286593903872507e-05, 0, 106.28065043829035},
-                      Golden{ControllerKind::kSmooth, PlantKind::kCrazyS, 0.08202172453475785,
-                             0.16081428571428572, 30.520272644068154},
-                      Golden{ControllerKind::kSmooth, PlantKind::kDesign, 1.5163870360406263e-05, 0,
-                             1.5415775492125638}));
+                      Golden{ControllerKind::kSmooth, PlantKind::kCrazyS, 0.07926104538011658,
+                             0.16885714285714284, 30.79153227180991},
+                      // On the design plant no |s / b| comes within eps of 1, where the arc is:
+                      // the seed's flight, bit for bit.
+                      Golden{ControllerKind::kSmooth, PlantKind::kDesign, 1.5062229015225326e-05, 0,
+                             1.5415194159329497}));
 
 }  // namespace
 }  // namespace quadtune

@@ -44,10 +44,10 @@ constexpr ExtraGainSpec kSuperTwisting[] = {
 
 // Smooth saturation: eps is the softness of the corner at |s| = b, in units of s / b.
 constexpr ExtraGainSpec kSmooth[] = {
-    {"eps1", 0.3, 0.0, 1e-3, 10.0, true, 0},
-    {"eps2", 0.3, 0.0, 1e-3, 10.0, true, 1},
-    {"eps3", 0.3, 0.0, 1e-3, 10.0, true, 2},
-    {"eps4", 0.3, 0.0, 1e-3, 10.0, true, 3},
+    {"eps1", 0.3, 0.0, 1e-3, 1.0, true, 0},
+    {"eps2", 0.3, 0.0, 1e-3, 1.0, true, 1},
+    {"eps3", 0.3, 0.0, 1e-3, 1.0, true, 2},
+    {"eps4", 0.3, 0.0, 1e-3, 1.0, true, 3},
 };
 
 static_assert(std::size(kSigmoid) <= kMaxExtraGains && std::size(kSuperTwisting) <= kMaxExtraGains);

@@ -10,11 +10,12 @@
 //                   sets desired angular accelerations to zero).
 //   super-twisting  -k sat(s / b) - alpha |s|^(1/2) sign(s) + v, v_dot = -beta sign(s) on each
 //                   surface. Extra: alpha1..alpha4, beta1..beta4.
-//   smooth          -k sigma_eps(s / b), a smooth saturation: sigma_eps(x) =
-//                   (sqrt((x + 1)^2 + eps^2) - sqrt((x - 1)^2 + eps^2)) / 2. Extra: eps1..eps4.
+//   smooth          -k sigma_eps(s / b), a continuously differentiable saturation: the seed's
+//                   sat with its corners at |s / b| = 1 rounded by quadratic arcs over
+//                   |s / b| in [1 - eps, 1 + eps]. Extra: eps1..eps4 (0 < eps <= 1).
 //
-// Each law has neutral extra gains (all zero) at which it is the seed's law: bit for bit for
-// sigmoid and super-twisting, to rounding for smooth (tests/controllers_test.cc).
+// Each law has neutral extra gains (all zero) at which it is the seed's law, bit for bit
+// (tests/controllers_test.cc).
 #pragma once
 
 #include <array>

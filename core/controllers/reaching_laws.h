@@ -53,8 +53,11 @@ class SeedLaw {
 // - One rule for all three arguments, a_n = -(T_n t_n - p_n) sat(s / b): the first two as
 //   printed, the third as printed up to the sign of p3 (with T_3 = -f the print's
 //   (f t3 - p3) sat(s) is -(T_3 t3 + p3) sat(s); one sign convention for p is taken instead).
-// - S_g(a) = 1 + a / sqrt(1 + a^2): 1 at a = 0, towards 0 as a -> -inf, in (1, 2) for a > 0.
-//   Algebraic rather than logistic, so that it costs a square root, not an exponential.
+// - S_g(a) = 1 + c (2 - |c|), c = clamp(a / 2, -1, 1): 1 at a = 0 with slope 1 there, 0 for
+//   a <= -2, 2 for a >= 2, increasing and C1 between (a logistic's shape, two quadratic arcs).
+//   Piecewise polynomial rather than logistic (an exponential) or algebraic (1 + a / sqrt(1 +
+//   a^2), a square root and a division): nine sigmoids a control period at the cost of a few
+//   multiplications keep the law within 10 % of the seed's rollout speed (README).
 // - sat(s) is the seed's boundary-layer sat(s / b).
 // Why it keeps the sliding condition (p = 0, t >= 0): with the model exact,
 // s_dot = sum_n T_n (S_n - 1) - k sat(s), and each a_n has the sign of -T_n sat(s), so where
@@ -89,19 +92,20 @@ class SigmoidLaw {
     return boundary_layer_sat(s, inverse_b);
   }
   T weighted(int j, LawTerm term, const T& value, const T& w) const {
-    using std::sqrt;
+    using std::abs;
     const int n = static_cast<int>(term);
-    const T a = -(value * t_[j][n] - p_[j][n]) * w;
-    return value * (1.0 + a / sqrt(T(1.0 + a * a)));
+    // a / 2 = (p / 2 - value t / 2) w, the halves stored: the same bits as 0.5 * a.
+    const T c = clamp(T((half_p_[j][n] - value * half_t_[j][n]) * w), -1.0, 1.0);
+    return value * (1.0 + c * (2.0 - abs(c)));
   }
   T added(int, const T&) { return T(0.0); }
 
  private:
   void set(int l, int j, LawTerm term, double t, double p, double scale) {
-    lane(t_[j][static_cast<int>(term)], l) = t / scale;
-    lane(p_[j][static_cast<int>(term)], l) = p;
+    lane(half_t_[j][static_cast<int>(term)], l) = 0.5 * (t / scale);
+    lane(half_p_[j][static_cast<int>(term)], l) = 0.5 * p;
   }
-  T t_[4][3], p_[4][3];
+  T half_t_[4][3], half_p_[4][3];
 };
 
 // Super-twisting (Levant 1993) added to the seed's reaching term on each surface:
@@ -151,13 +155,18 @@ class SuperTwistingLaw {
   T negated_integral_[4] = {T(0.0), T(0.0), T(0.0), T(0.0)};  // -v, from +0.
 };
 
-// A smooth saturation in place of sat(x), x = s / b:
-//   sigma_eps(x) = (sqrt((x + 1)^2 + eps^2) - sqrt((x - 1)^2 + eps^2)) / 2,
-// odd, increasing, |sigma| < 1, infinitely differentiable for eps > 0 (the seed's sat has a
-// corner at |x| = 1, where the command's slope jumps from k / b to 0), and
-// (|x + 1| - |x - 1|) / 2 = sat(x) at eps = 0. Its slope at 0 is 1 / sqrt(1 + eps^2): the
-// linear part of the layer keeps (nearly) the seed's k / b. Neutral (eps = 0): the seed's sat
-// up to the rounding of x + 1 and x - 1 (a few 1e-16).
+// A smooth saturation in place of sat(x), x = s / b: the seed's sat with its corners at |x| = 1
+// rounded by a quadratic arc over |x| in [1 - eps, 1 + eps] (0 < eps <= 1),
+//   sigma_eps(x) = sign(x) * (|x|                              where |x| <= 1 - eps,
+//                             1 - (1 + eps - |x|)^2 / (4 eps)  where 1 - eps < |x| < 1 + eps,
+//                             1                                where |x| >= 1 + eps),
+// odd, increasing, |sigma| <= 1, continuously differentiable (the arc meets the line with
+// slope 1 and the ceiling with slope 0; the seed's sat has a corner at |x| = 1, where the
+// command's slope jumps from k / b to 0), at most eps / 4 from sat(x) (at |x| = 1). Inside
+// the layer it is the seed's linear law, slope 1, so k / b keeps its meaning. Piecewise
+// polynomial, not a square-root or tanh blend: four laws a control period at the cost of a few
+// multiplications. Neutral (eps = 0): the arc is empty and sigma is sat, bit for bit (|x| or 1
+// with x's sign is what clamp gives).
 template <typename T>
 class SmoothLaw {
  public:
@@ -165,21 +174,29 @@ class SmoothLaw {
   static constexpr bool kAddsTerm = false;
   SmoothLaw(const Gains* const* gains, const std::array<double, 4>&, double) {
     for (int l = 0; l < kLaneCount<T>; ++l) {
-      for (int j = 0; j < 4; ++j) lane(eps2_[j], l) = gains[l]->extra[j] * gains[l]->extra[j];
+      for (int j = 0; j < 4; ++j) {
+        const double eps = gains[l]->extra[j];
+        lane(eps_[j], l) = eps;
+        lane(inverse_4eps_[j], l) = eps > 0.0 ? 1.0 / (4.0 * eps) : 0.0;  // The arc is empty.
+      }
     }
   }
   void reset() {}
   T switching(int j, const T& s, const T& inverse_b) const {
-    using std::sqrt;
+    using std::abs;
+    using std::copysign;
     const T x = s * inverse_b;
-    const T above = x + 1.0, below = x - 1.0;
-    return 0.5 * (sqrt(T(above * above + eps2_[j])) - sqrt(T(below * below + eps2_[j])));
+    const T a = abs(x);
+    // Past the line's end a >= 1 - eps, so 0 <= u <= 2 eps on the arc and u = 0 beyond it.
+    const T u = max_of(T(1.0 + eps_[j] - a), T(0.0));
+    const T magnitude = select(a < 1.0 - eps_[j], a, T(1.0 - u * u * inverse_4eps_[j]));
+    return copysign(magnitude, x);
   }
   T weighted(int, LawTerm, const T& value, const T&) const { return value; }
   T added(int, const T&) { return T(0.0); }
 
  private:
-  T eps2_[4];
+  T eps_[4], inverse_4eps_[4];
 };
 
 }  // namespace quadtune
