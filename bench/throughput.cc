@@ -64,8 +64,8 @@ struct TuneTime {
   double cpu_s;  // Of every thread: an idle OpenMP thread spins, so waiting counts too.
 };
 
-// A CMA-ES tune of the default scenario (odometry noise on CrazyS) on `scenarios` plants,
-// `evaluations` candidates.
+// The default tune's algorithm (CMA-ES, then the Sbplx refinement) on the default scenario
+// (odometry noise on CrazyS) on `scenarios` plants, `evaluations` candidates.
 TuneTime time_tune(long evaluations, int scenarios, int threads) {
   TuningProblem problem;
   Scenario base;
@@ -93,6 +93,14 @@ BenchReport run_benchmarks(const BenchSettings& s) {
   const BenchmarkFlight noisy(PlantKind::kCrazyS, BenchNoise::kTypicalOdometry);
   const RolloutInputs crazys_in = crazys.inputs(), design_in = design.inputs();
   const RolloutInputs noisy_in = noisy.inputs();
+  std::vector<BenchmarkFlight> own_seeds(s.batch_flights, noisy);
+  std::vector<RolloutInputs> own_seeds_in;
+  for (int i = 0; i < s.batch_flights; ++i) {
+    own_seeds[i].scenario.seed = 1 + static_cast<std::uint64_t>(i);
+    own_seeds_in.push_back(own_seeds[i].inputs());
+  }
+  std::vector<const RolloutInputs*> own_seeds_batch;
+  for (const RolloutInputs& in : own_seeds_in) own_seeds_batch.push_back(&in);
   std::vector<const RolloutInputs*> crazys_batch(s.batch_flights, &crazys_in);
   std::vector<const RolloutInputs*> design_batch(s.batch_flights, &design_in);
   std::vector<const RolloutInputs*> noisy_batch(s.batch_flights, &noisy_in);
@@ -109,7 +117,8 @@ BenchReport run_benchmarks(const BenchSettings& s) {
       [&] { reference::fly_design(reference_kd, 0.0); },
       [&] { reference_native::fly_design(reference_kd, 0.0); },
       [&] { fly_batch(noisy_batch.data(), noisy_batch.size(), results.data()); },
-      [&] { phases.push_back(time_phases(noisy_in)); }};
+      [&] { phases.push_back(time_phases(noisy_in)); },
+      [&] { fly_batch(own_seeds_batch.data(), own_seeds_batch.size(), results.data()); }};
   constexpr int kWork = sizeof(work) / sizeof(work[0]);
   std::vector<double> times[kWork];
   for (int r = 0; r < s.repetitions; ++r) {
@@ -131,6 +140,7 @@ BenchReport run_benchmarks(const BenchSettings& s) {
   report.rollout_ms_design_reference = 1e3 * median(times[4]);
   report.rollout_ms_design_reference_native = 1e3 * median(times[5]);
   report.rollout_ms_crazys_noisy = 1e3 * median(times[6]) / flights;
+  report.rollout_ms_crazys_noisy_own_seeds = 1e3 * median(times[8]) / flights;
   auto median_of = [&](double PhaseTimes::*field) {
     std::vector<double> v;
     for (const PhaseTimes& p : phases) v.push_back(p.*field);

@@ -14,8 +14,10 @@ namespace quadtune {
 struct BenchSettings {
   int repetitions = 5;
   int batch_flights = 16;       // Flights per batch timing (a multiple of the batch width).
-  long tune_evaluations = 160;  // Evaluations of the timed tune (CMA-ES, default scenario).
-  int tune_scenarios = 1;       // Plants per evaluation in the timed tune.
+  // The timed tune: the default tune's algorithm (CMA-ES, then the Sbplx refinement) and, by
+  // default, its eight training plants, so that an evaluation is a tune's: eight flights.
+  long tune_evaluations = 48;  // Candidates (each flown on every plant).
+  int tune_scenarios = 8;      // Plants per evaluation.
   int scaling_pairs = 9;  // Adjacent 1- and 2-thread tunes whose time ratios give the scaling.
   // The robust tune (16 plants x 3,000 candidates, 2 threads) is timed over its first
   // `robust_tune_fraction` of evaluations and scaled up.
@@ -31,7 +33,10 @@ struct BenchReport {
   // 65 s flights (the handout's trajectory, no hold), 1 kHz control, 1 ms RK4 steps.
   double rollout_ms_crazys = 0;  // Amortised, in batches (the tuner's path).
   double rollout_ms_design = 0;
-  double rollout_ms_crazys_noisy = 0;   // In batches, with a tune's odometry noise.
+  double rollout_ms_crazys_noisy = 0;   // In batches, with a tune's odometry noise, one seed:
+                                        // candidates on one plant under common random numbers.
+  double rollout_ms_crazys_noisy_own_seeds = 0;  // The same, each flight its own noise seed: a
+                                                 // candidate on several plants, validation.
   double rollout_ms_crazys_scalar = 0;  // One flight at a time.
   double rollout_ms_design_scalar = 0;
   double rollout_ms_design_reference = 0;         // bench/reference_design_flight.cc, our flags.

@@ -112,6 +112,9 @@ int run_bench(const CommandContext& context) {
         .add("rollout_ms_design", r.rollout_ms_design)
         .add("rollout_ms_crazys_noisy", r.rollout_ms_crazys_noisy)
         .add("noisy_over_bare_crazys", r.rollout_ms_crazys_noisy / r.rollout_ms_crazys)
+        .add("rollout_ms_crazys_noisy_own_seeds", r.rollout_ms_crazys_noisy_own_seeds)
+        .add("noisy_own_seeds_over_bare_crazys",
+             r.rollout_ms_crazys_noisy_own_seeds / r.rollout_ms_crazys)
         .add("steps_per_second_crazys_scalar", r.steps_per_second_crazys_scalar)
         .add("steps_per_second_design_scalar", r.steps_per_second_design_scalar)
         .add("rollout_ms_crazys_scalar", r.rollout_ms_crazys_scalar)
@@ -159,8 +162,11 @@ int run_bench(const CommandContext& context) {
              r.rollout_ms_crazys, r.steps_per_second_crazys / 1e6, r.rollout_ms_crazys_scalar,
              gazebo_ms / r.rollout_ms_crazys);
   fmt::print(*context.out,
-             "  crazys with a tune's odometry noise, batch {:7.2f} ms ({:.2f}x the bare flight)\n",
-             r.rollout_ms_crazys_noisy, r.rollout_ms_crazys_noisy / r.rollout_ms_crazys);
+             "  crazys with a tune's odometry noise, batch {:7.2f} ms ({:.2f}x the bare flight); "
+             "each flight its own noise seed {:.2f} ms ({:.2f}x)\n",
+             r.rollout_ms_crazys_noisy, r.rollout_ms_crazys_noisy / r.rollout_ms_crazys,
+             r.rollout_ms_crazys_noisy_own_seeds,
+             r.rollout_ms_crazys_noisy_own_seeds / r.rollout_ms_crazys);
   fmt::print(*context.out, "  design  batch {:7.2f} ms ({:5.1f} M steps/s)   alone {:7.2f} ms\n",
              r.rollout_ms_design, r.steps_per_second_design / 1e6, r.rollout_ms_design_scalar);
   fmt::print(
