@@ -339,7 +339,10 @@ TEST(SuperTwisting, AnIntegralGainBelowTheDisturbanceRateDoesNotConverge) {
 
 // Pinned flights of every law with its default extra gains (controller_kind.cc) and the
 // published set (kd = 5 on the design plant). Like rollout_test's golden values, the tolerance
-// (1e-6 relative) admits last-bit changes of arithmetic order, not a change of law.
+// (1e-6 relative) admits last-bit changes of arithmetic order, not a change of law. (The
+// sigmoid's default t = 0.01 keeps its arguments small, so its pin checks the law's plumbing
+// more than the shape of S_g: a change of S_g moved it by 1.3e-7. SigmoidLaw.WeightsATermBySg
+// checks the shape.)
 struct Golden {
   ControllerKind kind;
   PlantKind plant;
