@@ -42,7 +42,8 @@ constexpr ExtraGainSpec kSuperTwisting[] = {
     {"beta3", 10.0, 0.0, 0.01, 1000.0, true, 2}, {"beta4", 1.0, 0.0, 0.01, 1000.0, true, 3},
 };
 
-// Smooth saturation: eps is the softness of the corner at |s| = b, in units of s / b.
+// Smooth saturation: eps is the softness of the corner at |s| = b, in units of s / b: the arc
+// spans 1 - eps .. 1 + eps, so eps stays at or below 1 (beyond, it would reach past zero).
 constexpr ExtraGainSpec kSmooth[] = {
     {"eps1", 0.3, 0.0, 1e-3, 1.0, true, 0},
     {"eps2", 0.3, 0.0, 1e-3, 1.0, true, 1},

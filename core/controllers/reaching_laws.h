@@ -176,7 +176,8 @@ class SmoothLaw {
     for (int l = 0; l < kLaneCount<T>; ++l) {
       for (int j = 0; j < 4; ++j) {
         const double eps = gains[l]->extra[j];
-        lane(eps_[j], l) = eps;
+        lane(line_end_[j], l) = 1.0 - eps;
+        lane(arc_end_[j], l) = 1.0 + eps;
         lane(inverse_4eps_[j], l) = eps > 0.0 ? 1.0 / (4.0 * eps) : 0.0;  // The arc is empty.
       }
     }
@@ -188,15 +189,15 @@ class SmoothLaw {
     const T x = s * inverse_b;
     const T a = abs(x);
     // Past the line's end a >= 1 - eps, so 0 <= u <= 2 eps on the arc and u = 0 beyond it.
-    const T u = max_of(T(1.0 + eps_[j] - a), T(0.0));
-    const T magnitude = select(a < 1.0 - eps_[j], a, T(1.0 - u * u * inverse_4eps_[j]));
+    const T u = max_of(T(arc_end_[j] - a), T(0.0));
+    const T magnitude = select(a < line_end_[j], a, T(1.0 - u * u * inverse_4eps_[j]));
     return copysign(magnitude, x);
   }
   T weighted(int, LawTerm, const T& value, const T&) const { return value; }
   T added(int, const T&) { return T(0.0); }
 
  private:
-  T eps_[4], inverse_4eps_[4];
+  T line_end_[4], arc_end_[4], inverse_4eps_[4];  // 1 - eps, 1 + eps, 1 / (4 eps).
 };
 
 }  // namespace quadtune
