@@ -30,14 +30,16 @@ class LaneRandom {
   using Bits = BitsOf<T>;
 
   LaneRandom() = default;
-  // seeds[i] seeds lane i (kLaneCount<T> entries).
-  explicit LaneRandom(const std::uint64_t* seeds) {
-    // The first four outputs of SplitMix64 seeded with seeds[l]: mix64(x) finalises x + gamma.
-    constexpr std::uint64_t kGamma = 0x9e3779b97f4a7c15ULL;
-    for (int l = 0; l < kLaneCount<T>; ++l) {
-      std::uint64_t k = 0;
-      for (Bits* word : {&s0_, &s1_, &s2_, &s3_}) set_lane(*word, l, mix64(seeds[l] + kGamma * k++));
-    }
+  // seeds[i] seeds lane i (kLaneCount<T> entries): its state is outputs 4 substream .. 4 substream
+  // + 3 of SplitMix64 seeded with seeds[i] (substream 0: the first four).
+  explicit LaneRandom(const std::uint64_t* seeds, int substream = 0) {
+    for (int l = 0; l < kLaneCount<T>; ++l) seed_lane(l, seeds[l], substream);
+  }
+  // Lane j is substream j of the one seed (kLaneCount<T> substreams).
+  static LaneRandom substreams_of(std::uint64_t seed) {
+    LaneRandom random;
+    for (int l = 0; l < kLaneCount<T>; ++l) random.seed_lane(l, seed, l);
+    return random;
   }
 
   // 64 random bits per lane.
@@ -110,6 +112,13 @@ class LaneRandom {
  private:
   static constexpr std::uint64_t kOneBits = 0x3ff0000000000000ULL;  // 1.0
 
+  void seed_lane(int l, std::uint64_t seed, int substream) {
+    // mix64(x) finalises x + gamma: output k of SplitMix64 seeded with `seed` is
+    // mix64(seed + gamma k).
+    constexpr std::uint64_t kGamma = 0x9e3779b97f4a7c15ULL;
+    std::uint64_t k = 4 * static_cast<std::uint64_t>(substream);
+    for (Bits* word : {&s0_, &s1_, &s2_, &s3_}) set_lane(*word, l, mix64(seed + kGamma * k++));
+  }
   static Bits rotl(const Bits& x, int k) { return (x << k) | (x >> (64 - k)); }
   static void set_lane(Bits& word, int l, std::uint64_t value) {
     if constexpr (std::is_same_v<T, double>) {
@@ -123,18 +132,29 @@ class LaneRandom {
   Bits s0_{}, s1_{}, s2_{}, s3_{};
 };
 
-// Standard normal deviates for the lanes of a batch, handed out in sequence: lane i gets the
-// deviates of LaneRandom seeded with seeds[i], in the order normals() draws them, whatever
-// batch it is in. Drawn ahead in blocks of kBlock. Where every lane has the same seed (the
-// common random numbers of a tune: candidates flown on one scenario) the lanes share one
-// stream: its deviates are drawn once and broadcast, its pairs computed eight at a time across
-// the block; otherwise each lane draws its own in a vector of lanes.
+// Standard normal deviates for the lanes of a batch, handed out in sequence. The deviates of a
+// seed are one stream made of kSubstreams xoshiro256++ substreams (LaneRandom substreams 0..7
+// of the seed), interleaved pair by pair: pair p (deviates 2p and 2p + 1) is the Box-Muller pair
+// (normal_pair()) that substream p mod 8 draws next. Eight substreams, so that the one stream of
+// a seed draws eight pairs with each vector instruction: where every lane has the same seed (the
+// common random numbers of a tune: candidates flown on one scenario) the lanes share it, drawn
+// once and broadcast; a single xoshiro stream there cost more than the Box-Muller transform,
+// its next word waiting on the last (a chain of about ten instructions a word). Where the seeds
+// differ, substream j of every lane advances in one vector, so that lane i gets its seed's
+// deviates in the lanes' own layout. Lane i's deviates depend only on seeds[i], whatever batch it
+// is in and whatever the vector width. Drawn ahead in blocks of kBlock.
 template <typename T>
 class LaneNormals {
  public:
+  static constexpr int kSubstreams = 8;
+
   // seeds[i] seeds lane i (kLaneCount<T> entries).
-  explicit LaneNormals(const std::uint64_t* seeds) : lanes_(seeds), stream_(&seeds[0]) {
+  explicit LaneNormals(const std::uint64_t* seeds)
+      : stream_(LaneRandom<Lanes<kSubstreams>>::substreams_of(seeds[0])) {
     for (int l = 1; l < kLaneCount<T>; ++l) shared_ = shared_ && seeds[l] == seeds[0];
+    if (!shared_) {
+      for (int j = 0; j < kSubstreams; ++j) lanes_[j] = LaneRandom<T>(seeds, j);
+    }
   }
 
   // The next deviate of each lane.
@@ -161,45 +181,63 @@ class LaneNormals {
 
  private:
   static constexpr int kBlock = 96;  // Eight control steps of the odometry noise's twelve.
-  static constexpr int kWidth = 8;   // Pairs computed together from the one shared stream.
-  static_assert(kBlock % (2 * kWidth) == 0);
+  static constexpr int kRound = 2 * kSubstreams;  // The deviates of one pair per substream.
+  static_assert(kBlock % kRound == 0);
 
   void refill() {
     next_ = 0;
+    constexpr int kRounds = kBlock / kRound;
+    using Wide = LaneRandom<Lanes<kSubstreams>>;
     if (!shared_) {
-      for (int k = 0; k < kBlock; k += 12) {
-        T twelve[12];
-        lanes_.normals(twelve);
-        for (int i = 0; i < 12; ++i) lane_block_[k + i] = twelve[i];
+      // Two substreams at a time, their draws transformed three rounds (six pairs) at a time as
+      // they come. Eight states at once do not fit in registers (measured 14 % more
+      // instructions, spilled); fewer pairs at a time overlap the transform's long chains less
+      // (two pairs: 1.6x slower); six is where the time met the one-stream refill's.
+      using Bits = typename LaneRandom<T>::Bits;
+      constexpr int kChunkRounds = 3;
+      static_assert(kRounds % kChunkRounds == 0);
+      for (int j = 0; j < kSubstreams; j += 2) {
+        LaneRandom<T> first = lanes_[j], second = lanes_[j + 1];
+        for (int r0 = 0; r0 < kRounds; r0 += kChunkRounds) {
+          Bits radius[2 * kChunkRounds], angle[2 * kChunkRounds];
+          for (int k = 0; k < kChunkRounds; ++k) {
+            radius[2 * k] = first.next_bits();
+            angle[2 * k] = first.next_bits();
+            radius[2 * k + 1] = second.next_bits();
+            angle[2 * k + 1] = second.next_bits();
+          }
+          T pairs[4 * kChunkRounds];  // Round r0 + k: pairs[4k .. 4k + 3], substream j first.
+          LaneRandom<T>::box_muller(radius, angle, pairs);
+          for (int k = 0; k < kChunkRounds; ++k) {
+            for (int i = 0; i < 4; ++i)
+              lane_block_[kRound * (r0 + k) + 2 * j + i] = pairs[4 * k + i];
+          }
+        }
+        lanes_[j] = first;
+        lanes_[j + 1] = second;
       }
       return;
     }
-    // Every draw of the block first, then the pairs eight at a time: a vector load of words
-    // stored one by one just before would wait for them (store-to-load forwarding fails).
-    constexpr int kPairs = kBlock / 2;
-    alignas(64) std::uint64_t radius_words[kPairs], angle_words[kPairs];
-    for (int p = 0; p < kPairs; ++p) {
-      radius_words[p] = stream_.next_bits();
-      angle_words[p] = stream_.next_bits();
+    // Every round's draws first, then the transform of all of them: the pairs of one round are
+    // the lanes of one vector.
+    typename Wide::Bits radius[kRounds], angle[kRounds];
+    for (int r = 0; r < kRounds; ++r) {
+      radius[r] = stream_.next_bits();
+      angle[r] = stream_.next_bits();
     }
-    using Wide = LaneRandom<Lanes<kWidth>>;
-    constexpr int kVectors = kPairs / kWidth;
-    typename Wide::Bits radius[kVectors], angle[kVectors];
-    __builtin_memcpy(radius, radius_words, sizeof radius);
-    __builtin_memcpy(angle, angle_words, sizeof angle);
-    Lanes<kWidth> pairs[2 * kVectors];  // pairs[2v][p], pairs[2v + 1][p]: pair kWidth v + p.
+    Lanes<kSubstreams> pairs[2 * kRounds];  // pairs[2r][j], pairs[2r + 1][j]: pair j of round r.
     Wide::box_muller(radius, angle, pairs);
-    for (int v = 0; v < kVectors; ++v) {
-      for (int p = 0; p < kWidth; ++p) {
-        shared_block_[2 * (kWidth * v + p)] = pairs[2 * v][p];
-        shared_block_[2 * (kWidth * v + p) + 1] = pairs[2 * v + 1][p];
+    for (int r = 0; r < kRounds; ++r) {
+      for (int j = 0; j < kSubstreams; ++j) {
+        shared_block_[kRound * r + 2 * j] = pairs[2 * r][j];
+        shared_block_[kRound * r + 2 * j + 1] = pairs[2 * r + 1][j];
       }
     }
   }
 
   bool shared_ = true;
-  LaneRandom<T> lanes_;         // Each lane's stream, where the seeds differ.
-  LaneRandom<double> stream_;   // The one stream, where they do not.
+  LaneRandom<Lanes<kSubstreams>> stream_;  // The one seed's substreams, where the seeds agree.
+  LaneRandom<T> lanes_[kSubstreams];       // Substream j of each lane, where they do not.
   int next_ = kBlock;
   T lane_block_[kBlock];
   double shared_block_[kBlock];

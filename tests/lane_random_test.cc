@@ -127,30 +127,60 @@ TEST(LaneRandom, EachLaneIsItsOwnStream) {
   expect_lanes_are_their_own_streams<8>();
 }
 
-// LaneNormals hands lane i the deviates of LaneRandom seeded with seeds[i], in normal_pair()'s
-// order, three at a time here (blocks of 96 do not split evenly): for lanes with different seeds
-// (a stream per lane) and with one seed (one stream, drawn once).
+// The definition of a seed's deviates, written out one pair at a time: pair p is the
+// normal_pair() of substream p mod 8 (LaneRandom seeded with the seed at substream j).
+class SeedDeviates {
+ public:
+  explicit SeedDeviates(std::uint64_t seed) {
+    for (int j = 0; j < LaneNormals<double>::kSubstreams; ++j) substreams_.emplace_back(&seed, j);
+  }
+  double next() {
+    if (pending_.empty()) {
+      double a, b;
+      substreams_[pair_++ % substreams_.size()].normal_pair(a, b);
+      pending_.push_back(a);
+      pending_.push_back(b);
+    }
+    const double x = pending_.front();
+    pending_.pop_front();
+    return x;
+  }
+
+ private:
+  std::vector<LaneRandom<double>> substreams_;
+  std::size_t pair_ = 0;
+  std::deque<double> pending_;
+};
+
+TEST(LaneRandom, SubstreamZeroIsTheSeedsOwnStream) {
+  const std::uint64_t seed = 9;
+  LaneRandom<double> plain(&seed), zero(&seed, 0), one(&seed, 1);
+  const auto wide = LaneRandom<Lanes<8>>::substreams_of(seed);
+  EXPECT_EQ(plain.next_bits(), zero.next_bits());
+  auto lanes = wide;
+  const auto bits = lanes.next_bits();
+  LaneRandom<double> again(&seed, 0), first(&seed, 1);
+  EXPECT_EQ(bits[0], again.next_bits());
+  EXPECT_EQ(bits[1], first.next_bits());
+  EXPECT_NE(one.next_bits(), LaneRandom<double>(&seed).next_bits());
+}
+
+// LaneNormals hands lane i its seed's deviates, three at a time here (blocks of 96 do not split
+// evenly): for lanes with different seeds (substream j of every lane in one vector) and with one
+// seed (one set of substreams, drawn once).
 template <int W>
 void expect_lane_normals_follow_their_seeds(bool one_seed) {
   std::uint64_t seeds[W];
   for (int l = 0; l < W; ++l) seeds[l] = one_seed ? 5 : 1 + l % 3;
   LaneNormals<Lanes<W>> batch(seeds);
-  std::vector<LaneRandom<double>> alone;
-  for (int l = 0; l < W; ++l) alone.emplace_back(&seeds[l]);
-  std::deque<double> expected[W];  // Lane l's deviates, drawn in pairs, not yet compared.
+  std::vector<SeedDeviates> alone;
+  for (int l = 0; l < W; ++l) alone.emplace_back(seeds[l]);
   for (int i = 0; i < 1000; ++i) {
     Lanes<W> x[3];
     batch.next(x);
     for (int l = 0; l < W; ++l) {
-      while (expected[l].size() < 3) {
-        double a, b;
-        alone[l].normal_pair(a, b);
-        expected[l].push_back(a);
-        expected[l].push_back(b);
-      }
       for (int k = 0; k < 3; ++k) {
-        ASSERT_EQ(x[k][l], expected[l].front()) << "draw " << i << " lane " << l;
-        expected[l].pop_front();
+        ASSERT_EQ(x[k][l], alone[l].next()) << "draw " << i << " lane " << l;
       }
     }
   }
@@ -164,12 +194,30 @@ TEST(LaneNormals, EachLaneGetsItsSeedsDeviates) {
   // A lone flight's.
   const std::uint64_t seed = 11;
   LaneNormals<double> normals(&seed);
-  LaneRandom<double> random(&seed);
-  for (int i = 0; i < 500; ++i) {
-    double a, b;
-    random.normal_pair(a, b);
-    ASSERT_EQ(normals.next(), a);
-    ASSERT_EQ(normals.next(), b);
+  SeedDeviates expected(seed);
+  for (int i = 0; i < 1000; ++i) ASSERT_EQ(normals.next(), expected.next()) << i;
+}
+
+// The interleaved stream is a standard normal sequence: its moments, and no correlation between
+// neighbours (which come from different substreams within a round and from one substream across
+// rounds).
+TEST(LaneNormals, TheInterleavedStreamIsStandardNormalAndUncorrelated) {
+  const std::uint64_t seed = 3;
+  LaneNormals<double> normals(&seed);
+  const int n = 400000;
+  std::vector<double> x(n);
+  for (double& v : x) v = normals.next();
+  double mean = 0, var = 0;
+  for (double v : x) mean += v;
+  mean /= n;
+  for (double v : x) var += (v - mean) * (v - mean);
+  var /= n;
+  EXPECT_NEAR(mean, 0.0, 5.0 / std::sqrt(n));
+  EXPECT_NEAR(var, 1.0, 5.0 * std::sqrt(2.0 / n));
+  for (const int lag : {1, 2, 15, 16, 17}) {
+    double c = 0;
+    for (int i = 0; i + lag < n; ++i) c += (x[i] - mean) * (x[i + lag] - mean);
+    EXPECT_NEAR(c / (n - lag) / var, 0.0, 5.0 / std::sqrt(n)) << "lag " << lag;
   }
 }
 
