@@ -1,12 +1,16 @@
-// Google Benchmark view of the hot paths, one 65 s flight per iteration:
+// Google Benchmark view of the hot paths, one 65 s flight per iteration (the odometry noise's
+// normal deviates alone: 20,000 control periods per iteration):
 //   build/bench/quadtune_benchmarks [--benchmark_filter=...]
-// `quadtune bench` gives the same figures as medians in one report.
+// `quadtune bench` gives the flights' figures as medians in one report.
+#include <cstdint>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
 #include "bench/benchmark_flight.h"
 #include "bench/reference_design_flight.h"
+#include "core/lane_random.h"
+#include "core/lanes.h"
 #include "sim/rollout.h"
 
 namespace quadtune {
@@ -37,6 +41,28 @@ void BM_ReferenceDesign(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * flight.plant_steps());
 }
 
+// The odometry noise's draws for a batch's lanes (twelve deviates a control period), with one
+// seed for all lanes (a tune's candidates on one plant) or a seed each (a candidate's plants, a
+// validation). Per iteration 20,000 control periods, so that callgrind's instructions per
+// iteration are those of a fixed amount of work.
+void BM_OdometryNormals(benchmark::State& state, bool shared_seed) {
+  using T = Lanes<static_cast<int>(kBatchWidth)>;
+  constexpr long kPeriods = 20000;
+  std::uint64_t seeds[kLaneCount<T>];
+  for (int l = 0; l < kLaneCount<T>; ++l) seeds[l] = shared_seed ? 42 : 42 + l;
+  LaneNormals<T> normals(seeds);
+  for (auto _ : state) {
+    T sum = T(0.0);
+    for (long p = 0; p < kPeriods; ++p) {
+      T twelve[12];
+      normals.next(twelve);
+      for (const T& x : twelve) sum = sum + x;
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(state.iterations() * kPeriods);  // Control periods.
+}
+
 BENCHMARK_CAPTURE(BM_Rollout, crazys, PlantKind::kCrazyS)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Rollout, design, PlantKind::kDesign)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BatchRollout, crazys, PlantKind::kCrazyS, BenchNoise::kNone)
@@ -46,6 +72,8 @@ BENCHMARK_CAPTURE(BM_BatchRollout, crazys_noisy, PlantKind::kCrazyS, BenchNoise:
 BENCHMARK_CAPTURE(BM_BatchRollout, design, PlantKind::kDesign, BenchNoise::kNone)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReferenceDesign)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_OdometryNormals, shared_seed, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_OdometryNormals, own_seeds, false)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace quadtune

@@ -190,9 +190,10 @@ class LaneNormals {
     using Wide = LaneRandom<Lanes<kSubstreams>>;
     if (!shared_) {
       // Two substreams at a time, their draws transformed three rounds (six pairs) at a time as
-      // they come. Eight states at once do not fit in registers (measured 14 % more
-      // instructions, spilled); fewer pairs at a time overlap the transform's long chains less
-      // (two pairs: 1.6x slower); six is where the time met the one-stream refill's.
+      // they come. Eight states at once do not fit in registers (a first version that advanced
+      // them together spilled: 14 % more instructions); fewer pairs at a time overlap the
+      // transform's long chains less (two pairs: 1.6x slower). Six came within a few per cent
+      // of the one-stream refill's time (bench/micro_benchmarks.cc, OdometryNormals).
       using Bits = typename LaneRandom<T>::Bits;
       constexpr int kChunkRounds = 3;
       static_assert(kRounds % kChunkRounds == 0);
