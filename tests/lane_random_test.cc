@@ -165,9 +165,9 @@ TEST(LaneRandom, SubstreamZeroIsTheSeedsOwnStream) {
   EXPECT_NE(one.next_bits(), LaneRandom<double>(&seed).next_bits());
 }
 
-// LaneNormals hands lane i its seed's deviates, three at a time here (blocks of 96 do not split
-// evenly): for lanes with different seeds (substream j of every lane in one vector) and with one
-// seed (one set of substreams, drawn once).
+// LaneNormals hands lane i its seed's deviates, five at a time here (so that calls straddle the
+// blocks of 96 and take the one-by-one path there): for lanes with different seeds (substream j
+// of every lane in one vector) and with one seed (one set of substreams, drawn once).
 template <int W>
 void expect_lane_normals_follow_their_seeds(bool one_seed) {
   std::uint64_t seeds[W];
@@ -176,10 +176,10 @@ void expect_lane_normals_follow_their_seeds(bool one_seed) {
   std::vector<SeedDeviates> alone;
   for (int l = 0; l < W; ++l) alone.emplace_back(seeds[l]);
   for (int i = 0; i < 1000; ++i) {
-    Lanes<W> x[3];
+    Lanes<W> x[5];
     batch.next(x);
     for (int l = 0; l < W; ++l) {
-      for (int k = 0; k < 3; ++k) {
+      for (int k = 0; k < 5; ++k) {
         ASSERT_EQ(x[k][l], alone[l].next()) << "draw " << i << " lane " << l;
       }
     }
