@@ -23,16 +23,22 @@ void BM_Rollout(benchmark::State& state, PlantKind plant) {
   state.SetItemsProcessed(state.iterations() * flight.plant_steps());
 }
 
-void BM_BatchRollout(benchmark::State& state, PlantKind plant, BenchNoise noise) {
-  const BenchmarkFlight flight(plant, noise);
+// A group of `width` flights in lock step: kBatchWidth (a tune's search) or kNarrowBatchWidth
+// (a batch cut for more workers than full groups, as the refinement's eight flights on two);
+// `delay_steps` control periods between command and motors (a perturbed training plant's).
+void BM_BatchRollout(benchmark::State& state, PlantKind plant, BenchNoise noise, std::size_t width,
+                     int delay_steps) {
+  BenchmarkFlight flight(plant, noise);
+  flight.scenario.disturbances.control_delay_steps = delay_steps;
   const RolloutInputs in = flight.inputs();
-  std::vector<const RolloutInputs*> inputs(kBatchWidth, &in);
-  std::vector<RolloutResult> results(kBatchWidth);
+  std::vector<const RolloutInputs*> inputs(width, &in);
+  std::vector<RolloutResult> results(width);
   for (auto _ : state) {
     fly_batch(inputs.data(), inputs.size(), results.data());
     benchmark::DoNotOptimize(results.data());
   }
-  state.SetItemsProcessed(state.iterations() * flight.plant_steps() * kBatchWidth);
+  state.SetItemsProcessed(state.iterations() * flight.plant_steps() *
+                          static_cast<std::int64_t>(width));
 }
 
 void BM_ReferenceDesign(benchmark::State& state) {
@@ -65,11 +71,18 @@ void BM_OdometryNormals(benchmark::State& state, bool shared_seed) {
 
 BENCHMARK_CAPTURE(BM_Rollout, crazys, PlantKind::kCrazyS)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Rollout, design, PlantKind::kDesign)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_BatchRollout, crazys, PlantKind::kCrazyS, BenchNoise::kNone)
+BENCHMARK_CAPTURE(BM_BatchRollout, crazys, PlantKind::kCrazyS, BenchNoise::kNone, kBatchWidth, 0)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_BatchRollout, crazys_noisy, PlantKind::kCrazyS, BenchNoise::kTypicalOdometry)
+BENCHMARK_CAPTURE(BM_BatchRollout, crazys_narrow, PlantKind::kCrazyS, BenchNoise::kNone,
+                  kNarrowBatchWidth, 0)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_BatchRollout, design, PlantKind::kDesign, BenchNoise::kNone)
+BENCHMARK_CAPTURE(BM_BatchRollout, crazys_delayed, PlantKind::kCrazyS, BenchNoise::kNone,
+                  kBatchWidth, 1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BatchRollout, crazys_noisy, PlantKind::kCrazyS, BenchNoise::kTypicalOdometry,
+                  kBatchWidth, 0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BatchRollout, design, PlantKind::kDesign, BenchNoise::kNone, kBatchWidth, 0)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReferenceDesign)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_OdometryNormals, shared_seed, true)->Unit(benchmark::kMicrosecond);

@@ -32,31 +32,47 @@ inline constexpr std::uint64_t kNoiseStream = 0x6e6f6973;  // "nois"
 // a slow but sound controller stays well below it.
 inline constexpr double kMaxGroundedS = 1.0;
 
-// Commands wait here `delay` control periods before they reach the motors. Until the first
-// command is that old, the motors get the first one.
+// Commands wait here `delay` control periods before they reach the motors, each lane its own
+// delay. Until the first command is that old, the motors get the first one. One ring of lane
+// vectors, so that a batch whose lanes share a delay (a tune's candidates on one plant) moves
+// whole vectors; lanes of different delays read their own slot. Only copies: every lane gets
+// the bits a lone rollout would.
+template <typename T>
 class CommandDelay {
  public:
-  void reset(int delay_steps) {
-    delay_ = delay_steps;
-    count_ = 0;
+  explicit CommandDelay(const int* delay_steps) {
+    for (int l = 0; l < kLaneCount<T>; ++l) {
+      delay_[l] = delay_steps[l];
+      any_ = any_ || delay_[l] > 0;
+      mixed_ = mixed_ || delay_[l] != delay_[0];
+    }
   }
-  Eigen::Vector4d push(const Eigen::Vector4d& command) {
+  bool any() const { return any_; }
+
+  Vec4<T> push(const Vec4<T>& command) {
+    constexpr long kSlots = kMaxControlDelaySteps + 1;
     if (count_ == 0) buffer_.fill(command);
-    buffer_[count_ % buffer_.size()] = command;
-    const long oldest = std::max<long>(0, count_ - delay_);
+    buffer_[count_ % kSlots] = command;
+    auto oldest = [&](int delay) { return buffer_[std::max<long>(0, count_ - delay) % kSlots]; };
+    Vec4<T> late = oldest(delay_[0]);
+    for (int l = 1; mixed_ && l < kLaneCount<T>; ++l) {
+      const Vec4<T> own = oldest(delay_[l]);
+      for (int i = 0; i < 4; ++i) lane(late[i], l) = lane(own[i], l);
+    }
     ++count_;
-    return buffer_[oldest % buffer_.size()];
+    return late;
   }
 
  private:
-  int delay_ = 0;
+  int delay_[kLaneCount<T>];
+  bool any_ = false;
+  bool mixed_ = false;  // Lanes of more than one delay.
   long count_ = 0;
-  std::array<Eigen::Vector4d, kMaxControlDelaySteps + 1> buffer_;
+  std::array<Vec4<T>, kMaxControlDelaySteps + 1> buffer_;
 };
 
-// Everything a lane owns beyond the shared state: its delay line and outcome.
+// Everything a lane owns beyond the shared state: its outcome.
 struct LaneState {
-  CommandDelay delay;
   bool active = true;
   long flown_steps = 0;
   RolloutStatus status = RolloutStatus::kOk;
@@ -120,11 +136,6 @@ inline double largest_square_within(double limit) {
   return x;
 }
 
-template <typename T>
-Eigen::Vector4d lane_of(const Vec4<T>& v, int l) {
-  return {lane(v[0], l), lane(v[1], l), lane(v[2], l), lane(v[3], l)};
-}
-
 // Flies kLaneCount<T> rollouts that share model, trajectory, options, CrazyS constants, plant
 // kind and controller (Law, which inputs[l]->gains.controller names); inputs[l] and results[l]
 // belong to lane l. `trace` is only for a single rollout.
@@ -147,8 +158,8 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, Trace
   const WindConfig* wind_ptr[kW];
   const OdometryNoise* noise_ptr[kW];
   std::uint64_t gust_seed[kW], noise_seed[kW];
+  int delay_steps[kW];
   std::array<LaneState, kW> lanes;
-  bool any_delay = false;
   for (int l = 0; l < kW; ++l) {
     const Scenario& sc = inputs[l]->scenario;
     plant[l] = perturbed_plant(shared.plant_preset(), shared.crazys, sc.mismatch);
@@ -160,11 +171,11 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, Trace
     // batch draw noise.
     gust_seed[l] = derive_seed({sc.seed, kGustStream});
     noise_seed[l] = derive_seed({sc.seed, kNoiseStream});
-    lanes[l].delay.reset(sc.disturbances.control_delay_steps);
-    any_delay = any_delay || sc.disturbances.control_delay_steps > 0;
+    delay_steps[l] = sc.disturbances.control_delay_steps;
   }
   GustField<T> gusts(wind_ptr, opt.plant_step_s, gust_seed);
   OdometryNoiseSource<T> noise(noise_ptr, noise_seed);
+  CommandDelay<T> delay(delay_steps);
 
   Flight<T> flight(plant[0], LaneConstants<T>::gather(plant_ptr), opt.plant_step_s,
                    shared.trajectory.sample(0.0).position_m);
@@ -266,13 +277,7 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, Trace
     }
     if (active_count == 0) break;
 
-    Vec4<T> applied = command;
-    if (any_delay) {
-      for (int l = 0; l < kW; ++l) {
-        const Eigen::Vector4d late = lanes[l].delay.push(lane_of(command, l));
-        for (int i = 0; i < 4; ++i) lane(applied[i], l) = late[i];
-      }
-    }
+    const Vec4<T> applied = delay.any() ? delay.push(command) : command;
     // A touchdown fails the flight when it is a crash (too fast) or comes where the reference
     // is in the air (the vehicle landed; it would sit there with a bounded error, flying nothing).
     for (long j = 0; j < substeps; ++j) {

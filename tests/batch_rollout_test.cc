@@ -121,6 +121,43 @@ TEST(BatchRollout, LanesSharingANoiseSeedMatchLoneFlightsInShortGroups) {
   }
 }
 
+// The command delay line is one ring of lane vectors (sim/flight_loop.h): lanes that share a
+// delay (a tune's candidates on one plant) move whole vectors, lanes of different delays read
+// their own slots. Both match lone flights, the delay longer than the first commands' wait
+// included, on a path long enough for every lane to lean on the late commands.
+TEST(BatchRollout, DelayedCommandsMatchLoneFlightsWhetherLanesShareTheDelayOrNot) {
+  const VehicleParams model = crazyflie2();
+  const QuinticTrajectory trajectory({{0, {0, 0, 0}}, {3, {0, 0, 1}}, {6, {0.6, -0.3, 1}}});
+  SimulationOptions options;
+  options.hold_s = 0.5;
+  std::vector<Gains> gains(kBatchWidth, published_gains());
+  for (std::size_t i = 0; i < gains.size(); ++i) gains[i].k[1] = 60.0 + 15.0 * i;
+  for (const bool shared : {true, false}) {
+    std::vector<Scenario> scenarios(gains.size());  // RolloutInputs refers to them.
+    std::vector<RolloutInputs> inputs;
+    for (std::size_t i = 0; i < gains.size(); ++i) {
+      scenarios[i].disturbances.control_delay_steps = shared ? 2 : static_cast<int>(i % 4) * 3;
+      inputs.push_back({model, gains[i], trajectory, scenarios[i], options});
+    }
+    std::vector<const RolloutInputs*> pointers;
+    for (const RolloutInputs& in : inputs) pointers.push_back(&in);
+    std::vector<RolloutResult> batch(inputs.size());
+    fly_batch(pointers.data(), pointers.size(), batch.data());
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+      SCOPED_TRACE(shared ? "one delay" : "delays of 0, 3, 6 and 9 periods");
+      expect_identical(batch[i], fly(inputs[i]), static_cast<int>(i));
+      Scenario undelayed = inputs[i].scenario;
+      undelayed.disturbances.control_delay_steps = 0;
+      const RolloutInputs prompt{model, gains[i], trajectory, undelayed, options};
+      if (inputs[i].scenario.disturbances.control_delay_steps > 0) {
+        // The delay reached the flight: it tracks differently from the undelayed one.
+        EXPECT_NE(batch[i].metrics.rms_position_error_m, fly(prompt).metrics.rms_position_error_m)
+            << "flight " << i;
+      }
+    }
+  }
+}
+
 TEST(BatchRollout, MixedPlantsAreSplitCorrectly) {
   const VehicleParams model = crazyflie2();
   const QuinticTrajectory trajectory({{0, {0, 0, 0}}, {2, {0, 0, 0.5}}});
