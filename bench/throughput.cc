@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "bench/benchmark_flight.h"
@@ -64,9 +65,11 @@ struct TuneTime {
   double cpu_s;  // Of every thread: an idle OpenMP thread spins, so waiting counts too.
 };
 
-// The default tune's algorithm (CMA-ES, then the Sbplx refinement) on the default scenario
-// (odometry noise on CrazyS) on `scenarios` plants, `evaluations` candidates.
-TuneTime time_tune(long evaluations, int scenarios, int threads) {
+// The default tune's algorithm (CMA-ES, then a refinement: the default Sbplx, or `refine`) on
+// the default scenario (odometry noise on CrazyS) on `scenarios` plants, `evaluations`
+// candidates.
+TuneTime time_tune(long evaluations, int scenarios, int threads,
+                   const std::string& refine = TuneSettings{}.refine_algorithm) {
   TuningProblem problem;
   Scenario base;
   base.disturbances.noise = crazyflie_sensor_noise();
@@ -76,6 +79,7 @@ TuneTime time_tune(long evaluations, int scenarios, int threads) {
   const SearchSpace space(default_gain_bounds(), free, true, published_gains());
   TuneSettings settings;
   settings.budget_rollouts = evaluations * scenarios;
+  settings.refine_algorithm = refine;
   const double cpu_start = cpu_seconds();
   const double wall = seconds([&] {
     Evaluator evaluator(problem, threads);
@@ -83,6 +87,42 @@ TuneTime time_tune(long evaluations, int scenarios, int threads) {
     run_tune(evaluator, space, settings, observer);
   });
   return {wall, cpu_seconds() - cpu_start};
+}
+
+struct TuneScaling {
+  double evals_per_second_1t, evals_per_second_2t;
+  double median, min;  // Of t(1 thread) / t(2 threads) over the pairs.
+  double cpu;          // 2 x CPU time(1 thread) / CPU time(2 threads), median.
+  double share;        // CPU time / (2 x wall time) of the 2-thread runs, median.
+};
+
+// Scaling: 1- and 2-thread tunes in adjacent pairs, in alternating order (1, 2, then 2, 1),
+// so that a drift in the machine's speed over a pair cancels; the ratio within each pair, then
+// the median over the pairs: a pair disturbed by another process moves the median little. A
+// process that holds a core for longer slows every 2-thread run, which no statistic undoes:
+// the share of two cores the 2-thread runs got says whether that happened, and the CPU-time
+// ratio what the scaling is on cores of its own (the same work on 2 threads, the spinning of a
+// thread that waits included, against 1).
+TuneScaling measure_scaling(const BenchSettings& s, const std::string& refine) {
+  std::vector<double> one_thread, two_threads, ratios, cpu_ratios, shares;
+  for (int p = 0; p < s.scaling_pairs; ++p) {
+    TuneTime t1, t2;
+    if (p % 2 == 0) {
+      t1 = time_tune(s.tune_evaluations, s.tune_scenarios, 1, refine);
+      t2 = time_tune(s.tune_evaluations, s.tune_scenarios, 2, refine);
+    } else {
+      t2 = time_tune(s.tune_evaluations, s.tune_scenarios, 2, refine);
+      t1 = time_tune(s.tune_evaluations, s.tune_scenarios, 1, refine);
+    }
+    one_thread.push_back(t1.wall_s);
+    two_threads.push_back(t2.wall_s);
+    ratios.push_back(t1.wall_s / t2.wall_s);
+    cpu_ratios.push_back(2.0 * t1.cpu_s / t2.cpu_s);
+    shares.push_back(t2.cpu_s / (2.0 * t2.wall_s));
+  }
+  const double evaluations = static_cast<double>(s.tune_evaluations);
+  return {evaluations / median(one_thread), evaluations / median(two_threads), median(ratios),
+          *std::min_element(ratios.begin(), ratios.end()), median(cpu_ratios), median(shares)};
 }
 
 }  // namespace
@@ -153,36 +193,17 @@ BenchReport run_benchmarks(const BenchSettings& s) {
   report.phases.metrics_ms = median_of(&PhaseTimes::metrics_ms);
   report.phases.flown = phases.front().flown;
 
-  // Scaling: 1- and 2-thread tunes in adjacent pairs, in alternating order (1, 2, then 2, 1),
-  // so that a drift in the machine's speed over a pair cancels; the ratio within each pair, then
-  // the median over the pairs: a pair disturbed by another process moves the median little. A
-  // process that holds a core for longer slows every 2-thread run, which no statistic undoes:
-  // the share of two cores the 2-thread runs got says whether that happened, and the CPU-time
-  // ratio what the scaling is on cores of its own (the same work on 2 threads, the spinning of a
-  // thread that waits included, against 1).
-  std::vector<double> one_thread, two_threads, ratios, cpu_ratios, shares;
-  for (int p = 0; p < s.scaling_pairs; ++p) {
-    TuneTime t1, t2;
-    if (p % 2 == 0) {
-      t1 = time_tune(s.tune_evaluations, s.tune_scenarios, 1);
-      t2 = time_tune(s.tune_evaluations, s.tune_scenarios, 2);
-    } else {
-      t2 = time_tune(s.tune_evaluations, s.tune_scenarios, 2);
-      t1 = time_tune(s.tune_evaluations, s.tune_scenarios, 1);
-    }
-    one_thread.push_back(t1.wall_s);
-    two_threads.push_back(t2.wall_s);
-    ratios.push_back(t1.wall_s / t2.wall_s);
-    cpu_ratios.push_back(2.0 * t1.cpu_s / t2.cpu_s);
-    shares.push_back(t2.cpu_s / (2.0 * t2.wall_s));
-  }
-  const double evaluations = static_cast<double>(s.tune_evaluations);
-  report.tune_evals_per_second_1t = evaluations / median(one_thread);
-  report.tune_evals_per_second_2t = evaluations / median(two_threads);
-  report.tune_scaling_2t = median(ratios);
-  report.tune_scaling_2t_min = *std::min_element(ratios.begin(), ratios.end());
-  report.tune_scaling_2t_cpu = median(cpu_ratios);
-  report.tune_cpu_share_2t = median(shares);
+  const TuneScaling sbplx = measure_scaling(s, TuneSettings{}.refine_algorithm);
+  report.tune_evals_per_second_1t = sbplx.evals_per_second_1t;
+  report.tune_evals_per_second_2t = sbplx.evals_per_second_2t;
+  report.tune_scaling_2t = sbplx.median;
+  report.tune_scaling_2t_min = sbplx.min;
+  report.tune_scaling_2t_cpu = sbplx.cpu;
+  report.tune_cpu_share_2t = sbplx.share;
+  const TuneScaling cmaes = measure_scaling(s, "cmaes");
+  report.tune_evals_per_second_2t_cmaes_refine = cmaes.evals_per_second_2t;
+  report.tune_scaling_2t_cmaes_refine = cmaes.median;
+  report.tune_scaling_2t_cmaes_refine_min = cmaes.min;
 
   const long robust_candidates = std::max(
       1L, std::lround(s.robust_tune_fraction * static_cast<double>(kRobustTuneCandidates)));

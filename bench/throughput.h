@@ -16,7 +16,9 @@ struct BenchSettings {
   int batch_flights = 16;       // Flights per batch timing (a multiple of the batch width).
   // The timed tune: the default tune's algorithm (CMA-ES, then the Sbplx refinement) and, by
   // default, its eight training plants, so that an evaluation is a tune's: eight flights.
-  long tune_evaluations = 48;  // Candidates (each flown on every plant).
+  // Candidates (each flown on every plant): 80 are four whole CMA-ES generations of 16 and,
+  // for a CMA-ES refinement, one more, as in the default tune (100 and 25 of them).
+  long tune_evaluations = 80;
   int tune_scenarios = 8;      // Plants per evaluation.
   int scaling_pairs = 9;  // Adjacent 1- and 2-thread tunes whose time ratios give the scaling.
   // The robust tune (16 plants x 3,000 candidates, 2 threads) is timed over its first
@@ -52,6 +54,10 @@ struct BenchReport {
   double tune_scaling_2t_min = 0;  // The lowest pair.
   double tune_scaling_2t_cpu = 0;  // 2 x CPU time(1 thread) / CPU time(2 threads), median.
   double tune_cpu_share_2t = 0;    // CPU time / (2 x wall time) of the 2-thread runs, median.
+  // The same tune with the CMA-ES refinement (TuneSettings::refine_algorithm = "cmaes").
+  double tune_evals_per_second_2t_cmaes_refine = 0;
+  double tune_scaling_2t_cmaes_refine = 0;
+  double tune_scaling_2t_cmaes_refine_min = 0;
   double robust_tune_s = 0;        // Scaled to the whole tune.
   double peak_memory_mb = 0;       // Peak resident set of the process.
   long plant_steps_per_rollout = 0;

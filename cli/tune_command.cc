@@ -300,6 +300,7 @@ int run_tune(const CommandContext& context) {
       if (outcome->refine) {
         JsonObject r;
         r.add("algorithm", job.settings.refine_algorithm)
+            .add("step", outcome->refine_step_fraction)
             .add("evaluations", outcome->refine->evaluations)
             .add("stop_reason", to_string(outcome->refine->stop_reason))
             .add("detail", outcome->refine->detail);

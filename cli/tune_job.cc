@@ -18,9 +18,10 @@ namespace quadtune {
 
 namespace {
 
-// The local searches a refinement may use (NLopt's derivative-free local algorithms), or none.
+// The local searches a refinement may use (NLopt's derivative-free local algorithms, or a
+// CMA-ES with a small step, whose batches keep many workers busy), or none.
 std::vector<std::string> refine_names() {
-  return {"sbplx", "bobyqa", "neldermead", "cobyla", "praxis", "none"};
+  return {"sbplx", "bobyqa", "neldermead", "cobyla", "praxis", "cmaes", "none"};
 }
 
 constexpr long kMaxBudget = 1000000000;  // Rollouts; keeps every count within an int.
@@ -139,9 +140,12 @@ po::options_description search_options() {
      one_of(refine_names())->default_value(t.refine_algorithm.empty() ? "none" : t.refine_algorithm),
      "local search from the global search's best on the whole cost, the nominal plant's "
      "saturation budget included (the global search leaves that out): an NLopt local algorithm, "
-     "or none")
+     "cmaes (a CMA-ES with a small step, whose batches keep every thread busy), or none")
     ("refine-share", number(Range::open(0.0, 1.0))->default_value(t.refine_share),
      "share of the budget kept for the refinement")
+    ("refine-step", number(Range::closed_open(0.0, 1.0))->default_value(t.refine_step_fraction),
+     "the refinement's initial step as a share of the log-bounds range (0: --initial-step for "
+     "an NLopt refinement, 0.01 for cmaes)")
     ("polish", switch_value(false), "polish the best point with Ceres Levenberg-Marquardt")
     ("polish-share", number(Range::open(0.0, 1.0))->default_value(t.polish_share),
      "share of the budget kept for the polish")
@@ -306,6 +310,7 @@ TuneJob read_job(const po::variables_map& vm) {
   const std::string refine = vm["refine"].as<std::string>();
   t.refine_algorithm = refine == "none" ? "" : refine;
   t.refine_share = vm["refine-share"].as<double>();
+  t.refine_step_fraction = vm["refine-step"].as<double>();
   t.polish = vm["polish"].as<bool>();
   t.polish_share = vm["polish-share"].as<double>();
   require(t.polish_share > 0.0 && t.polish_share < 1.0,

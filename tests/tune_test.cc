@@ -186,6 +186,68 @@ SearchSpace outer_loop_space() {
   return SearchSpace(default_gain_bounds(), free, true, published_gains());
 }
 
+// The CMA-ES refinement (the parallel one): whole generations of the tune's population, all near
+// the search's best (its step is kCmaesRefineStep, a fifteenth of the search's), on the whole
+// cost; the same run on one thread and on two.
+TEST(Tune, ACmaesRefinementAsksForWholeGenerationsNearTheSearchesBest) {
+  const TuningProblem problem = short_problem();
+  const SearchSpace space = outer_loop_space();
+  TuneSettings settings;
+  settings.budget_rollouts = 80;
+  settings.refine_algorithm = "cmaes";
+  settings.refine_share = 0.4;  // 32 evaluations: two generations of 16.
+  std::vector<Evaluation> histories[2];
+  TuneOutcome out;
+  for (int threads = 1; threads <= 2; ++threads) {
+    Evaluator evaluator(problem, threads);
+    Recorder recorder;
+    out = run_tune(evaluator, space, settings, recorder);
+    histories[threads - 1] = recorder.evaluations;
+  }
+  ASSERT_TRUE(out.refine.has_value());
+  EXPECT_EQ(out.search.evaluations, 48);
+  EXPECT_EQ(out.refine->evaluations, 32);
+  EXPECT_EQ(out.refine_step_fraction, kCmaesRefineStep);
+  ASSERT_EQ(histories[0].size(), 80u);
+  ASSERT_EQ(histories[1].size(), 80u);
+  for (std::size_t i = 0; i < 80; ++i) {
+    EXPECT_EQ(histories[0][i].cost, histories[1][i].cost) << "evaluation " << i;
+    EXPECT_EQ(histories[0][i].gains, histories[1][i].gains) << "evaluation " << i;
+  }
+  // The search's best, by the cost it was answered (without the nominal budget).
+  std::size_t search_best = 0;
+  for (std::size_t i = 1; i < 48; ++i) {
+    if (histories[0][i].terms.total() < histories[0][search_best].terms.total()) search_best = i;
+  }
+  const Eigen::VectorXd centre = space.to_coordinates(histories[0][search_best].gains);
+  double farthest_refined = 0.0, farthest_searched = 0.0;
+  for (std::size_t i = 0; i < 80; ++i) {
+    const double d = (space.to_coordinates(histories[0][i].gains) - centre).cwiseAbs().maxCoeff();
+    double& farthest = i < 48 ? farthest_searched : farthest_refined;
+    farthest = std::max(farthest, d);
+  }
+  // Within six steps of the centre on every coordinate, where the search roamed far wider.
+  EXPECT_LT(farthest_refined, 6 * kCmaesRefineStep);
+  EXPECT_GT(farthest_searched, 10 * kCmaesRefineStep);
+  EXPECT_LE(out.best.cost, histories[0][search_best].cost);
+}
+
+// An NLopt refinement starts with the search's step unless told otherwise.
+TEST(Tune, AnNloptRefinementStartsWithTheSearchesStepUnlessGivenOne) {
+  const TuningProblem problem = short_problem();
+  TuneSettings settings;
+  settings.budget_rollouts = 40;
+  settings.refine_share = 0.25;
+  for (const double step : {0.0, 0.05}) {
+    settings.refine_step_fraction = step;
+    Evaluator evaluator(problem, 2);
+    Recorder recorder;
+    const TuneOutcome out = run_tune(evaluator, outer_loop_space(), settings, recorder);
+    ASSERT_TRUE(out.refine.has_value());
+    EXPECT_EQ(out.refine_step_fraction, step > 0.0 ? step : settings.initial_step_fraction);
+  }
+}
+
 // Records when progress is reported: the evaluations so far at each call.
 struct ProgressRecorder : Recorder {
   std::vector<long> progress;

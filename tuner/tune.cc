@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "core/random.h"
 #include "tuner/cmaes.h"
 
 namespace quadtune {
@@ -78,6 +79,9 @@ std::string first_differing_row(Evaluator& evaluator, std::span<const Evaluation
   }
   return "";
 }
+
+// The refinement's seed: the run's seed mixed with this tag ("refi").
+constexpr std::uint64_t kRefineStream = 0x72656669;
 
 constexpr const char* kReplayAdvice =
     "the history was written by other code or with other options, so the run cannot be resumed "
@@ -206,8 +210,18 @@ TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneS
     price_nominal_budget = true;
     OptimizerSettings rs = os;
     rs.max_evaluations = refine_evaluations;
-    outcome.refine = make_optimizer(settings.refine_algorithm)
-                         ->minimize(objective, search_best_point, space.unit_box(), rs);
+    const bool cmaes_refine = settings.refine_algorithm == "cmaes";
+    rs.initial_step_fraction = settings.refine_step_fraction > 0.0 ? settings.refine_step_fraction
+                               : cmaes_refine                      ? kCmaesRefineStep
+                                                                   : os.initial_step_fraction;
+    // A CMA-ES refinement gets a stream of its own, so that its first samples are not the
+    // search's first generation's.
+    if (cmaes_refine) rs.seed = derive_seed({settings.seed, kRefineStream});
+    const std::unique_ptr<Optimizer> refiner = cmaes_refine
+                                                   ? std::make_unique<CmaesOptimizer>(cmaes_options)
+                                                   : make_optimizer(settings.refine_algorithm);
+    outcome.refine_step_fraction = rs.initial_step_fraction;
+    outcome.refine = refiner->minimize(objective, search_best_point, space.unit_box(), rs);
   }
   // Every search evaluation flies every scenario, replayed ones counted as the original run flew
   // them: the same count whether or not the run was resumed.

@@ -18,6 +18,10 @@
 
 namespace quadtune {
 
+// The initial step of a CMA-ES refinement unless one is given: of the steps tried on the default
+// tune (0.005 to 0.05), the one whose refined cost was lowest on average over three seeds.
+inline constexpr double kCmaesRefineStep = 0.01;
+
 struct TuneSettings {
   std::string algorithm = "cmaes";
   // Flights in all, search plus polish: 2000 evaluations of the default tune's eight training
@@ -39,8 +43,15 @@ struct TuneSettings {
   // five times worse at tracking); priced once that basin is found, a local search trades the
   // last points of saturation inside it (README, "The default tune"). Every evaluation's cost,
   // and so the best, includes the budget.
+  // "cmaes" refines with a CMA-ES of `population` and a small step from the search's best: its
+  // generations fly whole batches in parallel, where each Sbplx step flies one candidate, so it
+  // suits many workers (threads, MPI ranks); on two threads it tunes in about 20 % less wall
+  // time for a cost about 0.5 % higher (README, "The default tune").
   std::string refine_algorithm = "sbplx";
   double refine_share = 0.2;
+  // The refinement's initial step, as initial_step_fraction; 0: initial_step_fraction for an
+  // NLopt refinement, kCmaesRefineStep for CMA-ES.
+  double refine_step_fraction = 0.0;
   bool polish = false;
   double polish_share = 0.2;             // Of the budget, kept for the polish.
   PolishSettings polish_settings;        // Its max_rollouts is set from the share.
@@ -80,6 +91,7 @@ struct TuneOutcome {
   long replayed = 0;  // Evaluations answered from settings.replay.
   OptimizerResult search;
   std::optional<OptimizerResult> refine;
+  double refine_step_fraction = 0.0;  // The step the refinement started with.
   std::optional<PolishResult> polish;
   bool stopped_early = false;  // stop_requested() ended the run.
 };
