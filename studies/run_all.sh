@@ -12,7 +12,7 @@ if [[ "${1:-}" == "--fresh" ]]; then
   rm -rf results runs/studies
   mkdir -p "$SCRATCH"
 fi
-for study in tuned_sets default_seeds published_vs_tuned seed_figures boundary_layer robustness control_rate \
+for study in tuned_sets default_seeds refinements published_vs_tuned seed_figures boundary_layer robustness control_rate \
              optimizers generalisation pareto controllers identification; do
   echo "=== $study" >&2
   bash "$STUDIES/$study.sh"
