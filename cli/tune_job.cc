@@ -144,8 +144,9 @@ po::options_description search_options() {
     ("refine-share", number(Range::open(0.0, 1.0))->default_value(t.refine_share),
      "share of the budget kept for the refinement")
     ("refine-step", number(Range::closed_open(0.0, 1.0))->default_value(t.refine_step_fraction),
-     "the refinement's initial step as a share of the log-bounds range (0: --initial-step for "
-     "an NLopt refinement, 0.01 for cmaes)")
+     fmt::format("the refinement's initial step as a share of the log-bounds range (0: "
+                 "--initial-step for an NLopt refinement, {} for cmaes)", kCmaesRefineStep)
+         .c_str())
     ("polish", switch_value(false), "polish the best point with Ceres Levenberg-Marquardt")
     ("polish-share", number(Range::open(0.0, 1.0))->default_value(t.polish_share),
      "share of the budget kept for the polish")

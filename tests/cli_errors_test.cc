@@ -136,6 +136,8 @@ TEST(CliErrors, OutOfRangeValuesSayWhatIsAllowed) {
        {"option 'control-delay' = '99999999999999999999'", "[0, 50]"}},
       {"simulate --mass-scale 0", {"option 'mass-scale' = '0'", "[0.01, 100]"}},
       {"tune --threads 0", {"option 'threads' = '0'", "[1, 1024]"}},
+      {"tune --refine-step 1", {"option 'refine-step' = '1'", "[0, 1)"}},
+      {"tune --refine simplex", {"option 'refine'", "cmaes"}},
       {"tune --budget 0", {"option 'budget' = '0'", "[1, 1000000000]"}},
       {"tune --budget -5", {"option 'budget' = '-5'", "[1, 1000000000]"}},
       {"tune --budget 99999999999999999999", {"option 'budget' = '99999999999999999999'"}},
