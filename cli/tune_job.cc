@@ -133,7 +133,8 @@ po::options_description search_options() {
     ("budget", integer(1L, kMaxBudget)->default_value(t.budget_rollouts),
      "rollouts in all (an evaluation flies every scenario once)")
     ("population", integer(0, 4096)->default_value(t.population),
-     "CMA-ES population (0: 4 + floor(3 ln n)); ignored by the other algorithms")
+     "CMA-ES population (0: 4 + floor(3 ln n)), of the search and of a cmaes refinement; ignored "
+     "by the other algorithms")
     ("initial-step", number(Range::open_closed(0.0, 1.0))->default_value(t.initial_step_fraction),
      "initial step (CMA-ES sigma0) as a share of the log-bounds range")
     ("refine",
@@ -143,7 +144,7 @@ po::options_description search_options() {
      "cmaes (a CMA-ES with a small step, whose batches keep every thread busy), or none")
     ("refine-share", number(Range::open(0.0, 1.0))->default_value(t.refine_share),
      "share of the budget kept for the refinement")
-    ("refine-step", number(Range::closed_open(0.0, 1.0))->default_value(t.refine_step_fraction),
+    ("refine-step", number(Range::closed(0.0, 1.0))->default_value(t.refine_step_fraction),
      fmt::format("the refinement's initial step as a share of the log-bounds range (0: "
                  "--initial-step for an NLopt refinement, {} for cmaes)", kCmaesRefineStep)
          .c_str())
@@ -312,6 +313,10 @@ TuneJob read_job(const po::variables_map& vm) {
   t.refine_algorithm = refine == "none" ? "" : refine;
   t.refine_share = vm["refine-share"].as<double>();
   t.refine_step_fraction = vm["refine-step"].as<double>();
+  require(t.refine_step_fraction == 0.0 || !t.refine_algorithm.empty(),
+          fmt::format("option 'refine-step' = {}: there is no refinement (option 'refine' = "
+                      "'none'); leave it out or name a refinement",
+                      t.refine_step_fraction));
   t.polish = vm["polish"].as<bool>();
   t.polish_share = vm["polish-share"].as<double>();
   require(t.polish_share > 0.0 && t.polish_share < 1.0,

@@ -50,8 +50,9 @@ class CommandDelay {
   bool any() const { return any_; }
 
   Vec4<T> push(const Vec4<T>& command) {
+    // Slot max(0, count - delay) was written by that push and not since (delay < kSlots), and
+    // before a command is delay old that is slot 0, the first command: no slot is read unwritten.
     constexpr long kSlots = kMaxControlDelaySteps + 1;
-    if (count_ == 0) buffer_.fill(command);
     buffer_[count_ % kSlots] = command;
     auto oldest = [&](int delay) { return buffer_[std::max<long>(0, count_ - delay) % kSlots]; };
     Vec4<T> late = oldest(delay_[0]);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/disturbances.h"
+#include "sim/flight_loop.h"
 #include "sim/rollout.h"
 
 namespace quadtune {
@@ -119,6 +120,42 @@ TEST(BatchRollout, LanesSharingANoiseSeedMatchLoneFlightsInShortGroups) {
     for (std::size_t i = 0; i < count; ++i)
       expect_identical(batch[i], alone[i], static_cast<int>(i));
   }
+}
+
+// The delay line itself, against its definition: after k pushes, lane l gets the command of push
+// max(0, k - delay_l), so the first command until one is delay_l periods old. Every lane its own
+// delay (the longest allowed among them), all lanes one delay, and a lone flight's line.
+TEST(CommandDelay, EachLaneGetsTheCommandOfItsDelayAgo) {
+  using T = Lanes<static_cast<int>(kBatchWidth)>;
+  constexpr int kW = kLaneCount<T>;
+  const int mixed[8] = {0, 1, 2, kMaxControlDelaySteps, 5, 0, 3, 1};
+  const int shared[8] = {4, 4, 4, 4, 4, 4, 4, 4};
+  auto command = [](long k, int i, int l) { return 1000.0 * static_cast<double>(k) + 10 * i + l; };
+  for (const int* delays : {mixed, shared}) {
+    detail::CommandDelay<T> line(delays);
+    EXPECT_TRUE(line.any());
+    for (long k = 0; k < 3 * kMaxControlDelaySteps; ++k) {
+      Vec4<T> c;
+      for (int i = 0; i < 4; ++i) {
+        for (int l = 0; l < kW; ++l) lane(c[i], l) = command(k, i, l);
+      }
+      const Vec4<T> late = line.push(c);
+      for (int i = 0; i < 4; ++i) {
+        for (int l = 0; l < kW; ++l) {
+          ASSERT_EQ(lane(late[i], l), command(std::max<long>(0, k - delays[l]), i, l))
+              << "push " << k << ", rotor " << i << ", lane " << l << ", delay " << delays[l];
+        }
+      }
+    }
+  }
+  const int one = 2;
+  detail::CommandDelay<double> lone(&one);
+  for (long k = 0; k < 10; ++k) {
+    const Eigen::Vector4d late = lone.push(Eigen::Vector4d::Constant(static_cast<double>(k)));
+    EXPECT_EQ(late[0], static_cast<double>(std::max<long>(0, k - one))) << "push " << k;
+  }
+  const int none[8] = {};
+  EXPECT_FALSE(detail::CommandDelay<T>(none).any());
 }
 
 // The command delay line is one ring of lane vectors (sim/flight_loop.h): lanes that share a

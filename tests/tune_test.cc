@@ -229,7 +229,12 @@ TEST(Tune, ACmaesRefinementAsksForWholeGenerationsNearTheSearchesBest) {
   // Within six steps of the centre on every coordinate, where the search roamed far wider.
   EXPECT_LT(farthest_refined, 6 * kCmaesRefineStep);
   EXPECT_GT(farthest_searched, 10 * kCmaesRefineStep);
-  EXPECT_LE(out.best.cost, histories[0][search_best].cost);
+  // The refinement draws from a stream of its own: its first candidate is not the search's first
+  // one moved to the new centre and scaled to the new step, as the run's own seed would give.
+  const Eigen::VectorXd start = space.start_coordinates();
+  const Eigen::VectorXd searched = space.to_coordinates(histories[0][0].gains) - start;
+  const Eigen::VectorXd refined = space.to_coordinates(histories[0][48].gains) - centre;
+  EXPECT_GT((refined / kCmaesRefineStep - searched / settings.initial_step_fraction).norm(), 0.1);
 }
 
 // An NLopt refinement starts with the search's step unless told otherwise.

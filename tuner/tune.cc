@@ -217,8 +217,12 @@ TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneS
     // A CMA-ES refinement gets a stream of its own, so that its first samples are not the
     // search's first generation's.
     if (cmaes_refine) rs.seed = derive_seed({settings.seed, kRefineStream});
+    // No IPOP restarts: a restart starts from a random point of the whole box, which is not a
+    // refinement of the search's best; a run that converges ends the refinement instead.
+    CmaesOptions refine_options = cmaes_options;
+    refine_options.max_restarts = 0;
     const std::unique_ptr<Optimizer> refiner = cmaes_refine
-                                                   ? std::make_unique<CmaesOptimizer>(cmaes_options)
+                                                   ? std::make_unique<CmaesOptimizer>(refine_options)
                                                    : make_optimizer(settings.refine_algorithm);
     outcome.refine_step_fraction = rs.initial_step_fraction;
     outcome.refine = refiner->minimize(objective, search_best_point, space.unit_box(), rs);

@@ -18,8 +18,9 @@
 
 namespace quadtune {
 
-// The initial step of a CMA-ES refinement unless one is given: of the steps tried on the default
-// tune (0.005 to 0.05), the one whose refined cost was lowest on average over three seeds.
+// The initial step of a CMA-ES refinement unless one is given: of the steps tried once on the
+// default tune (0.005 to 0.05, seeds 0-2; that comparison is not kept), the one whose refined cost
+// was lowest on average. studies/refinements.sh compares it with Sbplx on six seeds.
 inline constexpr double kCmaesRefineStep = 0.01;
 
 struct TuneSettings {
@@ -46,7 +47,7 @@ struct TuneSettings {
   // "cmaes" refines with a CMA-ES of `population` and a small step from the search's best: its
   // generations fly whole batches in parallel, where each Sbplx step flies one candidate, so it
   // suits many workers (threads, MPI ranks); on two threads it tunes in about 20 % less wall
-  // time for a cost about 0.5 % higher (README, "The default tune").
+  // time for a cost 0.6 % higher on six seeds (results/refinements, README "The default tune").
   std::string refine_algorithm = "sbplx";
   double refine_share = 0.2;
   // The refinement's initial step, as initial_step_fraction; 0: initial_step_fraction for an
