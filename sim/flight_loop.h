@@ -52,7 +52,6 @@ class CommandDelay {
   Vec4<T> push(const Vec4<T>& command) {
     // Slot max(0, count - delay) was written by that push and not since (delay < kSlots), and
     // before a command is delay old that is slot 0, the first command: no slot is read unwritten.
-    constexpr long kSlots = kMaxControlDelaySteps + 1;
     buffer_[count_ % kSlots] = command;
     auto oldest = [&](int delay) { return buffer_[std::max<long>(0, count_ - delay) % kSlots]; };
     Vec4<T> late = oldest(delay_[0]);
@@ -65,11 +64,12 @@ class CommandDelay {
   }
 
  private:
+  static constexpr long kSlots = kMaxControlDelaySteps + 1;
   int delay_[kLaneCount<T>];
   bool any_ = false;
   bool mixed_ = false;  // Lanes of more than one delay.
   long count_ = 0;
-  std::array<Vec4<T>, kMaxControlDelaySteps + 1> buffer_;
+  std::array<Vec4<T>, kSlots> buffer_;
 };
 
 // Everything a lane owns beyond the shared state: its outcome.

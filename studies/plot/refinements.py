@@ -28,7 +28,7 @@ def refinement_violations(runs, seed, summary):
     return sum(float(r["constraint"]) > 0 for r in refined), len(refined)
 
 
-def flight(runs, seed):
+def load_run(runs, seed):
     summary = load(f"{runs}/seed_{seed}/summary.json")
     return summary, load(f"{runs}/seed_{seed}/nominal.json"), summary["validation"]
 
@@ -39,7 +39,7 @@ refined = set()
 for s in seeds:
     results = {}
     for name, runs in (("sbplx", sbplx_runs), ("cmaes", cmaes_runs)):
-        summary, nominal, v = flight(runs, s)
+        summary, nominal, v = load_run(runs, s)
         results[name] = (summary, nominal, v)
         broke, count = refinement_violations(runs, s, summary)
         violations[name].append(broke)
