@@ -59,6 +59,7 @@ PhaseTimes split(const RolloutInputs& in) {
   std::vector<CrazySState<T>> states(kChunk);
   std::vector<ReferencePoint> refs(kChunk);
   std::vector<Measurement<T>> truths(kChunk), seens(kChunk);
+  std::vector<TiltTrig<T>> trigs(kChunk);
   std::vector<ControlOutput<T>> outs(kChunk);
   std::vector<Vec3<T>> position_errors(kChunk);
   std::vector<Vec4<T>> rotor_speeds(kChunk);
@@ -82,8 +83,9 @@ PhaseTimes split(const RolloutInputs& in) {
       refs[j] = in.trajectory.sample(t);
       states[j] = state;
       truths[j] = odometry.measure(state);
+      trigs[j] = odometry.tilt_trig();
       seens[j] = truths[j];
-      if (noise.any()) noise.apply(seens[j]);
+      if (noise.any()) noise.apply(seens[j], trigs[j]);
       outs[j] = controller.update(seens[j], refs[j]);
       for (int i = 0; i < 3; ++i) {
         position_errors[j][i] = truths[j].position_m[i] - refs[j].position_m[i];
@@ -112,7 +114,7 @@ PhaseTimes split(const RolloutInputs& in) {
     detail::OdometryNoiseSource<T> noise_replay = noise0;
     for (long j = 0; j < n; ++j) {
       Measurement<T> m = truths[j];
-      noise_replay.apply(m);
+      noise_replay.apply(m, trigs[j]);
       keep(m);
     }
     if (noise.any()) s.noise_ms += seconds_since(start);

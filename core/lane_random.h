@@ -157,6 +157,9 @@ class LaneNormals {
     }
   }
 
+  // Whether every lane draws the same deviates (one seed for all).
+  bool shared() const { return shared_; }
+
   // The next deviate of each lane.
   T next() {
     if (next_ == kBlock) refill();

@@ -331,6 +331,14 @@ class CrazySPlant {
   Vec3<T> inverse_inertia_;  // 1 / Ixx, 1 / Iyy, 1 / Izz
 };
 
+// The sines and cosines of the true roll and pitch at a flight's last measurement, from the
+// plant's own trigonometry: what odometry noise on the angles moves the tilt cosine from
+// (sim/flight_loop.h).
+template <typename T>
+struct TiltTrig {
+  T sine[2], cosine[2];  // Of roll, pitch.
+};
+
 // The odometry of a flight: CrazySPlant::measure(), with the Euler angles carried from one
 // measurement to the next instead of three atan2 each time (a tenth of a CrazyS rollout).
 //
@@ -377,6 +385,8 @@ class CrazySOdometry {
     }
     return Plant::odometry(s, f, euler);
   }
+  // Of the last measurement's roll and pitch, from its rotation matrix.
+  TiltTrig<T> tilt_trig() const { return {{sine_[0], sine_[1]}, {cosine_[0], cosine_[1]}}; }
 
  private:
   static constexpr long kAnchorSteps = 64;

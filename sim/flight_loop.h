@@ -84,6 +84,8 @@ struct LaneState {
 
 // Odometry noise: twelve normals a control period from each lane's own stream, added to the
 // channels whose deviation is non-zero (x + 0 would turn a -0 into +0, so those stay as they are).
+// Drawn kPeriods periods ahead, so that the sines and cosines of the attitude noise, which the
+// tilt cosine needs (apply()), are computed a block at a time.
 template <typename T>
 class OdometryNoiseSource {
  public:
@@ -95,15 +97,20 @@ class OdometryNoiseSource {
       lane(sigma_[2], l) = noise[l]->attitude_rad;
       lane(sigma_[3], l) = noise[l]->rate_rad_s;
       any_ = any_ || noise[l]->any();
+      uniform_attitude_ = uniform_attitude_ && noise[l]->attitude_rad == noise[0]->attitude_rad;
     }
     for (int c = 0; c < 4; ++c) on_[c] = sigma_[c] > 0.0;
   }
   bool any() const { return any_; }
 
-  // Perturbs position, velocity, attitude and rates, x before y before z.
-  void apply(Measurement<T>& y) {
-    T n[12];
-    random_.next(n);
+  // Perturbs position, velocity, attitude and rates, x before y before z; `trig` is of the true
+  // roll and pitch that y's angles were measured as. Inline in the noisy rollout loop (and the
+  // block's refill out of it): a call here sat between the odometry and the controller, its
+  // measurement through memory (the noisy batch 4-5 % slower, bench/micro_benchmarks.cc).
+  [[gnu::always_inline]] void apply(Measurement<T>& y, const TiltTrig<T>& trig) {
+    if (period_ == kPeriods) refill();
+    const int p = period_++;
+    const T(&n)[12] = deviates_[p];
     Vec3<T>* channels[4] = {&y.position_m, &y.velocity_m_s, &y.euler_rad, &y.euler_rate_rad_s};
     for (int c = 0; c < 4; ++c) {
       for (int i = 0; i < 3; ++i) {
@@ -111,20 +118,64 @@ class OdometryNoiseSource {
         v = select(on_[c], T(v + sigma_[c] * n[3 * c + i]), v);
       }
     }
-    // Where the angles moved, the plant's tilt cosine no longer belongs to them. Per lane, so a
-    // lane without attitude noise keeps the plant's value whatever its neighbours draw.
+    // Where the angles moved, the plant's tilt cosine no longer belongs to them: it becomes
+    // cos(phi + d) cos(theta + e), by angle addition (cos(phi + d) = cos phi cos d - sin phi sin
+    // d) from the plant's sines and cosines and those of the noise, drawn ahead. Four products
+    // where two cosines of the noisy angles sat on the path from the plant's state to the
+    // controller's thrust. Per lane, so a lane without attitude noise keeps the plant's value
+    // whatever its neighbours draw.
     const MaskOf<T>& tilted = on_[2];
     if (y.has_tilt_cosine && quadtune::any(tilted)) {
-      y.tilt_cosine =
-          select(tilted, T(math::cos(y.euler_rad[0]) * math::cos(y.euler_rad[1])), y.tilt_cosine);
+      T moved_cosine[2];
+      for (int i = 0; i < 2; ++i) {
+        moved_cosine[i] = trig.cosine[i] * cos_offset_[p][i] - trig.sine[i] * sin_offset_[p][i];
+      }
+      y.tilt_cosine = select(tilted, T(moved_cosine[0] * moved_cosine[1]), y.tilt_cosine);
     }
   }
 
  private:
+  static constexpr int kPeriods = 8;
+
+  // The next kPeriods periods' deviates, and the sines and cosines of their roll and pitch
+  // offsets sigma n. Where every lane draws the same numbers at the same deviation (a tune's
+  // candidates on one plant) the offsets are the same in every lane: the kPeriods periods' are
+  // then the lanes of one vector, one sincos for all of them; elsewhere one per period. The
+  // same bits either way: the kernel works lane by lane.
+  [[gnu::noinline]] void refill() {
+    period_ = 0;
+    for (T(&n)[12] : deviates_) random_.next(n);
+    if (!quadtune::any(on_[2])) return;
+    if (random_.shared() && uniform_attitude_) {
+      using Periods = Lanes<kPeriods>;
+      for (int i = 0; i < 2; ++i) {
+        Periods offset, sine, cosine;
+        for (int p = 0; p < kPeriods; ++p) {
+          offset[p] = lane(sigma_[2], 0) * lane(deviates_[p][6 + i], 0);
+        }
+        math::sincos(offset, sine, cosine);
+        for (int p = 0; p < kPeriods; ++p) {
+          sin_offset_[p][i] = T(sine[p]);
+          cos_offset_[p][i] = T(cosine[p]);
+        }
+      }
+      return;
+    }
+    for (int p = 0; p < kPeriods; ++p) {
+      for (int i = 0; i < 2; ++i) {
+        math::sincos(T(sigma_[2] * deviates_[p][6 + i]), sin_offset_[p][i], cos_offset_[p][i]);
+      }
+    }
+  }
+
   LaneNormals<T> random_;
   T sigma_[4];
   MaskOf<T> on_[4];  // Where sigma_ > 0: the channels a lane perturbs.
   bool any_ = false;
+  bool uniform_attitude_ = true;  // Every lane has the same attitude deviation.
+  int period_ = kPeriods;         // The next period's index in the block.
+  T deviates_[kPeriods][12];
+  T sin_offset_[kPeriods][2], cos_offset_[kPeriods][2];  // Of roll and pitch.
 };
 
 // The largest double x with sqrt(x) <= limit (limit > 0, finite): since sqrt is correctly
@@ -139,8 +190,10 @@ inline double largest_square_within(double limit) {
 
 // Flies kLaneCount<T> rollouts that share model, trajectory, options, CrazyS constants, plant
 // kind and controller (Law, which inputs[l]->gains.controller names); inputs[l] and results[l]
-// belong to lane l. `trace` is only for a single rollout.
-template <typename T, template <typename> class Flight, template <typename> class Law>
+// belong to lane l. `trace` is only for a single rollout. kNoisy: some lane has odometry noise.
+// A loop of its own for noisy batches, so that the noise inlined there leaves the bare loop's
+// code as it was (inlined into the one loop, it slowed bare batches by 3 %).
+template <typename T, template <typename> class Flight, template <typename> class Law, bool kNoisy>
 void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, TraceSink* trace) {
   constexpr int kW = kLaneCount<T>;
   const RolloutInputs& shared = *inputs[0];
@@ -245,7 +298,7 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, Trace
     if (active_count == 0) break;
 
     Measurement<T> seen = truth;
-    if (noise.any()) noise.apply(seen);
+    if constexpr (kNoisy) noise.apply(seen, flight.tilt_trig());
     const ControlOutput<T> out = controller.update(seen, ref);
     const Vec4<T>& command = out.rotor_speed_command;
     const Vec3<T> attitude_error(wrap_angle(T(truth.euler_rad[0] - out.roll_desired_rad)),

@@ -37,6 +37,7 @@ class DesignFlight {
   }
   const Vec4<T>& rotor_speed() const { return rotor_speed_; }
   T tilt_cosine() const { return trig_.c[0] * trig_.c[1]; }
+  TiltTrig<T> tilt_trig() const { return {{trig_.s[0], trig_.s[1]}, {trig_.c[0], trig_.c[1]}}; }
   MaskOf<T> on_ground() const { return uniform_mask<T>(false); }  // No ground in eqs (1)-(6).
   MaskOf<T> finite() const { return all_finite(x_.data(), 12); }
   GroundContact<T> step(const Vec4<T>& command, const Vec3<T>& /*wind: no aerodynamics*/) {
@@ -77,6 +78,7 @@ class CrazySFlight {
   Measurement<T> measure() { return odometry_.measure(s_); }
   const Vec4<T>& rotor_speed() const { return s_.rotor_speed_rad_s; }
   T tilt_cosine() const { return CrazySPlant<T>::tilt_cosine(s_); }
+  TiltTrig<T> tilt_trig() const { return odometry_.tilt_trig(); }
   MaskOf<T> on_ground() const { return s_.on_ground; }
   MaskOf<T> finite() const {
     return all_finite(s_.body.data(), 13) && all_finite(s_.rotor_speed_rad_s.data(), 4);

@@ -123,12 +123,17 @@ namespace {
 // The one place a rollout's plant and controller become template arguments.
 template <typename T>
 void fly_dispatch(const RolloutInputs* const* inputs, RolloutResult* results, TraceSink* trace) {
+  bool noisy = false;  // Some lane has odometry noise (detail::fly_lanes's kNoisy).
+  for (int l = 0; l < kLaneCount<T>; ++l) {
+    noisy = noisy || inputs[l]->scenario.disturbances.noise.any();
+  }
   const auto fly_plant = [&]<template <typename> class Law>() {
     if (inputs[0]->scenario.plant == PlantKind::kDesign) {
-      detail::fly_lanes<T, DesignFlight, Law>(inputs, results, trace);
-    } else {
-      detail::fly_lanes<T, CrazySFlight, Law>(inputs, results, trace);
+      if (noisy) return detail::fly_lanes<T, DesignFlight, Law, true>(inputs, results, trace);
+      return detail::fly_lanes<T, DesignFlight, Law, false>(inputs, results, trace);
     }
+    if (noisy) return detail::fly_lanes<T, CrazySFlight, Law, true>(inputs, results, trace);
+    return detail::fly_lanes<T, CrazySFlight, Law, false>(inputs, results, trace);
   };
   switch (inputs[0]->gains.controller) {
     case ControllerKind::kSeed:

@@ -1,4 +1,6 @@
 // Rollouts flown in lanes give exactly what each gives flown alone.
+#include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -156,6 +158,76 @@ TEST(CommandDelay, EachLaneGetsTheCommandOfItsDelayAgo) {
   }
   const int none[8] = {};
   EXPECT_FALSE(detail::CommandDelay<T>(none).any());
+}
+
+// The odometry noise moves the tilt cosine with the angles: by angle addition from the plant's
+// sines and cosines (sim/flight_loop.h), within an ulp or two of the cosines of the noisy angles
+// themselves. Three ways to the sines and cosines of the noise: lanes that share a seed and a
+// deviation (one vector over the drawn-ahead periods), a shared seed at deviations that differ
+// (per lane), and a seed each; the first two agree bit for bit where their deviations do. A
+// lane without attitude noise keeps the plant's value. Twenty periods: past two refills.
+TEST(OdometryNoise, TheTiltCosineIsThatOfTheNoisyAngles) {
+  using T = Lanes<static_cast<int>(kBatchWidth)>;
+  constexpr int kW = kLaneCount<T>;
+  struct Case {
+    const char* name;
+    bool shared_seed;
+    bool uniform;
+  };
+  const Case cases[] = {{"shared seed, one deviation", true, true},
+                        {"shared seed, deviations of their own", true, false},
+                        {"a seed each", false, false}};
+  std::vector<std::vector<double>> tilts(3);  // Per case: period-major, then lane.
+  for (int c = 0; c < 3; ++c) {
+    const Case& k = cases[c];
+    SCOPED_TRACE(k.name);
+    OdometryNoise noise[kW];
+    const OdometryNoise* pointers[kW];
+    std::uint64_t seeds[kW];
+    for (int l = 0; l < kW; ++l) {
+      noise[l] = crazyflie_sensor_noise();
+      noise[l].attitude_rad = 0.05;  // Large enough for the cosines to move many ulps.
+      if (!k.uniform && l % 2 == 1) noise[l].attitude_rad = l == 1 ? 0.0 : 0.02 * l;
+      pointers[l] = &noise[l];
+      seeds[l] = k.shared_seed ? 7 : 7 + l;
+    }
+    detail::OdometryNoiseSource<T> source(pointers, seeds);
+    Measurement<T> truth;
+    truth.position_m = truth.velocity_m_s = truth.euler_rad = truth.euler_rate_rad_s =
+        Vec3<T>::Constant(T(0.0));
+    TiltTrig<T> trig;
+    for (int l = 0; l < kW; ++l) {
+      const double roll = 0.1 * l - 0.3, pitch = 0.25 - 0.07 * l;
+      lane(truth.euler_rad[0], l) = roll;
+      lane(truth.euler_rad[1], l) = pitch;
+      lane(trig.sine[0], l) = std::sin(roll);
+      lane(trig.cosine[0], l) = std::cos(roll);
+      lane(trig.sine[1], l) = std::sin(pitch);
+      lane(trig.cosine[1], l) = std::cos(pitch);
+      lane(truth.tilt_cosine, l) = std::cos(roll) * std::cos(pitch);
+    }
+    truth.has_tilt_cosine = true;
+    for (int period = 0; period < 20; ++period) {
+      Measurement<T> y = truth;
+      source.apply(y, trig);
+      for (int l = 0; l < kW; ++l) {
+        const double tilt = lane(y.tilt_cosine, l);
+        tilts[c].push_back(tilt);
+        if (noise[l].attitude_rad == 0.0) {
+          EXPECT_EQ(tilt, lane(truth.tilt_cosine, l)) << "period " << period << ", lane " << l;
+          continue;
+        }
+        const double roll = lane(y.euler_rad[0], l), pitch = lane(y.euler_rad[1], l);
+        ASSERT_NE(roll, lane(truth.euler_rad[0], l)) << "the noise reached the angles";
+        EXPECT_NEAR(tilt, std::cos(roll) * std::cos(pitch), 4e-16)
+            << "period " << period << ", lane " << l;
+        EXPECT_GT(std::abs(tilt - lane(truth.tilt_cosine, l)), 1e-6) << "and moved the tilt";
+      }
+    }
+  }
+  for (std::size_t i = 0; i < tilts[0].size(); i += 2) {
+    EXPECT_EQ(tilts[0][i], tilts[1][i]) << "period " << i / kW << ", lane " << i % kW;
+  }
 }
 
 // The command delay line is one ring of lane vectors (sim/flight_loop.h): lanes that share a
