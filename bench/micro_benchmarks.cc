@@ -41,6 +41,27 @@ void BM_BatchRollout(benchmark::State& state, PlantKind plant, BenchNoise noise,
                           static_cast<std::int64_t>(width));
 }
 
+// The noisy group with a noise seed per flight (a candidate's plants, as a refinement flies
+// them): the lanes draw their own deviates.
+void BM_BatchRolloutOwnSeeds(benchmark::State& state, PlantKind plant) {
+  std::vector<BenchmarkFlight> flights(kBatchWidth,
+                                       BenchmarkFlight(plant, BenchNoise::kTypicalOdometry));
+  std::vector<RolloutInputs> in;
+  for (std::size_t i = 0; i < flights.size(); ++i) {
+    flights[i].scenario.seed = 1 + i;
+    in.push_back(flights[i].inputs());
+  }
+  std::vector<const RolloutInputs*> inputs;
+  for (const RolloutInputs& x : in) inputs.push_back(&x);
+  std::vector<RolloutResult> results(inputs.size());
+  for (auto _ : state) {
+    fly_batch(inputs.data(), inputs.size(), results.data());
+    benchmark::DoNotOptimize(results.data());
+  }
+  state.SetItemsProcessed(state.iterations() * flights[0].plant_steps() *
+                          static_cast<std::int64_t>(inputs.size()));
+}
+
 void BM_ReferenceDesign(benchmark::State& state) {
   const BenchmarkFlight flight(PlantKind::kDesign);
   for (auto _ : state) benchmark::DoNotOptimize(reference::fly_design(flight.gains.kd, 0.0));
@@ -71,26 +92,6 @@ void BM_OdometryNormals(benchmark::State& state, bool shared_seed) {
 
 BENCHMARK_CAPTURE(BM_Rollout, crazys, PlantKind::kCrazyS)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Rollout, design, PlantKind::kDesign)->Unit(benchmark::kMillisecond);
-// The noisy group with a noise seed per flight (a candidate's plants, as a refinement flies
-// them): the lanes draw their own deviates.
-void BM_BatchRolloutOwnSeeds(benchmark::State& state) {
-  std::vector<BenchmarkFlight> flights(
-      kBatchWidth, BenchmarkFlight(PlantKind::kCrazyS, BenchNoise::kTypicalOdometry));
-  std::vector<RolloutInputs> in;
-  for (std::size_t i = 0; i < flights.size(); ++i) {
-    flights[i].scenario.seed = 1 + i;
-    in.push_back(flights[i].inputs());
-  }
-  std::vector<const RolloutInputs*> inputs;
-  for (const RolloutInputs& x : in) inputs.push_back(&x);
-  std::vector<RolloutResult> results(inputs.size());
-  for (auto _ : state) {
-    fly_batch(inputs.data(), inputs.size(), results.data());
-    benchmark::DoNotOptimize(results.data());
-  }
-  state.SetItemsProcessed(state.iterations() * flights[0].plant_steps() *
-                          static_cast<std::int64_t>(inputs.size()));
-}
 BENCHMARK_CAPTURE(BM_BatchRollout, crazys, PlantKind::kCrazyS, BenchNoise::kNone, kBatchWidth, 0)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BatchRollout, crazys_narrow, PlantKind::kCrazyS, BenchNoise::kNone,
@@ -102,7 +103,8 @@ BENCHMARK_CAPTURE(BM_BatchRollout, crazys_delayed, PlantKind::kCrazyS, BenchNois
 BENCHMARK_CAPTURE(BM_BatchRollout, crazys_noisy, PlantKind::kCrazyS, BenchNoise::kTypicalOdometry,
                   kBatchWidth, 0)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_BatchRolloutOwnSeeds)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BatchRolloutOwnSeeds, crazys_noisy_own_seeds, PlantKind::kCrazyS)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BatchRollout, design, PlantKind::kDesign, BenchNoise::kNone, kBatchWidth, 0)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReferenceDesign)->Unit(benchmark::kMillisecond);

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/lane_math.h"
 #include "core/lane_random.h"
@@ -120,10 +121,10 @@ class OdometryNoiseSource {
     }
     // Where the angles moved, the plant's tilt cosine no longer belongs to them: it becomes
     // cos(phi + d) cos(theta + e), by angle addition (cos(phi + d) = cos phi cos d - sin phi sin
-    // d) from the plant's sines and cosines and those of the noise, drawn ahead. Four products
-    // where two cosines of the noisy angles sat on the path from the plant's state to the
-    // controller's thrust. Per lane, so a lane without attitude noise keeps the plant's value
-    // whatever its neighbours draw.
+    // d) from the plant's sines and cosines and those of the noise, drawn ahead. Five products
+    // and two subtractions where two cosines of the noisy angles sat on the path from the
+    // plant's state to the controller's thrust. Per lane, so a lane without attitude noise keeps
+    // the plant's value whatever its neighbours draw.
     const MaskOf<T>& tilted = on_[2];
     if (y.has_tilt_cosine && quadtune::any(tilted)) {
       T moved_cosine[2];
@@ -141,7 +142,9 @@ class OdometryNoiseSource {
   // offsets sigma n. Where every lane draws the same numbers at the same deviation (a tune's
   // candidates on one plant) the offsets are the same in every lane: the kPeriods periods' are
   // then the lanes of one vector, one sincos for all of them; elsewhere one per period. The
-  // same bits either way: the kernel works lane by lane.
+  // same bits either way: the kernel works lane by lane, and the broadcast back (T(x) is 0 + x,
+  // which would turn a -0 into +0) meets no -0, since the kernel's sine of -0, -0 + (-0 * 0) *
+  // tail, is +0.
   [[gnu::noinline]] void refill() {
     period_ = 0;
     for (T(&n)[12] : deviates_) random_.next(n);
@@ -229,6 +232,9 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, Trace
   }
   GustField<T> gusts(wind_ptr, opt.plant_step_s, gust_seed);
   OdometryNoiseSource<T> noise(noise_ptr, noise_seed);
+  if (noise.any() != kNoisy) {
+    throw std::logic_error("fly_lanes: kNoisy must say whether some lane has odometry noise");
+  }
   CommandDelay<T> delay(delay_steps);
 
   Flight<T> flight(plant[0], LaneConstants<T>::gather(plant_ptr), opt.plant_step_s,

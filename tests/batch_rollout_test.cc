@@ -161,11 +161,12 @@ TEST(CommandDelay, EachLaneGetsTheCommandOfItsDelayAgo) {
 }
 
 // The odometry noise moves the tilt cosine with the angles: by angle addition from the plant's
-// sines and cosines (sim/flight_loop.h), within an ulp or two of the cosines of the noisy angles
-// themselves. Three ways to the sines and cosines of the noise: lanes that share a seed and a
-// deviation (one vector over the drawn-ahead periods), a shared seed at deviations that differ
-// (per lane), and a seed each; the first two agree bit for bit where their deviations do. A
-// lane without attitude noise keeps the plant's value. Twenty periods: past two refills.
+// sines and cosines (sim/flight_loop.h), within a few ulps of the cosines of the noisy angles
+// themselves (given exact sines and cosines of the true angles). Three ways to the sines and
+// cosines of the noise: lanes that share a seed and a deviation (one vector over the drawn-ahead
+// periods), a shared seed at deviations that differ (per lane), and a seed each; the first two
+// agree bit for bit where their deviations do. A lane without attitude noise keeps the plant's
+// value. Twenty periods: past two refills.
 TEST(OdometryNoise, TheTiltCosineIsThatOfTheNoisyAngles) {
   using T = Lanes<static_cast<int>(kBatchWidth)>;
   constexpr int kW = kLaneCount<T>;
@@ -228,6 +229,36 @@ TEST(OdometryNoise, TheTiltCosineIsThatOfTheNoisyAngles) {
   for (std::size_t i = 0; i < tilts[0].size(); i += 2) {
     EXPECT_EQ(tilts[0][i], tilts[1][i]) << "period " << i / kW << ", lane " << i % kW;
   }
+}
+
+// Lanes that share a noise seed but not its attitude deviation take the per-lane sines and
+// cosines of the noise (sim/flight_loop.h), a lone flight the packed ones: both give the same
+// bits.
+TEST(BatchRollout, LanesSharingANoiseSeedAtDeviationsOfTheirOwnMatchLoneFlights) {
+  const VehicleParams model = crazyflie2();
+  const QuinticTrajectory trajectory({{0, {0, 0, 0}}, {3, {0, 0, 1}}, {8, {0.6, -0.3, 1}}});
+  SimulationOptions options;
+  options.hold_s = 1.0;
+  Gains gains = published_gains();
+  gains.kd = 2.8;  // The published kd loses this path's corner.
+  gains.k[1] = 90.0;
+  std::vector<Scenario> scenarios(kBatchWidth);  // RolloutInputs refers to them and the gains.
+  std::vector<RolloutInputs> inputs;
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    scenarios[i].seed = 91;
+    scenarios[i].disturbances.noise = crazyflie_sensor_noise();
+    scenarios[i].disturbances.noise.attitude_rad = 0.001 * static_cast<double>(i + 1);
+    inputs.push_back({model, gains, trajectory, scenarios[i], options});
+  }
+  std::vector<const RolloutInputs*> pointers;
+  for (const RolloutInputs& in : inputs) pointers.push_back(&in);
+  std::vector<RolloutResult> batch(inputs.size());
+  fly_batch(pointers.data(), pointers.size(), batch.data());
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    expect_identical(batch[i], fly(inputs[i]), static_cast<int>(i));
+  }
+  EXPECT_EQ(batch[0].status, RolloutStatus::kOk);  // The whole flight.
+  EXPECT_NE(batch[0].metrics.rms_attitude_error_rad, batch[1].metrics.rms_attitude_error_rad);
 }
 
 // The command delay line is one ring of lane vectors (sim/flight_loop.h): lanes that share a
