@@ -5,6 +5,8 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "sim/rollout.h"
 
@@ -30,6 +32,22 @@ struct BenchmarkFlight {
   // Refers to this object's members: keep the flight alive while the inputs are flown.
   RolloutInputs inputs() const { return {model, gains, trajectory, scenario, options}; }
   long plant_steps() const { return std::lround(trajectory.end_time() / options.plant_step_s); }
+};
+
+// `count` copies of one flight, copy i on noise seed 1 + i (a candidate's plants, a validation:
+// each lane draws its own deviates), with the inputs that fly them.
+struct OwnSeedFlights {
+  std::vector<BenchmarkFlight> flights;
+  std::vector<RolloutInputs> inputs;
+  std::vector<const RolloutInputs*> batch;
+
+  OwnSeedFlights(const BenchmarkFlight& flight, std::size_t count) : flights(count, flight) {
+    for (std::size_t i = 0; i < count; ++i) flights[i].scenario.seed = 1 + i;
+    for (const BenchmarkFlight& f : flights) inputs.push_back(f.inputs());
+    for (const RolloutInputs& in : inputs) batch.push_back(&in);
+  }
+  OwnSeedFlights(const OwnSeedFlights&) = delete;  // batch points into inputs, inputs into flights.
+  OwnSeedFlights& operator=(const OwnSeedFlights&) = delete;
 };
 
 }  // namespace quadtune

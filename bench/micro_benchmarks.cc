@@ -44,22 +44,14 @@ void BM_BatchRollout(benchmark::State& state, PlantKind plant, BenchNoise noise,
 // The noisy group with a noise seed per flight (a candidate's plants, as a refinement flies
 // them): the lanes draw their own deviates.
 void BM_BatchRolloutOwnSeeds(benchmark::State& state, PlantKind plant) {
-  std::vector<BenchmarkFlight> flights(kBatchWidth,
-                                       BenchmarkFlight(plant, BenchNoise::kTypicalOdometry));
-  std::vector<RolloutInputs> in;
-  for (std::size_t i = 0; i < flights.size(); ++i) {
-    flights[i].scenario.seed = 1 + i;
-    in.push_back(flights[i].inputs());
-  }
-  std::vector<const RolloutInputs*> inputs;
-  for (const RolloutInputs& x : in) inputs.push_back(&x);
-  std::vector<RolloutResult> results(inputs.size());
+  const OwnSeedFlights group(BenchmarkFlight(plant, BenchNoise::kTypicalOdometry), kBatchWidth);
+  std::vector<RolloutResult> results(group.batch.size());
   for (auto _ : state) {
-    fly_batch(inputs.data(), inputs.size(), results.data());
+    fly_batch(group.batch.data(), group.batch.size(), results.data());
     benchmark::DoNotOptimize(results.data());
   }
-  state.SetItemsProcessed(state.iterations() * flights[0].plant_steps() *
-                          static_cast<std::int64_t>(inputs.size()));
+  state.SetItemsProcessed(state.iterations() * group.flights[0].plant_steps() *
+                          static_cast<std::int64_t>(group.batch.size()));
 }
 
 void BM_ReferenceDesign(benchmark::State& state) {

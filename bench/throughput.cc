@@ -133,14 +133,7 @@ BenchReport run_benchmarks(const BenchSettings& s) {
   const BenchmarkFlight noisy(PlantKind::kCrazyS, BenchNoise::kTypicalOdometry);
   const RolloutInputs crazys_in = crazys.inputs(), design_in = design.inputs();
   const RolloutInputs noisy_in = noisy.inputs();
-  std::vector<BenchmarkFlight> own_seeds(s.batch_flights, noisy);
-  std::vector<RolloutInputs> own_seeds_in;
-  for (int i = 0; i < s.batch_flights; ++i) {
-    own_seeds[i].scenario.seed = 1 + static_cast<std::uint64_t>(i);
-    own_seeds_in.push_back(own_seeds[i].inputs());
-  }
-  std::vector<const RolloutInputs*> own_seeds_batch;
-  for (const RolloutInputs& in : own_seeds_in) own_seeds_batch.push_back(&in);
+  const OwnSeedFlights own_seeds(noisy, static_cast<std::size_t>(s.batch_flights));
   std::vector<const RolloutInputs*> crazys_batch(s.batch_flights, &crazys_in);
   std::vector<const RolloutInputs*> design_batch(s.batch_flights, &design_in);
   std::vector<const RolloutInputs*> noisy_batch(s.batch_flights, &noisy_in);
@@ -158,7 +151,7 @@ BenchReport run_benchmarks(const BenchSettings& s) {
       [&] { reference_native::fly_design(reference_kd, 0.0); },
       [&] { fly_batch(noisy_batch.data(), noisy_batch.size(), results.data()); },
       [&] { phases.push_back(time_phases(noisy_in)); },
-      [&] { fly_batch(own_seeds_batch.data(), own_seeds_batch.size(), results.data()); }};
+      [&] { fly_batch(own_seeds.batch.data(), own_seeds.batch.size(), results.data()); }};
   constexpr int kWork = sizeof(work) / sizeof(work[0]);
   std::vector<double> times[kWork];
   for (int r = 0; r < s.repetitions; ++r) {

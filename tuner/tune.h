@@ -47,7 +47,8 @@ struct TuneSettings {
   // "cmaes" refines with a CMA-ES of `population` and a small step from the search's best: its
   // generations fly whole batches in parallel, where each Sbplx step flies one candidate, so it
   // suits many workers (threads, MPI ranks); on two threads it tunes in about 20 % less wall
-  // time for a cost 0.6 % higher on six seeds (results/refinements, README "The default tune").
+  // time for a cost 0.2 % higher on average on six seeds (results/refinements; dearer on eleven
+  // of twelve, README "The default tune").
   std::string refine_algorithm = "sbplx";
   double refine_share = 0.2;
   // The refinement's initial step, as initial_step_fraction; 0: initial_step_fraction for an
