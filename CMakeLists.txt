@@ -84,6 +84,7 @@ find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(NLopt REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Threads REQUIRED)  # std::thread, in the refinement's lockstep runs.
 # pagmo2 (Debian libpagmo-dev, scripts/setup.sh) runs `quadtune pareto`: required, like NLopt and
 # Ceres, because a command set that depends on what the build machine happened to have would make
 # the README, the tests and the Python module's `run("pareto")` true on some machines only. It is

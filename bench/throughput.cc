@@ -65,11 +65,15 @@ struct TuneTime {
   double cpu_s;  // Of every thread: an idle OpenMP thread spins, so waiting counts too.
 };
 
-// The default tune's algorithm (CMA-ES, then a refinement: the default Sbplx, or `refine`) on
-// the default scenario (odometry noise on CrazyS) on `scenarios` plants, `evaluations`
-// candidates.
-TuneTime time_tune(long evaluations, int scenarios, int threads,
-                   const std::string& refine = TuneSettings{}.refine_algorithm) {
+// A tune's refinement: the default (two Sbplx runs side by side), or another.
+struct Refinement {
+  std::string algorithm = TuneSettings{}.refine_algorithm;
+  int runs = TuneSettings{}.refine_runs;
+};
+
+// The default tune's algorithm (CMA-ES, then a refinement) on the default scenario (odometry
+// noise on CrazyS) on `scenarios` plants, `evaluations` candidates.
+TuneTime time_tune(long evaluations, int scenarios, int threads, const Refinement& refine = {}) {
   TuningProblem problem;
   Scenario base;
   base.disturbances.noise = crazyflie_sensor_noise();
@@ -79,7 +83,8 @@ TuneTime time_tune(long evaluations, int scenarios, int threads,
   const SearchSpace space(default_gain_bounds(), free, true, published_gains());
   TuneSettings settings;
   settings.budget_rollouts = evaluations * scenarios;
-  settings.refine_algorithm = refine;
+  settings.refine_algorithm = refine.algorithm;
+  settings.refine_runs = refine.runs;
   const double cpu_start = cpu_seconds();
   const double wall = seconds([&] {
     Evaluator evaluator(problem, threads);
@@ -103,7 +108,7 @@ struct TuneScaling {
 // the share of two cores the 2-thread runs got says whether that happened, and the CPU-time
 // ratio what the scaling is on cores of its own (the same work on 2 threads, the spinning of a
 // thread that waits included, against 1).
-TuneScaling measure_scaling(const BenchSettings& s, const std::string& refine) {
+TuneScaling measure_scaling(const BenchSettings& s, const Refinement& refine) {
   std::vector<double> one_thread, two_threads, ratios, cpu_ratios, shares;
   for (int p = 0; p < s.scaling_pairs; ++p) {
     TuneTime t1, t2;
@@ -186,14 +191,18 @@ BenchReport run_benchmarks(const BenchSettings& s) {
   report.phases.metrics_ms = median_of(&PhaseTimes::metrics_ms);
   report.phases.flown = phases.front().flown;
 
-  const TuneScaling sbplx = measure_scaling(s, TuneSettings{}.refine_algorithm);
-  report.tune_evals_per_second_1t = sbplx.evals_per_second_1t;
-  report.tune_evals_per_second_2t = sbplx.evals_per_second_2t;
-  report.tune_scaling_2t = sbplx.median;
-  report.tune_scaling_2t_min = sbplx.min;
-  report.tune_scaling_2t_cpu = sbplx.cpu;
-  report.tune_cpu_share_2t = sbplx.share;
-  const TuneScaling cmaes = measure_scaling(s, "cmaes");
+  const TuneScaling default_tune = measure_scaling(s, {});
+  report.tune_evals_per_second_1t = default_tune.evals_per_second_1t;
+  report.tune_evals_per_second_2t = default_tune.evals_per_second_2t;
+  report.tune_scaling_2t = default_tune.median;
+  report.tune_scaling_2t_min = default_tune.min;
+  report.tune_scaling_2t_cpu = default_tune.cpu;
+  report.tune_cpu_share_2t = default_tune.share;
+  const TuneScaling one_run = measure_scaling(s, {.runs = 1});
+  report.tune_evals_per_second_2t_one_refine_run = one_run.evals_per_second_2t;
+  report.tune_scaling_2t_one_refine_run = one_run.median;
+  report.tune_scaling_2t_one_refine_run_min = one_run.min;
+  const TuneScaling cmaes = measure_scaling(s, {.algorithm = "cmaes"});
   report.tune_evals_per_second_2t_cmaes_refine = cmaes.evals_per_second_2t;
   report.tune_scaling_2t_cmaes_refine = cmaes.median;
   report.tune_scaling_2t_cmaes_refine_min = cmaes.min;

@@ -14,7 +14,8 @@ namespace quadtune {
 struct BenchSettings {
   int repetitions = 5;
   int batch_flights = 16;       // Flights per batch timing (a multiple of the batch width).
-  // The timed tune: the default tune's algorithm (CMA-ES, then the Sbplx refinement) and, by
+  // The timed tune: the default tune's algorithm (CMA-ES, then the Sbplx refinement's two runs
+  // side by side) and, by
   // default, its eight training plants, so that an evaluation is a tune's: eight flights.
   // Candidates (each flown on every plant): 80 are four whole CMA-ES generations of 16 and,
   // for a CMA-ES refinement, one more, as in the default tune (100 and 25 of them).
@@ -54,6 +55,11 @@ struct BenchReport {
   double tune_scaling_2t_min = 0;  // The lowest pair.
   double tune_scaling_2t_cpu = 0;  // 2 x CPU time(1 thread) / CPU time(2 threads), median.
   double tune_cpu_share_2t = 0;    // CPU time / (2 x wall time) of the 2-thread runs, median.
+  // The same tune with its Sbplx refinement in one run (TuneSettings::refine_runs = 1), whose
+  // steps are one candidate each.
+  double tune_evals_per_second_2t_one_refine_run = 0;
+  double tune_scaling_2t_one_refine_run = 0;
+  double tune_scaling_2t_one_refine_run_min = 0;
   // The same tune with the CMA-ES refinement (TuneSettings::refine_algorithm = "cmaes").
   double tune_evals_per_second_2t_cmaes_refine = 0;
   double tune_scaling_2t_cmaes_refine = 0;

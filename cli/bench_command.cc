@@ -141,6 +141,9 @@ int run_bench(const CommandContext& context) {
         .add("tune_scaling_2t_min", r.tune_scaling_2t_min)
         .add("tune_scaling_2t_cpu", r.tune_scaling_2t_cpu)
         .add("tune_cpu_share_2t", r.tune_cpu_share_2t)
+        .add("tune_evals_per_second_2t_one_refine_run", r.tune_evals_per_second_2t_one_refine_run)
+        .add("tune_scaling_2t_one_refine_run", r.tune_scaling_2t_one_refine_run)
+        .add("tune_scaling_2t_one_refine_run_min", r.tune_scaling_2t_one_refine_run_min)
         .add("tune_evals_per_second_2t_cmaes_refine", r.tune_evals_per_second_2t_cmaes_refine)
         .add("tune_scaling_2t_cmaes_refine", r.tune_scaling_2t_cmaes_refine)
         .add("tune_scaling_2t_cmaes_refine_min", r.tune_scaling_2t_cmaes_refine_min)
@@ -198,6 +201,11 @@ int run_bench(const CommandContext& context) {
       s.tune_scenarios, s.tune_scenarios > 1 ? "s" : "", r.tune_evals_per_second_1t,
       r.tune_evals_per_second_2t, r.tune_scaling_2t, s.scaling_pairs, r.tune_scaling_2t_min,
       r.tune_scaling_2t_cpu, 100.0 * r.tune_cpu_share_2t);
+  fmt::print(*context.out,
+             "  with the Sbplx refinement in one run (--refine-runs 1): {:.1f} evaluations/s on 2 "
+             "threads; scaling {:.2f}x (lowest {:.2f}x)\n",
+             r.tune_evals_per_second_2t_one_refine_run, r.tune_scaling_2t_one_refine_run,
+             r.tune_scaling_2t_one_refine_run_min);
   fmt::print(*context.out,
              "  with the CMA-ES refinement (--refine cmaes): {:.1f} evaluations/s on 2 threads; "
              "scaling {:.2f}x (lowest {:.2f}x)\n",

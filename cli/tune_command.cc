@@ -27,6 +27,8 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -304,6 +306,19 @@ int run_tune(const CommandContext& context) {
             .add("evaluations", outcome->refine->evaluations)
             .add("stop_reason", to_string(outcome->refine->stop_reason))
             .add("detail", outcome->refine->detail);
+        if (!outcome->refine_runs.empty()) {
+          std::vector<std::string> runs;
+          for (const TuneOutcome::RefineRun& run : outcome->refine_runs) {
+            JsonObject k;
+            k.add("step", run.step_fraction)
+                .add("evaluations", run.result.evaluations)
+                .add("best_cost", run.result.best_cost)
+                .add("stop_reason", to_string(run.result.stop_reason))
+                .add("detail", run.result.detail);
+            runs.push_back(k.str(false));
+          }
+          r.add_raw("runs", fmt::format("[{}]", fmt::join(runs, ", ")));
+        }
         s.add_raw("refine", r.str(false));
       }
       if (outcome->polish) s.add_raw("polish", polish_json(*outcome->polish));

@@ -148,6 +148,10 @@ po::options_description search_options() {
      fmt::format("the refinement's initial step as a share of the log-bounds range (0: "
                  "--initial-step for an NLopt refinement, {} for cmaes)", kCmaesRefineStep)
          .c_str())
+    ("refine-runs", integer(1, 64)->default_value(t.refine_runs),
+     "an NLopt refinement in this many runs side by side from the search's best, run k with 2^k "
+     "times the initial step, each on an equal share of the refinement's budget, the best of them "
+     "kept: their candidates fly together, which keeps every thread busy (ignored by cmaes)")
     ("polish", switch_value(false), "polish the best point with Ceres Levenberg-Marquardt")
     ("polish-share", number(Range::open(0.0, 1.0))->default_value(t.polish_share),
      "share of the budget kept for the polish")
@@ -317,6 +321,7 @@ TuneJob read_job(const po::variables_map& vm) {
           fmt::format("option 'refine-step' = {}: there is no refinement (option 'refine' = "
                       "'none'); leave it out or name a refinement",
                       t.refine_step_fraction));
+  t.refine_runs = vm["refine-runs"].as<int>();
   t.polish = vm["polish"].as<bool>();
   t.polish_share = vm["polish-share"].as<double>();
   require(t.polish_share > 0.0 && t.polish_share < 1.0,

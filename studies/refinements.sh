@@ -1,32 +1,41 @@
 #!/usr/bin/env bash
-# The default tune's two refinements side by side, into results/refinements/: Sbplx (the
-# default: one candidate a step) and CMA-ES with a small step (`--refine cmaes`: whole
-# generations a step, which keep every worker busy), each on seeds 0..5 from the same CMA-ES
-# search, each best set re-flown on the nominal plant (noise-free). The Sbplx tunes are those of
-# studies/default_seeds.sh (run first when missing); the CMA-ES ones go to
-# runs/studies/refinements/, skipped when current as there (FORCE=1 reruns them). summary.md is
-# the table, values.json its means. 96000 rollouts (192000 when default_seeds has not run).
+# The default tune's refinements side by side, into results/refinements/: the default (two Sbplx
+# runs side by side, the second with twice the step, whose pairs of candidates keep two workers
+# busy), one Sbplx run (`--refine-runs 1`: one candidate a step) and CMA-ES with a small step
+# (`--refine cmaes`: whole generations a step), each on seeds 0..5 from the same CMA-ES search,
+# each best set re-flown on the nominal plant (noise-free). The default tunes are those of
+# studies/default_seeds.sh (run first when missing); the others go to
+# runs/studies/refinements/<name>/, skipped when current as there (FORCE=1 reruns them).
+# summary.md is the table, values.json its means. 192000 rollouts (288000 when default_seeds has
+# not run).
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 
 revision=$("$QUADTUNE" --version)
 seeds=(0 1 2 3 4 5)
-dir=results/refinements scratch=$SCRATCH/refinements sbplx=$SCRATCH/default_seeds
+dir=results/refinements scratch=$SCRATCH/refinements default=$SCRATCH/default_seeds
+declare -A options=([one_run]="--refine-runs 1" [cmaes]="--refine cmaes")
 mkdir -p "$dir" "$scratch"
 for seed in "${seeds[@]}"; do
-  if [[ ! -f $sbplx/seed_$seed/nominal.json ]]; then
+  if [[ ! -f $default/seed_$seed/nominal.json ]]; then
     bash "$STUDIES/default_seeds.sh"
     break
   fi
 done
-for seed in "${seeds[@]}"; do
-  out=$scratch/seed_$seed
-  key="quadtune tune --seed $seed --refine cmaes | $revision"
-  if [[ -n "${FORCE:-}" ]] || ! run_is_current "$out" "$key" command.txt; then
-    rm -rf "$out"
-    run "$QUADTUNE" tune --seed "$seed" --refine cmaes --threads "$THREADS" --out "$out"
-    echo "$key" > "$out/command.txt"
-  fi
-  run "$QUADTUNE" simulate --gains "$out/best_gains.ini" --json > "$out/nominal.json"
+for name in one_run cmaes; do
+  for seed in "${seeds[@]}"; do
+    out=$scratch/$name/seed_$seed
+    # shellcheck disable=SC2206  # The options are words.
+    extra=(${options[$name]})
+    key="quadtune tune --seed $seed ${options[$name]} | $revision"
+    if [[ -n "${FORCE:-}" ]] || ! run_is_current "$out" "$key" command.txt; then
+      rm -rf "$out"
+      mkdir -p "$scratch/$name"
+      run "$QUADTUNE" tune --seed "$seed" "${extra[@]}" --threads "$THREADS" --out "$out"
+      echo "$key" > "$out/command.txt"
+    fi
+    run "$QUADTUNE" simulate --gains "$out/best_gains.ini" --json > "$out/nominal.json"
+  done
 done
-run "$PYTHON" "$STUDIES/plot/refinements.py" "$sbplx" "$scratch" "$dir" "${seeds[@]}"
+run "$PYTHON" "$STUDIES/plot/refinements.py" "$default" "$scratch/one_run" "$scratch/cmaes" "$dir" \
+  "${seeds[@]}"

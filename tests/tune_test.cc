@@ -186,6 +186,26 @@ SearchSpace outer_loop_space() {
   return SearchSpace(default_gain_bounds(), free, true, published_gains());
 }
 
+// Every evaluation of a tune on `threads` threads, in order; its outcome in `out`.
+std::vector<Evaluation> tune_history(const TuningProblem& problem, const SearchSpace& space,
+                                     const TuneSettings& settings, int threads, TuneOutcome& out) {
+  Evaluator evaluator(problem, threads);
+  Recorder recorder;
+  out = run_tune(evaluator, space, settings, recorder);
+  return recorder.evaluations;
+}
+
+// `size` evaluations each, the same candidates and costs.
+void expect_same_history(const std::vector<Evaluation>& a, const std::vector<Evaluation>& b,
+                         std::size_t size) {
+  ASSERT_EQ(a.size(), size);
+  ASSERT_EQ(b.size(), size);
+  for (std::size_t i = 0; i < size; ++i) {
+    EXPECT_EQ(a[i].cost, b[i].cost) << "evaluation " << i;
+    EXPECT_EQ(a[i].gains, b[i].gains) << "evaluation " << i;
+  }
+}
+
 // The CMA-ES refinement (the parallel one): whole generations of the tune's population, all near
 // the search's best (its step is kCmaesRefineStep, a fifteenth of the search's), on the whole
 // cost; the same run on one thread and on two.
@@ -196,24 +216,14 @@ TEST(Tune, ACmaesRefinementAsksForWholeGenerationsNearTheSearchesBest) {
   settings.budget_rollouts = 80;
   settings.refine_algorithm = "cmaes";
   settings.refine_share = 0.4;  // 32 evaluations: two generations of 16.
-  std::vector<Evaluation> histories[2];
   TuneOutcome out;
-  for (int threads = 1; threads <= 2; ++threads) {
-    Evaluator evaluator(problem, threads);
-    Recorder recorder;
-    out = run_tune(evaluator, space, settings, recorder);
-    histories[threads - 1] = recorder.evaluations;
-  }
+  const std::vector<Evaluation> histories[2] = {tune_history(problem, space, settings, 1, out),
+                                                tune_history(problem, space, settings, 2, out)};
+  expect_same_history(histories[0], histories[1], 80);
   ASSERT_TRUE(out.refine.has_value());
   EXPECT_EQ(out.search.evaluations, 48);
   EXPECT_EQ(out.refine->evaluations, 32);
   EXPECT_EQ(out.refine_step_fraction, kCmaesRefineStep);
-  ASSERT_EQ(histories[0].size(), 80u);
-  ASSERT_EQ(histories[1].size(), 80u);
-  for (std::size_t i = 0; i < 80; ++i) {
-    EXPECT_EQ(histories[0][i].cost, histories[1][i].cost) << "evaluation " << i;
-    EXPECT_EQ(histories[0][i].gains, histories[1][i].gains) << "evaluation " << i;
-  }
   // The search's best, by the cost it was answered (without the nominal budget).
   std::size_t search_best = 0;
   for (std::size_t i = 1; i < 48; ++i) {
@@ -251,6 +261,72 @@ TEST(Tune, AnNloptRefinementStartsWithTheSearchesStepUnlessGivenOne) {
     ASSERT_TRUE(out.refine.has_value());
     EXPECT_EQ(out.refine_step_fraction, step > 0.0 ? step : settings.initial_step_fraction);
   }
+}
+
+// Two NLopt refinement runs side by side (the default): both from the search's best, the second
+// with twice the step, their candidates in pairs, run 1's first; the better run is the
+// refinement's; the same on one thread and on two; one run is the single refinement.
+TEST(Tune, TwoRefinementRunsFlyTheirCandidatesInPairsAndTheBetterIsKept) {
+  const TuningProblem problem = short_problem();
+  const SearchSpace space = outer_loop_space();
+  TuneSettings settings;
+  settings.budget_rollouts = 60;
+  settings.refine_share = 0.4;  // 24 evaluations, 12 a run.
+  ASSERT_EQ(settings.refine_runs, 2);
+  TuneOutcome out;
+  const std::vector<Evaluation> histories[2] = {tune_history(problem, space, settings, 1, out),
+                                                tune_history(problem, space, settings, 2, out)};
+  expect_same_history(histories[0], histories[1], 60);
+  ASSERT_EQ(out.search.evaluations, 36);
+  ASSERT_EQ(out.refine_runs.size(), 2u);
+  EXPECT_EQ(out.refine_runs[0].step_fraction, settings.initial_step_fraction);
+  EXPECT_EQ(out.refine_runs[1].step_fraction, 2 * settings.initial_step_fraction);
+  EXPECT_EQ(out.refine_runs[0].result.evaluations, 12);
+  EXPECT_EQ(out.refine_runs[1].result.evaluations, 12);
+  ASSERT_TRUE(out.refine.has_value());
+  EXPECT_EQ(out.refine->evaluations, 24);
+  const double best =
+      std::min(out.refine_runs[0].result.best_cost, out.refine_runs[1].result.best_cost);
+  EXPECT_EQ(out.refine->best_cost, best);
+
+  // Each run's first candidate is its start, the search's best; its second, a step along one
+  // coordinate, twice as far for run 2.
+  const std::vector<Evaluation>& h = histories[0];
+  std::size_t search_best = 0;
+  for (std::size_t i = 1; i < 36; ++i) {
+    if (h[i].terms.total() < h[search_best].terms.total()) search_best = i;
+  }
+  EXPECT_EQ(h[36].gains, h[search_best].gains);
+  EXPECT_EQ(h[37].gains, h[search_best].gains);
+  const Eigen::VectorXd centre = space.to_coordinates(h[search_best].gains);
+  const Eigen::VectorXd first_step = space.to_coordinates(h[38].gains) - centre;
+  const Eigen::VectorXd second_step = space.to_coordinates(h[39].gains) - centre;
+  EXPECT_NEAR(first_step.cwiseAbs().maxCoeff(), settings.initial_step_fraction, 1e-12);
+  EXPECT_NEAR((second_step - 2 * first_step).norm(), 0.0, 1e-12);
+  // Each run's best is among its own candidates: run 1's are the even ones after the search.
+  for (std::size_t k = 0; k < 2; ++k) {
+    double lowest = 1e300;
+    for (std::size_t i = 36 + k; i < 60; i += 2) lowest = std::min(lowest, h[i].cost);
+    EXPECT_EQ(out.refine_runs[k].result.best_cost, lowest) << "run " << k + 1;
+  }
+
+  settings.refine_runs = 1;
+  Evaluator evaluator(problem, 2);
+  Recorder recorder;
+  const TuneOutcome one = run_tune(evaluator, space, settings, recorder);
+  EXPECT_TRUE(one.refine_runs.empty());
+  EXPECT_EQ(one.refine->evaluations, 24);
+  EXPECT_NE(recorder.evaluations[37].gains, recorder.evaluations[36].gains);  // Not a pair.
+}
+
+TEST(Tune, RejectsFewerThanOneRefinementRun) {
+  const TuningProblem problem = short_problem();
+  Evaluator evaluator(problem, 1);
+  TuneSettings settings;
+  settings.budget_rollouts = 20;
+  settings.refine_runs = 0;
+  Recorder recorder;
+  EXPECT_THROW(run_tune(evaluator, outer_loop_space(), settings, recorder), std::invalid_argument);
 }
 
 // Records when progress is reported: the evaluations so far at each call.

@@ -4,6 +4,7 @@ add_library(quadtune_tuner
   cost.cc
   evaluator.cc
   flight_runner.cc
+  lockstep.cc
   nlopt_optimizer.cc
   optbench.cc
   optimizer.cc
@@ -18,7 +19,7 @@ add_library(quadtune_tuner
 # core/random.h (in cmaes.h and random_search.h) includes Boost.Random headers.
 target_link_libraries(quadtune_tuner
   PUBLIC quadtune_core quadtune_sim Eigen3::Eigen fmt::fmt Boost::headers
-  PRIVATE NLopt::nlopt Ceres::ceres OpenMP::OpenMP_CXX
+  PRIVATE NLopt::nlopt Ceres::ceres OpenMP::OpenMP_CXX Threads::Threads
 )
 
 add_subdirectory(identify)

@@ -12,6 +12,7 @@
 
 #include "core/random.h"
 #include "tuner/cmaes.h"
+#include "tuner/lockstep.h"
 
 namespace quadtune {
 
@@ -83,6 +84,50 @@ std::string first_differing_row(Evaluator& evaluator, std::span<const Evaluation
 // The refinement's seed: the run's seed mixed with this tag ("refi").
 constexpr std::uint64_t kRefineStream = 0x72656669;
 
+// An NLopt refinement of `settings.max_evaluations` in `runs` runs side by side from `start`:
+// run k with 2^k times the initial step (capped at the whole range), each on an equal share of
+// the budget. Each run's result, in run order.
+std::vector<TuneOutcome::RefineRun> refine_in_lockstep(const std::string& algorithm, int runs,
+                                                       const BatchObjective& objective,
+                                                       const Eigen::VectorXd& start,
+                                                       const Box& bounds,
+                                                       const OptimizerSettings& settings) {
+  const long count = std::min<long>(runs, settings.max_evaluations);
+  std::vector<LockstepRun> lockstep;
+  std::vector<double> steps;
+  for (long k = 0; k < count; ++k) {
+    OptimizerSettings run = settings;
+    run.max_evaluations = settings.max_evaluations / count + (k < settings.max_evaluations % count);
+    run.initial_step_fraction = std::min(1.0, std::ldexp(settings.initial_step_fraction, k));
+    steps.push_back(run.initial_step_fraction);
+    lockstep.push_back({make_optimizer(algorithm), start, run});
+  }
+  std::vector<OptimizerResult> results =
+      minimize_in_lockstep(objective, bounds, std::move(lockstep), settings.stop_requested);
+  std::vector<TuneOutcome::RefineRun> out;
+  for (long k = 0; k < count; ++k) out.push_back({steps[k], std::move(results[k])});
+  return out;
+}
+
+// The refinement as one result: the best run's point, cost and stop reason (the first run's on a
+// tie), every run's evaluations, and each run's detail.
+OptimizerResult combined(const std::vector<TuneOutcome::RefineRun>& runs) {
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < runs.size(); ++k) {
+    if (runs[k].result.best_cost < runs[best].result.best_cost) best = k;
+  }
+  OptimizerResult result = runs[best].result;
+  result.evaluations = 0;
+  result.detail = fmt::format("{} runs side by side, the best run {}", runs.size(), best + 1);
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    result.evaluations += runs[k].result.evaluations;
+    result.detail += fmt::format("; run {} (step {}): {}, {} evaluations, {}", k + 1,
+                                 runs[k].step_fraction, to_string(runs[k].result.stop_reason),
+                                 runs[k].result.evaluations, runs[k].result.detail);
+  }
+  return result;
+}
+
 constexpr const char* kReplayAdvice =
     "the history was written by other code or with other options, so the run cannot be resumed "
     "exactly; start it again without --resume";
@@ -92,6 +137,10 @@ constexpr const char* kReplayAdvice =
 TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneSettings& settings,
                      TuneObserver& observer) {
   const long scenarios = static_cast<long>(evaluator.problem().scenarios.size());
+  if (settings.refine_runs < 1) {
+    throw std::invalid_argument(
+        fmt::format("refine_runs = {}: must be >= 1", settings.refine_runs));
+  }
   const long polish_budget =
       settings.polish
           ? static_cast<long>(std::floor(settings.polish_share * settings.budget_rollouts))
@@ -225,7 +274,13 @@ TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneS
                                                    ? std::make_unique<CmaesOptimizer>(refine_options)
                                                    : make_optimizer(settings.refine_algorithm);
     outcome.refine_step_fraction = rs.initial_step_fraction;
-    outcome.refine = refiner->minimize(objective, search_best_point, space.unit_box(), rs);
+    if (cmaes_refine || settings.refine_runs == 1) {
+      outcome.refine = refiner->minimize(objective, search_best_point, space.unit_box(), rs);
+    } else {
+      outcome.refine_runs = refine_in_lockstep(settings.refine_algorithm, settings.refine_runs,
+                                               objective, search_best_point, space.unit_box(), rs);
+      outcome.refine = combined(outcome.refine_runs);
+    }
   }
   // Every search evaluation flies every scenario, replayed ones counted as the original run flew
   // them: the same count whether or not the run was resumed.

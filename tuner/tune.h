@@ -8,6 +8,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -45,15 +46,23 @@ struct TuneSettings {
   // last points of saturation inside it (README, "The default tune"). Every evaluation's cost,
   // and so the best, includes the budget.
   // "cmaes" refines with a CMA-ES of `population` and a small step from the search's best: its
-  // generations fly whole batches in parallel, where each Sbplx step flies one candidate, so it
-  // suits many workers (threads, MPI ranks); on two threads it tunes in about 20 % less wall
-  // time for a cost 0.2 % higher on average on six seeds (results/refinements; dearer on eleven
-  // of twelve, README "The default tune").
+  // generations fly whole batches in parallel, where each step of an Sbplx run flies one
+  // candidate, so it suits many workers (threads, MPI ranks); it ends dearer than Sbplx on most
+  // seeds (results/refinements; README, "The default tune").
   std::string refine_algorithm = "sbplx";
   double refine_share = 0.2;
   // The refinement's initial step, as initial_step_fraction; 0: initial_step_fraction for an
   // NLopt refinement, kCmaesRefineStep for CMA-ES.
   double refine_step_fraction = 0.0;
+  // An NLopt refinement in this many runs side by side (tuner/lockstep.h), each from the search's
+  // best on an equal share of the refinement's budget, run k with 2^k times its initial step
+  // (capped at 1); the best of them is the refinement's. One run asks for one candidate a step,
+  // whose eight flights fill only half of two threads' lanes; two runs ask for two, which fill
+  // them, so the refinement scales with the threads as the search does. On twelve seeds the
+  // default tune with two runs costs what it costs with one within 0.1 % on average, in about
+  // 17 % less wall time on two threads (README, "The default tune"). Ignored by a cmaes
+  // refinement, whose generations are batches already.
+  int refine_runs = 2;
   bool polish = false;
   double polish_share = 0.2;             // Of the budget, kept for the polish.
   PolishSettings polish_settings;        // Its max_rollouts is set from the share.
@@ -92,8 +101,15 @@ struct TuneOutcome {
   long rollouts = 0;  // Flights of the search and polish, replayed ones included.
   long replayed = 0;  // Evaluations answered from settings.replay.
   OptimizerResult search;
+  // The refinement as one result: with several runs (TuneSettings::refine_runs), the best run's
+  // point, cost and stop reason, the evaluations of them all, and each run's detail.
   std::optional<OptimizerResult> refine;
-  double refine_step_fraction = 0.0;  // The step the refinement started with.
+  double refine_step_fraction = 0.0;  // The step the refinement (its first run) started with.
+  struct RefineRun {
+    double step_fraction;  // Its initial step.
+    OptimizerResult result;
+  };
+  std::vector<RefineRun> refine_runs;  // Each of several runs, in run order; empty for one.
   std::optional<PolishResult> polish;
   bool stopped_early = false;  // stop_requested() ended the run.
 };
