@@ -15,8 +15,8 @@ struct BenchSettings {
   int repetitions = 5;
   int batch_flights = 16;       // Flights per batch timing (a multiple of the batch width).
   // The timed tune: the default tune's algorithm (CMA-ES, then the Sbplx refinement's two runs
-  // side by side) and, by
-  // default, its eight training plants, so that an evaluation is a tune's: eight flights.
+  // side by side) and, by default, its eight training plants, so that an evaluation is a
+  // tune's: eight flights.
   // Candidates (each flown on every plant): 80 are four whole CMA-ES generations of 16 and,
   // for a CMA-ES refinement, one more, as in the default tune (100 and 25 of them).
   long tune_evaluations = 80;

@@ -150,8 +150,9 @@ po::options_description search_options() {
          .c_str())
     ("refine-runs", integer(1, 64)->default_value(t.refine_runs),
      "an NLopt refinement in this many runs side by side from the search's best, run k with 2^k "
-     "times the initial step, each on an equal share of the refinement's budget, the best of them "
-     "kept: their candidates fly together, which keeps every thread busy (ignored by cmaes)")
+     "times the initial step (past the whole range, the first run's halved once more a run), "
+     "each on an equal share of the refinement's budget, the best of them kept: their candidates "
+     "fly together, which keeps every thread busy (ignored by cmaes)")
     ("polish", switch_value(false), "polish the best point with Ceres Levenberg-Marquardt")
     ("polish-share", number(Range::open(0.0, 1.0))->default_value(t.polish_share),
      "share of the budget kept for the polish")

@@ -4,10 +4,10 @@
 # busy), one Sbplx run (`--refine-runs 1`: one candidate a step) and CMA-ES with a small step
 # (`--refine cmaes`: whole generations a step), each on seeds 0..5 from the same CMA-ES search,
 # each best set re-flown on the nominal plant (noise-free). The default tunes are those of
-# studies/default_seeds.sh (run first when missing); the others go to
+# studies/default_seeds.sh (run first, which skips them when current); the others go to
 # runs/studies/refinements/<name>/, skipped when current as there (FORCE=1 reruns them).
-# summary.md is the table, values.json its means. 192000 rollouts (288000 when default_seeds has
-# not run).
+# summary.md is the table, values.json its means. 192000 rollouts (288000 when default_seeds'
+# tunes are not current).
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 
@@ -16,12 +16,8 @@ seeds=(0 1 2 3 4 5)
 dir=results/refinements scratch=$SCRATCH/refinements default=$SCRATCH/default_seeds
 declare -A options=([one_run]="--refine-runs 1" [cmaes]="--refine cmaes")
 mkdir -p "$dir" "$scratch"
-for seed in "${seeds[@]}"; do
-  if [[ ! -f $default/seed_$seed/nominal.json ]]; then
-    bash "$STUDIES/default_seeds.sh"
-    break
-  fi
-done
+# The default tunes, brought up to date (default_seeds.sh skips those current for this revision).
+bash "$STUDIES/default_seeds.sh"
 for name in one_run cmaes; do
   for seed in "${seeds[@]}"; do
     out=$scratch/$name/seed_$seed

@@ -160,6 +160,36 @@ TEST(Lockstep, ARunWithBadSettingsIsRethrownAndTheOthersUnwound) {
   Batches batches;
   EXPECT_THROW(minimize_in_lockstep(recording(batches), kBox, std::move(runs), nullptr),
                std::invalid_argument);
+  EXPECT_TRUE(batches.empty());  // No round without every run.
+}
+
+// PRAXIS draws from NLopt's generator: two runs with seeds of their own, whose threads run at once
+// between rounds, each fly what they fly alone only if the generator's state is the thread's.
+TEST(Lockstep, RunsThatDrawFromNloptsGeneratorDrawFromTheirOwn) {
+  auto praxis_runs = [] {
+    std::vector<LockstepRun> runs;
+    for (const std::uint64_t seed : {11u, 12u}) {
+      OptimizerSettings settings;
+      settings.max_evaluations = 300;
+      settings.seed = seed;
+      runs.push_back({std::make_unique<NloptOptimizer>("praxis"),
+                      Eigen::Vector4d(-1.2, 1.0, 0.5, -0.5), settings});
+    }
+    return runs;
+  };
+  std::vector<Batches> alone(2);
+  std::vector<OptimizerResult> alone_results;
+  std::vector<LockstepRun> runs = praxis_runs();
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    alone_results.push_back(
+        runs[k].optimizer->minimize(recording(alone[k]), runs[k].start, kBox, runs[k].settings));
+  }
+  ASSERT_NE(alone[0], alone[1]);  // The seeds matter.
+  for (int repeat = 0; repeat < 5; ++repeat) {
+    Batches pooled;
+    const auto together = minimize_in_lockstep(recording(pooled), kBox, praxis_runs(), nullptr);
+    for (std::size_t k = 0; k < 2; ++k) expect_same_result(together[k], alone_results[k], k);
+  }
 }
 
 TEST(Lockstep, NoRunsNoRounds) {

@@ -319,6 +319,34 @@ TEST(Tune, TwoRefinementRunsFlyTheirCandidatesInPairsAndTheBetterIsKept) {
   EXPECT_NE(recorder.evaluations[37].gains, recorder.evaluations[36].gains);  // Not a pair.
 }
 
+// Past the whole range the steps halve instead, so that no two runs fly alike; never more runs
+// than evaluations.
+TEST(Tune, RefinementRunsNeverShareAStepAndEachFliesAtLeastOnce) {
+  const TuningProblem problem = short_problem();
+  TuneSettings settings;
+  settings.budget_rollouts = 60;
+  settings.refine_share = 0.4;
+  settings.refine_step_fraction = 0.3;
+  settings.refine_runs = 4;
+  Evaluator evaluator(problem, 2);
+  Recorder recorder;
+  const TuneOutcome out = run_tune(evaluator, outer_loop_space(), settings, recorder);
+  ASSERT_EQ(out.refine_runs.size(), 4u);
+  const double steps[] = {0.3, 0.6, 0.15, 0.075};
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(out.refine_runs[k].step_fraction, steps[k]) << "run " << k + 1;
+    EXPECT_EQ(out.refine_runs[k].result.evaluations, 6) << "run " << k + 1;
+  }
+
+  settings.budget_rollouts = 11;
+  settings.refine_share = 0.1;  // One evaluation: one run.
+  Recorder one;
+  const TuneOutcome single = run_tune(evaluator, outer_loop_space(), settings, one);
+  EXPECT_TRUE(single.refine_runs.empty());
+  ASSERT_TRUE(single.refine.has_value());
+  EXPECT_EQ(single.refine->evaluations, 1);
+}
+
 TEST(Tune, RejectsFewerThanOneRefinementRun) {
   const TuningProblem problem = short_problem();
   Evaluator evaluator(problem, 1);

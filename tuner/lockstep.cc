@@ -39,6 +39,10 @@ class Rounds {
 
   std::vector<OptimizerResult> run() {
     std::exception_ptr failure;
+    for (std::size_t k = 0; k < runs_.size(); ++k) {
+      runs_[k].settings.stop_requested = stop_poll(slots_[k]);
+      runs_[k].settings.on_new_best = nullptr;
+    }
     std::vector<std::thread> threads;
     threads.reserve(runs_.size());
     try {
@@ -91,11 +95,11 @@ class Rounds {
       for (const Slot& s : slots_) {
         if (s.error) return;
       }
+      if (std::all_of(slots_.begin(), slots_.end(), [](const Slot& s) { return s.done; })) return;
       batch.clear();
       for (const Slot& s : slots_) {
         if (s.waiting) batch.insert(batch.end(), s.points->begin(), s.points->end());
       }
-      if (batch.empty()) return;  // Every run has ended.
       lock.unlock();
       costs.assign(batch.size(), std::numeric_limits<double>::quiet_NaN());
       objective_(batch, costs);
@@ -103,9 +107,9 @@ class Rounds {
       std::size_t next = 0;
       for (Slot& s : slots_) {
         if (!s.waiting) continue;
-        std::copy_n(costs.begin() + static_cast<std::ptrdiff_t>(next), s.costs->size(),
+        std::copy_n(costs.begin() + static_cast<std::ptrdiff_t>(next), s.points->size(),
                     s.costs->begin());
-        next += s.costs->size();
+        next += s.points->size();
         s.waiting = false;
       }
       ++round_;
@@ -113,12 +117,10 @@ class Rounds {
     }
   }
 
-  // Run k's thread: its optimiser, with an objective that posts each request and waits.
-  void fly(std::size_t k) {
-    LockstepRun& run = runs_[k];
-    Slot& slot = slots_[k];
-    // Polled once a round, by the first run to ask; the answer holds for the round.
-    run.settings.stop_requested = [this, &slot] {
+  // A run's stop request: polled once a round, by the first run to ask, on the calling thread
+  // (serve); the answer holds for the round.
+  std::function<bool()> stop_poll(Slot& slot) {
+    return [this, &slot] {
       std::unique_lock lock(mutex_);
       if (polled_round_ != round_ && !abandon_) {
         slot.asking = true;
@@ -127,28 +129,35 @@ class Rounds {
       }
       return stop_ || abandon_;
     };
-    run.settings.on_new_best = nullptr;
-    const BatchObjective post = [&](const std::vector<Eigen::VectorXd>& points,
-                                    std::vector<double>& costs) {
-      std::unique_lock lock(mutex_);
-      slot.points = &points;
-      slot.costs = &costs;
-      slot.waiting = true;
-      posted_.notify_one();
-      answered_.wait(lock, [&] { return !slot.waiting || abandon_; });
-      if (slot.waiting) {
-        slot.waiting = false;
-        slot.abandoned = true;
-        throw Abandoned{};
-      }
-    };
+  }
+
+  // Run k's thread: its optimiser, with an objective that posts each request and waits. Nothing
+  // may escape a thread, so everything it does is inside the try.
+  void fly(std::size_t k) {
+    Slot& slot = slots_[k];
     OptimizerResult result;
     std::exception_ptr error;
     try {
+      const LockstepRun& run = runs_[k];
+      const BatchObjective post = [&](const std::vector<Eigen::VectorXd>& points,
+                                      std::vector<double>& costs) {
+        std::unique_lock lock(mutex_);
+        slot.points = &points;
+        slot.costs = &costs;
+        slot.waiting = true;
+        posted_.notify_one();
+        answered_.wait(lock, [&] { return !slot.waiting || abandon_; });
+        if (slot.waiting) {
+          slot.waiting = false;
+          slot.abandoned = true;
+          throw Abandoned{};
+        }
+      };
       result = run.optimizer->minimize(post, run.start, bounds_, run.settings);
     } catch (...) {
       error = std::current_exception();
     }
+    // A mutex that cannot be locked here is a broken invariant, not an error to report.
     const std::lock_guard lock(mutex_);
     slot.result = std::move(result);
     slot.error = error;

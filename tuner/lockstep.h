@@ -10,9 +10,13 @@
 // callback loops that cannot be suspended any other way. Those threads only hold their place:
 // one round at a time, each run that is still going posts its request and waits; the objective is
 // then called once, from the calling thread, with every request in run order, and each run gets
-// its costs back. So every run sees exactly the costs it would see alone, and the sequence of
-// objective calls is fixed by the runs' own sequences: bit-identical for every thread count and
-// schedule. A run that ends (budget, convergence) drops out of the rounds; the others go on.
+// its costs back. The sequence of objective calls is fixed by the runs' own sequences:
+// bit-identical for every thread count and schedule. Where a cost depends on the point alone (a
+// tune's common random numbers; not its per-candidate streams, which are seeded by the
+// evaluation's index), every run sees exactly the costs it would see alone. A run that ends
+// (budget, convergence) drops out of the rounds, its unspent budget with it; the others go on.
+// The objective never runs on the runs' threads, so an MPI job that lets only its main thread
+// call MPI (MPI_THREAD_FUNNELED) can fly the rounds.
 #pragma once
 
 #include <functional>

@@ -84,39 +84,65 @@ std::string first_differing_row(Evaluator& evaluator, std::span<const Evaluation
 // The refinement's seed: the run's seed mixed with this tag ("refi").
 constexpr std::uint64_t kRefineStream = 0x72656669;
 
-// An NLopt refinement of `settings.max_evaluations` in `runs` runs side by side from `start`:
-// run k with 2^k times the initial step (capped at the whole range), each on an equal share of
-// the budget. Each run's result, in run order.
-std::vector<TuneOutcome::RefineRun> refine_in_lockstep(const std::string& algorithm, int runs,
+// The initial steps of `runs` refinement runs from `step`: run k's is 2^k times it, while that
+// stays within the whole range; past that, each run halves the first one's step once more, so
+// that no two runs start alike (runs of one start and algorithm with one step would fly the same
+// candidates).
+std::vector<double> refine_run_steps(double step, long runs) {
+  std::vector<double> steps;
+  double up = step, down = step;
+  for (long k = 0; k < runs; ++k) {
+    if (k == 0) {
+      steps.push_back(step);
+    } else if (2 * up <= 1.0) {
+      steps.push_back(up *= 2);
+    } else {
+      steps.push_back(down /= 2);
+    }
+  }
+  return steps;
+}
+
+// An NLopt refinement of `settings.max_evaluations` in `runs` (>= 2) runs side by side from
+// `start`, with refine_run_steps, each on an equal share of the budget. Each run's result, in run
+// order.
+std::vector<TuneOutcome::RefineRun> refine_in_lockstep(const std::string& algorithm, long runs,
                                                        const BatchObjective& objective,
                                                        const Eigen::VectorXd& start,
                                                        const Box& bounds,
                                                        const OptimizerSettings& settings) {
-  const long count = std::min<long>(runs, settings.max_evaluations);
+  const std::vector<double> steps = refine_run_steps(settings.initial_step_fraction, runs);
   std::vector<LockstepRun> lockstep;
-  std::vector<double> steps;
-  for (long k = 0; k < count; ++k) {
+  for (long k = 0; k < runs; ++k) {
     OptimizerSettings run = settings;
-    run.max_evaluations = settings.max_evaluations / count + (k < settings.max_evaluations % count);
-    run.initial_step_fraction = std::min(1.0, std::ldexp(settings.initial_step_fraction, k));
-    steps.push_back(run.initial_step_fraction);
+    run.max_evaluations = settings.max_evaluations / runs + (k < settings.max_evaluations % runs);
+    run.initial_step_fraction = steps[k];
+    // A stream of its own for each run after the first, for the algorithms that draw.
+    if (k > 0)
+      run.seed = derive_seed({settings.seed, kRefineStream, static_cast<std::uint64_t>(k)});
     lockstep.push_back({make_optimizer(algorithm), start, run});
   }
   std::vector<OptimizerResult> results =
       minimize_in_lockstep(objective, bounds, std::move(lockstep), settings.stop_requested);
   std::vector<TuneOutcome::RefineRun> out;
-  for (long k = 0; k < count; ++k) out.push_back({steps[k], std::move(results[k])});
+  for (long k = 0; k < runs; ++k) out.push_back({steps[k], std::move(results[k])});
   return out;
 }
 
 // The refinement as one result: the best run's point, cost and stop reason (the first run's on a
-// tie), every run's evaluations, and each run's detail.
+// tie; a stop request if any run was stopped by one), every run's evaluations, and each run's
+// detail.
 OptimizerResult combined(const std::vector<TuneOutcome::RefineRun>& runs) {
   std::size_t best = 0;
   for (std::size_t k = 1; k < runs.size(); ++k) {
     if (runs[k].result.best_cost < runs[best].result.best_cost) best = k;
   }
   OptimizerResult result = runs[best].result;
+  for (const TuneOutcome::RefineRun& run : runs) {
+    if (run.result.stop_reason == StopReason::kStopRequested) {
+      result.stop_reason = StopReason::kStopRequested;
+    }
+  }
   result.evaluations = 0;
   result.detail = fmt::format("{} runs side by side, the best run {}", runs.size(), best + 1);
   for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -274,11 +300,13 @@ TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneS
                                                    ? std::make_unique<CmaesOptimizer>(refine_options)
                                                    : make_optimizer(settings.refine_algorithm);
     outcome.refine_step_fraction = rs.initial_step_fraction;
-    if (cmaes_refine || settings.refine_runs == 1) {
+    // Never more runs than evaluations: each run flies at least one.
+    const long runs = std::min<long>(settings.refine_runs, refine_evaluations);
+    if (cmaes_refine || runs == 1) {
       outcome.refine = refiner->minimize(objective, search_best_point, space.unit_box(), rs);
     } else {
-      outcome.refine_runs = refine_in_lockstep(settings.refine_algorithm, settings.refine_runs,
-                                               objective, search_best_point, space.unit_box(), rs);
+      outcome.refine_runs = refine_in_lockstep(settings.refine_algorithm, runs, objective,
+                                               search_best_point, space.unit_box(), rs);
       outcome.refine = combined(outcome.refine_runs);
     }
   }

@@ -55,13 +55,15 @@ struct TuneSettings {
   // NLopt refinement, kCmaesRefineStep for CMA-ES.
   double refine_step_fraction = 0.0;
   // An NLopt refinement in this many runs side by side (tuner/lockstep.h), each from the search's
-  // best on an equal share of the refinement's budget, run k with 2^k times its initial step
-  // (capped at 1); the best of them is the refinement's. One run asks for one candidate a step,
+  // best on an equal share of the refinement's budget (never more runs than evaluations), run k
+  // with 2^k times its initial step while that stays within the range, past it the first run's
+  // step halved once more for each further run, so that no two runs fly alike; the best of them
+  // is the refinement's. One run asks for one candidate a step,
   // whose eight flights fill only half of two threads' lanes; two runs ask for two, which fill
   // them, so the refinement scales with the threads as the search does. On twelve seeds the
-  // default tune with two runs costs what it costs with one within 0.1 % on average, in about
-  // 17 % less wall time on two threads (README, "The default tune"). Ignored by a cmaes
-  // refinement, whose generations are batches already.
+  // default tune with two runs costs what it costs with one within 0.1 % on average, and one run
+  // takes 1.15x its wall time on two threads (results/refinements; README, "The default
+  // tune"). Ignored by a cmaes refinement, whose generations are batches already.
   int refine_runs = 2;
   bool polish = false;
   double polish_share = 0.2;             // Of the budget, kept for the polish.

@@ -44,6 +44,13 @@ stats = {key: {"cost": [], "rms": [], "held_out": [], "violating": [], "wall": [
 for s in seeds:
     for name, key, runs in REFINEMENTS:
         summary = load(f"{runs}/seed_{s}/summary.json")
+        # Each folder must hold the refinement it is labelled with.
+        runs_flown = len(summary["refine"].get("runs", [])) or 1
+        expected = {"two_runs": 2, "one_run": 1, "cmaes": 1}[key]
+        if summary["refine"]["algorithm"] != ("cmaes" if key == "cmaes" else "sbplx") or \
+                runs_flown != expected:
+            sys.exit(f"{runs}/seed_{s}: refined by {summary['refine']['algorithm']} in "
+                     f"{runs_flown} run(s), not by the {name}")
         nominal = load(f"{runs}/seed_{s}/nominal.json")
         v = summary["validation"]
         broke, count = refinement_violations(runs, s, summary)
