@@ -3,7 +3,7 @@
 // A sequential algorithm (Sbplx, Nelder-Mead, BOBYQA) asks for one point per call. A tune's
 // objective flies each point on every training plant, eight flights, which on two threads fill
 // two half-empty four-lane groups: each step takes almost as long as if the two threads had a
-// full group each (bench/throughput.cc, "2-thread scaling"). K optimisers in lockstep ask for K
+// full group each (README, `bench`: the 2-thread scaling). K optimisers in lockstep ask for K
 // points per round, which fill the lanes again.
 //
 // Each optimiser keeps its own state on a thread of its own, since NLopt's algorithms are
