@@ -27,8 +27,6 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
-#include <string>
-#include <vector>
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -300,26 +298,7 @@ int run_tune(const CommandContext& context) {
       s.add("stop_reason", to_string(outcome->search.stop_reason))
           .add("optimizer_detail", outcome->search.detail);
       if (outcome->refine) {
-        JsonObject r;
-        r.add("algorithm", job.settings.refine_algorithm)
-            .add("step", outcome->refine_step_fraction)
-            .add("evaluations", outcome->refine->evaluations)
-            .add("stop_reason", to_string(outcome->refine->stop_reason))
-            .add("detail", outcome->refine->detail);
-        if (!outcome->refine_runs.empty()) {
-          std::vector<std::string> runs;
-          for (const TuneOutcome::RefineRun& run : outcome->refine_runs) {
-            JsonObject k;
-            k.add("step", run.step_fraction)
-                .add("evaluations", run.result.evaluations)
-                .add("best_cost", run.result.best_cost)
-                .add("stop_reason", to_string(run.result.stop_reason))
-                .add("detail", run.result.detail);
-            runs.push_back(k.str(false));
-          }
-          r.add_raw("runs", fmt::format("[{}]", fmt::join(runs, ", ")));
-        }
-        s.add_raw("refine", r.str(false));
+        s.add_raw("refine", refine_json(*outcome, job.settings.refine_algorithm));
       }
       if (outcome->polish) s.add_raw("polish", polish_json(*outcome->polish));
       if (validation) s.add_raw("validation", validation_json(*validation));

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cli/json.h"
 #include "core/atomic_file.h"
@@ -130,6 +131,28 @@ bool parse_gains_fields(const std::vector<std::string>& fields, std::size_t offs
 
 std::string history_header_row(ControllerKind controller) {
   return "index," + evaluation_header() + "," + gains_header(controller) + "\n";
+}
+
+std::string refine_json(const TuneOutcome& outcome, const std::string& algorithm) {
+  auto run_json = [](JsonObject& o, double step, const OptimizerResult& r) -> JsonObject& {
+    return o.add("step", step)
+        .add("evaluations", r.evaluations)
+        .add("stop_reason", to_string(r.stop_reason))
+        .add("detail", r.detail);
+  };
+  JsonObject o;
+  o.add("algorithm", algorithm);
+  run_json(o, outcome.refine_step_fraction, *outcome.refine);
+  if (!outcome.refine_runs.empty()) {
+    std::vector<std::string> runs;
+    for (const TuneOutcome::RefineRun& run : outcome.refine_runs) {
+      JsonObject k;
+      run_json(k, run.step_fraction, run.result).add("best_cost", run.result.best_cost);
+      runs.push_back(k.str(false));
+    }
+    o.add_raw("runs", fmt::format("[{}]", fmt::join(runs, ", ")));
+  }
+  return o.str(false);
 }
 
 std::string polish_json(const PolishResult& p) {

@@ -12,6 +12,7 @@
 
 #include "tuner/evaluator.h"
 #include "tuner/polish.h"
+#include "tuner/tune.h"
 
 namespace quadtune {
 
@@ -72,6 +73,11 @@ bool parse_gains_fields(const std::vector<std::string>& fields, std::size_t offs
 // summary.json's "polish" object: whether Ceres ran, its iterations, termination and message (from
 // its Solver::Summary), the rollouts it flew and J before and after.
 std::string polish_json(const PolishResult& polish);
+
+// summary.json's "refine" object: the algorithm, the refinement's step, evaluations, stop reason
+// and detail (outcome.refine, which must be set) and, for several runs side by side, each run's
+// in "runs" with its best cost.
+std::string refine_json(const TuneOutcome& outcome, const std::string& algorithm);
 
 // A history read back: its comment lines (without "# ") and its rows as evaluations, bit for bit
 // what was written (numbers are written in their shortest round-trip form).

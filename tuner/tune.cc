@@ -89,17 +89,9 @@ constexpr std::uint64_t kRefineStream = 0x72656669;
 // that no two runs start alike (runs of one start and algorithm with one step would fly the same
 // candidates).
 std::vector<double> refine_run_steps(double step, long runs) {
-  std::vector<double> steps;
+  std::vector<double> steps = {step};
   double up = step, down = step;
-  for (long k = 0; k < runs; ++k) {
-    if (k == 0) {
-      steps.push_back(step);
-    } else if (2 * up <= 1.0) {
-      steps.push_back(up *= 2);
-    } else {
-      steps.push_back(down /= 2);
-    }
-  }
+  for (long k = 1; k < runs; ++k) steps.push_back(2 * up <= 1.0 ? (up *= 2) : (down /= 2));
   return steps;
 }
 
