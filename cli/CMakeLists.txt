@@ -32,6 +32,7 @@ add_library(quadtune_cli
   option_parsing.cc
   run_folder.cc
   run_lock.cc
+  structure_options.cc
   optbench_command.cc
   pareto_command.cc
   pareto_job.cc

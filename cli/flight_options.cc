@@ -10,6 +10,7 @@
 
 #include "cli/controller_options.h"
 #include "cli/plant_file.h"
+#include "cli/structure_options.h"
 #include "cli/usage_error.h"
 
 namespace quadtune {
@@ -38,6 +39,7 @@ po::options_description gain_options() {
                   "seed's section VII law), super-twisting, smooth (a smooth saturation); a gains "
                   "file names its own, which must be this one");
   d.add(extra_gain_options());
+  d.add(structure_options());
   return d;
 }
 
@@ -209,6 +211,7 @@ Gains read_gains_file(const std::string& path) {
   }
   Gains gains = Gains::from_array(values);
   read_extra_gains_from_file(vm, path, gains);
+  gains.structure = read_structure_from_file(vm, path);
   return gains;
 }
 
@@ -217,7 +220,7 @@ std::string format_gains_ini(const Gains& gains, const std::vector<std::string>&
   for (const std::string& line : comment_lines) out += "# " + line + "\n";
   const auto values = gains.to_array();
   for (int i = 0; i < kGainCount; ++i) out += fmt::format("{} = {}\n", gain_names()[i], values[i]);
-  return out + format_extra_gains_ini(gains);
+  return out + format_extra_gains_ini(gains) + format_structure_ini(gains.structure);
 }
 
 FlightSetup read_flight_setup(const po::variables_map& vm) {
@@ -278,6 +281,7 @@ FlightSetup read_flight_setup(const po::variables_map& vm) {
   }
   assign_shared_gains(s.gains, values);
   if (apply_extra_gain_options(vm, s.gains)) overridden = true;
+  if (apply_structure_options(vm, s.gains.structure)) overridden = true;
   if (overridden) s.gains_source += " + options";
 
   s.scenario.seed = parse_unsigned(vm["seed"].as<std::string>(), "seed");

@@ -289,6 +289,12 @@ po::typed_value<int>* integer(int lower, int upper) { return integer_value(lower
 po::typed_value<long>* integer(long lower, long upper) { return integer_value(lower, upper); }
 
 po::typed_value<bool>* switch_value(bool default_value) {
+  auto* value = optional_switch();
+  value->default_value(default_value);
+  return value;
+}
+
+po::typed_value<bool>* optional_switch() {
   const std::string allowed = "must be true or false (or yes/no, on/off, 1/0)";
   auto* value = new CheckedValue<bool>(
       [=](const std::string& token, bool& v) {
@@ -305,7 +311,7 @@ po::typed_value<bool>* switch_value(bool default_value) {
         return std::string();
       },
       allowed);
-  value->default_value(default_value)->implicit_value(true);
+  value->implicit_value(true);
   return value;
 }
 

@@ -61,6 +61,8 @@ po::typed_value<int>* integer(int lower, int upper);
 po::typed_value<long>* integer(long lower, long upper);
 // A switch: --name alone means true; a value must be true/false (or yes/no, on/off, 1/0).
 po::typed_value<bool>* switch_value(bool default_value = false);
+// The same without a default: absent unless given, so that a config file records it only then.
+po::typed_value<bool>* optional_switch();
 // Text: no control bytes and no " #" (which a config file would read as a comment); `check`,
 // when given, adds its own rule.
 po::typed_value<std::string>* text(ValueCheck<std::string> check = nullptr);

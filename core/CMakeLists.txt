@@ -1,5 +1,6 @@
 add_library(quadtune_core
   atomic_file.cc
+  controller_structure.cc
   controllers/controller_kind.cc
   gains.cc
   mixer.cc

@@ -93,6 +93,7 @@ void validate(const Gains& gains) {
                                               specs[i].log_scaled ? " and >= 0" : ""));
     }
   }
+  validate(gains.structure);
 }
 
 Gains default_gains(ControllerKind kind) {

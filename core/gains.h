@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/controller_structure.h"
 #include "core/controllers/controller_kind.h"
 
 namespace quadtune {
@@ -26,6 +27,9 @@ struct Gains {
   // (zero past their count). The 14 above and to_array() are every law's.
   ControllerKind controller = ControllerKind::kSeed;
   std::array<double, kMaxExtraGains> extra{};
+  // The tilt limit, thrust priority and allocation around the laws (the seed's by default): part
+  // of a gain set, since gains tuned with a structure fly as tuned only with it.
+  ControllerStructure structure{};
 
   std::array<double, kGainCount> to_array() const;
   static Gains from_array(const std::array<double, kGainCount>& values);

@@ -54,7 +54,8 @@ class BasicMixer {
   template <typename T>
   Vec4<T> wrench(const Vec4<T>& squared_speeds) const {
     Vec4<T> u;
-    u[0] = kF_ * (((squared_speeds[0] + squared_speeds[1]) + squared_speeds[2]) + squared_speeds[3]);
+    u[0] =
+        kF_ * (((squared_speeds[0] + squared_speeds[1]) + squared_speeds[2]) + squared_speeds[3]);
     u[1] = kF_a_ * signed_sum(kMixerSigns[0], squared_speeds);
     u[2] = kF_a_ * signed_sum(kMixerSigns[1], squared_speeds);
     u[3] = kF_kM_ * signed_sum(kMixerSigns[2], squared_speeds);
@@ -96,6 +97,10 @@ class Allocation {
   }
 
   Eigen::Matrix4d matrix() const;
+  // A(i, axis) = sign(axis, i) x magnitude(axis): the change of w_i^2 per unit of U[axis]
+  // (axis 0 thrust, 1 roll, 2 pitch, 3 yaw); the sign is +1 for thrust, else kMixerSigns.
+  double magnitude(int axis) const { return axis == 0 ? thrust_ : axis == 3 ? yaw_ : moment_; }
+  static double sign(int axis, int rotor) { return axis == 0 ? 1.0 : kMixerSigns[axis - 1][rotor]; }
 
  private:
   double thrust_;  // 1 / (4 kF)

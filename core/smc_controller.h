@@ -17,8 +17,12 @@
 
 #include <array>
 #include <cmath>
+#include <optional>
+#include <stdexcept>
 
+#include "core/controller_structure.h"
 #include "core/controllers/reaching_laws.h"
+#include "core/desaturation.h"
 #include "core/gains.h"
 #include "core/lane_math.h"
 #include "core/lanes.h"
@@ -51,8 +55,8 @@ struct ControlOutput {
   // sin^2 of the tilt the desired roll and pitch command (what an optimiser can pin at the
   // asin clamp, 90 deg); the metrics grade it against the commanded-tilt limit.
   T commanded_tilt_sin2;
-  Vec4<T> surface;        // s1 (z), s2 (roll), s3 (pitch), s4 (yaw).
-  MaskOf<T> saturated;    // Some rotor command was clamped at a limit.
+  Vec4<T> surface;      // s1 (z), s2 (roll), s3 (pitch), s4 (yaw).
+  MaskOf<T> saturated;  // Some rotor command was clamped at a limit.
 };
 
 // The 14 gains as the laws use them, one set per lane, with 1 / b.
@@ -89,7 +93,25 @@ class SmcController {
       : model_(model),
         gains_(LawGains<T>::gather(gains)),
         allocation_(model),
+        structure_(gains[0]->structure),
         law_(gains, law_scales(model), period_s) {
+    for (int l = 1; l < kLaneCount<T>; ++l) {
+      if (!(gains[l]->structure == structure_)) {
+        throw std::logic_error("SmcController: the lanes of a batch must share one structure");
+      }
+    }
+    if (structure_.limits_tilt()) {
+      const double sine = std::sin(structure_.max_tilt_rad);
+      sin2_max_tilt_ = sine * sine;
+      const double full_thrust = 4.0 * model.thrust_coefficient * model.max_rotor_speed_rad_s *
+                                 model.max_rotor_speed_rad_s;
+      inverse_available_thrust_ = 1.0 / (structure_.max_thrust_fraction * full_thrust);
+    }
+    if (structure_.allocation == AllocationMode::kDesaturate) {
+      desaturation_.emplace(allocation_, model.min_rotor_speed_rad_s * model.min_rotor_speed_rad_s,
+                            model.max_rotor_speed_rad_s * model.max_rotor_speed_rad_s,
+                            structure_.yaw_margin);
+    }
     const double ix = model.inertia_xx_kg_m2, iy = model.inertia_yy_kg_m2,
                  iz = model.inertia_zz_kg_m2;
     const double inertia[3] = {ix, iy, iz};
@@ -141,15 +163,17 @@ class SmcController {
     const T e_y = y.position_m[1] - ref.position_m[1];
     const T e_x_dot = y.velocity_m_s[0] - ref.velocity_m_s[0];
     const T e_y_dot = y.velocity_m_s[1] - ref.velocity_m_s[1];
-    const T force_x = m.mass_kg * ((-g.kp * e_x - g.kd * e_x_dot) + ref.acceleration_m_s2[0]);
-    const T force_y = m.mass_kg * ((-g.kp * e_y - g.kd * e_y_dot) + ref.acceleration_m_s2[1]);
+    T force_x = m.mass_kg * ((-g.kp * e_x - g.kd * e_x_dot) + ref.acceleration_m_s2[0]);
+    T force_y = m.mass_kg * ((-g.kp * e_y - g.kd * e_y_dot) + ref.acceleration_m_s2[1]);
     // The seed's formula has no answer where the z law asks for no thrust (u1 <= 0, free fall
     // commanded), and near it any micrometre of x/y error saturates asin at +-90 deg (dividing by
     // a tiny guard did exactly that). Below half the model's weight in thrust the tilt is
     // computed as if u1 were half the weight: continuous in u1, bounded by the force asked for,
     // the seed's law wherever the vehicle is flying (u1 stays near the weight: it never falls
     // below 0.95 m g on the default flight).
+    if (structure_.measured_heading) to_heading_frame(force_x, force_y, yaw);
     const T inverse_u1 = 1.0 / max_of(u1, T(min_tilt_thrust_));
+    if (structure_.limits_tilt()) limit_tilt(force_x, force_y, inverse_u1, bracket_z);
     const T sin_pitch_desired = clamp(T(force_x * inverse_u1), -1.0, 1.0);
     const T sin_roll_desired = clamp(T(-force_y * inverse_u1), -1.0, 1.0);
     out.pitch_desired_rad = math::asin(sin_pitch_desired);
@@ -189,12 +213,23 @@ class SmcController {
     const Vec4<T> wrench(u1, u2, u3, u4);
     const Vec4<T> squared = allocation_.squared_speeds(wrench);
     MaskOf<T> saturated = uniform_mask<T>(false);
+    Vec4<T> unclamped;
     for (int i = 0; i < 4; ++i) {
-      const T unclamped = sqrt(max_of(squared[i], T(0.0)));
-      saturated = saturated || unclamped <= m.min_rotor_speed_rad_s ||
-                  unclamped >= m.max_rotor_speed_rad_s;
+      unclamped[i] = sqrt(max_of(squared[i], T(0.0)));
+      saturated = saturated || unclamped[i] <= m.min_rotor_speed_rad_s ||
+                  unclamped[i] >= m.max_rotor_speed_rad_s;
+    }
+    // Where the wrench is out of the rotors' reach, the desaturated speeds instead (still
+    // clamped below: what the passes leave outside the limits).
+    if (desaturation_ && any(saturated)) {
+      const Vec4<T> desaturated = desaturation_->squared_speeds(wrench);
+      for (int i = 0; i < 4; ++i) {
+        unclamped[i] = select(saturated, T(sqrt(max_of(desaturated[i], T(0.0)))), unclamped[i]);
+      }
+    }
+    for (int i = 0; i < 4; ++i) {
       out.rotor_speed_command[i] =
-          clamp(unclamped, m.min_rotor_speed_rad_s, m.max_rotor_speed_rad_s);
+          clamp(unclamped[i], m.min_rotor_speed_rad_s, m.max_rotor_speed_rad_s);
     }
     out.saturated = saturated;
     out.wrench = wrench;
@@ -204,9 +239,41 @@ class SmcController {
 
   const VehicleParams& model() const { return model_; }
   const Law& law() const { return law_; }
+  const ControllerStructure& structure() const { return structure_; }
 
  private:
   static constexpr double kMinTiltCosine = 1e-6;
+
+  // (fx, fy) from the world frame into the frame of the heading `yaw`: forward, left.
+  static void to_heading_frame(T& force_x, T& force_y, const T& yaw) {
+    T sine, cosine;
+    math::sincos(yaw, sine, cosine);
+    const T forward = cosine * force_x + sine * force_y;
+    const T left = cosine * force_y - sine * force_x;
+    force_x = forward;
+    force_y = left;
+  }
+
+  // The structure's tilt limit on the horizontal force (fx, fy) the outer loop asks for: the
+  // force is scaled, its direction kept, so that sin^2 of the tilt it asks for, to first order
+  // (fx^2 + fy^2) / u1^2, which bounds the commanded tilt's 1 - cos^2(phi_d) cos^2(theta_d), is
+  // at most sin^2 of the allowed tilt: the structure's max_tilt_rad and, with thrust priority,
+  // acos(T_z / T_avail), the tilt at which the thrust available still holds the vertical thrust
+  // T_z = m [bracket of the z law] (no tilt at all when T_z >= T_avail).
+  void limit_tilt(T& force_x, T& force_y, const T& inverse_u1, const T& bracket_z) const {
+    using std::sqrt;
+    T allowed = T(sin2_max_tilt_);
+    if (structure_.thrust_priority) {
+      const T ratio = max_of(T((model_.mass_kg * bracket_z) * inverse_available_thrust_), T(0.0));
+      allowed = min_of(allowed, max_of(T(1.0 - ratio * ratio), T(0.0)));
+    }
+    const T asked = (force_x * force_x + force_y * force_y) * (inverse_u1 * inverse_u1);
+    const MaskOf<T> over = asked > allowed;
+    if (!any(over)) return;
+    const T scale = select(over, T(sqrt(allowed / asked)), T(1.0));
+    force_x = force_x * scale;
+    force_y = force_y * scale;
+  }
 
   static std::array<const Gains*, kLaneCount<T>> broadcast(const Gains& gains) {
     std::array<const Gains*, kLaneCount<T>> each;
@@ -222,6 +289,10 @@ class SmcController {
   VehicleParams model_;
   LawGains<T> gains_;
   Allocation allocation_;
+  ControllerStructure structure_;             // The same in every lane.
+  double sin2_max_tilt_ = 1.0;                // sin^2 of structure_.max_tilt_rad.
+  double inverse_available_thrust_ = 0.0;     // 1 / (max_thrust_fraction 4 kF w_max^2) (1/N).
+  std::optional<Desaturation> desaturation_;  // With AllocationMode::kDesaturate.
   // Products of the model's constants and the gains, once: I k and I lambda of the attitude laws
   // (Ix, Iy, Iz with k2..k4, lambda2..lambda4) and the coupling -(Iy - Iz), -(Iz - Ix), -(Ix - Iy).
   T inertia_k_[3], inertia_lambda_[3];

@@ -158,8 +158,8 @@ RolloutResult fly(const RolloutInputs& in, TraceSink* trace) {
 
 namespace {
 
-// Lanes share everything but gains and scenario (plant kind aside). The structs compared
-// bytewise hold doubles only, so equal bytes mean equal values.
+// Lanes share everything but gains (law and structure aside) and scenario (plant kind aside).
+// The structs compared bytewise hold doubles only, so equal bytes mean equal values.
 template <typename T>
 bool same_bytes(const T& a, const T& b) {
   static_assert(std::is_trivially_copyable_v<T> && sizeof(T) % sizeof(double) == 0);
@@ -178,6 +178,7 @@ bool same_trajectory(const QuinticTrajectory& a, const QuinticTrajectory& b) {
 
 bool can_share_lanes(const RolloutInputs& a, const RolloutInputs& b) {
   return a.scenario.plant == b.scenario.plant && a.gains.controller == b.gains.controller &&
+         a.gains.structure == b.gains.structure &&
          same_bytes(a.model, b.model) && same_bytes(a.plant_preset(), b.plant_preset()) &&
          same_bytes(a.options, b.options) && same_bytes(a.crazys, b.crazys) &&
          same_trajectory(a.trajectory, b.trajectory);

@@ -1,0 +1,133 @@
+#include "cli/structure_options.h"
+
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "cli/usage_error.h"
+
+namespace quadtune {
+
+namespace {
+
+constexpr double kRadPerDeg = 0.017453292519943295;
+
+// Applies the field keys of `vm` (command line or file) to `s`; whether any was there.
+bool apply_fields(const po::variables_map& vm, ControllerStructure& s) {
+  bool given = false;
+  if (vm.count("tilt-limit")) {
+    s.max_tilt_rad = vm["tilt-limit"].as<double>() * kRadPerDeg;
+    given = true;
+  }
+  if (vm.count("thrust-priority")) {
+    s.thrust_priority = vm["thrust-priority"].as<bool>();
+    given = true;
+  }
+  if (vm.count("thrust-budget")) {
+    s.max_thrust_fraction = vm["thrust-budget"].as<double>();
+    given = true;
+  }
+  if (vm.count("allocation")) {
+    s.allocation = parse_allocation_mode(vm["allocation"].as<std::string>());
+    given = true;
+  }
+  if (vm.count("yaw-margin")) {
+    s.yaw_margin = vm["yaw-margin"].as<double>();
+    given = true;
+  }
+  if (vm.count("heading")) {
+    s.measured_heading = vm["heading"].as<std::string>() == "measured";
+    given = true;
+  }
+  return given;
+}
+
+}  // namespace
+
+po::options_description structure_options() {
+  po::options_description d("Controller structure (each overrides --gains' and --structure's)");
+  // clang-format off
+  d.add_options()
+    ("structure", one_of({"seed", "flight-stack"}),
+     "what stands between the laws and the rotors: seed (the seed's controller: tilt bounded by "
+     "the asin clamp alone, each rotor clamped on its own) or flight-stack (thrust priority over "
+     "the tilt command and desaturated rotor commands, yaw given up first); a gains file names "
+     "its own")
+    ("tilt-limit", number(Range::open_closed(0.0, 90.0)),
+     "the most tilt the outer loop commands (deg), the horizontal force scaled with its direction "
+     "kept; 90: none")
+    ("thrust-priority", optional_switch(),
+     "the outer loop tilts only as far as the thrust left after the z law's vertical demand "
+     "allows: altitude first")
+    ("thrust-budget", number(Range::open_closed(0.0, 1.0)),
+     "the share of the model's full thrust the thrust priority may spend (default 1)")
+    ("allocation", one_of({"clamp", "desaturate"}),
+     "clamp (each rotor on its own, the seed's) or desaturate (thrust, then roll and pitch, then "
+     "yaw scaled back until the rotors can give them; yaw first)")
+    ("yaw-margin", number(Range::closed(0.0, 1.0)),
+     "desaturation: the share of the rotors' range yaw may take above the top, paid for in "
+     "thrust (default 0: yaw is given up before any thrust; PX4 keeps 0.15)")
+    ("heading", one_of({"reference", "measured"}),
+     "the frame the outer loop turns its force into: the reference yaw's (the seed's) or the "
+     "measured yaw's");
+  // clang-format on
+  return d;
+}
+
+bool apply_structure_options(const po::variables_map& vm, ControllerStructure& s) {
+  bool given = false;
+  if (vm.count("structure")) {
+    s = vm["structure"].as<std::string>() == "seed"
+            ? seed_structure()
+            : flight_stack_structure(kFlightStackTiltLimitDeg * kRadPerDeg);
+    given = true;
+  }
+  if (apply_fields(vm, s)) given = true;
+  try {
+    validate(s);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  return given;
+}
+
+ControllerStructure read_structure_from_file(const po::variables_map& vm, const std::string& path) {
+  if (vm.count("structure")) {
+    throw UsageError(fmt::format(
+        "gains file {}: 'structure' is a command-line shorthand; a gains file gives the fields "
+        "(tilt-limit, thrust-priority, thrust-budget, allocation, yaw-margin, heading)",
+        quote(path)));
+  }
+  ControllerStructure s = seed_structure();
+  apply_fields(vm, s);
+  try {
+    validate(s);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(fmt::format("gains file {}: {}", quote(path), e.what()));
+  }
+  return s;
+}
+
+std::string format_structure_ini(const ControllerStructure& s) {
+  const ControllerStructure seed = seed_structure();
+  std::string out;
+  if (s.max_tilt_rad != seed.max_tilt_rad) {
+    out += fmt::format("tilt-limit = {}\n", s.max_tilt_rad / kRadPerDeg);
+  }
+  if (s.thrust_priority != seed.thrust_priority) {
+    out += fmt::format("thrust-priority = {}\n", s.thrust_priority ? "true" : "false");
+  }
+  if (s.max_thrust_fraction != seed.max_thrust_fraction) {
+    out += fmt::format("thrust-budget = {}\n", s.max_thrust_fraction);
+  }
+  if (s.allocation != seed.allocation) {
+    out += fmt::format("allocation = {}\n", to_string(s.allocation));
+  }
+  if (s.yaw_margin != seed.yaw_margin) out += fmt::format("yaw-margin = {}\n", s.yaw_margin);
+  if (s.measured_heading != seed.measured_heading) {
+    out += fmt::format("heading = {}\n", s.measured_heading ? "measured" : "reference");
+  }
+  return out;
+}
+
+}  // namespace quadtune

@@ -1,0 +1,34 @@
+// The controller's structure (core/controller_structure.h) on the command line and in gains
+// files: `--structure seed|flight-stack` and the fields one by one (`--tilt-limit`,
+// `--thrust-priority`, `--thrust-budget`, `--allocation`), which override it. A gains file
+// carries the structure its gains were tuned with, as the keys of the fields that differ from
+// the seed's; a file without them is the seed's structure (as every file written before there
+// were structures).
+#pragma once
+
+#include <string>
+
+#include "cli/option_parsing.h"
+#include "core/controller_structure.h"
+
+namespace quadtune {
+
+// The flight stack's default tilt limit (deg) when --structure flight-stack is given without
+// --tilt-limit: none beyond what its thrust priority allows.
+inline constexpr double kFlightStackTiltLimitDeg = 90.0;
+
+po::options_description structure_options();
+
+// `base` (a gains file's structure, or the seed's) with --structure and the field options of
+// `vm` applied; whether any was given. Throws UsageError naming the option.
+bool apply_structure_options(const po::variables_map& vm, ControllerStructure& structure);
+
+// The structure a gains file's keys give (`vm` holds the file's keys); throws UsageError naming
+// the file.
+ControllerStructure read_structure_from_file(const po::variables_map& vm, const std::string& path);
+
+// "key = value" lines for the fields that differ from the seed's ("" for the seed's), for a
+// gains file.
+std::string format_structure_ini(const ControllerStructure& structure);
+
+}  // namespace quadtune
