@@ -4,8 +4,11 @@
 // Each law drives a surface s = e_dot + lambda e to zero. With the model's dynamics cancelled,
 // s_dot = -k sat(s / b), so outside the boundary layer s s_dot = -k |s| (the sliding condition,
 // eq (9)); inside it the law is the linear s_dot = -(k / b) s, which removes the chattering of a
-// pure sign switch. Desired yaw, desired angular rates and accelerations are zero (seed IV.B),
-// so the surfaces are s2 = phi_dot + lambda2 wrap(phi - phi_d) and likewise.
+// pure sign switch. The desired roll and pitch rates and accelerations are zero (seed IV.B), so
+// s2 = phi_dot + lambda2 wrap(phi - phi_d) and likewise for pitch; the yaw law flies the
+// reference's yaw, s4 = (psi_dot - psi_dot_d) + lambda4 wrap(psi - psi_d), with Iz psi_dd_d in
+// its law. The seed's desired yaw is always zero: with a reference whose yaw, rate and
+// acceleration are all 0, the yaw law and the outer loop are the seed's operation for operation.
 //
 // The reaching term is a policy (core/controllers/reaching_laws.h): SeedLaw is eqs (10)-(13) as
 // printed; the others are the seed's section VII sigmoid law, super-twisting and a smooth
@@ -80,6 +83,22 @@ struct LawGains {
   }
 };
 
+// The outer loop's desired horizontal force, world frame in, heading frame of the reference yaw
+// psi_d out (x forward along the heading, y to its left), in place:
+//   F_fwd = cos(psi_d) Fx + sin(psi_d) Fy,  F_left = -sin(psi_d) Fx + cos(psi_d) Fy.
+// The tilt that points u1 along the force is then pitch_d = asin(F_fwd / u1), roll_d =
+// asin(-F_left / u1), since the ZYX angles tilt the body in the frame of its yaw. psi_d is shared
+// by every lane: one sine and cosine.
+template <typename T>
+void rotate_into_heading(double yaw_rad, T& force_x, T& force_y) {
+  double sine, cosine;
+  math::sincos(yaw_rad, sine, cosine);
+  const T forward = cosine * force_x + sine * force_y;
+  const T left = -sine * force_x + cosine * force_y;
+  force_x = forward;
+  force_y = left;
+}
+
 template <typename T, typename Law = SeedLaw<T>>
 class SmcController {
  public:
@@ -119,6 +138,12 @@ class SmcController {
     const T roll = y.euler_rad[0], pitch = y.euler_rad[1], yaw = y.euler_rad[2];
     const T roll_rate = y.euler_rate_rad_s[0], pitch_rate = y.euler_rate_rad_s[1],
             yaw_rate = y.euler_rate_rad_s[2];
+    // Whether the reference turns the vehicle: a branch on values every lane shares. Without a
+    // yaw reference the seed's expressions are kept as they are, since their zeros are not
+    // neutral in IEEE arithmetic (psi_dot - (-0) turns a -0 into +0, 1 Fx + 0 Fy likewise, and
+    // 0 * inf is NaN).
+    const bool yaw_reference =
+        ref.yaw_rad != 0.0 || ref.yaw_rate_rad_s != 0.0 || ref.yaw_acceleration_rad_s2 != 0.0;
 
     // z law, eq (10): u1 = m / (cos(phi) cos(theta)) [g + z_dd_d - lambda1 e_z_dot - k1 sat(s1)].
     const T e_z = y.position_m[2] - ref.position_m[2];
@@ -141,8 +166,10 @@ class SmcController {
     const T e_y = y.position_m[1] - ref.position_m[1];
     const T e_x_dot = y.velocity_m_s[0] - ref.velocity_m_s[0];
     const T e_y_dot = y.velocity_m_s[1] - ref.velocity_m_s[1];
-    const T force_x = m.mass_kg * ((-g.kp * e_x - g.kd * e_x_dot) + ref.acceleration_m_s2[0]);
-    const T force_y = m.mass_kg * ((-g.kp * e_y - g.kd * e_y_dot) + ref.acceleration_m_s2[1]);
+    T force_x = m.mass_kg * ((-g.kp * e_x - g.kd * e_x_dot) + ref.acceleration_m_s2[0]);
+    T force_y = m.mass_kg * ((-g.kp * e_y - g.kd * e_y_dot) + ref.acceleration_m_s2[1]);
+    // From here on along and across the reference's heading (the world frame at psi_d = 0).
+    if (yaw_reference) rotate_into_heading(ref.yaw_rad, force_x, force_y);
     // The seed's formula has no answer where the z law asks for no thrust (u1 <= 0, free fall
     // commanded), and near it any micrometre of x/y error saturates asin at +-90 deg (dividing by
     // a tiny guard did exactly that). Below half the model's weight in thrust the tilt is
@@ -166,18 +193,31 @@ class SmcController {
     const T omega = last_differential_speed_;
     out.surface[1] = roll_rate + g.lambda[1] * wrap_angle(T(roll - out.roll_desired_rad));
     out.surface[2] = pitch_rate + g.lambda[2] * wrap_angle(T(pitch - out.pitch_desired_rad));
-    out.surface[3] = yaw_rate + g.lambda[3] * wrap_angle(yaw);
+    // The yaw errors; without a yaw reference the seed's psi and psi_dot themselves.
+    T yaw_error = yaw, yaw_rate_error = yaw_rate;
+    if (yaw_reference) {
+      yaw_error = yaw - ref.yaw_rad;
+      yaw_rate_error = yaw_rate - ref.yaw_rate_rad_s;
+    }
+    out.surface[3] = yaw_rate_error + g.lambda[3] * wrap_angle(yaw_error);
     // (x - y is x + (-y) in IEEE arithmetic, so the signed terms below are the seed's bits.)
     const T model_terms[3] = {coupling_[0] * pitch_rate * yaw_rate + ip * omega * pitch_rate,
                               coupling_[1] * roll_rate * yaw_rate - ip * omega * roll_rate,
                               coupling_[2] * roll_rate * pitch_rate};
-    const T rates[3] = {roll_rate, pitch_rate, yaw_rate};
+    const T rate_errors[3] = {roll_rate, pitch_rate, yaw_rate_error};
     T u_attitude[3];
     for (int i = 0; i < 3; ++i) {
       const int j = i + 1;
       const T switch_j = law_.switching(j, out.surface[j], g.inverse_b[j]);
-      T u = law_.weighted(j, LawTerm::kModel, model_terms[i], switch_j) +
-            law_.weighted(j, LawTerm::kSlope, T(-(inertia_lambda_[i] * rates[i])), switch_j);
+      T u = law_.weighted(j, LawTerm::kModel, model_terms[i], switch_j);
+      // The yaw law's desired acceleration, Iz psi_dd_d, as the z law's z_dd_d: after the model
+      // term, before the slope.
+      if (i == 2 && yaw_reference) {
+        u = u + law_.weighted(j, LawTerm::kDesired,
+                              T(m.inertia_zz_kg_m2 * ref.yaw_acceleration_rad_s2), switch_j);
+      }
+      u = u +
+          law_.weighted(j, LawTerm::kSlope, T(-(inertia_lambda_[i] * rate_errors[i])), switch_j);
       u = u - inertia_k_[i] * switch_j;
       if constexpr (Law::kAddsTerm) u = u + law_.added(j, out.surface[j]);
       u_attitude[i] = u;

@@ -309,7 +309,7 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, Trace
     const Vec4<T>& command = out.rotor_speed_command;
     const Vec3<T> attitude_error(wrap_angle(T(truth.euler_rad[0] - out.roll_desired_rad)),
                                  wrap_angle(T(truth.euler_rad[1] - out.pitch_desired_rad)),
-                                 wrap_angle(truth.euler_rad[2]));
+                                 wrap_angle(T(truth.euler_rad[2] - ref.yaw_rad)));
     const Vec4<T>& rotor_speed = flight.rotor_speed();
     metrics.add(t, position_error, attitude_error, command, rotor_speed, out.saturated,
                 out.commanded_tilt_sin2, active);
@@ -317,7 +317,7 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, Trace
       if (trace != nullptr) {
         trace->record({t, truth.position_m, truth.euler_rad, truth.velocity_m_s,
                        truth.euler_rate_rad_s, ref.position_m, ref.velocity_m_s,
-                       Eigen::Vector3d(out.roll_desired_rad, out.pitch_desired_rad, 0.0),
+                       Eigen::Vector3d(out.roll_desired_rad, out.pitch_desired_rad, ref.yaw_rad),
                        out.wrench, command, rotor_speed, out.surface, out.saturated});
       }
     }

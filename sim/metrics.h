@@ -17,8 +17,10 @@ struct Metrics {
   double rms_position_error_m = 0.0;                           // sqrt(mean |p - p_d|^2)
   double max_position_error_m = 0.0;                           // max |p - p_d|
   Eigen::Vector3d rms_axis_error_m = Eigen::Vector3d::Zero();  // sqrt(mean e_x^2) etc.
-  double rms_attitude_error_rad = 0.0;  // sqrt(mean of (phi-phi_d)^2 + (theta-theta_d)^2 + psi^2)
-  double rms_yaw_error_rad = 0.0;       // sqrt(mean psi^2): the heading error (psi_d = 0).
+  // sqrt(mean of (phi - phi_d)^2 + (theta - theta_d)^2 + wrap(psi - psi_d)^2), psi_d the
+  // reference's yaw.
+  double rms_attitude_error_rad = 0.0;
+  double rms_yaw_error_rad = 0.0;       // sqrt(mean wrap(psi - psi_d)^2): the heading error.
   double saturation_fraction = 0.0;     // Share of control steps with any rotor command clamped.
   double peak_rotor_speed_rad_s = 0.0;  // Largest rotor speed the plant reached.
   // Mean rotor speed (all four rotors) over the hold after the last waypoint; over the last

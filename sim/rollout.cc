@@ -166,21 +166,11 @@ bool same_bytes(const T& a, const T& b) {
   return std::memcmp(&a, &b, sizeof(T)) == 0;
 }
 
-bool same_trajectory(const QuinticTrajectory& a, const QuinticTrajectory& b) {
-  if (&a == &b) return true;
-  const auto &wa = a.waypoints(), &wb = b.waypoints();
-  if (wa.size() != wb.size()) return false;
-  for (std::size_t i = 0; i < wa.size(); ++i) {
-    if (wa[i].time_s != wb[i].time_s || wa[i].position_m != wb[i].position_m) return false;
-  }
-  return true;
-}
-
 bool can_share_lanes(const RolloutInputs& a, const RolloutInputs& b) {
   return a.scenario.plant == b.scenario.plant && a.gains.controller == b.gains.controller &&
          same_bytes(a.model, b.model) && same_bytes(a.plant_preset(), b.plant_preset()) &&
          same_bytes(a.options, b.options) && same_bytes(a.crazys, b.crazys) &&
-         same_trajectory(a.trajectory, b.trajectory);
+         same_waypoints(a.trajectory, b.trajectory);
 }
 
 // n <= W flights in W lanes, the short group padded with copies of its last flight (their

@@ -13,7 +13,7 @@ struct TraceRow {
   Eigen::Vector3d euler_rate_rad_s;
   Eigen::Vector3d reference_position_m;
   Eigen::Vector3d reference_velocity_m_s;
-  Eigen::Vector3d desired_euler_rad;  // roll_d, pitch_d from the outer loop; yaw_d = 0.
+  Eigen::Vector3d desired_euler_rad;  // roll_d, pitch_d from the outer loop; the reference's yaw.
   Eigen::Vector4d wrench;             // U the laws asked for.
   Eigen::Vector4d rotor_command_rad_s;
   Eigen::Vector4d rotor_speed_rad_s;  // What the plant's rotors turn at.

@@ -38,10 +38,13 @@ void expect_identical(const RolloutResult& a, const RolloutResult& b, int i) {
 }
 
 // Seven flights that differ in every per-lane respect: gains, mismatch, wind, gusts, noise,
-// delay and seed; some fail early, so lanes drop out while the others fly on.
-void check_plant(PlantKind plant) {
+// delay and seed; some fail early, so lanes drop out while the others fly on. `turning`: the
+// reference also turns (the yaw law's reference terms and the heading-frame outer loop).
+void check_plant(PlantKind plant, bool turning = false) {
   const VehicleParams model = crazyflie2();
-  const QuinticTrajectory trajectory({{0, {0, 0, 0}}, {3, {0, 0, 1}}, {8, {0.6, -0.3, 1}}});
+  const QuinticTrajectory trajectory({{0, {0, 0, 0}},
+                                      {3, {0, 0, 1}, turning ? 0.8 : 0.0},
+                                      {8, {0.6, -0.3, 1}, turning ? -1.5 : 0.0}});
   SimulationOptions options;
   options.hold_s = 1.0;
   std::vector<Gains> gains(7, published_gains());
@@ -90,6 +93,12 @@ void check_plant(PlantKind plant) {
 
 TEST(BatchRollout, CrazySLanesMatchLoneFlights) { check_plant(PlantKind::kCrazyS); }
 TEST(BatchRollout, DesignLanesMatchLoneFlights) { check_plant(PlantKind::kDesign); }
+TEST(BatchRollout, CrazySLanesMatchLoneFlightsOnATurningTrajectory) {
+  check_plant(PlantKind::kCrazyS, true);
+}
+TEST(BatchRollout, DesignLanesMatchLoneFlightsOnATurningTrajectory) {
+  check_plant(PlantKind::kDesign, true);
+}
 
 // A tune's candidates on one scenario: every lane has the same seed, so the lanes share one
 // noise stream (LaneNormals), in full and in short groups alike; one candidate diverges.

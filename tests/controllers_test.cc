@@ -28,9 +28,9 @@ Gains with_law(Gains gains, ControllerKind kind, const std::array<double, kMaxEx
   return gains;
 }
 
-RolloutResult fly_on(PlantKind plant, const Gains& gains, TraceSink* trace = nullptr) {
+RolloutResult fly_on(PlantKind plant, const Gains& gains, TraceSink* trace = nullptr,
+                     const QuinticTrajectory& trajectory = default_trajectory()) {
   const VehicleParams model = crazyflie2();
-  const QuinticTrajectory trajectory = default_trajectory();
   Scenario scenario;
   scenario.plant = plant;
   const SimulationOptions options;
@@ -70,6 +70,24 @@ TEST_P(NeutralReduction, EveryLawIsTheSeedBitForBit) {
        {ControllerKind::kSigmoid, ControllerKind::kSuperTwisting, ControllerKind::kSmooth}) {
     RowRecorder flown;
     fly_on(GetParam(), with_law(seed, kind, neutral_extra_gains(kind)), &flown);
+    SCOPED_TRACE(std::string(to_string(kind)));
+    expect_same_bits(reference.rows, flown.rows);
+  }
+}
+
+// With a yaw reference the yaw law carries its desired acceleration (LawTerm::kDesired), which
+// every law must pass through unchanged at neutral gains.
+TEST_P(NeutralReduction, EveryLawIsTheSeedBitForBitOnATurningTrajectory) {
+  const Gains seed = base_gains(GetParam());
+  const QuinticTrajectory turning =
+      QuinticTrajectory({{0.0, {0, 0, 0}}, {5.0, {0, 0, 1}, 0.5}, {12.0, {0.5, 0.5, 1}, -0.5}});
+  RowRecorder reference;
+  const RolloutResult r = fly_on(GetParam(), seed, &reference, turning);
+  ASSERT_EQ(r.status, RolloutStatus::kOk);
+  for (const ControllerKind kind :
+       {ControllerKind::kSigmoid, ControllerKind::kSuperTwisting, ControllerKind::kSmooth}) {
+    RowRecorder flown;
+    fly_on(GetParam(), with_law(seed, kind, neutral_extra_gains(kind)), &flown, turning);
     SCOPED_TRACE(std::string(to_string(kind)));
     expect_same_bits(reference.rows, flown.rows);
   }

@@ -174,6 +174,71 @@ TEST(SmcController, AnglesWrapIntoTheSurface) {
   EXPECT_NEAR(out.surface[3], 5.0 * -0.1, 1e-12);
 }
 
+ReferencePoint facing(const Eigen::Vector3d& p, double yaw, double rate, double acceleration) {
+  ReferencePoint r = hover_at(p);
+  r.yaw_rad = yaw;
+  r.yaw_rate_rad_s = rate;
+  r.yaw_acceleration_rad_s2 = acceleration;
+  return r;
+}
+
+TEST(SmcController, TheYawLawFliesTheReferencesYaw) {
+  const VehicleParams model = crazyflie2();
+  const Gains gains = published_gains();
+  SmcController<double> controller(model, gains);
+  // On the reference's yaw and yaw rate: s4 = 0, and u4 is the desired acceleration's Iz psi_dd_d
+  // alone (no roll or pitch rate, so no coupling term).
+  Measurement<double> y = at_rest({0, 0, 1});
+  y.euler_rad.z() = 0.3;
+  y.euler_rate_rad_s.z() = 0.2;
+  ControlOutput<double> out = controller.update(y, facing({0, 0, 1}, 0.3, 0.2, 0.5));
+  EXPECT_EQ(out.surface[3], 0.0);
+  EXPECT_NEAR(out.wrench[3], model.inertia_zz_kg_m2 * 0.5, 1e-20);
+  // Behind the reference by 0.05 rad and 0.1 rad/s: s4 = -0.1 + lambda4 (-0.05), and the slope
+  // term -Iz lambda4 e_dot joins u4.
+  y.euler_rad.z() = 0.25;
+  y.euler_rate_rad_s.z() = 0.1;
+  out = controller.update(y, facing({0, 0, 1}, 0.3, 0.2, 0.5));
+  const double s4 = -0.1 + gains.lambda[3] * -0.05;
+  EXPECT_NEAR(out.surface[3], s4, 1e-15);
+  const double iz = model.inertia_zz_kg_m2;
+  EXPECT_NEAR(out.wrench[3],
+              iz * 0.5 - iz * gains.lambda[3] * -0.1 - iz * gains.k[3] * (s4 / gains.b[3]), 1e-18);
+  // The yaw error wraps: a reference a full turn ahead is the same heading.
+  y.euler_rad.z() = -0.1;
+  y.euler_rate_rad_s.z() = 0.0;
+  out = controller.update(y, facing({0, 0, 1}, 2 * M_PI - 0.1, 0.0, 0.0));
+  EXPECT_NEAR(out.surface[3], 0.0, 1e-12);
+}
+
+// The outer loop is invariant under rotation about z: a vehicle behind the reference by e
+// (world frame) with the reference facing psi_d commands the roll and pitch that the seed's
+// loop commands at psi_d = 0 for e rotated into the heading frame.
+TEST(SmcController, OuterLoopTiltsInTheHeadingFrameOfTheReferenceYaw) {
+  const VehicleParams model = crazyflie2();
+  for (const double yaw : {M_PI / 2, -0.7, 2.5, 7.0}) {
+    SmcController<double> turned(model, published_gains()), seed(model, published_gains());
+    const Eigen::Vector3d error(-0.012, 0.005, 0.0);
+    const double c = std::cos(yaw), s = std::sin(yaw);
+    const Eigen::Vector3d in_heading(c * error.x() + s * error.y(), -s * error.x() + c * error.y(),
+                                     0.0);
+    const Eigen::Vector3d target(0, 0, 1);
+    const ControlOutput<double> a =
+        turned.update(at_rest(target + error), facing(target, yaw, 0.0, 0.0));
+    const ControlOutput<double> b = seed.update(at_rest(target + in_heading), hover_at(target));
+    EXPECT_NEAR(a.pitch_desired_rad, b.pitch_desired_rad, 1e-15) << yaw;
+    EXPECT_NEAR(a.roll_desired_rad, b.roll_desired_rad, 1e-15) << yaw;
+    EXPECT_NEAR(a.commanded_tilt_sin2, b.commanded_tilt_sin2, 1e-15) << yaw;
+  }
+  // Facing +y, behind the reference in x: the vehicle rolls (phi_d > 0 accelerates +x at psi =
+  // pi/2 by eq (1)) and does not pitch.
+  SmcController<double> controller(model, published_gains());
+  const ControlOutput<double> out =
+      controller.update(at_rest({-0.01, 0, 1}), facing({0, 0, 1}, M_PI / 2, 0.0, 0.0));
+  EXPECT_NEAR(out.roll_desired_rad, std::asin(40.0 * 0.01 / model.gravity_m_s2), 1e-12);
+  EXPECT_NEAR(out.pitch_desired_rad, 0.0, 1e-17);
+}
+
 // The sliding condition of eq (9) on the design plant. At every control instant where a surface
 // is outside its boundary layer and no rotor is clamped, s_dot evaluated from eqs (1)-(6) with
 // the applied wrench must satisfy s s_dot <= -k |s|. The desired angles are held over the period

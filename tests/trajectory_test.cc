@@ -107,7 +107,94 @@ TEST(Trajectory, CursorGivesSamplesBits) {
   for (const Waypoint& w : traj.waypoints()) same(std::nextafter(w.time_s, -1.0));
 }
 
+// A turn and a turn back; the second waypoint's yaw is a full turn, taken as written.
+QuinticTrajectory turning() {
+  return QuinticTrajectory(
+      {{0.0, {0, 0, 0}, 0.0}, {4.0, {0, 0, 1}, 6.2832}, {7.0, {1, 0, 1}, -0.5}});
+}
+
+TEST(Trajectory, YawFollowsTheQuinticBetweenWaypointYaws) {
+  const QuinticTrajectory traj = turning();
+  EXPECT_TRUE(traj.has_yaw());
+  EXPECT_FALSE(default_trajectory().has_yaw());
+  for (const Waypoint& w : traj.waypoints()) {
+    const ReferencePoint r = traj.sample(w.time_s);
+    EXPECT_NEAR(r.yaw_rad, w.yaw_rad, 1e-15) << "t = " << w.time_s;
+    EXPECT_NEAR(r.yaw_rate_rad_s, 0.0, 1e-15) << "t = " << w.time_s;
+    EXPECT_NEAR(r.yaw_acceleration_rad_s2, 0.0, 1e-14) << "t = " << w.time_s;
+  }
+  // Not wrapped: half-way through the first segment the reference has turned half of 6.2832.
+  EXPECT_NEAR(traj.sample(2.0).yaw_rad, 3.1416, 1e-12);
+  for (double t = 0.0; t <= 7.0; t += 0.23) {
+    const bool first = t < 4.0;
+    const Eigen::Vector3d expect =
+        first ? seed_quintic(0.0, 4.0, 0.0, 6.2832, t) : seed_quintic(4.0, 7.0, 6.2832, -0.5, t);
+    const ReferencePoint r = traj.sample(t);
+    EXPECT_NEAR(r.yaw_rad, expect[0], 1e-12) << "t " << t;
+    EXPECT_NEAR(r.yaw_rate_rad_s, expect[1], 1e-12) << "t " << t;
+    EXPECT_NEAR(r.yaw_acceleration_rad_s2, expect[2], 1e-11) << "t " << t;
+  }
+  EXPECT_EQ(traj.sample(-1.0).yaw_rad, 0.0);
+  EXPECT_EQ(traj.sample(9.0).yaw_rad, -0.5);
+  EXPECT_EQ(traj.sample(9.0).yaw_rate_rad_s, 0.0);
+}
+
+// Every trajectory without yaws (all of them before yaw existed) gives +0 for the yaw reference
+// at every time, so the controller's branch on it flies the seed's law.
+TEST(Trajectory, WithoutYawsTheYawReferenceIsPositiveZero) {
+  const QuinticTrajectory traj = default_trajectory();
+  QuinticTrajectory::Cursor cursor(traj);
+  for (long k = 0; k <= 70000; k += 7) {
+    const ReferencePoint r = cursor.sample(k * 1e-3);
+    ASSERT_EQ(r.yaw_rad, 0.0);
+    ASSERT_FALSE(std::signbit(r.yaw_rad)) << k;
+    ASSERT_EQ(r.yaw_rate_rad_s, 0.0);
+    ASSERT_EQ(r.yaw_acceleration_rad_s2, 0.0);
+  }
+}
+
+TEST(Trajectory, CursorGivesSamplesYawBits) {
+  const QuinticTrajectory traj = turning();
+  QuinticTrajectory::Cursor cursor(traj);
+  for (const double t : {0.0, 0.5, 3.999, 4.0, 6.1, 2.0, 7.0, 8.0}) {
+    const ReferencePoint a = cursor.sample(t), b = traj.sample(t);
+    EXPECT_EQ(a.yaw_rad, b.yaw_rad) << "t = " << t;
+    EXPECT_EQ(a.yaw_rate_rad_s, b.yaw_rate_rad_s) << "t = " << t;
+    EXPECT_EQ(a.yaw_acceleration_rad_s2, b.yaw_acceleration_rad_s2) << "t = " << t;
+  }
+}
+
+TEST(Trajectory, TimeScaleMultipliesTheTimesAlone) {
+  const QuinticTrajectory traj = turning();
+  const QuinticTrajectory fast = time_scaled(traj, 0.5);
+  ASSERT_EQ(fast.waypoints().size(), traj.waypoints().size());
+  for (std::size_t i = 0; i < traj.waypoints().size(); ++i) {
+    EXPECT_EQ(fast.waypoints()[i].time_s, 0.5 * traj.waypoints()[i].time_s);
+    EXPECT_EQ(fast.waypoints()[i].position_m, traj.waypoints()[i].position_m);
+    EXPECT_EQ(fast.waypoints()[i].yaw_rad, traj.waypoints()[i].yaw_rad);
+  }
+  // Twice as fast: the same place at half the time, twice the speed, four times the acceleration.
+  const ReferencePoint slow = traj.sample(5.0), quick = fast.sample(2.5);
+  EXPECT_LT((quick.position_m - slow.position_m).norm(), 1e-15);
+  EXPECT_LT((quick.velocity_m_s - 2.0 * slow.velocity_m_s).norm(), 1e-14);
+  EXPECT_LT((quick.acceleration_m_s2 - 4.0 * slow.acceleration_m_s2).norm(), 1e-13);
+  EXPECT_NEAR(quick.yaw_rate_rad_s, 2.0 * slow.yaw_rate_rad_s, 1e-13);
+  EXPECT_TRUE(same_waypoints(time_scaled(traj, 1.0), traj));
+  EXPECT_FALSE(same_waypoints(fast, traj));
+  for (const double bad : {0.0, -1.0, double(NAN), double(INFINITY)}) {
+    EXPECT_THROW(time_scaled(traj, bad), std::invalid_argument) << bad;
+  }
+}
+
+TEST(Trajectory, SameWaypointsComparesYawsToo) {
+  const QuinticTrajectory a({{0.0, {0, 0, 0}}, {1.0, {0, 0, 1}}});
+  const QuinticTrajectory b({{0.0, {0, 0, 0}}, {1.0, {0, 0, 1}, 0.1}});
+  EXPECT_TRUE(same_waypoints(a, QuinticTrajectory(a.waypoints())));
+  EXPECT_FALSE(same_waypoints(a, b));
+}
+
 TEST(Trajectory, RejectsBadWaypoints) {
+  EXPECT_THROW(QuinticTrajectory({{0.0, {0, 0, 0}}, {5.0, {0, 0, 1}, NAN}}), std::invalid_argument);
   EXPECT_THROW(QuinticTrajectory({{0.0, {0, 0, 0}}}), std::invalid_argument);
   EXPECT_THROW(QuinticTrajectory({{0.0, {0, 0, 0}}, {0.0, {1, 0, 0}}}), std::invalid_argument);
   EXPECT_THROW(QuinticTrajectory({{0.0, {0, 0, 0}}, {5.0, {1, 0, 0}}, {4.0, {1, 1, 0}}}),

@@ -24,6 +24,8 @@ namespace quadtune {
 // The cancellation terms of a law: U g(y) = slope + desired + model - k sat(s) in the seed's
 // general form (section VII): slope = -lambda e_dot, desired = the desired acceleration y_dd_d,
 // model = -f(y) (for z, +g; for roll, -(Iy - Iz) theta_dot psi_dot + Ip Omega theta_dot, ...).
+// The desired term enters the z law (z_dd_d) and, with a yaw reference, the yaw law (Iz psi_dd_d);
+// the roll and pitch references have no angular acceleration.
 enum class LawTerm { kSlope = 0, kDesired = 1, kModel = 2 };
 
 // Eqs (10)-(13): -k sat(s / b).
@@ -83,6 +85,8 @@ class SigmoidLaw {
         const int base = 6 + 4 * (j - 1);
         set(l, j, LawTerm::kSlope, x[base], x[base + 1], scale[j]);
         set(l, j, LawTerm::kModel, x[base + 2], x[base + 3], scale[j]);
+        // No gains for the attitude laws' desired term (the yaw law's Iz psi_dd_d): neutral,
+        // S_g(0) = 1, so it enters as the seed's law would take it.
         set(l, j, LawTerm::kDesired, 0.0, 0.0, scale[j]);
       }
     }
