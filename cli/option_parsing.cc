@@ -18,35 +18,16 @@
 #include <omp.h>
 
 #include "cli/usage_error.h"
+#include "core/nearest_name.h"
+#include "core/text_fields.h"
 
 namespace quadtune {
 
 namespace {
 
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
 std::string bare(std::string name) {
   name.erase(0, name.find_first_not_of('-'));
   return name;
-}
-
-std::string trim(const std::string& s) {
-  const auto first = s.find_first_not_of(" \t\r");
-  if (first == std::string::npos) return "";
-  return s.substr(first, s.find_last_not_of(" \t\r") - first + 1);
 }
 
 std::string join(const std::vector<std::string>& items, const char* separator) {
@@ -360,17 +341,9 @@ po::typed_value<std::vector<std::string>>* text_list(ValueCheck<std::string> che
 }
 
 std::string nearest_option(const std::string& name, const po::options_description& description) {
-  std::string best;
-  std::size_t best_distance = std::max<std::size_t>(2, name.size() / 3) + 1;
-  for (const auto& option : description.options()) {
-    const std::string candidate = option->long_name();
-    const std::size_t d = edit_distance(name, candidate);
-    if (d < best_distance) {
-      best_distance = d;
-      best = candidate;
-    }
-  }
-  return best;
+  std::vector<std::string> names;
+  for (const auto& option : description.options()) names.push_back(option->long_name());
+  return nearest_name(name, names);
 }
 
 std::string format_config(const po::variables_map& vm, const po::options_description& description,

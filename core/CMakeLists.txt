@@ -3,8 +3,13 @@ add_library(quadtune_core
   controllers/controller_kind.cc
   gains.cc
   mixer.cc
+  nearest_name.cc
+  text_fields.cc
   trajectory.cc
+  trajectory_generators.cc
+  trajectory_spec.cc
   vehicle.cc
+  waypoint_text.cc
 )
 # Installed headers keep their folder: #include "core/gains.h" from include/quadtune.
 target_include_directories(quadtune_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

@@ -32,6 +32,12 @@ constexpr std::uint64_t derive_seed(std::initializer_list<std::uint64_t> parts) 
   return h;
 }
 
+// A uniform deviate in [0, 1): the canonical conversion of the engine's top 53 bits, the same
+// on every platform (std::uniform_real_distribution's algorithm is left to the library).
+inline double uniform01(RandomEngine& engine) {
+  return static_cast<double>(engine() >> 11) * 0x1.0p-53;
+}
+
 // Standard normal deviates from an engine.
 class NormalSampler {
  public:

@@ -5,11 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
 #include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "core/trajectory_generators.h"
 #include "sim/trace_csv.h"
 
 namespace quadtune {
@@ -183,6 +185,42 @@ TEST(Rollout, CrazySPlantWithoutItsExtrasAgreesWithTheDesignModel) {
   EXPECT_LT(worst_position, 1e-6);
   EXPECT_LT(worst_angle, 1e-5);
   EXPECT_NEAR(design.metrics.rms_position_error_m, crazys.metrics.rms_position_error_m, 1e-6);
+}
+
+// Facing along a circle (the yaw reference turns a full turn) the design model tracks as well
+// as it does facing one way (within 10 %: the attitude loops differ, the outer loop's force
+// does not): the outer loop tilts in the heading frame, and the yaw law's desired acceleration
+// keeps s4 near zero (the zero-order hold's lag is all that is left). The trace shows psi_d.
+TEST(Rollout, TheDesignModelFliesACircleFacingAlongIt) {
+  Flight f = on(PlantKind::kDesign);
+  f.gains.kd = 5.0;
+  f.options.hold_s = 1.0;
+  CircleShape circle;
+  circle.tangent_heading = true;
+  f.trajectory = circle_trajectory(circle);
+  std::ostringstream trace;
+  CsvTraceWriter writer(trace, {});
+  const RolloutResult turning = f.fly(&writer);
+  ASSERT_EQ(turning.status, RolloutStatus::kOk) << describe(turning, f.options.limits);
+  circle.tangent_heading = false;
+  f.trajectory = circle_trajectory(circle);
+  const RolloutResult fixed = f.fly();
+  ASSERT_EQ(fixed.status, RolloutStatus::kOk) << describe(fixed, f.options.limits);
+  EXPECT_LT(turning.metrics.rms_yaw_error_rad, 1e-4);
+  EXPECT_LT(turning.metrics.rms_position_error_m, 1.1 * fixed.metrics.rms_position_error_m);
+  EXPECT_LT(turning.metrics.max_position_error_m, 1.1 * fixed.metrics.max_position_error_m);
+  // The trace's desired yaw at the end of the first lap: a full turn past pi/2, not wrapped.
+  std::string line, last;
+  std::istringstream rows(trace.str());
+  std::getline(rows, line);
+  std::vector<std::string> header;
+  for (std::stringstream h(line); std::getline(h, last, ',');) header.push_back(last);
+  const auto column = std::find(header.begin(), header.end(), "yaw_des_rad") - header.begin();
+  ASSERT_LT(column, static_cast<long>(header.size())) << line;
+  while (std::getline(rows, line)) last = line;
+  std::vector<std::string> fields;
+  for (std::stringstream r(last); std::getline(r, line, ',');) fields.push_back(line);
+  EXPECT_NEAR(std::stod(fields[column]), 2 * M_PI + M_PI / 2, 1e-12);
 }
 
 TEST(Rollout, TwoRunsGiveByteIdenticalTraces) {

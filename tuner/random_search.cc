@@ -19,7 +19,7 @@ Eigen::VectorXd sample_uniform(const Box& box, RandomEngine& engine) {
   const Eigen::Index n = box.lower.size();
   Eigen::VectorXd x(n);
   for (Eigen::Index i = 0; i < n; ++i) {
-    const double u = static_cast<double>(engine() >> 11) * 0x1.0p-53;
+    const double u = uniform01(engine);
     const double width = box.upper[i] - box.lower[i];
     // lower + u width can round past upper when u is within an ulp of 1.
     x[i] = std::min(box.lower[i] + u * width, box.upper[i]);

@@ -109,10 +109,7 @@ std::vector<Scenario> make_scenarios(const Scenario& base, int count, std::uint6
     if (kind == ScenarioKind::kHardestCorner) move_to_hardest_corner(t, base, r);
     if (kind != ScenarioKind::kPerturbed) continue;
     RandomEngine engine(derive_seed({run_seed, plant_stream, index}));
-    // The canonical conversion of 53 random bits to [0, 1): the same on every platform.
-    auto uniform = [&engine](double lo, double hi) {
-      return lo + (hi - lo) * (static_cast<double>(engine() >> 11) * 0x1.0p-53);
-    };
+    auto uniform = [&engine](double lo, double hi) { return lo + (hi - lo) * uniform01(engine); };
     PlantMismatch& m = t.mismatch;
     m.mass_scale *= uniform(1 - r.mass, 1 + r.mass);
     m.inertia_scale *= uniform(1 - r.inertia, 1 + r.inertia);

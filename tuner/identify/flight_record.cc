@@ -10,21 +10,17 @@
 
 #include <fmt/format.h>
 
+#include "core/text_fields.h"
+
 namespace quadtune {
 
 namespace {
-
-std::string trimmed(const std::string& s) {
-  const auto first = s.find_first_not_of(" \t\r");
-  if (first == std::string::npos) return "";
-  return s.substr(first, s.find_last_not_of(" \t\r") - first + 1);
-}
 
 std::vector<std::string> split(const std::string& line, char separator) {
   std::vector<std::string> out;
   std::stringstream in(line);
   std::string field;
-  while (std::getline(in, field, separator)) out.push_back(trimmed(field));
+  while (std::getline(in, field, separator)) out.push_back(trim(field));
   if (!line.empty() && line.back() == separator) out.emplace_back();
   return out;
 }
@@ -87,8 +83,8 @@ std::map<std::string, std::string> parse_column_map(const std::string& text) {
     if (eq == std::string::npos) {
       throw std::invalid_argument(fmt::format("'{}' has no '=': {}", entry, allowed));
     }
-    const std::string quantity = trimmed(entry.substr(0, eq));
-    const std::string column = trimmed(entry.substr(eq + 1));
+    const std::string quantity = trim(entry.substr(0, eq));
+    const std::string column = trim(entry.substr(eq + 1));
     if (columns.count(quantity) == 0) {
       throw std::invalid_argument(fmt::format("'{}' is not a quantity: {}", quantity, allowed));
     }
@@ -111,7 +107,7 @@ FlightRecord read_flight_record(const std::string& path,
   std::vector<std::string> header;
   while (std::getline(in, line)) {
     ++line_number;
-    const std::string t = trimmed(line);
+    const std::string t = trim(line);
     if (t.empty() || t[0] == '#') continue;
     header = split(t, ',');
     break;
@@ -163,7 +159,7 @@ FlightRecord read_flight_record(const std::string& path,
   const double nan = std::numeric_limits<double>::quiet_NaN();
   while (std::getline(in, line)) {
     ++line_number;
-    const std::string t = trimmed(line);
+    const std::string t = trim(line);
     if (t.empty() || t[0] == '#') continue;
     const std::vector<std::string> fields = split(t, ',');
     if (fields.size() != header.size()) {
