@@ -1,7 +1,6 @@
 #include "cli/flight_options.h"
 
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -11,16 +10,14 @@
 #include "cli/controller_options.h"
 #include "cli/plant_file.h"
 #include "cli/usage_error.h"
+#include "core/trajectory_spec.h"
+#include "core/waypoint_text.h"
 
 namespace quadtune {
 
 namespace {
 
 constexpr double kRadPerDeg = 0.017453292519943295;
-// The longest flight (last waypoint plus hold) and the farthest waypoint: beyond these a flight
-// is no longer a flight of this vehicle, and step counts would overflow.
-constexpr double kMaxFlightSeconds = 3600.0;
-constexpr double kMaxWaypointDistanceM = 1000.0;
 
 po::options_description gain_options() {
   po::options_description d("Gains (each overrides --gains)");
@@ -41,52 +38,47 @@ po::options_description gain_options() {
   return d;
 }
 
-// Why `text` is not a trajectory ("" if it is one), in the words of an allowed-values message.
+// Why waypoint `k` cannot be a flight's ("" if it can): its time, coordinates and yaw against
+// the limits of waypoint_limits_problem.
+std::string waypoint_problem(const Waypoint& w, std::size_t k) {
+  if (!(w.time_s >= 0.0 && w.time_s <= kMaxFlightSeconds)) {
+    return fmt::format("waypoint {} time {} s: times must be in [0, {}] s", k, w.time_s,
+                       kMaxFlightSeconds);
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (!(std::abs(w.position_m[i]) <= kMaxWaypointDistanceM)) {
+      return fmt::format("waypoint {} coordinate {} = {} m: coordinates must be in [-{}, {}] m", k,
+                         "xyz"[i], w.position_m[i], kMaxWaypointDistanceM, kMaxWaypointDistanceM);
+    }
+  }
+  if (!(std::abs(w.yaw_rad) <= kMaxWaypointYawRad)) {
+    return fmt::format("waypoint {} yaw {} rad: yaws must be in [-{}, {}] rad", k, w.yaw_rad,
+                       kMaxWaypointYawRad, kMaxWaypointYawRad);
+  }
+  return "";
+}
+
+// Why `text` is not a list of waypoints ("" if it is one), in the words of an allowed-values
+// message.
 std::string waypoints_problem(const std::string& text, std::vector<Waypoint>* out) {
-  constexpr const char* kForm = "a trajectory is 't,x,y,z; t,x,y,z; ...' (s, m)";
+  constexpr const char* kForm = "a trajectory is 't,x,y,z[,yaw]; t,x,y,z[,yaw]; ...' (s, m, rad)";
   std::vector<Waypoint> waypoints;
   std::stringstream entries(text);
   std::string entry;
   while (std::getline(entries, entry, ';')) {
     if (entry.find_first_not_of(" \t") == std::string::npos) continue;
     const std::size_t k = waypoints.size();
-    std::array<double, 4> v{};
-    std::stringstream fields(entry);
-    std::string field;
-    int n = 0;
-    while (std::getline(fields, field, ',')) {
-      if (n == 4) return fmt::format("waypoint {} has more than four fields; {}", k, kForm);
-      const auto first = field.find_first_not_of(" \t");
-      const auto last = field.find_last_not_of(" \t");
-      const std::string number_text =
-          first == std::string::npos ? "" : field.substr(first, last - first + 1);
-      const char* begin = number_text.data();
-      const char* end = begin + number_text.size();
-      const auto [ptr, ec] = std::from_chars(begin, end, v[n]);
-      if (number_text.empty() || ec != std::errc() || ptr != end || !std::isfinite(v[n])) {
-        return fmt::format("waypoint {} field {} = {} is not a finite number; {}", k, n + 1,
-                           quote(number_text), kForm);
-      }
-      ++n;
-    }
-    if (n != 4) return fmt::format("waypoint {} has {} field(s), not four; {}", k, n, kForm);
-    if (v[0] < 0.0 || v[0] > kMaxFlightSeconds) {
-      return fmt::format("waypoint {} time {} s: times must be in [0, {}] s", k, v[0],
-                         kMaxFlightSeconds);
-    }
-    if (k > 0 && !(v[0] > waypoints.back().time_s)) {
+    Waypoint w;
+    const std::string problem = parse_waypoint_row(entry, w);
+    if (!problem.empty()) return fmt::format("waypoint {} {}; {}", k, problem, kForm);
+    if (const std::string limits = waypoint_problem(w, k); !limits.empty()) return limits;
+    if (k > 0 && !(w.time_s > waypoints.back().time_s)) {
       return fmt::format(
           "waypoint {} time {} s does not come after waypoint {}'s {} s: times must strictly "
           "increase",
-          k, v[0], k - 1, waypoints.back().time_s);
+          k, w.time_s, k - 1, waypoints.back().time_s);
     }
-    for (int i = 1; i < 4; ++i) {
-      if (std::abs(v[i]) > kMaxWaypointDistanceM) {
-        return fmt::format("waypoint {} coordinate {} = {} m: coordinates must be in [-{}, {}] m",
-                           k, "xyz"[i - 1], v[i], kMaxWaypointDistanceM, kMaxWaypointDistanceM);
-      }
-    }
-    waypoints.push_back({v[0], {v[1], v[2], v[3]}});
+    waypoints.push_back(w);
   }
   if (waypoints.size() < 2) {
     return fmt::format("{} waypoint(s) given: at least two are needed; {}", waypoints.size(),
@@ -96,7 +88,42 @@ std::string waypoints_problem(const std::string& text, std::vector<Waypoint>* ou
   return "";
 }
 
+// The trajectory of --trajectory or --waypoints, before --time-scale.
+QuinticTrajectory read_trajectory(const po::variables_map& vm) {
+  if (vm.count("trajectory") && vm.count("waypoints")) {
+    throw UsageError(fmt::format(
+        "options 'trajectory' = {} and 'waypoints' = {} are both given: give a spec or "
+        "waypoints",
+        quote(vm["trajectory"].as<std::string>()), quote(vm["waypoints"].as<std::string>())));
+  }
+  if (vm.count("waypoints")) {
+    try {
+      return QuinticTrajectory(parse_waypoints(vm["waypoints"].as<std::string>()));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(fmt::format("option 'waypoints': {}", e.what()));
+    }
+  }
+  if (!vm.count("trajectory")) return default_trajectory();
+  const std::string spec = vm["trajectory"].as<std::string>();
+  try {
+    QuinticTrajectory t = trajectory_from_spec(spec);
+    if (const std::string problem = waypoint_limits_problem(t.waypoints()); !problem.empty()) {
+      throw std::invalid_argument(problem);
+    }
+    return t;
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(fmt::format("option 'trajectory' = {}: {}", quote(spec), e.what()));
+  }
+}
+
 }  // namespace
+
+std::string waypoint_limits_problem(const std::vector<Waypoint>& waypoints) {
+  for (std::size_t k = 0; k < waypoints.size(); ++k) {
+    if (std::string problem = waypoint_problem(waypoints[k], k); !problem.empty()) return problem;
+  }
+  return "";
+}
 
 po::options_description flight_options() {
   const OdometryNoise noise;
@@ -114,6 +141,17 @@ po::options_description flight_options() {
   const auto waypoints_check = [](const std::string& token, std::string&) {
     return waypoints_problem(token, nullptr);
   };
+  // The spec as people wrote it, but a file's path made absolute: config.ini and scenario.ini
+  // then name the same file from any folder.
+  const auto trajectory_check = [](const std::string& token, std::string& value) {
+    const std::string problem = trajectory_spec_problem(token);
+    if (problem.empty()) value = with_absolute_path(token);
+    return problem;
+  };
+  const std::string trajectory_help = fmt::format(
+      "the reference, NAME[:KEY=VALUE]...: {} (default handout, the course handout's 65 s); "
+      "every key and its default under Trajectories below",
+      fmt::join(trajectory_names(), ", "));
   // clang-format off
   d.add_options()
     ("plant", one_of(plant_preset_names()),
@@ -126,8 +164,12 @@ po::options_description flight_options() {
      "handout's Crazyflie, the design preset's values)")
     ("gains", text(gains_check)->default_value("published"),
      "start gains: 'published' or a gains file (INI with kp ... b4)")
+    ("trajectory", text(trajectory_check), trajectory_help.c_str())
     ("waypoints", text(waypoints_check),
-     "trajectory as 't,x,y,z; t,x,y,z; ...' (s, m); default: the handout's five segments")
+     "the reference as waypoints instead of --trajectory: 't,x,y,z[,yaw]; ...' (s, m, rad)")
+    ("time-scale", number(Range::closed(0.01, 100.0)),
+     "every waypoint time of the trajectory flown multiplied by this (default 1; 0.5 flies it "
+     "twice as fast; --hold is not scaled)")
     ("seed", unsigned_text()->default_value("0"), "seed of every random stream")
     ("mass-scale", number(scale)->default_value(1.0), "plant mass / model mass")
     ("inertia-scale", number(scale)->default_value(1.0), "plant inertia / model inertia")
@@ -181,6 +223,14 @@ po::options_description flight_options() {
   return d;
 }
 
+std::string trajectory_specs_help() {
+  std::string text =
+      "Trajectories (--trajectory SPEC): stop-and-go through waypoints, from the ground below the "
+      "first\n(the README, simulate, says what each flies); every key at its default:\n";
+  for (const std::string& form : trajectory_spec_forms()) text += "  " + form + "\n";
+  return text;
+}
+
 std::vector<Waypoint> parse_waypoints(const std::string& text) {
   std::vector<Waypoint> waypoints;
   const std::string problem = waypoints_problem(text, &waypoints);
@@ -225,6 +275,8 @@ FlightSetup read_flight_setup(const po::variables_map& vm) {
                 .gains = published_gains(),
                 .gains_source = "published",
                 .trajectory = std::nullopt,
+                .unscaled_trajectory = std::nullopt,
+                .time_scale = 1.0,
                 .scenario = {},
                 .options = {},
                 .crazys = {},
@@ -319,11 +371,17 @@ FlightSetup read_flight_setup(const po::variables_map& vm) {
   o.limits.max_touchdown_height_m = vm["max-touchdown-height"].as<double>();
   o.limits.max_all_rotors_at_limit_s = vm["max-runaway-time"].as<double>();
 
+  s.unscaled_trajectory.emplace(read_trajectory(vm));
+  if (vm.count("time-scale")) s.time_scale = vm["time-scale"].as<double>();
   try {
-    s.trajectory.emplace(vm.count("waypoints") ? parse_waypoints(vm["waypoints"].as<std::string>())
-                                               : default_trajectory().waypoints());
+    s.trajectory.emplace(s.time_scale == 1.0 ? *s.unscaled_trajectory
+                                             : time_scaled(*s.unscaled_trajectory, s.time_scale));
+    if (const std::string problem = waypoint_limits_problem(s.trajectory->waypoints());
+        !problem.empty()) {
+      throw std::invalid_argument(problem);
+    }
   } catch (const std::invalid_argument& e) {
-    throw UsageError(fmt::format("option 'waypoints': {}", e.what()));
+    throw UsageError(fmt::format("option 'time-scale' = {}: {}", s.time_scale, e.what()));
   }
   const double end_time = s.trajectory->end_time();
   if (!(o.hold_s >= 0.0 && end_time + o.hold_s <= kMaxFlightSeconds)) {

@@ -20,7 +20,11 @@ struct FlightSetup {
   Gains gains;
   std::string
       gains_source;  // "published", a file name, with "+ overrides" when options changed it.
+  // The reference flown: the waypoints of --trajectory or --waypoints (`unscaled_trajectory`),
+  // every time multiplied by --time-scale (`time_scale`; a sweep's time-scale axis replaces it).
   std::optional<QuinticTrajectory> trajectory;
+  std::optional<QuinticTrajectory> unscaled_trajectory;
+  double time_scale = 1.0;
   Scenario scenario;
   SimulationOptions options;
   CrazySExtras crazys;
@@ -30,11 +34,26 @@ struct FlightSetup {
   std::string plant_name = "crazys";
 };
 
-// --plant, --plant-file, --model-file, --gains, --kp ... --b4, --waypoints, --seed, mismatch,
+// The longest flight (last waypoint plus hold), the farthest waypoint and the largest yaw: beyond
+// these a flight is no longer a flight of this vehicle, and step counts would overflow.
+inline constexpr double kMaxFlightSeconds = 3600.0;
+inline constexpr double kMaxWaypointDistanceM = 1000.0;
+inline constexpr double kMaxWaypointYawRad = 1000.0;  // 159 turns.
+
+// "" or why `waypoints` are not those of a flight: times in [0, kMaxFlightSeconds], coordinates
+// within kMaxWaypointDistanceM and yaws within kMaxWaypointYawRad; the message names the
+// waypoint.
+std::string waypoint_limits_problem(const std::vector<Waypoint>& waypoints);
+
+// --plant, --plant-file, --model-file, --gains, --kp ... --b4, --trajectory, --waypoints,
+// --time-scale, --seed, mismatch,
 // disturbances, simulation. The odometry noise defaults to none, as CrazyS's odometry has (the
 // seed's condition); the scenario sets of tune and sweep add sensor noise to the plants they
 // perturb.
 po::options_description flight_options();
+
+// The --help block that lists every trajectory spec with its keys at their defaults.
+std::string trajectory_specs_help();
 
 // Reads and validates every flight option; throws UsageError naming the offending option.
 FlightSetup read_flight_setup(const po::variables_map& vm);
@@ -45,7 +64,7 @@ Gains read_gains_file(const std::string& path);
 // "kp = 40\n..." in index order, loadable by --gains and --config.
 std::string format_gains_ini(const Gains& gains, const std::vector<std::string>& comment_lines);
 
-// "t,x,y,z; t,x,y,z; ..." -> waypoints; throws UsageError.
+// "t,x,y,z[,yaw]; t,x,y,z[,yaw]; ..." -> waypoints; throws UsageError.
 std::vector<Waypoint> parse_waypoints(const std::string& text);
 
 }  // namespace quadtune

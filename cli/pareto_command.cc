@@ -148,7 +148,10 @@ int run_pareto(const CommandContext& context) {
   const po::options_description configurable = pareto_configurable_options();
   po::variables_map vm = parse_arguments(context.args, cli_all, configurable);
   if (vm.count("help")) {
-    *context.out << kHelp << cli << '\n' << pareto_pick_options() << '\n' << configurable << '\n';
+    *context.out << kHelp << cli << '\n'
+                 << pareto_pick_options() << '\n'
+                 << configurable << '\n'
+                 << trajectory_specs_help();
     return 0;
   }
   const bool resuming = vm.count("resume") != 0;

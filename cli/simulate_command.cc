@@ -158,7 +158,8 @@ int run_simulate(const CommandContext& context) {
   if (vm.count("help")) {
     *context.out << "usage: quadtune simulate [options]\n\nFlies the seed's controller once.\n\n"
                  << cli << '\n'
-                 << flight << '\n';
+                 << flight << '\n'
+                 << trajectory_specs_help();
     return 0;
   }
   const FlightSetup setup = read_flight_setup(vm);

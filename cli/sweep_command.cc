@@ -1,5 +1,6 @@
-// quadtune sweep: fly a grid over gains, gain sets, plants, plant mismatch, disturbances and
-// simulation options, and write a CSV row per point with its status, metrics and cost terms.
+// quadtune sweep: fly a grid over gains, gain sets, plants, trajectories, plant mismatch,
+// disturbances and simulation options, and write a CSV row per point with its status, metrics and
+// cost terms.
 
 #include <filesystem>
 #include <iostream>
@@ -40,6 +41,9 @@ Axes:
                      file, or LABEL=FILE (the label goes in the CSV)
   plant=NAME,...     whole plants: crazys, design, crazyflie, crazys-multibody, a plant file, or
                      LABEL=FILE (the plant's dynamics and parameters; not the controller's model)
+  trajectory=SPEC,...  whole trajectories, each a --trajectory spec (handout, step:dx=1:duration=4,
+                     circle:laps=2, file:PATH, ...) or LABEL=SPEC (fast=handout:time-scale=0.5);
+                     the CSV shows the label or the spec
 NAME is a gain (kp kd k1..k4 lambda1..lambda4 b1..b4), an extra gain of the law every point
 flies (--controller, or a gains axis' files): sigmoid tl1 pl1 ta1 pa1 tf1 pf1 tl2 ... pf4,
 super-twisting alpha1..alpha4 beta1..beta4, smooth eps1..eps4 (the table then has the law's
@@ -48,7 +52,7 @@ gains axis replaces it), or one of
   mass-scale inertia-scale thrust-coefficient-scale moment-coefficient-scale
   motor-time-constant-scale wind-x wind-y wind-z gust-intensity gust-time-constant
   noise-position noise-velocity noise-attitude noise-rate control-delay control-rate
-  plant-step hold
+  plant-step hold time-scale (which multiplies the waypoint times of every point's trajectory)
 
 With --scenarios N > 1 each point is flown on N plants as tune draws them from --seed: the point
 itself, the point with a Crazyflie's sensor noise (unless --perturb-sensor-noise 0) and
@@ -81,8 +85,8 @@ po::options_description grid_options() {
   // clang-format off
   d.add_options()
     ("vary", text_list(),
-     "an axis: NAME=lo:hi:n, NAME=v1,v2,..., NAME=v, A+B=..., gains=SET,..., plant=... "
-     "(repeatable)")
+     "an axis: NAME=lo:hi:n, NAME=v1,v2,..., NAME=v, A+B=..., gains=SET,..., plant=..., "
+     "trajectory=SPEC,... (repeatable)")
     ("log", text_list(),
      "space this axis geometrically (repeatable, or comma-separated names)")
     ("per-scenario", switch_value(false),
@@ -119,7 +123,10 @@ int run_sweep(const CommandContext& context) {
       .add(flight_options());
   const po::variables_map vm = parse_arguments(context.args, cli, configurable);
   if (vm.count("help")) {
-    *context.out << kDescription << '\n' << cli << '\n' << configurable << '\n';
+    *context.out << kDescription << '\n'
+                 << cli << '\n'
+                 << configurable << '\n'
+                 << trajectory_specs_help();
     return 0;
   }
   if (vm.count("out") == 0) throw UsageError("option 'out' is required: --out FILE.csv");
@@ -159,7 +166,9 @@ int run_sweep(const CommandContext& context) {
     }
   }
   settings.base = {flight.gains, flight.scenario, flight.options};
-  settings.common = {flight.model, *flight.trajectory, flight.crazys, flight.plant_vehicle};
+  settings.base.time_scale = flight.time_scale;
+  settings.common = {flight.model, *flight.unscaled_trajectory, flight.crazys,
+                     flight.plant_vehicle};
   settings.scenarios = read_scenario_set_options(vm);
   settings.seed = flight.scenario.seed;
   settings.weights = read_cost_weights(vm);

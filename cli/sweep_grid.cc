@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 #include <utility>
 
 #include <fmt/format.h>
@@ -12,6 +13,8 @@
 #include "cli/flight_options.h"
 #include "cli/option_parsing.h"
 #include "cli/usage_error.h"
+#include "core/text_fields.h"
+#include "core/trajectory_spec.h"
 
 namespace quadtune {
 
@@ -110,6 +113,8 @@ std::vector<SweepVariable> make_variables() {
      [](SweepPoint& p, double x) { p.options.plant_step_s = x; }},
     {"hold", "flight time after the last waypoint (s)", false, false,
      [](SweepPoint& p, double x) { p.options.hold_s = x; }},
+    {"time-scale", "every waypoint time multiplied by this", false, false,
+     [](SweepPoint& p, double x) { p.time_scale = x; }},
   };
   // clang-format on
   const std::vector<SweepVariable> extra = extra_gain_variables();
@@ -123,28 +128,11 @@ std::vector<SweepVariable> make_variables() {
   throw UsageError(fmt::format("option '{}' = '{}': {}", option, spec, why));
 }
 
-std::string trim(const std::string& s) {
-  const auto first = s.find_first_not_of(" \t");
-  if (first == std::string::npos) return "";
-  return s.substr(first, s.find_last_not_of(" \t") - first + 1);
-}
-
-std::vector<std::string> split(const std::string& s, char separator) {
-  std::vector<std::string> parts;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t end = s.find(separator, start);
-    parts.push_back(trim(s.substr(start, end == std::string::npos ? end : end - start)));
-    if (end == std::string::npos) return parts;
-    start = end + 1;
-  }
-}
-
 // Every name an axis may take, for suggestions.
 po::options_description known_names() {
   po::options_description d;
   for (const SweepVariable& v : sweep_variables()) d.add_options()(v.name, v.what.c_str());
-  d.add_options()("gains", "gain sets")("plant", "plants");
+  d.add_options()("gains", "gain sets")("plant", "plants")("trajectory", "trajectories");
   return d;
 }
 
@@ -210,7 +198,7 @@ std::vector<double> range_values(const std::string& spec, const std::vector<std:
 void parse_gain_sets(const std::string& spec, const std::string& text, SweepAxis& axis,
                      const char* option = "vary") {
   const std::vector<NamedGains> sets = public_gain_sets();
-  for (const std::string& entry : split(text, ',')) {
+  for (const std::string& entry : split_trimmed(text, ',')) {
     if (entry.empty()) fail(spec, "an empty gain set; separate sets by single commas", option);
     const auto named = std::find_if(sets.begin(), sets.end(),
                                     [&](const NamedGains& s) { return s.name == entry; });
@@ -241,7 +229,7 @@ void parse_gain_sets(const std::string& spec, const std::string& text, SweepAxis
 
 void parse_plants(const std::string& spec, const std::string& text, SweepAxis& axis) {
   const std::vector<std::string>& presets = plant_preset_names();
-  for (const std::string& entry : split(text, ',')) {
+  for (const std::string& entry : split_trimmed(text, ',')) {
     const std::size_t equals = entry.find('=');
     const std::string label = equals == std::string::npos ? entry : trim(entry.substr(0, equals));
     const std::string what = equals == std::string::npos ? entry : trim(entry.substr(equals + 1));
@@ -258,6 +246,28 @@ void parse_plants(const std::string& spec, const std::string& text, SweepAxis& a
         fail(spec, fmt::format("plant '{}' is not a preset ({}) nor a usable plant file: {}", what,
                                fmt::join(presets, ", "), e.what()));
       }
+    }
+    axis.labels.push_back(label);
+  }
+}
+
+// "handout,step:dx=1,fast=handout:time-scale=0.5": an item is LABEL=SPEC where an '=' comes
+// before any ':' (a spec's own '=' follow its name's ':').
+void parse_trajectories(const std::string& spec, const std::string& text, SweepAxis& axis) {
+  for (const std::string& entry : split_trimmed(text, ',')) {
+    const std::size_t equals = entry.find('=');
+    const bool labelled = equals != std::string::npos && equals < entry.find(':');
+    const std::string label = labelled ? trim(entry.substr(0, equals)) : entry;
+    const std::string what = labelled ? trim(entry.substr(equals + 1)) : entry;
+    if (label.empty() || what.empty()) {
+      fail(spec, fmt::format("'{}': write SPEC or LABEL=SPEC", entry));
+    }
+    try {
+      axis.trajectories.push_back(trajectory_from_spec(what));
+      const std::string problem = waypoint_limits_problem(axis.trajectories.back().waypoints());
+      if (!problem.empty()) throw std::invalid_argument(problem);
+    } catch (const std::invalid_argument& e) {
+      fail(spec, fmt::format("trajectory '{}': {}", what, e.what()));
     }
     axis.labels.push_back(label);
   }
@@ -289,6 +299,9 @@ void SweepAxis::apply(std::size_t i, SweepPoint& point) const {
       point.scenario.plant = plants[i].dynamics;
       point.plant = &plants[i];
       break;
+    case Kind::kTrajectory:
+      point.trajectory = &trajectories[i];
+      break;
   }
 }
 
@@ -311,24 +324,29 @@ SweepAxis parse_axis(const std::string& spec, bool log) {
   const std::string values = trim(spec.substr(equals + 1));
   if (values.empty()) fail(spec, "no values after '='");
 
-  if (axis.column == "gains" || axis.column == "plant") {
+  if (axis.column == "gains" || axis.column == "plant" || axis.column == "trajectory") {
     if (log) fail(spec, fmt::format("--log does not apply to the {} axis", axis.column));
     if (axis.column == "gains") {
       axis.kind = SweepAxis::Kind::kGains;
       parse_gain_sets(spec, values, axis);
-    } else {
+    } else if (axis.column == "plant") {
       axis.kind = SweepAxis::Kind::kPlant;
       parse_plants(spec, values, axis);
+    } else {
+      axis.kind = SweepAxis::Kind::kTrajectory;
+      parse_trajectories(spec, values, axis);
     }
   } else {
     const po::options_description names = known_names();
-    for (const std::string& name : split(axis.column, '+')) {
+    for (const std::string& name : split_trimmed(axis.column, '+')) {
       const SweepVariable* v = find_sweep_variable(name);
       if (v == nullptr) {
         const std::string nearest = nearest_option(name, names);
         std::string why = name.empty() ? std::string("empty variable name")
                                        : fmt::format("unknown variable '{}'", name);
-        if (name == "gains" || name == "plant") why = fmt::format("'{}' cannot be tied", name);
+        if (name == "gains" || name == "plant" || name == "trajectory") {
+          why = fmt::format("'{}' cannot be tied", name);
+        }
         if (!nearest.empty() && nearest != name)
           why += fmt::format(" (did you mean '{}'?)", nearest);
         fail(spec, why);
@@ -338,12 +356,12 @@ SweepAxis parse_axis(const std::string& spec, bool log) {
       }
       axis.variables.push_back(v);
     }
-    const std::vector<std::string> range = split(values, ':');
+    const std::vector<std::string> range = split_trimmed(values, ':');
     if (range.size() == 3) {
       axis.values = range_values(spec, range, log);
     } else if (range.size() == 1) {
       if (log) fail(spec, "--log applies to a lo:hi:n range, not to a list of values");
-      for (const std::string& item : split(values, ',')) {
+      for (const std::string& item : split_trimmed(values, ',')) {
         axis.values.push_back(parse_number(spec, item));
       }
       if (axis.values.size() > kMaxAxisValues) {
@@ -376,7 +394,7 @@ SweepGrid::SweepGrid(const std::vector<std::string>& vary, const std::vector<std
     bool found = false;
     for (std::size_t a = 0; a < vary.size(); ++a) {
       const std::string column = trim(vary[a].substr(0, vary[a].find('=')));
-      const std::vector<std::string> names = split(column, '+');
+      const std::vector<std::string> names = split_trimmed(column, '+');
       if (column == name || std::find(names.begin(), names.end(), name) != names.end()) {
         log[a] = true;
         found = true;

@@ -15,6 +15,10 @@
 //                     whole plants: a preset's name (crazys, design, crazyflie,
 //                     crazys-multibody), a plant file, or LABEL=FILE; each replaces the plant's
 //                     dynamics and parameters (not the controller's model, --model-file)
+//   trajectory=handout,step:dx=1:duration=4,fast=handout:time-scale=0.5
+//                     whole trajectories: a spec (core/trajectory_spec.h), or LABEL=SPEC (an
+//                     item is labelled where an '=' comes before any ':'); the time-scale
+//                     variable (--time-scale, or an axis of its own) scales each
 // The product is ordered like nested loops: the first --vary is the outermost, the last one
 // changes fastest. A point's base is the flight the other options describe; the gains axis
 // replaces all 14 gains first, then every numeric axis sets its variables.
@@ -38,6 +42,11 @@ struct SweepPoint {
   SimulationOptions options;
   // The plant of a plant axis (owned by the grid), or null: the flight's plant.
   const PlantDescription* plant = nullptr;
+  // The trajectory of a trajectory axis before the time scale (owned by the grid), or null: the
+  // flight's (SweepSettings::common.trajectory).
+  const QuinticTrajectory* trajectory = nullptr;
+  // Multiplies every waypoint time of the point's trajectory (--time-scale, a time-scale axis).
+  double time_scale = 1.0;
 };
 
 // A numeric variable an axis can set.
@@ -61,16 +70,17 @@ const SweepVariable* find_sweep_variable(const std::string& name);
 inline constexpr std::size_t kMaxAxisValues = 10000;
 
 struct SweepAxis {
-  enum class Kind { kNumber, kGains, kPlant };
+  enum class Kind { kNumber, kGains, kPlant, kTrajectory };
   Kind kind = Kind::kNumber;
   std::string spec;                             // As given on the command line.
-  std::string column;                           // CSV column: "kd", "b2+b3", "gains", "plant".
+  std::string column;  // CSV column: "kd", "b2+b3", "gains", "plant", "trajectory".
   std::vector<const SweepVariable*> variables;  // kNumber: what it sets (one or tied several).
   bool log = false;
   std::vector<double> values;            // kNumber.
   std::vector<std::string> labels;       // Each value as the CSV writes it.
   std::vector<Gains> gain_sets;          // kGains.
   std::vector<PlantDescription> plants;  // kPlant.
+  std::vector<QuinticTrajectory> trajectories;  // kTrajectory.
 
   std::size_t size() const { return labels.size(); }
   void apply(std::size_t value_index, SweepPoint& point) const;
@@ -79,7 +89,7 @@ struct SweepAxis {
 // Parses one --vary spec; `log` spaces a lo:hi:n range geometrically. Throws UsageError with a
 // one-line message naming the spec: unknown name (with the nearest one), lo > hi, n < 1, n above
 // kMaxAxisValues, a non-finite or malformed number, --log with lo <= 0 or on a list, a fraction
-// for a whole-number variable, an unknown gain set or plant.
+// for a whole-number variable, an unknown gain set or plant, a bad trajectory spec.
 SweepAxis parse_axis(const std::string& spec, bool log);
 // The gain sets of a gains axis alone ("published,public_95_6,tuned=FILE.ini": labels and gains),
 // for another option that takes such a list; UsageError messages name `option`.

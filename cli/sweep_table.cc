@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "cli/controller_options.h"
+#include "cli/flight_options.h"
 #include "cli/usage_error.h"
 #include "tuner/evaluator.h"
 
@@ -29,15 +31,29 @@ std::string point_description(const SweepGrid& grid, std::size_t index) {
   return text;
 }
 
+// The trajectory point `p` flies (its axis's or the sweep's, times scaled), or null where that is
+// the sweep's own as it stands, FlightCommon::trajectory. Throws std::invalid_argument for a time
+// scale that leaves no trajectory.
+std::shared_ptr<const QuinticTrajectory> point_trajectory(const SweepSettings& s,
+                                                          const SweepPoint& p) {
+  if (p.trajectory == nullptr && p.time_scale == 1.0) return nullptr;
+  const QuinticTrajectory& unscaled = p.trajectory ? *p.trajectory : s.common.trajectory;
+  return std::make_shared<const QuinticTrajectory>(
+      p.time_scale == 1.0 ? unscaled : time_scaled(unscaled, p.time_scale));
+}
+
 }  // namespace
 
 std::vector<FlightCase> point_flights(const SweepSettings& s, std::size_t index) {
   const SweepPoint p = s.grid.point(index, s.base);
   const std::vector<Scenario> scenarios =
       make_scenarios(p.scenario, s.scenarios.count, s.seed, s.scenarios.ranges, s.stream);
+  const std::shared_ptr<const QuinticTrajectory> trajectory = point_trajectory(s, p);
   std::vector<FlightCase> flights;
   flights.reserve(scenarios.size());
-  for (const Scenario& scenario : scenarios) flights.push_back({p.gains, scenario, p.options});
+  for (const Scenario& scenario : scenarios) {
+    flights.push_back({p.gains, scenario, p.options, trajectory});
+  }
   return flights;
 }
 
@@ -68,6 +84,17 @@ void validate_sweep(const SweepSettings& s) {
       validate(p.scenario.mismatch);
       validate(p.scenario.disturbances);
       validate(p.options);
+      const std::shared_ptr<const QuinticTrajectory> own = point_trajectory(s, p);
+      const QuinticTrajectory& trajectory = own ? *own : s.common.trajectory;
+      if (const std::string problem = waypoint_limits_problem(trajectory.waypoints());
+          !problem.empty()) {
+        throw std::invalid_argument(problem);
+      }
+      if (!(trajectory.end_time() + p.options.hold_s <= kMaxFlightSeconds)) {
+        throw std::invalid_argument(fmt::format(
+            "the flight, last waypoint at {} s plus the hold of {} s, must be at most {} s",
+            trajectory.end_time(), p.options.hold_s, kMaxFlightSeconds));
+      }
     } catch (const std::invalid_argument& e) {
       throw UsageError(
           fmt::format("sweep point {} ({}): {}", i, point_description(s.grid, i), e.what()));

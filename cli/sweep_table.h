@@ -39,6 +39,8 @@ inline constexpr std::size_t kMaxSweepFlights = 250000;
 struct SweepSettings {
   SweepGrid grid;
   SweepPoint base;  // The flight the options describe, before the axes set their values.
+  // What every flight shares; its trajectory is the one a point without a trajectory axis flies,
+  // before the point's time scale.
   FlightCommon common;
   ScenarioSetOptions scenarios;
   std::uint64_t seed = 0;  // Run seed: the perturbed plants and their random streams.

@@ -174,7 +174,7 @@ int run_tune(const CommandContext& context) {
   const po::options_description configurable = tune_configurable_options();
   po::variables_map vm = parse_arguments(context.args, cli_all, configurable);
   if (vm.count("help")) {
-    *context.out << kHelp << cli << '\n' << configurable << '\n';
+    *context.out << kHelp << cli << '\n' << configurable << '\n' << trajectory_specs_help();
     return 0;
   }
 

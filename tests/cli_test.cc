@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -264,6 +265,113 @@ TEST(Cli, TracesOfTheSameFlightInTwoFilesAreByteIdentical) {
   EXPECT_EQ(a, quadtune::testing::read_file_bytes(second));
   EXPECT_EQ(a.find("quadtune_cli_test"), std::string::npos);
   EXPECT_NE(a.find("--noise-rate 0.01"), std::string::npos);
+}
+
+// --- Trajectories -----------------------------------------------------------------------
+
+// The part of simulate's JSON from the flight's duration on (the gains source and plant before it
+// say where the options came from).
+std::string flight_part(const CommandResult& r) { return r.out.substr(r.out.find("\"flight")); }
+
+TEST(Cli, TrajectorySpecsFlyAndTimeScaleAppliesToAnyTrajectory) {
+  const std::string design = "simulate --plant design --kd 5 --hold 0.5 --json";
+  const CommandResult circle = quadtune(design + " --trajectory circle:segment=1.25:laps=1");
+  ASSERT_EQ(circle.exit_code, 0) << circle.out;
+  EXPECT_NE(circle.out.find("\"status\": \"ok\""), std::string::npos) << circle.out;
+  EXPECT_NE(circle.out.find("\"flight_duration_s\": 15.5"), std::string::npos) << circle.out;
+  // --time-scale on a spec, on waypoints, and as the spec's own key.
+  const CommandResult scaled = quadtune(design + " --trajectory circle --time-scale 2");
+  EXPECT_NE(scaled.out.find("\"flight_duration_s\": 30.5"), std::string::npos) << scaled.out;
+  EXPECT_EQ(flight_part(scaled),
+            flight_part(quadtune(design + " --trajectory circle:time-scale=2")));
+  const CommandResult waypoints =
+      quadtune(design + " --waypoints '0,0,0,0; 2,0,0,1' --time-scale 0.5");
+  EXPECT_NE(waypoints.out.find("\"flight_duration_s\": 1.5"), std::string::npos) << waypoints.out;
+  // The handout spec is the default flight.
+  EXPECT_EQ(flight_part(quadtune(design + " --trajectory handout")), flight_part(quadtune(design)));
+}
+
+TEST(Cli, WaypointsTakeAYawAsTheirFifthValue) {
+  const std::string design = "simulate --plant design --kd 5 --hold 0.5 --json --waypoints ";
+  const CommandResult flat = quadtune(design + "'0,0,0,0; 3,0,0,1; 6,0.5,0,1'");
+  const CommandResult turning = quadtune(design + "'0,0,0,0; 3,0,0,1,0; 6,0.5,0,1,1.5'");
+  ASSERT_EQ(turning.exit_code, 0) << turning.out;
+  EXPECT_NE(turning.out.find("\"status\": \"ok\""), std::string::npos) << turning.out;
+  EXPECT_NE(flight_part(flat), flight_part(turning));
+  // 0 written out is the default yaw.
+  EXPECT_EQ(flight_part(flat), flight_part(quadtune(design + "'0,0,0,0,0; 3,0,0,1,0; 6,0.5,0,1'")));
+}
+
+TEST(Cli, TrajectoryUsageErrorsNameTheOptionAndWhatIsAllowed) {
+  struct Case {
+    std::string args;
+    std::vector<std::string> expect;
+  };
+  const std::string config = temp_file("trajectory_both.ini", "trajectory = step\n");
+  for (const Case& c : std::initializer_list<Case>{
+           {"simulate --trajectory step --waypoints '0,0,0,0; 1,0,0,1'",
+            {"options 'trajectory' = 'step' and 'waypoints' = '0,0,0,0; 1,0,0,1' are both given"}},
+           {"simulate --config " + config + " --waypoints '0,0,0,0; 1,0,0,1'",
+            {"'trajectory'", "'waypoints'", "both given"}},
+           {"simulate --trajectory circel",
+            {"option 'trajectory' = 'circel'", "did you mean 'circle'",
+             "handout, step, circle, figure8, lissajous, random, file"}},
+           {"simulate --trajectory circle:radius=-1", {"option 'trajectory'", "(0, 100]"}},
+           {"simulate --trajectory circle:laps=1000:segment=3600", {"times must be in [0, 3600]"}},
+           {"simulate --trajectory file:/nonexistent/t.csv", {"/nonexistent/t.csv", "cannot be read"}},
+           {"simulate --time-scale 0", {"option 'time-scale' = '0'", "[0.01, 100]"}},
+           {"simulate --time-scale 60", {"option 'time-scale' = 60", "times must be in [0, 3600]"}},
+           {"simulate --time-scale 55 --hold 30", {"option 'hold' = 30", "at most 3600 s"}},
+           {"simulate --waypoints '0,0,0,0,0,0; 1,0,0,1'", {"option 'waypoints'", "not four or five"}},
+           {"simulate --waypoints '0,0,0,0,2000; 1,0,0,1'", {"option 'waypoints'", "yaws must be in"}},
+       }) {
+    const CommandResult r = quadtune(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.out;
+    for (const std::string& e : c.expect) {
+      EXPECT_NE(r.out.find(e), std::string::npos) << c.args << "\n" << r.out;
+    }
+  }
+}
+
+// A tune records its trajectory so that --resume and simulate --config scenario.ini fly it again
+// from any folder: a file given by a relative path is stored by its absolute one.
+TEST(Cli, TheRunFolderRecordsTheTrajectoryWithAnAbsolutePath) {
+  const auto dir = std::filesystem::temp_directory_path() / "quadtune_cli_trajectory_file";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "elsewhere");
+  std::ofstream(dir / "up.csv") << "t,x,y,z,yaw\n0,0,0,0\n1,0,0,0.3,0.2\n";
+  const std::string run = (dir / "run").string();
+  const CommandResult tune = quadtune::testing::run_quadtune(
+      "tune --plant design --hold 2 --trajectory file:up.csv:time-scale=2 --time-scale 0.5 "
+      "--free kp,kd,k1 --scenarios 1 --validation-plants 2 --budget 40 --out " +
+          run,
+      quadtune::testing::Captured::kStdoutAndStderr, dir);
+  ASSERT_EQ(tune.exit_code, 0) << tune.out;
+  const std::string absolute = "trajectory = file:" + (dir / "up.csv").string() + ":time-scale=2\n";
+  for (const char* file : {"config.ini", "scenario.ini", "validation.ini"}) {
+    const std::string text = read_text(run + "/" + file);
+    EXPECT_NE(text.find(absolute), std::string::npos) << file << "\n" << text;
+    EXPECT_NE(text.find("time-scale = 0.5\n"), std::string::npos) << file << "\n" << text;
+  }
+  const std::string flags = " --json --gains " + run + "/best_gains.ini";
+  const CommandResult again = quadtune::testing::run_quadtune(
+      "simulate --config " + run + "/scenario.ini" + flags,
+      quadtune::testing::Captured::kStdoutAndStderr, dir / "elsewhere");
+  ASSERT_EQ(again.exit_code, 0) << again.out;
+  EXPECT_NE(again.out.find("\"flight_duration_s\": 3"), std::string::npos) << again.out;
+  const CommandResult direct = quadtune::testing::run_quadtune(
+      "simulate --plant design --hold 2 --trajectory file:up.csv:time-scale=2 --time-scale 0.5" +
+          flags,
+      quadtune::testing::Captured::kStdoutAndStderr, dir);
+  EXPECT_EQ(flight_part(again), flight_part(direct));
+  // The validation sweep re-flown from its folder gives validation.csv's rows.
+  const CommandResult sweep =
+      quadtune::testing::run_quadtune("sweep --config validation.ini --out check.csv",
+                                      quadtune::testing::Captured::kStdoutAndStderr, run);
+  ASSERT_EQ(sweep.exit_code, 0) << sweep.out;
+  const std::string rows = read_text(run + "/validation.csv");
+  const std::string check = read_text(run + "/check.csv");
+  EXPECT_EQ(rows.substr(rows.find("\npoint,")), check.substr(check.find("\npoint,")));
 }
 
 }  // namespace

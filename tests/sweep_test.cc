@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -17,6 +18,7 @@
 #include "cli/sweep_grid.h"
 #include "cli/sweep_table.h"
 #include "cli/usage_error.h"
+#include "core/trajectory_spec.h"
 #include "tests/run_quadtune.h"
 
 namespace quadtune {
@@ -157,6 +159,28 @@ TEST(SweepGrid, GainSetsAndPlantsAreAxesToo) {
   EXPECT_EQ(grid.point(0, short_flight_base()).scenario.plant, PlantKind::kDesign);
 }
 
+TEST(SweepGrid, TrajectoriesAreAnAxisOfSpecsWithLabels) {
+  const SweepAxis a =
+      parse_axis("trajectory=handout,step:dx=1:duration=4,fast=handout:time-scale=0.5", false);
+  EXPECT_EQ(a.kind, SweepAxis::Kind::kTrajectory);
+  EXPECT_EQ(a.column, "trajectory");
+  EXPECT_EQ(a.labels, (std::vector<std::string>{"handout", "step:dx=1:duration=4", "fast"}));
+  ASSERT_EQ(a.trajectories.size(), 3u);
+  EXPECT_TRUE(same_waypoints(a.trajectories[0], default_trajectory()));
+  EXPECT_TRUE(same_waypoints(a.trajectories[1], trajectory_from_spec("step:dx=1:duration=4")));
+  EXPECT_EQ(a.trajectories[2].end_time(), 32.5);
+  SweepPoint p = short_flight_base();
+  EXPECT_EQ(p.trajectory, nullptr);
+  a.apply(2, p);
+  EXPECT_EQ(p.trajectory, &a.trajectories[2]);
+
+  const SweepAxis scale = parse_axis("time-scale=0.5:1:6", false);
+  EXPECT_EQ(scale.values, (std::vector<double>{0.5, 0.6, 0.7, 0.8, 0.9, 1.0}));
+  scale.apply(1, p);
+  EXPECT_EQ(p.time_scale, 0.6);
+  EXPECT_EQ(p.trajectory, &a.trajectories[2]);  // Scaled, not replaced.
+}
+
 TEST(SweepGrid, BadSpecsAreOneLineUsageErrors) {
   struct Case {
     std::vector<std::string> vary, logs;
@@ -188,6 +212,15 @@ TEST(SweepGrid, BadSpecsAreOneLineUsageErrors) {
            {{"plant=gazebo"}, {}, "plant 'gazebo' is not a preset (crazys, design, crazyflie"},
            {{"plant=no/such.ini"}, {}, "plant 'no/such.ini' is not a preset"},
            {{"plant=label="}, {}, "write LABEL=FILE"},
+           {{"trajectory=handout,circel"},
+            {},
+            "trajectory 'circel': unknown trajectory 'circel' (did you mean 'circle'?)"},
+           {{"trajectory=fast="}, {}, "'fast=': write SPEC or LABEL=SPEC"},
+           {{"trajectory=circle:radius=0"}, {}, "circle key 'radius' = '0': must be a number"},
+           {{"trajectory+kd=1"}, {}, "'trajectory' cannot be tied"},
+           {{"trajectory=handout", "trajectory=step"}, {}, "already varied"},
+           {{"trajectory=handout"}, {"trajectory"}, "--log does not apply to the trajectory axis"},
+           {{"time-scal=1,2"}, {}, "did you mean 'time-scale'"},
            {{}, {}, "option 'vary' is required"},
        }) {
     try {
@@ -421,6 +454,103 @@ TEST(SweepTable, SameTableOnOneAndTwoThreads) {
   const std::string two = sweep_csv(s, fly_sweep(s, 2), {"test"});
   EXPECT_EQ(one, two);
   EXPECT_EQ(std::count(one.begin(), one.end(), '\n'), 1 + 1 + 6);
+}
+
+// Every point flies its own trajectory: with the trajectory the fastest axis, neighbours differ
+// in trajectory (the batch groups them for lanes), and each row is the lone flight of its
+// trajectory, bit for bit, on one thread or two.
+TEST(SweepTable, ATrajectoryAxisFliesEachPointOnItsOwnTrajectory) {
+  SweepSettings s = settings_for({"kd=1,3",
+                                  "trajectory=up=step:dx=0:takeoff=3:duration=1:settle=0,"
+                                  "step:dx=0.3:takeoff=3:duration=1.5:settle=0,"
+                                  "turn=step:dx=0:yaw=1:takeoff=3:duration=1:settle=0"});
+  s.scenarios.count = 2;
+  validate_sweep(s);
+  const std::vector<SweepRow> rows = fly_sweep(s, 2);
+  ASSERT_EQ(rows.size(), 6u);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::vector<FlightCase> flights = point_flights(s, i);
+    const SweepPoint p = s.grid.point(i, s.base);
+    ASSERT_NE(p.trajectory, nullptr);
+    std::vector<RolloutResult> alone;
+    for (const FlightCase& f : flights) {
+      ASSERT_NE(f.trajectory, nullptr);
+      EXPECT_TRUE(same_waypoints(*f.trajectory, *p.trajectory));
+      alone.push_back(
+          fly({s.common.model, f.gains, *p.trajectory, f.scenario, f.options, s.common.crazys}));
+    }
+    const SweepRow one = combine_point(p.gains, alone, s.weights, s.scenarios.aggregate, 1.0);
+    EXPECT_EQ(rows[i].metrics.rms_position_error_m, one.metrics.rms_position_error_m) << i;
+    EXPECT_EQ(rows[i].metrics.rms_yaw_error_rad, one.metrics.rms_yaw_error_rad) << i;
+    EXPECT_EQ(rows[i].metrics.flown_time_s, one.metrics.flown_time_s) << i;
+    EXPECT_EQ(rows[i].cost.total(), one.cost.total()) << i;
+  }
+  // The turn shows in the heading error, the move in the flight time.
+  EXPECT_GT(rows[2].metrics.rms_yaw_error_rad, rows[0].metrics.rms_yaw_error_rad);
+  EXPECT_EQ(rows[1].metrics.flown_time_s, 5.5);
+  EXPECT_EQ(sweep_csv(s, fly_sweep(s, 1), {}), sweep_csv(s, rows, {}));
+  const std::string csv = sweep_csv(s, rows, {});
+  EXPECT_NE(csv.find("\n1,1,step:dx=0.3:takeoff=3:duration=1.5:settle=0,ok,"), std::string::npos)
+      << csv;
+  EXPECT_NE(csv.find("\n5,3,turn,"), std::string::npos) << csv;
+}
+
+TEST(SweepTable, ATimeScaleAxisScalesEachPointsTrajectory) {
+  SweepSettings s = settings_for({"time-scale=1,0.5,2"});
+  s.base.scenario.disturbances.noise = {};
+  const std::vector<SweepRow> rows = fly_sweep(s, 2);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_TRUE(point_flights(s, 0).front().trajectory == nullptr);  // The sweep's own.
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const SweepPoint p = s.grid.point(i, s.base);
+    const QuinticTrajectory t = time_scaled(s.common.trajectory, p.time_scale);
+    const RolloutResult one =
+        fly({s.common.model, p.gains, t, p.scenario, p.options, s.common.crazys});
+    EXPECT_EQ(rows[i].metrics.rms_position_error_m, one.metrics.rms_position_error_m) << i;
+    EXPECT_EQ(rows[i].metrics.flown_time_s, 2.0 * p.time_scale + 1.0) << i;
+  }
+  // Faster is harder to track.
+  EXPECT_GT(rows[1].metrics.rms_position_error_m, rows[0].metrics.rms_position_error_m);
+  EXPECT_LT(rows[2].metrics.rms_position_error_m, rows[0].metrics.rms_position_error_m);
+
+  // A scale that makes a flight longer than an hour is refused before any flying.
+  SweepSettings long_flight = settings_for({"time-scale=1,10"});
+  long_flight.base.options.hold_s = 3590.0;
+  try {
+    validate_sweep(long_flight);
+    ADD_FAILURE() << "a 3610 s flight";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("sweep point 1 (time-scale = 10): the flight, last "
+                                         "waypoint at 20 s plus the hold of 3590 s, must be at "
+                                         "most 3600 s"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// fly_flights groups flights by trajectory for the lanes and returns each in its own slot.
+TEST(BatchFlights, FlightsOfMixedTrajectoriesComeBackInTheirOwnSlots) {
+  const FlightCommon common = short_flight_common();
+  const auto up = std::make_shared<const QuinticTrajectory>(
+      QuinticTrajectory({{0.0, {0, 0, 0}}, {1.5, {0, 0, 0.8}}}));
+  const auto same_as_common = std::make_shared<const QuinticTrajectory>(common.trajectory);
+  std::vector<FlightCase> flights;
+  for (int i = 0; i < 9; ++i) {
+    FlightCase f{published_gains(), {}, {}, nullptr};
+    f.options.hold_s = 0.5;
+    f.gains.kd = 1.0 + 0.25 * i;
+    f.trajectory = i % 3 == 0 ? nullptr : i % 3 == 1 ? up : same_as_common;
+    flights.push_back(f);
+  }
+  const std::vector<RolloutResult> results = fly_flights(common, flights, 2);
+  for (std::size_t i = 0; i < flights.size(); ++i) {
+    const FlightCase& f = flights[i];
+    const RolloutResult one =
+        fly({common.model, f.gains, f.trajectory ? *f.trajectory : common.trajectory, f.scenario,
+             f.options, common.crazys});
+    EXPECT_EQ(results[i].metrics.rms_position_error_m, one.metrics.rms_position_error_m) << i;
+    EXPECT_EQ(results[i].metrics.flown_time_s, one.metrics.flown_time_s) << i;
+  }
 }
 
 // --- Through the binary --------------------------------------------------------------------

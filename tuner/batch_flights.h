@@ -7,6 +7,7 @@
 // are bit-identical for every thread count.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -21,6 +22,8 @@ struct FlightCase {
   Gains gains;
   Scenario scenario;
   SimulationOptions options;
+  // The flight's own trajectory, or null: the batch's (FlightCommon::trajectory).
+  std::shared_ptr<const QuinticTrajectory> trajectory = nullptr;
 };
 
 // What every flight of a batch shares: the controller's model, the trajectory, the CrazyS
@@ -33,7 +36,10 @@ struct FlightCommon {
 };
 
 // result[i] is flights[i] flown. `threads` >= 1 (OpenMP, the calling thread included). Inputs must
-// be valid (validate() them first); rethrows the first exception a flight threw, in flight order.
+// be valid (validate() them first); rethrows the first exception a flight threw (the first in
+// the order flown). Lanes share a trajectory, so the flights are flown grouped by trajectory (equal
+// waypoints), each group in the order of its first flight and its flights in their own order;
+// where all share one, in the order given.
 std::vector<RolloutResult> fly_flights(const FlightCommon& common,
                                        const std::vector<FlightCase>& flights, int threads);
 
