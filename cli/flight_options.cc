@@ -167,7 +167,7 @@ po::options_description flight_options() {
     ("trajectory", text(trajectory_check), trajectory_help.c_str())
     ("waypoints", text(waypoints_check),
      "the reference as waypoints instead of --trajectory: 't,x,y,z[,yaw]; ...' (s, m, rad)")
-    ("time-scale", number(Range::closed(0.01, 100.0)),
+    ("time-scale", number(Range::closed(kMinTimeScale, kMaxTimeScale)),
      "every waypoint time of the trajectory flown multiplied by this (default 1; 0.5 flies it "
      "twice as fast; --hold is not scaled)")
     ("seed", unsigned_text()->default_value("0"), "seed of every random stream")

@@ -11,6 +11,7 @@
 #include "cli/controller_options.h"
 #include "cli/flight_options.h"
 #include "cli/usage_error.h"
+#include "core/trajectory_spec.h"
 #include "tuner/evaluator.h"
 
 namespace quadtune {
@@ -84,6 +85,10 @@ void validate_sweep(const SweepSettings& s) {
       validate(p.scenario.mismatch);
       validate(p.scenario.disturbances);
       validate(p.options);
+      if (!(p.time_scale >= kMinTimeScale && p.time_scale <= kMaxTimeScale)) {
+        throw std::invalid_argument(fmt::format("time-scale = {}: must be in [{}, {}]",
+                                                p.time_scale, kMinTimeScale, kMaxTimeScale));
+      }
       const std::shared_ptr<const QuinticTrajectory> own = point_trajectory(s, p);
       const QuinticTrajectory& trajectory = own ? *own : s.common.trajectory;
       if (const std::string problem = waypoint_limits_problem(trajectory.waypoints());

@@ -68,9 +68,8 @@ Key angle(const char* name, const char* value, double lower) {
   return {name, value, KeyKind::kNumber, lower, 1000.0, false, "rad"};
 }
 
-// Every spec's last key. A hundredth to a hundred times as fast: beyond that a trajectory is
-// another trajectory, better written as one.
-const Key kTimeScale = {"time-scale", "1", KeyKind::kNumber, 0.01, 100.0, false};
+// Every spec's last key.
+const Key kTimeScale = {"time-scale", "1", KeyKind::kNumber, kMinTimeScale, kMaxTimeScale, false};
 
 // The whole of `text` as a finite number (a leading '+' allowed, as people write it).
 bool parse_finite(const std::string& text, double& value) {

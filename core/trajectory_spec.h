@@ -16,6 +16,11 @@
 
 namespace quadtune {
 
+// The time scales a spec, --time-scale and a sweep's time-scale axis allow: a hundredth to a
+// hundred times as fast; beyond that a trajectory is another trajectory, better written as one.
+inline constexpr double kMinTimeScale = 0.01;
+inline constexpr double kMaxTimeScale = 100.0;
+
 // The generator names, in the order messages and help list them: handout step circle figure8
 // lissajous random file.
 std::vector<std::string> trajectory_names();

@@ -513,7 +513,17 @@ TEST(SweepTable, ATimeScaleAxisScalesEachPointsTrajectory) {
   EXPECT_GT(rows[1].metrics.rms_position_error_m, rows[0].metrics.rms_position_error_m);
   EXPECT_LT(rows[2].metrics.rms_position_error_m, rows[0].metrics.rms_position_error_m);
 
-  // A scale that makes a flight longer than an hour is refused before any flying.
+  // A scale out of --time-scale's range, or one that makes a flight longer than an hour, is
+  // refused before any flying.
+  try {
+    validate_sweep(settings_for({"time-scale=1,0.001"}));
+    ADD_FAILURE() << "time-scale 0.001";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("sweep point 1 (time-scale = 0.001): time-scale = 0.001: "
+                                         "must be in [0.01, 100]"),
+              std::string::npos)
+        << e.what();
+  }
   SweepSettings long_flight = settings_for({"time-scale=1,10"});
   long_flight.base.options.hold_s = 3590.0;
   try {
