@@ -1,6 +1,7 @@
 #include "cli/flight_options.h"
 
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -19,6 +20,13 @@ namespace quadtune {
 namespace {
 
 constexpr double kRadPerDeg = 0.017453292519943295;
+
+// The whole of `text` as a finite number.
+bool parse_number(const std::string& text, double& value) {
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  return !text.empty() && ec == std::errc() && ptr == end && std::isfinite(value);
+}
 
 po::options_description gain_options() {
   po::options_description d("Gains (each overrides --gains)");
@@ -140,6 +148,12 @@ po::options_description flight_options() {
     return token.empty() ? std::string("must be 'published' or a gains file (INI with kp ... b4)")
                          : std::string();
   };
+  const auto tilt_limit_check = [](const std::string& token, std::string&) {
+    double v = 0.0;
+    return token == "vehicle" || (parse_number(token, v) && v > 0.0 && v <= 90.0)
+               ? std::string()
+               : std::string("must be 'vehicle' or a number in (0, 90] (degrees)");
+  };
   const auto waypoints_check = [](const std::string& token, std::string&) {
     return waypoints_problem(token, nullptr);
   };
@@ -203,10 +217,11 @@ po::options_description flight_options() {
      "RK4 step (s)")
     ("hold", number(Range::closed(0.0, kMaxFlightSeconds))->default_value(sim.hold_s),
      "flight time after the last waypoint (s)")
-    ("max-commanded-tilt", number(Range::open_closed(0.0, 90.0))->default_value(40.0),
-     "commanded-tilt limit (deg), a constraint of the cost: the outer loop may command more in "
-     "at most 0.5 % of control steps (40: above acos(1 / thrust-to-weight) = 41 deg full thrust "
-     "cannot hold altitude); 90 turns it off")
+    ("max-commanded-tilt", text(tilt_limit_check)->default_value("40"),
+     "commanded-tilt limit (deg, or 'vehicle': acos(1 / thrust-to-weight) of the controller's "
+     "model, the tilt beyond which full thrust cannot hold the weight, 41.1 deg for the "
+     "handout's Crazyflie), a constraint of the cost: the outer loop may command more in at most "
+     "0.5 % of control steps; 90 turns it off")
     ("max-commanded-tilt-peak", number(Range::open_closed(0.0, 90.0))->default_value(60.0),
      "commanded-tilt peak (deg), a constraint of the cost: never commanded in any control step; "
      "90 turns it off")
@@ -333,7 +348,7 @@ FlightSetup read_flight_setup(const po::variables_map& vm) {
   }
   assign_shared_gains(s.gains, values);
   if (apply_extra_gain_options(vm, s.gains)) overridden = true;
-  if (apply_structure_options(vm, s.gains.structure)) overridden = true;
+  if (apply_structure_options(vm, s.model, s.gains.structure)) overridden = true;
   if (overridden) s.gains_source += " + options";
 
   s.scenario.seed = parse_unsigned(vm["seed"].as<std::string>(), "seed");
@@ -357,12 +372,30 @@ FlightSetup read_flight_setup(const po::variables_map& vm) {
   o.control_rate_hz = vm["control-rate"].as<double>();
   o.plant_step_s = vm["plant-step"].as<double>();
   o.hold_s = vm["hold"].as<double>();
-  o.max_commanded_tilt_rad = vm["max-commanded-tilt"].as<double>() * kRadPerDeg;
+  const std::string tilt_limit = vm["max-commanded-tilt"].as<std::string>();
+  if (tilt_limit == "vehicle") {
+    o.max_commanded_tilt_rad = sustainable_tilt_rad(s.model);
+    if (!(o.max_commanded_tilt_rad > 0.0)) {
+      throw UsageError(fmt::format(
+          "option 'max-commanded-tilt' = 'vehicle': the controller's model cannot hold its weight "
+          "at full thrust (thrust-to-weight {:.3g}), so no tilt is sustainable; give the limit in "
+          "degrees or a model that can fly",
+          thrust_to_weight(s.model)));
+    }
+  } else {
+    double degrees = 0.0;
+    if (!parse_number(tilt_limit, degrees) || !(degrees > 0.0 && degrees <= 90.0)) {
+      throw UsageError(fmt::format(
+          "option 'max-commanded-tilt' = {}: must be 'vehicle' or a number in (0, 90] (degrees)",
+          quote(tilt_limit)));
+    }
+    o.max_commanded_tilt_rad = degrees * kRadPerDeg;
+  }
   o.max_commanded_tilt_peak_rad = vm["max-commanded-tilt-peak"].as<double>() * kRadPerDeg;
   if (o.max_commanded_tilt_peak_rad < o.max_commanded_tilt_rad) {
     throw UsageError(fmt::format(
         "option 'max-commanded-tilt-peak' = {}: must be at least max-commanded-tilt = {} (deg)",
-        vm["max-commanded-tilt-peak"].as<double>(), vm["max-commanded-tilt"].as<double>()));
+        vm["max-commanded-tilt-peak"].as<double>(), o.max_commanded_tilt_rad / kRadPerDeg));
   }
   o.limits.max_position_error_m = vm["max-position-error"].as<double>();
   const double max_tilt_deg = vm["max-tilt"].as<double>();

@@ -88,4 +88,12 @@ std::string gains_json(const Gains& gains) {
   return o.str(false);
 }
 
+std::string json_string_array(const std::vector<std::string>& items) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    out += (i == 0 ? "" : ", ") + json_quote(items[i]);
+  }
+  return out + "]";
+}
+
 }  // namespace quadtune

@@ -35,6 +35,8 @@ class JsonObject {
 };
 
 std::string json_quote(std::string_view text);
+// ["a", "b", ...] on one line.
+std::string json_string_array(const std::vector<std::string>& items);
 // {"kp": ..., "kd": ..., ..., "b4": ...} on one line: the 14 gains by name.
 std::string gains_json(const Gains& gains);
 std::string json_number(double value);

@@ -1,15 +1,54 @@
 #include "cli/scenario_options.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "cli/usage_error.h"
+#include "core/text_fields.h"
 
 namespace quadtune {
 
+namespace {
+
+std::vector<std::string> split_families(const std::string& list) {
+  return list.empty() ? std::vector<std::string>{} : split_trimmed(list, ',');
+}
+
+}  // namespace
+
+PerturbationRanges widened(const PerturbationRanges& r, double scale) {
+  PerturbationRanges w = r;
+  for (double* half : {&w.mass, &w.inertia, &w.thrust_coefficient, &w.moment_coefficient,
+                       &w.motor_time_constant}) {
+    *half = std::min(*half * scale, 0.9);
+  }
+  w.max_wind_m_s *= scale;
+  w.max_gust_intensity_m_s *= scale;
+  w.sensor_noise *= scale;
+  w.max_control_delay_steps = std::min(
+      static_cast<int>(std::lround(r.max_control_delay_steps * scale)), kMaxControlDelaySteps);
+  return w;
+}
+
+ScenarioSet ScenarioSetOptions::make(const Scenario& base, std::uint64_t seed,
+                                     ScenarioStream stream) const {
+  return make_scenario_set(base, count, seed, ranges, stream,
+                           stream == ScenarioStream::kValidation ? held_out : HeldOutGroups{});
+}
+
 po::options_description scenario_set_options(int default_count) {
   const PerturbationRanges r;
+  const auto families_check = [](const std::string& token, std::string&) {
+    try {
+      validate_trajectory_families(split_families(token));
+    } catch (const std::invalid_argument& e) {
+      return std::string("must be comma-separated trajectory families: ") + e.what();
+    }
+    return std::string();
+  };
   const Range half_range = Range::closed_open(0.0, 1.0);
   po::options_description d("Scenarios");
   // clang-format off
@@ -39,6 +78,21 @@ po::options_description scenario_set_options(int default_count) {
     ("perturb-sensor-noise", number(Range::closed(0.0, 100.0))->default_value(r.sensor_noise),
      "scale of a Crazyflie's sensor noise (0.5 mm, 5 mm/s, 1 mrad, 5 mrad/s) added to every "
      "scenario but the nominal one; 0 for none")
+    ("trajectory-families", text(families_check),
+     "trajectory families the perturbed training plants fly in turn, comma-separated: "
+     "trajectory specs whose numbers may be ranges LO..HI, e.g. "
+     "base:time-scale=0.5..1.2,step:dx=-1..1:duration=0.5..8 ('base' is --trajectory); "
+     "held-out validation trajectories are drawn from them too (default: none, every plant "
+     "flies --trajectory)")
+    ("validation-trajectories", integer(0, kMaxScenarios)->default_value(0),
+     "held-out trajectories, drawn from --trajectory-families, that the validation flies on the "
+     "nominal plant")
+    ("validation-wide-plants", integer(0, kMaxScenarios)->default_value(0),
+     "held-out plants from a box --wide-scale times as wide as the training box, that the "
+     "validation flies on --trajectory")
+    ("wide-scale", number(Range::closed(1.0, 100.0))->default_value(2.0),
+     "how much wider than the training box the wide plants' box is (half-widths, wind, gust, "
+     "delay and sensor noise; half-widths at most 0.9)")
     ("no-hardest-corner", switch_value(false),
      "draw every perturbed training plant at random (default: the first one is the box's "
      "hardest corner: mass, inertia, motor lag and delay at their largest, kF and kM at their "
@@ -67,10 +121,27 @@ ScenarioSetOptions read_scenario_set_options(const po::variables_map& vm) {
   r.max_control_delay_steps = vm["perturb-control-delay"].as<int>();
   r.sensor_noise = vm["perturb-sensor-noise"].as<double>();
   r.hardest_corner = !vm["no-hardest-corner"].as<bool>();
+  if (vm.count("trajectory-families")) {
+    r.trajectory_families = split_families(vm["trajectory-families"].as<std::string>());
+  }
   try {
     validate(r);
+    validate_trajectory_families(r.trajectory_families);
   } catch (const std::invalid_argument& e) {
     throw UsageError(fmt::format("option {}", e.what()));
+  }
+  HeldOutGroups& h = s.held_out;
+  h.trajectories =
+      vm.count("validation-trajectories") ? vm["validation-trajectories"].as<int>() : 0;
+  h.wide_plants = vm.count("validation-wide-plants") ? vm["validation-wide-plants"].as<int>() : 0;
+  h.families = r.trajectory_families;
+  const double wide_scale = vm.count("wide-scale") ? vm["wide-scale"].as<double>() : 2.0;
+  h.wide = widened(r, wide_scale);
+  if (h.trajectories > 0 && h.families.empty()) {
+    throw UsageError(
+        fmt::format("option 'validation-trajectories' = {}: held-out trajectories are drawn from "
+                    "--trajectory-families, which names none",
+                    h.trajectories));
   }
   const std::string aggregate = vm["aggregate"].as<std::string>();
   try {

@@ -50,9 +50,10 @@ po::options_description structure_options() {
   d.add_options()
     ("structure", one_of({"seed", "flight-stack"}),
      "what stands between the laws and the rotors: seed (the seed's controller: tilt bounded by "
-     "the asin clamp alone, each rotor clamped on its own) or flight-stack (thrust priority over "
-     "the tilt command and desaturated rotor commands, yaw given up first); a gains file names "
-     "its own")
+     "the asin clamp alone, each rotor clamped on its own) or flight-stack (the tilt command "
+     "limited to acos(1 / thrust-to-weight) of the model and by thrust priority, the outer loop "
+     "in the measured heading, desaturated rotor commands, yaw given up first); a gains file "
+     "names its own")
     ("tilt-limit", number(Range::open_closed(0.0, 90.0)),
      "the most tilt the outer loop commands (deg), the horizontal force scaled with its direction "
      "kept; 90: none")
@@ -74,12 +75,20 @@ po::options_description structure_options() {
   return d;
 }
 
-bool apply_structure_options(const po::variables_map& vm, ControllerStructure& s) {
+bool apply_structure_options(const po::variables_map& vm, const VehicleParams& model,
+                             ControllerStructure& s) {
   bool given = false;
   if (vm.count("structure")) {
-    s = vm["structure"].as<std::string>() == "seed"
-            ? seed_structure()
-            : flight_stack_structure(kFlightStackTiltLimitDeg * kRadPerDeg);
+    const bool seed = vm["structure"].as<std::string>() == "seed";
+    const double tilt = sustainable_tilt_rad(model);
+    if (!seed && !vm.count("tilt-limit") && !(tilt > 0.0)) {
+      throw UsageError(fmt::format(
+          "option 'structure' = 'flight-stack': the controller's model cannot hold its weight at "
+          "full thrust (thrust-to-weight {:.3g}), so the flight stack has no sustainable tilt to "
+          "limit its command to; give --tilt-limit or a model that can fly",
+          thrust_to_weight(model)));
+    }
+    s = seed ? seed_structure() : flight_stack_structure(tilt);
     given = true;
   }
   if (apply_fields(vm, s)) given = true;

@@ -10,18 +10,18 @@
 
 #include "cli/option_parsing.h"
 #include "core/controller_structure.h"
+#include "core/vehicle.h"
 
 namespace quadtune {
 
-// The flight stack's default tilt limit (deg) when --structure flight-stack is given without
-// --tilt-limit: none beyond what its thrust priority allows.
-inline constexpr double kFlightStackTiltLimitDeg = 90.0;
-
 po::options_description structure_options();
 
-// `base` (a gains file's structure, or the seed's) with --structure and the field options of
-// `vm` applied; whether any was given. Throws UsageError naming the option.
-bool apply_structure_options(const po::variables_map& vm, ControllerStructure& structure);
+// `structure` (a gains file's, or the seed's) with --structure and the field options of `vm`
+// applied; whether any was given. --structure flight-stack limits the tilt to
+// sustainable_tilt_rad(model) (core/vehicle.h) unless --tilt-limit says otherwise. Throws
+// UsageError naming the option.
+bool apply_structure_options(const po::variables_map& vm, const VehicleParams& model,
+                             ControllerStructure& structure);
 
 // The structure a gains file's keys give (`vm` holds the file's keys); throws UsageError naming
 // the file.

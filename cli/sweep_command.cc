@@ -203,7 +203,7 @@ int run_sweep(const CommandContext& context) {
   const RunLock lock(file_lock_path(out), out, "sweep", *context.err);
 
   const std::size_t points = settings.grid.size();
-  const int scenarios = settings.scenarios.count;
+  const int scenarios = settings.scenarios.total(settings.stream);
   const bool interactive = context.shows_progress_line();
   const std::vector<SweepRow> rows = fly_sweep(settings, threads, [&](std::size_t done) {
     if (context.progress) {

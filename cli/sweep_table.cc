@@ -47,20 +47,31 @@ std::shared_ptr<const QuinticTrajectory> point_trajectory(const SweepSettings& s
 
 std::vector<FlightCase> point_flights(const SweepSettings& s, std::size_t index) {
   const SweepPoint p = s.grid.point(index, s.base);
-  const std::vector<Scenario> scenarios =
-      make_scenarios(p.scenario, s.scenarios.count, s.seed, s.scenarios.ranges, s.stream);
+  const ScenarioSet set = s.scenarios.make(p.scenario, s.seed, s.stream);
   const std::shared_ptr<const QuinticTrajectory> trajectory = point_trajectory(s, p);
   std::vector<FlightCase> flights;
-  flights.reserve(scenarios.size());
-  for (const Scenario& scenario : scenarios) {
-    flights.push_back({p.gains, scenario, p.options, trajectory});
+  flights.reserve(set.scenarios.size());
+  for (std::size_t k = 0; k < set.scenarios.size(); ++k) {
+    std::shared_ptr<const QuinticTrajectory> own = trajectory;
+    if (!set.trajectories[k].empty()) {
+      own = std::make_shared<const QuinticTrajectory>(
+          scenario_trajectory(trajectory ? *trajectory : s.common.trajectory, set.trajectories[k]));
+    }
+    flights.push_back({p.gains, set.scenarios[k], p.options, own});
   }
   return flights;
 }
 
+int scenarios_per_point(const SweepSettings& s) { return s.scenarios.total(s.stream); }
+
+bool names_scenario_trajectories(const SweepSettings& s) {
+  return !s.scenarios.ranges.trajectory_families.empty() &&
+         (s.stream == ScenarioStream::kTraining || s.scenarios.held_out.trajectories > 0);
+}
+
 void validate_sweep(const SweepSettings& s) {
   const std::size_t points = s.grid.size();
-  const std::size_t per_point = static_cast<std::size_t>(s.scenarios.count);
+  const std::size_t per_point = static_cast<std::size_t>(scenarios_per_point(s));
   if (points > kMaxSweepFlights / per_point) {
     throw UsageError(fmt::format(
         "the sweep is {} points x {} scenario(s), more than {} flights; use fewer points",
@@ -139,7 +150,7 @@ FlightCommon common_for(const SweepSettings& s, const SweepPoint& p) {
 std::vector<SweepRow> fly_sweep(const SweepSettings& s, int threads,
                                 const std::function<void(std::size_t)>& progress) {
   const std::size_t points = s.grid.size();
-  const std::size_t per_point = static_cast<std::size_t>(s.scenarios.count);
+  const std::size_t per_point = static_cast<std::size_t>(scenarios_per_point(s));
   const std::size_t batch_points = std::max<std::size_t>(1, kBatchFlights / per_point);
   std::vector<SweepRow> rows;
   rows.reserve(points);
@@ -168,11 +179,14 @@ std::vector<SweepRow> fly_sweep(const SweepSettings& s, int threads,
                                      s.scenarios.cvar_alpha));
         continue;
       }
+      const ScenarioSet set = s.scenarios.make(s.grid.point(i, s.base).scenario, s.seed, s.stream);
       for (std::size_t k = 0; k < per_point; ++k) {
         SweepRow row = combine_point(flights[at + k].gains, {results[at + k]}, s.weights,
                                      Aggregate::kMean, 1.0);
         row.scenario_index = static_cast<int>(k);
         row.scenario = flights[at + k].scenario;
+        row.scenario_kind = set.kinds[k];
+        row.scenario_trajectory = set.trajectories[k];
         rows.push_back(row);
       }
     }
@@ -204,6 +218,7 @@ std::vector<std::string> sweep_columns(const SweepSettings& s) {
           "scenario_seed"}) {
       columns.emplace_back(name);
     }
+    if (names_scenario_trajectories(s)) columns.emplace_back("scenario_trajectory");
   }
   for (const char* name : {"status",
                            "failure_reason",
@@ -251,7 +266,8 @@ std::string sweep_csv(const SweepSettings& s, const std::vector<SweepRow>& rows,
   out += fmt::format("{}\n", fmt::join(sweep_columns(s), ","));
   const auto law = table_controller(s);
   const std::size_t extra = law ? extra_gain_specs(*law).size() : 0;
-  const std::size_t per_row = s.per_scenario ? static_cast<std::size_t>(s.scenarios.count) : 1;
+  const std::size_t per_row = s.per_scenario ? static_cast<std::size_t>(scenarios_per_point(s)) : 1;
+  const bool trajectory_column = s.per_scenario && names_scenario_trajectories(s);
   for (std::size_t j = 0; j < rows.size(); ++j) {
     const SweepRow& r = rows[j];
     const Metrics& m = r.metrics;
@@ -263,13 +279,16 @@ std::string sweep_csv(const SweepSettings& s, const std::vector<SweepRow>& rows,
       const PlantMismatch& pm = r.scenario.mismatch;
       const WindConfig& w = r.scenario.disturbances.wind;
       const OdometryNoise& n = r.scenario.disturbances.noise;
-      out += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", r.scenario_index,
-                         to_string(scenario_kind(r.scenario_index, s.scenarios.ranges, s.stream)),
-                         pm.mass_scale, pm.inertia_scale, pm.thrust_coefficient_scale,
-                         pm.moment_coefficient_scale, pm.motor_time_constant_scale, w.mean_m_s.x(),
-                         w.mean_m_s.y(), w.gust_intensity_m_s,
-                         r.scenario.disturbances.control_delay_steps, n.position_m, n.velocity_m_s,
-                         n.attitude_rad, n.rate_rad_s, r.scenario.seed);
+      out += fmt::format(
+          ",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", r.scenario_index,
+          to_string(r.scenario_kind), pm.mass_scale, pm.inertia_scale, pm.thrust_coefficient_scale,
+          pm.moment_coefficient_scale, pm.motor_time_constant_scale, w.mean_m_s.x(), w.mean_m_s.y(),
+          w.gust_intensity_m_s, r.scenario.disturbances.control_delay_steps, n.position_m,
+          n.velocity_m_s, n.attitude_rad, n.rate_rad_s, r.scenario.seed);
+      // The spec as drawn, or the point's own trajectory; specs hold no commas.
+      if (trajectory_column) {
+        out += "," + (r.scenario_trajectory.empty() ? std::string("own") : r.scenario_trajectory);
+      }
     }
     // Shortest round-trip formatting: the same doubles always print the same text.
     out += fmt::format(",{},{},{},{},{}", to_string(r.status), to_string(r.reason),

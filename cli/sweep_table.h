@@ -60,6 +60,8 @@ struct SweepRow {
   // Per-scenario rows: which scenario, and what it flew.
   int scenario_index = -1;
   Scenario scenario;
+  ScenarioKind scenario_kind = ScenarioKind::kNominal;
+  std::string scenario_trajectory;  // ScenarioSet::trajectories' entry.
 };
 
 // The flights of point `index`, scenario by scenario.

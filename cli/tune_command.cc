@@ -138,8 +138,8 @@ std::string published_comparison_line(const Evaluation& best, const Evaluation& 
   const bool same_tier = (best.failed_flights > 0) == (published.failed_flights > 0) &&
                          (best.violating_flights > 0) == (published.violating_flights > 0);
   if (published.failed_flights > 0 && best.failed_flights == 0) {
-    line += fmt::format(": it fails on {} of {} training plants", published.failed_flights,
-                        scenarios);
+    line +=
+        fmt::format(": it fails on {} of {} training plants", published.failed_flights, scenarios);
   } else if (published.violating_flights > 0 && best.violating_flights == 0 &&
              best.failed_flights == 0) {
     line += fmt::format(": it breaks a constraint on {} of {} training plants",
@@ -248,6 +248,10 @@ int run_tune(const CommandContext& context) {
           : HistoryWriter::continuing(dir + "history.csv", static_cast<long>(log.rows.size()));
   history.checkpoint();  // A new history exists from the start, rows or not.
 
+  if (job.reference_scales) {
+    job.problem.tracking_scales_m =
+        reference_tracking_scales(job.problem, job.flight.gains, job.threads);
+  }
   Evaluator evaluator(job.problem, job.threads);
   const auto start_time = std::chrono::steady_clock::now();
   const Evaluation published = evaluator.evaluate({published_gains()}, -1).front();
@@ -349,8 +353,7 @@ int run_tune(const CommandContext& context) {
              "saturation {:.4g}, chattering {:.4g}, nominal saturation budget {:.4g}, constraint "
              "{:.4g}, failure {:.4g})\n",
              best.cost, best.terms.tracking, best.terms.heading, best.terms.saturation,
-             best.terms.chattering, best.nominal_excess, best.terms.constraint,
-             best.terms.failure);
+             best.terms.chattering, best.nominal_excess, best.terms.constraint, best.terms.failure);
   fmt::print(out, "{}\n", published_comparison_line(best, published, static_cast<int>(scenarios)));
   if (complete) {
     const OptimizerResult& search = outcome->search;

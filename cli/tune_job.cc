@@ -183,7 +183,11 @@ po::options_description gain_space_options() {
      "common: every candidate meets the same gusts and noise; per-candidate: fresh draws")
     ("validation-plants", integer(0, kMaxScenarios)->default_value(16),
      "held-out plants (drawn like the training plants, from a stream training never uses) on "
-     "which the best and the published gains are flown after the search");
+     "which the best and the published gains are flown after the search")
+    ("tracking-scales", one_of({"fixed", "reference"})->default_value("fixed"),
+     "each training scenario's tracking scale: --tracking-scale (fixed) or the start gains' RMS "
+     "error on that scenario (reference; at least a tenth of --tracking-scale, and "
+     "--tracking-scale where they fail), so that hard and easy scenarios weigh alike");
   // clang-format on
   return d;
 }
@@ -227,8 +231,21 @@ TuneJob read_gain_job(const po::variables_map& vm) {
   p.options = job.flight.options;
   p.crazys = job.flight.crazys;
   p.plant_vehicle = job.flight.plant_vehicle;
-  p.scenarios =
-      make_scenarios(job.flight.scenario, job.scenario_count, job.settings.seed, scenarios.ranges);
+  const ScenarioSet set =
+      scenarios.make(job.flight.scenario, job.settings.seed, ScenarioStream::kTraining);
+  p.scenarios = set.scenarios;
+  job.scenario_trajectory_specs = set.trajectories;
+  if (set.any_trajectory()) {
+    for (const std::string& spec : set.trajectories) {
+      p.scenario_trajectories.push_back(scenario_trajectory(p.trajectory, spec));
+      const QuinticTrajectory& t = p.scenario_trajectories.back();
+      require(t.end_time() + p.options.hold_s <= kMaxFlightSeconds,
+              fmt::format("option 'trajectory-families': the trajectory {} drawn for a training "
+                          "plant lasts {} s with the hold: at most {} s",
+                          quote(spec), t.end_time() + p.options.hold_s, kMaxFlightSeconds));
+    }
+  }
+  job.reference_scales = vm["tracking-scales"].as<std::string>() == "reference";
   p.weights = read_cost_weights(vm);
   p.aggregate = scenarios.aggregate;
   p.cvar_alpha = scenarios.cvar_alpha;
@@ -332,8 +349,8 @@ TuneJob read_job(const po::variables_map& vm) {
           fmt::format("option 'polish-step' = {}: must be a number in (0, 0.5)",
                       t.polish_settings.step));
 
-  const double kept = (t.polish ? t.polish_share : 0.0) +
-                      (t.refine_algorithm.empty() ? 0.0 : t.refine_share);
+  const double kept =
+      (t.polish ? t.polish_share : 0.0) + (t.refine_algorithm.empty() ? 0.0 : t.refine_share);
   require(kept < 1.0, fmt::format("options 'polish-share' and 'refine-share' keep {} of the "
                                   "budget: together they must be less than 1",
                                   kept));
@@ -346,12 +363,11 @@ TuneJob read_job(const po::variables_map& vm) {
   const long search_evaluations =
       (t.budget_rollouts - polish_rollouts - refine_rollouts) / job.scenario_count;
   require(search_evaluations >= 1,
-          fmt::format(
-              "option 'budget' = {}: less than one evaluation of {} scenario(s){}; must be "
-              "at least {}",
-              t.budget_rollouts, job.scenario_count,
-              kept > 0.0 ? " after the refine and polish shares" : "",
-              static_cast<long>(std::ceil(job.scenario_count / (1.0 - kept)))));
+          fmt::format("option 'budget' = {}: less than one evaluation of {} scenario(s){}; must be "
+                      "at least {}",
+                      t.budget_rollouts, job.scenario_count,
+                      kept > 0.0 ? " after the refine and polish shares" : "",
+                      static_cast<long>(std::ceil(job.scenario_count / (1.0 - kept)))));
 
   return job;
 }

@@ -45,6 +45,11 @@ struct TuneJob {
   int scenario_count = 1;
   ScenarioSetOptions scenario_set;  // The training set's options; validation draws alike.
   int validation_plants = 16;       // Held-out perturbed plants flown after the search.
+  // What each training scenario flies (ScenarioSet::trajectories: "" for the flight's own).
+  std::vector<std::string> scenario_trajectory_specs;
+  // Whether the training scenarios' tracking scales come from the start gains' flights
+  // (reference_tracking_scales), set on the problem when the run starts.
+  bool reference_scales = false;
   std::string out;
   int threads = 1;
   double checkpoint_seconds = 5.0;

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "cli/cost_options.h"
 #include "cli/flight_options.h"
@@ -30,17 +31,30 @@ double median(std::vector<double> values) {
 bool flew(const SweepRow& row) { return row.status == RolloutStatus::kOk; }
 bool violated(const SweepRow& row) { return flew(row) && row.cost.constraint > 0.0; }
 
+void count(CaseGroupSummary& g, const SweepRow& b, const SweepRow& p) {
+  ++g.cases;
+  g.flown_best += flew(b);
+  g.flown_published += flew(p);
+  if (flew(b) && flew(p)) {
+    ++g.both_flown;
+    g.best_lower_rms += b.metrics.rms_position_error_m < p.metrics.rms_position_error_m;
+  }
+}
+
 // `best` and `published`: a set's rows on the validation scenarios, in scenario order.
-ValidationSummary summarise(const SweepRow* best, const SweepRow* published, int scenarios,
-                            const PerturbationRanges& ranges) {
+ValidationSummary summarise(const SweepRow* best, const SweepRow* published, int scenarios) {
   ValidationSummary s;
   std::vector<double> rms_best, rms_published, ratio, sat_best, sat_published, chat_best,
       chat_published;
   for (int k = 0; k < scenarios; ++k) {
-    // Validation plants come from the validation stream, which has no corner plant.
-    if (scenario_kind(k, ranges, ScenarioStream::kValidation) != ScenarioKind::kPerturbed) continue;
-    ++s.plants;
     const SweepRow &b = best[k], &p = published[k];
+    const ScenarioKind kind = b.scenario_kind;
+    if (kind == ScenarioKind::kNominal || kind == ScenarioKind::kNominalWithSensorNoise) continue;
+    if (flew(p) && !flew(b)) s.lost.push_back(validation_case_name(b));
+    if (kind == ScenarioKind::kHeldOutTrajectory) count(s.trajectories, b, p);
+    if (kind == ScenarioKind::kWidePlant) count(s.wide_plants, b, p);
+    if (kind != ScenarioKind::kPerturbed) continue;
+    ++s.plants;
     if (flew(b)) {
       ++s.flown_best;
       rms_best.push_back(b.metrics.rms_position_error_m);
@@ -72,18 +86,39 @@ ValidationSummary summarise(const SweepRow* best, const SweepRow* published, int
   s.saturation_published_median = median(sat_published);
   s.chattering_best_median = median(chat_best);
   s.chattering_published_median = median(chat_published);
-  // No held-out plant both fly: the plants flown decide alone.
-  const double share = s.both_flown > 0 ? s.dominates_share : 1.0;
-  // Better needs as many plants flown and no more of them flown outside the constraints, so a
-  // tune cannot buy held-out tracking with commands it was kept from on its training plants.
-  if (s.flown_best < s.flown_published || share < kWorseShare) {
+  // Every held-out case together: plants, trajectories and wide plants.
+  CaseGroupSummary all;
+  all.flown_best = s.flown_best + s.trajectories.flown_best + s.wide_plants.flown_best;
+  all.flown_published =
+      s.flown_published + s.trajectories.flown_published + s.wide_plants.flown_published;
+  all.both_flown = s.both_flown + s.trajectories.both_flown + s.wide_plants.both_flown;
+  all.best_lower_rms =
+      s.best_lower_rms + s.trajectories.best_lower_rms + s.wide_plants.best_lower_rms;
+  // Nothing flown by both: the flights decide alone.
+  const double share =
+      all.both_flown > 0 ? static_cast<double>(all.best_lower_rms) / all.both_flown : 1.0;
+  // Better needs every case the published set flies flown too (survival first), some case
+  // flown, and no more plants flown outside the constraints, so a tune cannot buy held-out
+  // tracking with commands it was kept from on its training plants.
+  if (all.flown_best < all.flown_published || share < kWorseShare) {
     s.verdict = ValidationSummary::Verdict::kWorse;
-  } else if (share >= kBetterShare && s.violating_best <= s.violating_published) {
+  } else if (s.lost.empty() && all.flown_best > 0 && share >= kBetterShare &&
+             s.violating_best <= s.violating_published) {
     s.verdict = ValidationSummary::Verdict::kBetter;
   } else {
     s.verdict = ValidationSummary::Verdict::kMixed;
   }
   return s;
+}
+
+std::string group_json(const CaseGroupSummary& g) {
+  JsonObject o;
+  o.add("cases", g.cases)
+      .add("flown_best", g.flown_best)
+      .add("flown_published", g.flown_published)
+      .add("both_flown", g.both_flown)
+      .add("best_lower_rms", g.best_lower_rms);
+  return o.str(false);
 }
 
 std::string flight_json(const SweepRow& r) {
@@ -102,8 +137,25 @@ std::string flight_json(const SweepRow& r) {
 
 }  // namespace
 
-ScenarioKind Validation::kind(int scenario) const {
-  return scenario_kind(scenario, settings.scenarios.ranges, settings.stream);
+ScenarioKind Validation::kind(int scenario) const { return rows[scenario].scenario_kind; }
+
+std::string validation_case_name(const SweepRow& r) {
+  const std::string head = fmt::format("{} {}", to_string(r.scenario_kind), r.scenario_index);
+  if (r.scenario_kind == ScenarioKind::kHeldOutTrajectory) {
+    return fmt::format("{}: {}", head, r.scenario_trajectory);
+  }
+  const PlantMismatch& m = r.scenario.mismatch;
+  const Disturbances& d = r.scenario.disturbances;
+  std::string text = fmt::format(
+      "{}: mass x{:.3g}, inertia x{:.3g}, kF x{:.3g}, kM x{:.3g}, motor lag x{:.3g}, delay {}",
+      head, m.mass_scale, m.inertia_scale, m.thrust_coefficient_scale, m.moment_coefficient_scale,
+      m.motor_time_constant_scale, d.control_delay_steps);
+  if (d.wind.mean_m_s.norm() > 0.0)
+    text += fmt::format(", wind {:.3g} m/s", d.wind.mean_m_s.norm());
+  if (d.wind.gust_intensity_m_s > 0.0) {
+    text += fmt::format(", gusts {:.3g} m/s", d.wind.gust_intensity_m_s);
+  }
+  return text;
 }
 
 namespace {
@@ -129,8 +181,8 @@ SweepSettings validation_sweep(const TuneJob& job, const std::vector<std::string
               job.flight.plant_vehicle};
   s.scenarios = job.scenario_set;
   const int nominal = job.scenario_set.ranges.sensor_noise > 0.0 ? 2 : 1;
-  scenarios = nominal + job.validation_plants;
-  s.scenarios.count = scenarios;
+  s.scenarios.count = nominal + job.validation_plants;
+  scenarios = s.scenarios.total(ScenarioStream::kValidation);
   s.seed = job.settings.seed;
   s.weights = job.problem.weights;
   s.per_scenario = true;
@@ -145,7 +197,7 @@ Validation run_validation(const TuneJob& job, const Gains& best, int threads) {
   v.settings =
       validation_sweep(job, {"best"}, {best}, "gains=best=best_gains.ini,published", v.scenarios);
   v.rows = fly_sweep(v.settings, threads);
-  v.summary = summarise(&v.rows[0], &v.rows[v.scenarios], v.scenarios, job.scenario_set.ranges);
+  v.summary = summarise(&v.rows[0], &v.rows[v.scenarios], v.scenarios);
   return v;
 }
 
@@ -160,7 +212,7 @@ std::vector<ValidationSummary> validate_gain_sets(const TuneJob& job,
   const SweepRow* published = &rows[sets.size() * scenarios];
   std::vector<ValidationSummary> out;
   for (std::size_t i = 0; i < sets.size(); ++i) {
-    out.push_back(summarise(&rows[i * scenarios], published, scenarios, job.scenario_set.ranges));
+    out.push_back(summarise(&rows[i * scenarios], published, scenarios));
   }
   return out;
 }
@@ -178,7 +230,7 @@ std::string validation_config(const po::variables_map& vm, const Validation& v) 
          fmt::format(
              "scenarios = {}\nscenario-stream = validation\nper-scenario = true\n"
              "vary = {}\n",
-             v.scenarios, v.settings.grid.axes().front().spec);
+             v.settings.scenarios.count, v.settings.grid.axes().front().spec);
 }
 
 std::string validation_json(const Validation& v) {
@@ -199,10 +251,15 @@ std::string validation_json(const Validation& v) {
       .add("violating_best", s.violating_best)
       .add("violating_published", s.violating_published)
       .add("dominates_share", s.dominates_share)
+      .add_raw("trajectories", group_json(s.trajectories))
+      .add_raw("wide_plants", group_json(s.wide_plants))
+      .add_raw("lost", json_string_array(s.lost))
       .add("verdict", to_string(s.verdict))
       .add("verdict_text", validation_verdict(s));
   for (int k = 0; k < v.scenarios; ++k) {
-    if (v.kind(k) == ScenarioKind::kPerturbed) continue;
+    if (v.kind(k) != ScenarioKind::kNominal && v.kind(k) != ScenarioKind::kNominalWithSensorNoise) {
+      continue;
+    }
     JsonObject pair;
     pair.add_raw("best", flight_json(v.best(k))).add_raw("published", flight_json(v.published(k)));
     o.add_raw(to_string(v.kind(k)), pair.str(false));
@@ -235,6 +292,17 @@ std::string validation_verdict(const ValidationSummary& s) {
   }
   text += fmt::format("; they break the commanded-tilt constraint on {} (published {})",
                       s.violating_best, s.violating_published);
+  const auto group = [&text](const CaseGroupSummary& g, const char* what) {
+    if (g.cases == 0) return;
+    text += fmt::format("; on {} {} they fly {} (published {}), track better on {} of {}", g.cases,
+                        what, g.flown_best, g.flown_published, g.best_lower_rms, g.both_flown);
+  };
+  group(s.trajectories, "held-out trajectories");
+  group(s.wide_plants, "plants of a wider box");
+  if (!s.lost.empty()) {
+    text += fmt::format("; they crash on {} case(s) the published set flies: {}", s.lost.size(),
+                        fmt::join(s.lost, "; "));
+  }
   return text;
 }
 

@@ -20,8 +20,20 @@
 
 namespace quadtune {
 
+// Survival and tracking over one group of held-out cases (ScenarioKind): how many there are,
+// how many each set flies, and on how many of those both fly the best tracks better.
+struct CaseGroupSummary {
+  int cases = 0;
+  int flown_best = 0;
+  int flown_published = 0;
+  int both_flown = 0;
+  int best_lower_rms = 0;
+};
+
 // Figures over the held-out perturbed plants (not the nominal ones). A median is over the plants
-// a set flies (NaN when it flies none); dominates_share is over the plants both fly.
+// a set flies (NaN when it flies none); dominates_share is over the plants both fly. The held-out
+// trajectories and wide plants have groups of their own; `lost` names every held-out case, of any
+// group, that the published set flies and the best does not.
 struct ValidationSummary {
   int plants = 0;
   int flown_best = 0;
@@ -41,8 +53,19 @@ struct ValidationSummary {
   // engineer's limit a tune must keep off its training plants too.
   int violating_best = 0;
   int violating_published = 0;
+  CaseGroupSummary trajectories;  // ScenarioKind::kHeldOutTrajectory.
+  CaseGroupSummary wide_plants;   // ScenarioKind::kWidePlant.
+  std::vector<std::string> lost;  // Case names (validation_case_name), in scenario order.
+  // Better: no case lost, as many of every group flown, tracking better on at least 80 % of the
+  // cases both fly (every group together) and no more plants outside the constraints. Worse:
+  // fewer flown in all, or tracking better on under half. Else mixed.
   enum class Verdict { kBetter, kMixed, kWorse } verdict = Verdict::kMixed;
 };
+
+// A held-out case for people: its kind and index, and what makes it that case, e.g.
+// "held_out_trajectory 19: circle:radius=0.41:segment=1.3" or "wide_plant 24: mass x1.17,
+// inertia x0.81, kF x0.93, kM x1.2, motor lag x1.5, delay 3".
+std::string validation_case_name(const SweepRow& row);
 
 struct Validation {
   SweepSettings settings;

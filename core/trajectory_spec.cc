@@ -377,6 +377,136 @@ std::string trajectory_spec_problem(const std::string& spec) {
   return "";
 }
 
+namespace {
+
+// A family's fields: the generator's name (and a file's path) first, then each KEY=VALUE with
+// its range, if VALUE is one.
+struct FamilyField {
+  std::string text;          // As written, for a field that is not a range.
+  const Key* key = nullptr;  // For a range.
+  std::string lower, upper;
+};
+
+// Splits `family` into fields, checking each range against its key; throws
+// std::invalid_argument. Fields that are not ranges are left for parse() to check.
+std::vector<FamilyField> family_fields(const std::string& family) {
+  const std::vector<std::string> fields = split_trimmed(family, ':');
+  const Generator* generator = find_generator(fields.front());
+  std::vector<FamilyField> out;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const std::string& field = fields[i];
+    const std::size_t equals = field.find('=');
+    const std::size_t dots = field.find("..");
+    if (i == 0 || generator == nullptr || equals == std::string::npos ||
+        dots == std::string::npos || dots < equals) {
+      out.push_back({field});
+      continue;
+    }
+    const std::string name = trim(field.substr(0, equals));
+    std::vector<Key> keys = generator->keys;
+    keys.push_back(kTimeScale);
+    const auto key =
+        std::find_if(keys.begin(), keys.end(), [&](const Key& k) { return name == k.name; });
+    if (key == keys.end()) {
+      out.push_back({field});  // parse() names the unknown key.
+      continue;
+    }
+    FamilyField f{"", nullptr, trim(field.substr(equals + 1, dots - equals - 1)),
+                  trim(field.substr(dots + 2))};
+    if (key->kind == KeyKind::kHeading) {
+      throw std::invalid_argument(
+          fmt::format("{} key '{}' = '{}': a range needs a number; {} takes 'fixed' or 'tangent'",
+                      generator->name, name, field.substr(equals + 1), name));
+    }
+    for (const std::string* end : {&f.lower, &f.upper}) {
+      const std::string problem = value_problem(*key, *end);
+      if (!problem.empty()) {
+        throw std::invalid_argument(fmt::format("{} key '{}' range {}..{}: '{}' {}",
+                                                generator->name, name, f.lower, f.upper, *end,
+                                                problem));
+      }
+    }
+    double lo = 0.0, hi = 0.0;
+    parse_finite(f.lower, lo);
+    parse_finite(f.upper, hi);
+    if (key->kind == KeyKind::kSeed) {
+      std::uint64_t a = 0, b = 0;
+      std::from_chars(f.lower.data(), f.lower.data() + f.lower.size(), a);
+      std::from_chars(f.upper.data(), f.upper.data() + f.upper.size(), b);
+      lo = static_cast<double>(a);
+      hi = static_cast<double>(b);
+    }
+    if (!(lo <= hi)) {
+      throw std::invalid_argument(
+          fmt::format("{} key '{}' range {}..{}: must be LO..HI with LO <= HI", generator->name,
+                      name, f.lower, f.upper));
+    }
+    // The key itself, not the copy above: generators() and kTimeScale outlive every call.
+    f.key = &kTimeScale;
+    for (const Key& k : generator->keys) {
+      if (name == k.name) f.key = &k;
+    }
+    out.push_back(f);
+  }
+  return out;
+}
+
+// The spec with every range at `pick(field)`.
+template <typename Pick>
+std::string spec_with(const std::vector<FamilyField>& fields, Pick pick) {
+  std::string spec;
+  for (const FamilyField& f : fields) {
+    if (!spec.empty()) spec += ':';
+    spec += f.key == nullptr ? f.text : fmt::format("{}={}", f.key->name, pick(f));
+  }
+  return spec;
+}
+
+}  // namespace
+
+std::string draw_trajectory_spec(const std::string& family, RandomEngine& engine) {
+  const std::string problem = trajectory_family_problem(family);
+  if (!problem.empty()) throw std::invalid_argument(problem);
+  return spec_with(family_fields(family), [&engine](const FamilyField& f) -> std::string {
+    if (f.key->kind == KeyKind::kSeed) {
+      std::uint64_t a = 0, b = 0;
+      std::from_chars(f.lower.data(), f.lower.data() + f.lower.size(), a);
+      std::from_chars(f.upper.data(), f.upper.data() + f.upper.size(), b);
+      const std::uint64_t span = b - a;
+      return std::to_string(span == UINT64_MAX ? engine() : a + engine() % (span + 1));
+    }
+    double lo = 0.0, hi = 0.0;
+    parse_finite(f.lower, lo);
+    parse_finite(f.upper, hi);
+    const double u = uniform01(engine);
+    if (f.key->kind == KeyKind::kWhole) {
+      return fmt::format("{}", std::min(hi, std::floor(lo + u * (hi - lo + 1.0))));
+    }
+    // Four significant digits, kept within the range the key allows.
+    double v = std::stod(fmt::format("{:.4g}", lo + u * (hi - lo)));
+    v = std::clamp(v, lo, hi);
+    return fmt::format("{}", v);
+  });
+}
+
+std::string trajectory_family_problem(const std::string& family) {
+  try {
+    const std::vector<FamilyField> fields = family_fields(family);
+    for (const bool upper : {false, true}) {
+      const std::string spec =
+          spec_with(fields, [upper](const FamilyField& f) { return upper ? f.upper : f.lower; });
+      const std::string problem = trajectory_spec_problem(spec);
+      if (!problem.empty()) {
+        return fmt::format("trajectory family '{}' at its ranges' {} ends: {}", family,
+                           upper ? "upper" : "lower", problem);
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
 std::string with_absolute_path(const std::string& spec) {
   const std::vector<std::string> fields = split_trimmed(spec, ':');
   if (fields.size() < 2 || fields[0] != "file" || fields[1].empty()) return spec;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/random.h"
 #include "core/trajectory.h"
 
 namespace quadtune {
@@ -39,6 +40,20 @@ QuinticTrajectory trajectory_from_spec(const std::string& spec);
 // Checks what can be checked without reading a file (the name, keys and values) and returns ""
 // or the message trajectory_from_spec would throw.
 std::string trajectory_spec_problem(const std::string& spec);
+
+// A family of trajectories: a spec in which any number may be a range LO..HI (LO <= HI), e.g.
+// "step:dx=-1..1:dy=-1..1:duration=0.5..8"; a spec without ranges is a family of one.
+// draw_trajectory_spec picks each range's value uniformly from `engine`, in the order the fields
+// are written (a whole-number key a whole number in the range, a seed key a seed in it, any other
+// a number with four significant digits, so that the spec drawn reads well), and returns the
+// spec drawn, which names the trajectory exactly. Throws std::invalid_argument with
+// trajectory_family_problem's message for a bad family.
+std::string draw_trajectory_spec(const std::string& family, RandomEngine& engine);
+
+// "" or what is wrong with a family: a range that is not LO..HI with LO <= HI or whose ends its
+// key does not allow, a range on a key that takes no number, or what trajectory_spec_problem
+// finds in the spec at the ranges' lower or upper ends.
+std::string trajectory_family_problem(const std::string& family);
 
 // `spec` with the path of a file: spec made absolute against the working directory, so that it
 // names the same file from anywhere (a run folder's config.ini); any other spec as it is.

@@ -58,4 +58,14 @@ double hover_rotor_speed(const VehicleParams& p) {
   return std::sqrt(p.mass_kg * p.gravity_m_s2 / (4.0 * p.thrust_coefficient));
 }
 
+double thrust_to_weight(const VehicleParams& p) {
+  return 4.0 * p.thrust_coefficient * p.max_rotor_speed_rad_s * p.max_rotor_speed_rad_s /
+         (p.mass_kg * p.gravity_m_s2);
+}
+
+double sustainable_tilt_rad(const VehicleParams& p) {
+  const double ratio = thrust_to_weight(p);
+  return ratio > 1.0 ? std::acos(1.0 / ratio) : 0.0;
+}
+
 }  // namespace quadtune

@@ -33,4 +33,12 @@ void validate(const VehicleParams& params);
 // sqrt(m g / (4 kF)): the speed at which four rotors carry the weight.
 double hover_rotor_speed(const VehicleParams& params);
 
+// 4 kF w_max^2 / (m g): full thrust over the weight.
+double thrust_to_weight(const VehicleParams& params);
+
+// acos(1 / thrust_to_weight): the largest tilt at which full thrust still holds the weight up,
+// with nothing left for the attitude; 0 for a vehicle whose full thrust cannot lift it. The
+// commanded-tilt constraint and the flight stack's tilt limit derive from it.
+double sustainable_tilt_rad(const VehicleParams& params);
+
 }  // namespace quadtune

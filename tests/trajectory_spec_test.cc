@@ -11,8 +11,10 @@
 #include <string>
 #include <utility>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "core/text_fields.h"
 #include "core/trajectory_generators.h"
 #include "core/waypoint_text.h"
 
@@ -347,6 +349,59 @@ TEST(TrajectorySpec, RelativeFilePathsBecomeAbsolute) {
             "file:" + absolute + ":time-scale=2");
   EXPECT_EQ(with_absolute_path("file:/data/t.csv"), "file:/data/t.csv");
   EXPECT_EQ(with_absolute_path("circle:radius=1"), "circle:radius=1");
+}
+
+// A family draws each range uniformly; the spec drawn names the trajectory flown.
+TEST(TrajectoryFamily, DrawsEachRangeWithinItself) {
+  const std::string family = "step:dx=-1..1:dy=0.25:duration=0.5..8:time-scale=0.5..1";
+  RandomEngine engine(7);
+  double lowest = 1e9, highest = -1e9;
+  for (int i = 0; i < 200; ++i) {
+    const std::string spec = draw_trajectory_spec(family, engine);
+    ASSERT_EQ(trajectory_spec_problem(spec), "") << spec;
+    const std::vector<std::string> fields = split_trimmed(spec, ':');
+    ASSERT_EQ(fields.size(), 5u) << spec;
+    EXPECT_EQ(fields[0], "step");
+    EXPECT_EQ(fields[2], "dy=0.25");  // A value that is not a range is kept as written.
+    const double dx = std::stod(fields[1].substr(3));
+    const double duration = std::stod(fields[3].substr(9));
+    const double scale = std::stod(fields[4].substr(11));
+    EXPECT_GE(dx, -1.0);
+    EXPECT_LE(dx, 1.0);
+    EXPECT_GE(duration, 0.5);
+    EXPECT_LE(duration, 8.0);
+    EXPECT_GE(scale, 0.5);
+    EXPECT_LE(scale, 1.0);
+    EXPECT_EQ(fields[1].substr(3), fmt::format("{}", std::stod(fmt::format("{:.4g}", dx))));
+    lowest = std::min(lowest, dx);
+    highest = std::max(highest, dx);
+  }
+  EXPECT_LT(lowest, -0.9);  // The draws spread over the range.
+  EXPECT_GT(highest, 0.9);
+  // Whole-number keys draw whole numbers, seeds seeds; the same engine state, the same spec.
+  RandomEngine a(3), b(3);
+  const std::string curve = "circle:points=4..12:segment=1..2";
+  const std::string drawn = draw_trajectory_spec(curve, a);
+  EXPECT_EQ(drawn, draw_trajectory_spec(curve, b));
+  const int points = std::stoi(split_trimmed(drawn, ':')[1].substr(7));
+  EXPECT_GE(points, 4);
+  EXPECT_LE(points, 12);
+  EXPECT_EQ(split_trimmed(draw_trajectory_spec("random:seed=5..5", a), ':')[1], "seed=5");
+  // A spec without ranges is a family of one.
+  EXPECT_EQ(draw_trajectory_spec("figure8:size=0.3", a), "figure8:size=0.3");
+}
+
+TEST(TrajectoryFamily, BadFamiliesSayWhatIsWrong) {
+  const auto problem = trajectory_family_problem;
+  EXPECT_EQ(problem("handout:time-scale=0.5..1.2"), "");
+  EXPECT_NE(problem("step:duration=8..0.5").find("LO <= HI"), std::string::npos);
+  EXPECT_NE(problem("step:duration=-1..2").find("'-1' must be"), std::string::npos);
+  EXPECT_NE(problem("circle:heading=fixed..tangent").find("a range needs a number"),
+            std::string::npos);
+  EXPECT_NE(problem("step:dxx=0..1").find("no key 'dxx'"), std::string::npos);
+  EXPECT_NE(problem("circle:points=2.5..4").find("whole number"), std::string::npos);
+  RandomEngine engine(1);
+  EXPECT_THROW(draw_trajectory_spec("step:duration=8..0.5", engine), std::invalid_argument);
 }
 
 TEST(WaypointText, RowsOfFourOrFiveNumbers) {

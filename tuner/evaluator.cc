@@ -5,17 +5,33 @@
 #include <exception>
 #include <stdexcept>
 
+#include <fmt/format.h>
 #include <omp.h>
 
 #include "core/random.h"
+#include "core/value_checks.h"
 #include "tuner/flight_runner.h"
 
 namespace quadtune {
 
+void validate(const TuningProblem& p) {
+  if (p.scenarios.empty()) throw std::invalid_argument("a tuning problem needs a scenario");
+  const std::size_t n = p.scenarios.size();
+  if (!p.scenario_trajectories.empty() && p.scenario_trajectories.size() != n) {
+    throw std::invalid_argument(fmt::format("a tuning problem of {} scenarios has {} trajectories",
+                                            n, p.scenario_trajectories.size()));
+  }
+  if (!p.tracking_scales_m.empty() && p.tracking_scales_m.size() != n) {
+    throw std::invalid_argument(fmt::format(
+        "a tuning problem of {} scenarios has {} tracking scales", n, p.tracking_scales_m.size()));
+  }
+  for (const double scale : p.tracking_scales_m) require_positive(scale, "tracking scale");
+}
+
 Evaluator::Evaluator(const TuningProblem& problem, int threads)
     : problem_(problem), threads_(threads) {
   if (threads < 1) throw std::invalid_argument("threads must be >= 1");
-  if (problem.scenarios.empty()) throw std::invalid_argument("a tuning problem needs a scenario");
+  validate(problem);
 }
 
 Scenario Evaluator::scenario_for(int scenario, long candidate_index) const {
@@ -43,7 +59,8 @@ std::vector<RolloutResult> Evaluator::fly_batch(const std::vector<Gains>& candid
   inputs.reserve(n_flights);
   for (long j = 0; j < n_flights; ++j) {
     scenarios[j] = scenario_for(static_cast<int>(j % n_scenarios), first_index + j / n_scenarios);
-    inputs.push_back({problem_.model, candidates[j / n_scenarios], problem_.trajectory,
+    inputs.push_back({problem_.model, candidates[j / n_scenarios],
+                      problem_.trajectory_of(static_cast<std::size_t>(j % n_scenarios)),
                       scenarios[j], problem_.options, problem_.crazys, problem_.plant_vehicle});
   }
   std::vector<long> order;  // Flight indices, scenario-major.
@@ -123,17 +140,19 @@ double nominal_saturation_excess(std::span<const RolloutResult> flights,
   const double excess = std::isfinite(fraction) ? fraction - weights.nominal_saturation_limit
                                                 : kTermCap * weights.saturation_scale;
   if (!(excess > 0.0)) return 0.0;
-  return weights.nominal_saturation_excess *
-         std::min(excess / weights.saturation_scale, kTermCap);
+  return weights.nominal_saturation_excess * std::min(excess / weights.saturation_scale, kTermCap);
 }
 
 Evaluation judge(const Gains& gains, std::span<const RolloutResult> flights,
-                 const CostWeights& weights, Aggregate how, double cvar_alpha) {
+                 const CostWeights& weights, Aggregate how, double cvar_alpha,
+                 std::span<const double> tracking_scales_m) {
   std::vector<CostTerms> per_scenario(flights.size());
   Evaluation e;
   e.gains = gains;
+  CostWeights own = weights;
   for (std::size_t s = 0; s < flights.size(); ++s) {
-    per_scenario[s] = cost_terms(flights[s], weights);
+    if (!tracking_scales_m.empty()) own.tracking_scale_m = tracking_scales_m[s];
+    per_scenario[s] = cost_terms(flights[s], own);
     const bool failed = flights[s].status != RolloutStatus::kOk;
     e.failed_flights += failed;
     e.violating_flights += !failed && per_scenario[s].constraint > 0.0;
@@ -155,7 +174,7 @@ Evaluation judge(const Gains& gains, std::span<const RolloutResult> flights,
 
 Evaluation Evaluator::combine(const Gains& gains, const RolloutResult* flights) const {
   return judge(gains, {flights, problem_.scenarios.size()}, problem_.weights, problem_.aggregate,
-               problem_.cvar_alpha);
+               problem_.cvar_alpha, problem_.tracking_scales_m);
 }
 
 std::vector<Evaluation> Evaluator::evaluate(const std::vector<Gains>& candidates,
@@ -168,6 +187,22 @@ std::vector<Evaluation> Evaluator::evaluate(const std::vector<Gains>& candidates
     out.push_back(combine(candidates[c], &flights[c * n_scenarios]));
   }
   return out;
+}
+
+std::vector<double> reference_tracking_scales(const TuningProblem& problem, const Gains& reference,
+                                              int threads) {
+  TuningProblem fixed = problem;
+  fixed.tracking_scales_m.clear();
+  Evaluator evaluator(fixed, threads);
+  const std::vector<RolloutResult> flights = evaluator.fly_batch({reference}, 0);
+  const double base = problem.weights.tracking_scale_m;
+  std::vector<double> scales;
+  for (const RolloutResult& f : flights) {
+    const double rms = f.metrics.rms_position_error_m;
+    const bool flown = f.status == RolloutStatus::kOk && std::isfinite(rms);
+    scales.push_back(flown ? std::max(rms, kReferenceScaleFloor * base) : base);
+  }
+  return scales;
 }
 
 }  // namespace quadtune

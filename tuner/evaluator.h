@@ -34,11 +34,24 @@ struct TuningProblem {
   CrazySExtras crazys;
   std::optional<VehicleParams> plant_vehicle;  // The plant's vehicle; none: the model.
   std::vector<Scenario> scenarios;
+  // What each scenario flies, one per scenario; empty: every one flies `trajectory`.
+  std::vector<QuinticTrajectory> scenario_trajectories;
+  // The tracking scale of each scenario's cost (m), one per scenario, in place of
+  // weights.tracking_scale_m (CostWeights); empty: that scale for every one.
+  std::vector<double> tracking_scales_m;
   CostWeights weights;
   Aggregate aggregate = Aggregate::kMean;
   double cvar_alpha = 0.25;
   NoiseStreams streams = NoiseStreams::kCommon;
+
+  const QuinticTrajectory& trajectory_of(std::size_t scenario) const {
+    return scenario_trajectories.empty() ? trajectory : scenario_trajectories[scenario];
+  }
 };
+
+// Throws std::invalid_argument unless the per-scenario vectors are empty or one per scenario
+// and every tracking scale is finite and > 0.
+void validate(const TuningProblem& problem);
 
 struct Evaluation {
   double cost = 0.0;  // terms.total() + nominal_excess
@@ -58,8 +71,11 @@ struct Evaluation {
 // Combines one candidate's flights (in scenario order) into its evaluation: the per-flight costs
 // aggregated as aggregate() does, the mean metrics of the flights it combined, and the saturation
 // constraint on their mean saturation (tuner/cost.h).
+// `tracking_scales_m`, when not empty, holds each flight's tracking scale in place of the
+// weights' (TuningProblem::tracking_scales_m).
 Evaluation judge(const Gains& gains, std::span<const RolloutResult> flights,
-                 const CostWeights& weights, Aggregate how, double cvar_alpha);
+                 const CostWeights& weights, Aggregate how, double cvar_alpha,
+                 std::span<const double> tracking_scales_m = {});
 
 // What the nominal plant's saturation above its limit costs (CostWeights::
 // nominal_saturation_limit): flights[0] is the nominal plant.
@@ -68,6 +84,17 @@ double nominal_saturation_excess(std::span<const RolloutResult> flights,
 
 // The mean of each metric over flights[used[0]], flights[used[1]], ... (one flight: its values).
 Metrics mean_metrics(std::span<const RolloutResult> flights, const std::vector<int>& used);
+
+// Per-scenario tracking scales from a reference gain set's flights (TuningProblem::
+// tracking_scales_m): each scenario's RMS position error flown by `reference`, so that a
+// scenario's tracking is priced against what that set does there and hard and easy scenarios
+// weigh alike. No less than kReferenceScaleFloor x weights.tracking_scale_m (a reference that
+// tracks a gentle flight to a millimetre must not make its millimetres dear); where the
+// reference fails, weights.tracking_scale_m. The flights are `problem`'s own (its streams, the
+// reference as candidate 0).
+inline constexpr double kReferenceScaleFloor = 0.1;
+std::vector<double> reference_tracking_scales(const TuningProblem& problem, const Gains& reference,
+                                              int threads);
 
 // A placeholder worse than every evaluation: infinite cost.
 inline Evaluation unevaluated() {

@@ -50,6 +50,11 @@ class FlightResiduals : public ceres::CostFunction {
         next_index_(first_index),
         record_(record) {
     const TuningProblem& p = evaluator.problem();
+    if (!p.scenario_trajectories.empty()) {
+      throw std::invalid_argument(
+          "the polish samples the position error along one trajectory: it needs every scenario "
+          "on the same one (no trajectory families)");
+    }
     const long control_steps =
         std::lround((p.trajectory.end_time() + p.options.hold_s) * p.options.control_rate_hz);
     samples_ =

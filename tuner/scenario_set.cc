@@ -8,6 +8,8 @@
 #include <fmt/format.h>
 
 #include "core/random.h"
+#include "core/text_fields.h"
+#include "core/trajectory_spec.h"
 
 namespace quadtune {
 
@@ -51,6 +53,10 @@ const char* to_string(ScenarioKind kind) {
       return "hardest_corner";
     case ScenarioKind::kPerturbed:
       return "perturbed";
+    case ScenarioKind::kHeldOutTrajectory:
+      return "held_out_trajectory";
+    case ScenarioKind::kWidePlant:
+      return "wide_plant";
   }
   return "unknown";
 }
@@ -78,9 +84,8 @@ void move_to_hardest_corner(Scenario& t, const Scenario& base, const Perturbatio
   m.motor_time_constant_scale *= 1 + r.motor_time_constant;
   t.disturbances.wind.mean_m_s += Eigen::Vector3d(r.max_wind_m_s, 0.0, 0.0);
   t.disturbances.wind.gust_intensity_m_s += r.max_gust_intensity_m_s;
-  t.disturbances.control_delay_steps =
-      std::min(base.disturbances.control_delay_steps + r.max_control_delay_steps,
-               kMaxControlDelaySteps);
+  t.disturbances.control_delay_steps = std::min(
+      base.disturbances.control_delay_steps + r.max_control_delay_steps, kMaxControlDelaySteps);
 }
 
 }  // namespace
@@ -163,8 +168,7 @@ std::vector<int> aggregated_scenarios(const std::vector<CostTerms>& per_scenario
   // Costliest first, ties broken by index so the order is total.
   std::stable_sort(order.begin(), order.end(),
                    [&](int a, int b) { return per_scenario[a].total() > per_scenario[b].total(); });
-  const int used =
-      how == Aggregate::kWorst ? 1 : cvar_count(alpha, n);
+  const int used = how == Aggregate::kWorst ? 1 : cvar_count(alpha, n);
   order.resize(used);
   return order;
 }
@@ -202,6 +206,133 @@ CostTerms aggregate(const std::vector<CostTerms>& per_scenario, Aggregate how, d
           .chattering = sum.chattering / n,
           .constraint = constrained ? weights.constraint_base + sum.constraint / n : 0.0,
           .failure = failed ? weights.failure_base + sum.failure / n : 0.0};
+}
+
+}  // namespace quadtune
+
+namespace quadtune {
+
+namespace {
+
+constexpr const char* kBase = "base";
+
+bool names_base(const std::string& family) { return split_trimmed(family, ':').front() == kBase; }
+
+// The base's family as a handout family, whose time-scale key it shares: "base:time-scale=..."
+// reads "handout:time-scale=...".
+std::string as_handout(const std::string& family) {
+  return "handout" + family.substr(std::string(kBase).size());
+}
+
+// A spec drawn from `family` with its own stream.
+std::string draw(const std::string& family, std::uint64_t seed) {
+  RandomEngine engine(seed);
+  if (!names_base(family)) return draw_trajectory_spec(family, engine);
+  const std::string drawn = draw_trajectory_spec(as_handout(family), engine);
+  return drawn == "handout" ? "" : kBase + drawn.substr(std::string("handout").size());
+}
+
+}  // namespace
+
+void validate_trajectory_families(const std::vector<std::string>& families) {
+  for (const std::string& family : families) {
+    std::string problem;
+    if (names_base(family)) {
+      const std::vector<std::string> fields = split_trimmed(family, ':');
+      for (std::size_t i = 1; i < fields.size(); ++i) {
+        if (fields[i].rfind("time-scale=", 0) != 0) {
+          problem =
+              fmt::format("'{}' is not a key of base, which takes time-scale only", fields[i]);
+        }
+      }
+      if (problem.empty()) problem = trajectory_family_problem(as_handout(family));
+    } else {
+      problem = trajectory_family_problem(family);
+    }
+    if (!problem.empty()) {
+      throw std::invalid_argument(fmt::format("trajectory family '{}': {}", family, problem));
+    }
+  }
+}
+
+void validate(const HeldOutGroups& g) {
+  if (g.trajectories < 0 || g.wide_plants < 0) {
+    throw std::invalid_argument("held-out groups: counts must be >= 0");
+  }
+  if (g.trajectories > 0 && g.families.empty()) {
+    throw std::invalid_argument("held-out trajectories need trajectory families to draw them from");
+  }
+  validate_trajectory_families(g.families);
+  validate(g.wide);
+}
+
+bool ScenarioSet::any_trajectory() const {
+  return std::any_of(trajectories.begin(), trajectories.end(),
+                     [](const std::string& t) { return !t.empty(); });
+}
+
+ScenarioSet make_scenario_set(const Scenario& base, int count, std::uint64_t run_seed,
+                              const PerturbationRanges& ranges, ScenarioStream stream,
+                              const HeldOutGroups& held_out) {
+  const bool training = stream == ScenarioStream::kTraining;
+  // Stream tags beside make_scenarios' 1-4: 5 and 6 draw the trajectories, 7 and 8 the wide
+  // plants (and their flights' seeds in make_scenarios' manner).
+  const std::uint64_t trajectory_stream = training ? 5 : 6;
+  ScenarioSet set;
+  set.scenarios = make_scenarios(base, count, run_seed, ranges, stream);
+  int perturbed = 0;
+  for (int i = 0; i < count; ++i) {
+    const ScenarioKind kind = scenario_kind(i, ranges, stream);
+    set.kinds.push_back(kind);
+    std::string trajectory;
+    if (training && kind == ScenarioKind::kPerturbed && !ranges.trajectory_families.empty()) {
+      const std::string& family =
+          ranges.trajectory_families[perturbed % ranges.trajectory_families.size()];
+      trajectory =
+          draw(family, derive_seed({run_seed, trajectory_stream, static_cast<std::uint64_t>(i)}));
+    }
+    perturbed += kind == ScenarioKind::kPerturbed;
+    set.trajectories.push_back(trajectory);
+  }
+  for (int k = 0; k < held_out.trajectories; ++k) {
+    set.scenarios.push_back(base);
+    set.kinds.push_back(ScenarioKind::kHeldOutTrajectory);
+    const std::string& family = held_out.families[k % held_out.families.size()];
+    set.trajectories.push_back(draw(
+        family, derive_seed({run_seed, trajectory_stream, static_cast<std::uint64_t>(count + k)})));
+  }
+  if (held_out.wide_plants > 0) {
+    // The wide plants are a set of their own from streams of their own: draws 1.. of a set
+    // whose ranges are the wide box, with no nominal scenarios (those are above).
+    PerturbationRanges wide = held_out.wide;
+    wide.hardest_corner = false;
+    const double noise = wide.sensor_noise;
+    wide.sensor_noise = 0.0;  // No noisy nominal among them: every one is a perturbed plant.
+    const std::vector<Scenario> drawn =
+        make_scenarios(base, held_out.wide_plants + 1, derive_seed({run_seed, training ? 7u : 8u}),
+                       wide, ScenarioStream::kValidation);
+    const OdometryNoise sensor_noise =
+        combined_noise(base.disturbances.noise, crazyflie_sensor_noise(), noise);
+    for (int k = 1; k <= held_out.wide_plants; ++k) {
+      Scenario s = drawn[k];
+      s.disturbances.noise = sensor_noise;
+      set.scenarios.push_back(s);
+      set.kinds.push_back(ScenarioKind::kWidePlant);
+      set.trajectories.push_back("");
+    }
+  }
+  return set;
+}
+
+QuinticTrajectory scenario_trajectory(const QuinticTrajectory& base, const std::string& spec) {
+  if (spec.empty()) return base;
+  if (!names_base(spec)) return trajectory_from_spec(spec);
+  const std::vector<std::string> fields = split_trimmed(spec, ':');
+  double scale = 1.0;
+  for (std::size_t i = 1; i < fields.size(); ++i) {
+    scale = std::stod(fields[i].substr(std::string("time-scale=").size()));
+  }
+  return scale == 1.0 ? base : time_scaled(base, scale);
 }
 
 }  // namespace quadtune

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/trajectory.h"
 #include "sim/rollout.h"
 #include "tuner/cost.h"
 
@@ -37,6 +38,11 @@ struct PerturbationRanges {
   // alone may miss the plants with the least thrust to spare, on which gains tuned near the rotor
   // limits run out of authority; a corner in training bounds every held-out plant's margin.
   bool hardest_corner = true;
+  // Trajectory families (core/trajectory_spec.h: specs whose numbers may be ranges LO..HI) that
+  // the perturbed plants of the training stream fly, in turn: the j-th perturbed plant draws its
+  // trajectory from family j mod n. The family "base" is the flight's own trajectory and
+  // "base:time-scale=LO..HI" that trajectory time-scaled. None: every scenario flies the base.
+  std::vector<std::string> trajectory_families;
 };
 
 void validate(const PerturbationRanges& ranges);
@@ -46,7 +52,14 @@ void validate(const PerturbationRanges& ranges);
 enum class ScenarioStream { kTraining, kValidation };
 const char* to_string(ScenarioStream stream);
 
-enum class ScenarioKind { kNominal, kNominalWithSensorNoise, kHardestCorner, kPerturbed };
+enum class ScenarioKind {
+  kNominal,
+  kNominalWithSensorNoise,
+  kHardestCorner,
+  kPerturbed,
+  kHeldOutTrajectory,
+  kWidePlant
+};
 const char* to_string(ScenarioKind kind);
 
 // Scenario 0 is `base` itself (the nominal plant with the base's noise and seed). With sensor
@@ -65,6 +78,45 @@ std::vector<Scenario> make_scenarios(const Scenario& base, int count, std::uint6
 // What make_scenarios made scenario `index` of a set with these ranges from this stream.
 ScenarioKind scenario_kind(int index, const PerturbationRanges& ranges,
                            ScenarioStream stream = ScenarioStream::kTraining);
+
+// Groups a set may hold after its first `count` scenarios, drawn from the set's stream: cases a
+// validation flies beyond plants like the training ones.
+struct HeldOutGroups {
+  // The base plant as scenario 0 flies it (its noise and seed) on trajectories drawn from
+  // `families` (as PerturbationRanges::trajectory_families), family k mod n for the k-th.
+  int trajectories = 0;
+  std::vector<std::string> families;
+  // Plants perturbed within `wide` (a wider box than training's), with sensor noise, each on
+  // the base trajectory.
+  int wide_plants = 0;
+  PerturbationRanges wide;
+  int size() const { return trajectories + wide_plants; }
+};
+void validate(const HeldOutGroups& groups);
+
+// A set of scenarios, what each one is and what it flies.
+struct ScenarioSet {
+  std::vector<Scenario> scenarios;
+  std::vector<ScenarioKind> kinds;
+  // Per scenario: "" for the base trajectory, else a trajectory spec (core/trajectory_spec.h)
+  // or "base:time-scale=F" (the base time-scaled by F).
+  std::vector<std::string> trajectories;
+  bool any_trajectory() const;
+};
+
+// make_scenarios' `count` scenarios with the trajectories their families draw (training stream
+// only), then `held_out`'s groups. Each draw has a stream of its own (run seed, stream, index).
+ScenarioSet make_scenario_set(const Scenario& base, int count, std::uint64_t run_seed,
+                              const PerturbationRanges& ranges, ScenarioStream stream,
+                              const HeldOutGroups& held_out = {});
+
+// Throws std::invalid_argument naming the family: each must be "base[:time-scale=LO..HI]" or a
+// trajectory family trajectory_family_problem() accepts.
+void validate_trajectory_families(const std::vector<std::string>& families);
+
+// The trajectory a scenario set's entry names: `base` for "", `base` time-scaled for
+// "base:time-scale=F", else the spec's.
+QuinticTrajectory scenario_trajectory(const QuinticTrajectory& base, const std::string& spec);
 
 enum class Aggregate { kMean, kWorst, kCvar };
 // "mean", "worst", "cvar"; throws std::invalid_argument otherwise.
