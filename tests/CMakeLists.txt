@@ -16,6 +16,7 @@ function(quadtune_test name)
 endfunction()
 
 quadtune_test(vehicle_test quadtune_core)
+quadtune_test(atomic_file_test quadtune_core)
 quadtune_test(mixer_test quadtune_core)
 quadtune_test(trajectory_test quadtune_core)
 quadtune_test(design_plant_test quadtune_sim)
