@@ -7,9 +7,11 @@
 // and the command exits 128 + signal. A second signal changes nothing: the writes go on.
 //
 // Checkpoints. Every --checkpoint-seconds (5 s; 0: after every batch), and whenever 1 MiB of
-// history rows is waiting (so that memory stays flat however fast the rollouts), the same three
-// files are rewritten with the work so far. The folder always holds complete files, so a crash or a
-// kill at any moment leaves the last checkpoint.
+// history rows is waiting (so that memory stays flat however fast the rollouts), the rows since
+// the last checkpoint are appended to history.csv and best_gains.ini and summary.json are
+// rewritten, each synced to the disk. The folder always holds complete files (history.csv's
+// complete rows, cli/tune_outputs.h), so a crash or a kill at any moment leaves the last
+// checkpoint.
 //
 // Resume. `tune --resume DIR` is a deterministic replay: the options come from DIR/config.ini,
 // the optimiser runs again from the start with the same seed, and the evaluations in

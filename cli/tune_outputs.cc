@@ -1,7 +1,12 @@
 #include "cli/tune_outputs.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -182,17 +187,33 @@ HistoryWriter::HistoryWriter(std::string path, const std::vector<std::string>& c
 HistoryWriter HistoryWriter::continuing(std::string path, long rows) {
   HistoryWriter writer(std::move(path));
   writer.rows_ = rows;
+  writer.written_rows_ = rows;
   writer.started_ = true;
+  // The complete rows end at the last '\n' before the first NUL byte, if any.
+  std::ifstream in(writer.path_, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("cannot read {}", writer.path_));
+  std::vector<char> block(std::size_t{1} << 16);
+  std::size_t offset = 0;
+  while (in.read(block.data(), static_cast<std::streamsize>(block.size())) || in.gcount() > 0) {
+    const auto n = static_cast<std::size_t>(in.gcount());
+    const auto end = std::find(block.begin(), block.begin() + static_cast<std::ptrdiff_t>(n), '\0');
+    const auto last = std::find(std::make_reverse_iterator(end), block.rend(), '\n');
+    if (last != block.rend()) writer.written_bytes_ = offset + (last.base() - block.begin());
+    offset += n;
+    if (end != block.begin() + static_cast<std::ptrdiff_t>(n)) break;
+  }
+  in.close();
   std::error_code ec;
-  const auto size = std::filesystem::file_size(writer.path_, ec);
-  writer.written_bytes_ = ec ? 0 : static_cast<std::size_t>(size);
+  if (std::filesystem::file_size(writer.path_, ec) != writer.written_bytes_ && !ec) {
+    if (::truncate(writer.path_.c_str(), static_cast<off_t>(writer.written_bytes_)) != 0) {
+      throw std::runtime_error(fmt::format("cannot cut the torn last row off {}: {}", writer.path_,
+                                           std::strerror(errno)));
+    }
+  }
   return writer;
 }
 
-bool HistoryWriter::rows_due() const {
-  constexpr std::size_t kMinimum = 1 << 20;
-  return pending_.size() >= std::max(kMinimum, written_bytes_ / 32);
-}
+bool HistoryWriter::rows_due() const { return pending_.size() >= std::size_t{1} << 20; }
 
 void HistoryWriter::add(long index, const Evaluation& evaluation) {
   add_row(fmt::format("{},{},{}\n", index, evaluation_fields(evaluation),
@@ -206,20 +227,49 @@ void HistoryWriter::add_row(const std::string& row) {
 
 void HistoryWriter::checkpoint() {
   if (started_ && pending_.empty()) return;  // The file on disk is already complete.
-  AtomicFile file(path_);
-  if (started_) {
-    std::ifstream previous(path_, std::ios::binary);
-    if (!previous) throw std::runtime_error(fmt::format("cannot read back {}", path_));
-    file.stream() << previous.rdbuf();
+  if (!started_) {
+    write_file_atomically(path_, header_ + pending_);
+    written_bytes_ = header_.size() + pending_.size();
+    started_ = true;
   } else {
-    file.stream() << header_;
+    append_pending();
   }
-  file.stream() << pending_;
-  file.commit();
-  written_bytes_ += (started_ ? 0 : header_.size()) + pending_.size();
-  started_ = true;
+  written_rows_ = rows_;
   pending_.clear();
   pending_.shrink_to_fit();
+}
+
+void HistoryWriter::append_pending() {
+  // Written at the end of the complete rows, so that what an earlier failed append left there
+  // is overwritten, and cut back to them if this one fails.
+  const int fd = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
+  int error = fd < 0 ? errno : 0;
+  const char* data = pending_.data();
+  std::size_t left = pending_.size();
+  auto offset = static_cast<off_t>(written_bytes_);
+  while (error == 0 && left > 0) {
+    const ssize_t n = ::pwrite(fd, data, left, offset);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      error = n < 0 ? errno : EIO;
+      break;
+    }
+    data += n;
+    left -= static_cast<std::size_t>(n);
+    offset += n;
+  }
+  if (error == 0 && ::fdatasync(fd) != 0) error = errno;
+  if (error != 0 && fd >= 0) {
+    // Back to the complete rows; should this fail too, the next reader drops the torn ones.
+    [[maybe_unused]] const int cut = ::ftruncate(fd, static_cast<off_t>(written_bytes_));
+  }
+  if (fd >= 0 && ::close(fd) != 0 && error == 0 && errno != EINTR) error = errno;
+  if (error != 0) {
+    throw std::runtime_error(
+        fmt::format("appending to {} failed: {}; it keeps the {} rows of its last checkpoint",
+                    path_, std::strerror(error), written_rows_));
+  }
+  written_bytes_ += pending_.size();
 }
 
 CsvLog read_csv_log(const std::string& path, const std::string& header_row, std::size_t columns,
@@ -230,6 +280,8 @@ CsvLog read_csv_log(const std::string& path, const std::string& header_row, std:
   std::string line;
   bool header_seen = false;
   for (long number = 1; std::getline(in, line); ++number) {
+    // A row torn by a crash (see HistoryWriter): it and anything after it were never complete.
+    if (in.eof() || line.find('\0') != std::string::npos) break;
     const std::string at = fmt::format("{} line {}", path, number);
     if (!header_seen && line.rfind("# ", 0) == 0) {
       log.comments.push_back(line.substr(2));

@@ -16,11 +16,13 @@
 
 namespace quadtune {
 
-// The history grows by whole rows: each checkpoint() writes the complete file under a temporary
-// name (the previous complete file plus the rows since) and renames it into place, so a crash
-// leaves the previous complete history and memory stays flat however long the run: only the rows
-// since the last checkpoint are held, and the caller checkpoints once rows_due() (as well as every
-// few seconds).
+// The history grows by whole rows. The first checkpoint() writes the comment lines, the header
+// row and the rows so far as a new file (atomically, core/atomic_file.h); each later one appends
+// the rows added since and syncs the file, so that a checkpoint costs what it adds, not the whole
+// history. The file on disk is always the last checkpoint's complete rows, followed, after a
+// crash in the middle of an append, by part of the next ones: readers drop a last line without
+// its '\n' (read_csv_log), and continuing() cuts it off. Only the rows since the last checkpoint
+// are held in memory; the caller checkpoints once rows_due() (as well as every few seconds).
 
 // The gains' columns are those of `controller` (the 14, then its own).
 std::string history_header_row(ControllerKind controller = ControllerKind::kSeed);
@@ -31,8 +33,10 @@ class HistoryWriter {
   // history_header_row() unless another is given, for a log of other rows).
   HistoryWriter(std::string path, const std::vector<std::string>& comment_lines,
                 const std::string& header_row = history_header_row());
-  // Continues the complete history already at `path`, which holds `rows` rows; add() goes on at
-  // index `rows`.
+  // Continues the history at `path`, whose complete rows are `rows` rows; add() goes on at index
+  // `rows`. What follows the last complete row (a row torn by a crash: the bytes after the last
+  // '\n', or from a NUL byte on, where a file system extended the file before writing its data)
+  // is cut off. Throws std::runtime_error naming the file and the cause.
   static HistoryWriter continuing(std::string path, long rows);
 
   // A tune history's row.
@@ -40,19 +44,20 @@ class HistoryWriter {
   // Any row, ending in '\n'.
   void add_row(const std::string& row);
   // Writes the rows added since the last checkpoint (a new history is written even when empty).
+  // Throws std::runtime_error naming the file, the cause and the rows the file still holds.
   void checkpoint();
   long rows() const { return rows_; }
-  // True once the rows held reach 1 MiB or 1/32 of the file: memory stays at about 1 MiB for any
-  // history below 32 MiB (100,000 rows), and the copying of checkpoints stays linear in the file
-  // size beyond.
+  // True once the rows held reach 1 MiB: memory stays at about 1 MiB however long the history.
   bool rows_due() const;
 
  private:
   explicit HistoryWriter(std::string path) : path_(std::move(path)) {}
+  void append_pending();
   std::string path_;
   std::string pending_;
   long rows_ = 0;
-  std::size_t written_bytes_ = 0;  // Of the file on disk.
+  long written_rows_ = 0;          // In the file on disk.
+  std::size_t written_bytes_ = 0;  // Of the file on disk: its complete rows.
   bool started_ = false;
   std::string header_;
 };
@@ -90,8 +95,9 @@ struct HistoryLog {
 HistoryLog read_history(const std::string& path, ControllerKind controller = ControllerKind::kSeed);
 
 // A CSV log as HistoryWriter writes it: comment lines, `header_row`, then rows of `columns`
-// fields whose first is the index 0, 1, 2, ... Throws std::runtime_error naming the file and line
-// (and `what` the file should be) for anything else.
+// fields whose first is the index 0, 1, 2, ... A last line without its '\n', or a line with a NUL
+// byte and what follows it, is a row torn by a crash and left out. Throws std::runtime_error
+// naming the file and line (and `what` the file should be) for anything else.
 struct CsvLog {
   std::vector<std::string> comments;
   std::vector<std::vector<std::string>> rows;

@@ -5,6 +5,7 @@
 // --test-interrupt-after sends the process SIGINT itself), at a moment the test does not choose,
 // in the last batch, before anything was evaluated, from a history shorter than its summary.
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -109,6 +110,10 @@ class Resume : public ::testing::Test {
     EXPECT_NE(summary.find("\"signal\": \"SIGINT\""), std::string::npos) << summary;
     EXPECT_GE(history_rows(run), after);  // The batch in flight was finished and written.
     EXPECT_LT(history_rows(run), history_rows(reference));
+    // Checkpointed in whole rows: a prefix of the uninterrupted run's history.
+    const std::string partial = read(run / "history.csv");
+    EXPECT_EQ(read(reference / "history.csv").rfind(partial, 0), 0u);
+    EXPECT_EQ(partial.back(), '\n');
     const CommandResult resumed = quadtune("tune --resume " + shell_quote(run.string()));
     ASSERT_EQ(resumed.exit_code, 0) << resumed.out;
     expect_same_run(reference, run);
@@ -179,6 +184,49 @@ TEST_F(Resume, FromAFolderThatHoldsOnlyItsConfig) {
   const CommandResult r = quadtune("tune --resume " + shell_quote(run.string()));
   ASSERT_EQ(r.exit_code, 0) << r.out;
   expect_same_run(reference, run);
+}
+
+// A checkpoint appends the rows since the last one to the history on disk instead of writing the
+// whole file again: the file resumed is the file the interrupted run wrote, grown.
+TEST_F(Resume, AResumedRunAppendsToItsHistoryInPlace) {
+  const fs::path reference = folder("append_reference"), run = folder("append");
+  const std::string options = "--budget 150";
+  ASSERT_EQ(quadtune(tune(options, reference)).exit_code, 0);
+  ASSERT_EQ(
+      quadtune(tune(options, run) + " --checkpoint-seconds 0 --test-interrupt-after 40").exit_code,
+      130);
+  struct stat before {};
+  ASSERT_EQ(stat((run / "history.csv").c_str(), &before), 0);
+  const CommandResult r =
+      quadtune("tune --resume " + shell_quote(run.string()) + " --checkpoint-seconds 0");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  struct stat after {};
+  ASSERT_EQ(stat((run / "history.csv").c_str(), &after), 0);
+  EXPECT_EQ(after.st_ino, before.st_ino) << "history.csv was written anew, not appended to";
+  expect_same_run(reference, run);
+}
+
+// What a crash in the middle of an append leaves after the last complete row: part of the next
+// row, or zeros where a file system extended the file before it wrote the data. Resume cuts it
+// off and flies that row again.
+TEST_F(Resume, ARowTornByACrashIsCutOffAndFlownAgain) {
+  const fs::path reference = folder("torn_reference");
+  const std::string options = "--budget 100";
+  ASSERT_EQ(quadtune(tune(options, reference)).exit_code, 0);
+  const std::string complete = read(reference / "history.csv");
+  for (const std::string& tail : {std::string("half a row"), std::string(300, '\0')}) {
+    const fs::path run = folder("torn");
+    ASSERT_EQ(quadtune(tune(options, run) + " --test-interrupt-after 30").exit_code, 130);
+    const std::string rows = read(run / "history.csv");
+    ASSERT_EQ(complete.rfind(rows, 0), 0u);
+    const std::string next =
+        complete.substr(rows.size(), complete.find('\n', rows.size()) - rows.size());
+    std::ofstream(run / "history.csv", std::ios::app | std::ios::binary)
+        << (tail == "half a row" ? next.substr(0, next.size() / 2) : tail);
+    const CommandResult r = quadtune("tune --resume " + shell_quote(run.string()));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    expect_same_run(reference, run);
+  }
 }
 
 TEST_F(Resume, AHistoryShorterThanItsSummaryStillResumes) {
