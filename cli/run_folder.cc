@@ -1,5 +1,10 @@
 #include "cli/run_folder.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -9,7 +14,6 @@
 
 #include "cli/stop_signal.h"
 #include "cli/usage_error.h"
-#include "core/atomic_file.h"
 
 namespace quadtune {
 
@@ -30,14 +34,18 @@ void prepare_output_folder(const std::string& out) {
                     "folder that can be created and written",
                     quote(out), ec ? ec.message() : "a file is in the way"));
   }
-  try {
-    write_file_atomically(out + "/" + kWriteCheck, "");
-  } catch (const std::exception& e) {
+  // A name of this process's own, created and removed, never renamed: runs started together
+  // into one folder each check their own file, and the folder's lock, taken next, decides which
+  // of them runs.
+  const std::string check = fmt::format("{}/{}-{}", out, kWriteCheck, ::getpid());
+  const int fd = ::open(check.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
     throw UsageError(fmt::format(
         "option 'out' = {}: files cannot be written in the folder ({}); must be a writable folder",
-        quote(out), e.what()));
+        quote(out), std::strerror(errno)));
   }
-  fs::remove(out + "/" + kWriteCheck, ec);
+  ::close(fd);
+  ::unlink(check.c_str());
 }
 
 void refuse_to_replace_a_run(const std::string& out, bool overwrite,

@@ -7,16 +7,19 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <spawn.h>
 
+#include "cli/run_folder.h"
 #include "tests/run_quadtune.h"
 
 extern char** environ;
@@ -110,6 +113,51 @@ TEST(RunLock, AStaleLockOfAnEndedProcessIsTakenOverWithAWarning) {
             std::string::npos)
       << r.out;
   EXPECT_FALSE(fs::exists(dir / ".quadtune-lock"));
+}
+
+// Runs started together into one folder: each checks that it can write there, then the folder's
+// lock decides. A check that one run's clearing of the folder (remove_stale_temporaries, once it
+// holds the lock) can undo would fail the others with a message of its own instead.
+TEST(RunLock, AWriteCheckSurvivesAnotherRunClearingTheFolder) {
+  const fs::path dir = folder("write_check");
+  fs::create_directories(dir);
+  std::atomic<bool> done = false;
+  std::thread clearing([&] {
+    while (!done) quadtune::remove_stale_temporaries(dir.string(), {"history.csv"});
+  });
+  std::string failure;
+  for (int i = 0; i < 500 && failure.empty(); ++i) {
+    try {
+      quadtune::prepare_output_folder(dir.string());
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+  }
+  done = true;
+  clearing.join();
+  EXPECT_EQ(failure, "");
+}
+
+TEST(RunLock, OfThreeTunesStartedAtOnceTheLockDecides) {
+  const fs::path dir = folder("three");
+  std::vector<std::thread> starts;
+  CommandResult results[3];
+  for (int k = 0; k < 3; ++k) {
+    starts.emplace_back([&, k] { results[k] = quadtune(tune_args(dir, 3000)); });
+  }
+  for (std::thread& t : starts) t.join();
+  int ran = 0;
+  for (const CommandResult& r : results) {
+    ran += r.exit_code == 0;
+    if (r.exit_code == 0) continue;
+    // Refused by the lock, or (started after the first had finished) by the finished run.
+    const bool in_use =
+        r.exit_code == 1 && r.out.find("is in use by another quadtune (pid ") != std::string::npos;
+    const bool finished =
+        r.exit_code == 2 && r.out.find("holds a finished run") != std::string::npos;
+    EXPECT_TRUE(in_use || finished) << r.exit_code << ": " << r.out;
+  }
+  EXPECT_EQ(ran, 1);
 }
 
 TEST(RunLock, ParetoAndSweepRefuseAnOutputInUse) {
