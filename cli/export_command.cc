@@ -2,7 +2,7 @@
 // constants, JSON or a C++ header (cli/gains_export.h), on stdout or into a file.
 #include <algorithm>
 #include <cctype>
-#include <filesystem>
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -12,6 +12,7 @@
 #include "cli/flight_options.h"
 #include "cli/gains_export.h"
 #include "cli/option_parsing.h"
+#include "cli/run_folder.h"
 #include "cli/usage_error.h"
 #include "core/atomic_file.h"
 #include "core/build_info.h"
@@ -65,7 +66,8 @@ po::options_description export_options() {
     ("name", text(name_problem),
      fmt::format("the ROS node (ros-yaml; default {}) or the C++ variable (cpp; default {})",
                  kDefaultRosNode, kDefaultCppName).c_str())
-    ("out", text(), "write this file (atomically) instead of stdout");
+    ("out", text(), "write this file (atomically) instead of stdout")
+    ("overwrite", switch_value(false), "replace the --out file if it exists (else refused)");
   // clang-format on
   return d;
 }
@@ -100,6 +102,9 @@ int run_export(const CommandContext& context) {
     }
     export_options.name = vm["name"].as<std::string>();
   }
+  if (vm.count("out")) {
+    check_output_file("out", vm["out"].as<std::string>(), vm["overwrite"].as<bool>());
+  }
   const std::string source = vm["gains"].as<std::string>();
   const Gains gains = read_gain_set(source);
   export_options.comment_lines = {
@@ -111,16 +116,15 @@ int run_export(const CommandContext& context) {
     return 0;
   }
   const std::string out = vm["out"].as<std::string>();
-  constexpr const char* kAllowed = "must be a file name in a writable folder";
-  if (out.empty() || std::filesystem::is_directory(out)) {
-    throw UsageError(fmt::format("option 'out' = {}: is {}; {}", quote(out),
-                                 out.empty() ? "empty" : "a folder", kAllowed));
-  }
+  std::optional<AtomicFile> file;
   try {
-    write_file_atomically(out, text);
+    file.emplace(out);
   } catch (const std::runtime_error& e) {
-    throw UsageError(fmt::format("option 'out' = {}: {}; {}", quote(out), e.what(), kAllowed));
+    throw UsageError(fmt::format("option 'out' = {}: {}; must be a file name in a writable folder",
+                                 quote(out), e.what()));
   }
+  file->stream() << text;
+  file->commit();  // A failure here (a full disk) is the run's, not the option's.
   return 0;
 }
 

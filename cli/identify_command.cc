@@ -10,6 +10,8 @@
 #include "cli/json.h"
 #include "cli/option_parsing.h"
 #include "cli/plant_file.h"
+#include "cli/run_folder.h"
+#include "cli/run_lock.h"
 #include "cli/usage_error.h"
 #include "core/atomic_file.h"
 #include "core/build_info.h"
@@ -32,6 +34,7 @@ po::options_description identify_options() {
      "inertia, motor-time-constant, drag, rolling-moment")
     ("out", text(), "write the identified plant here (a plant file: the start plant with the "
      "fitted values)")
+    ("overwrite", switch_value(false), "replace the --out file if it exists (else refused)")
     ("plant", one_of(plant_preset_names()),
      "start plant preset (default crazys): the fit's start point and every value not fitted")
     ("plant-file", text(), "start plant file instead of a preset")
@@ -175,6 +178,9 @@ int run_identify(const CommandContext& context) {
   if (vm.count("trace") == 0) {
     throw UsageError("option 'trace' is required: the recorded flight, a CSV file");
   }
+  if (vm.count("out")) {
+    check_output_file("out", vm["out"].as<std::string>(), vm["overwrite"].as<bool>());
+  }
   if (vm.count("plant") && vm.count("plant-file")) {
     throw UsageError("options 'plant' and 'plant-file' are both given: give a preset or a file");
   }
@@ -241,6 +247,7 @@ int run_identify(const CommandContext& context) {
       comments.push_back(fmt::format("{} = {} +- {} (start {}){}", p.key, p.value, p.std_dev,
                                      p.start, p.identifiable ? "" : ", not identifiable"));
     }
+    refuse_a_folder_in_use(vm["out"].as<std::string>());  // A run that took it during the fit.
     write_file_atomically(vm["out"].as<std::string>(), format_plant_ini(identified, comments));
   }
   if (vm["json"].as<bool>()) {

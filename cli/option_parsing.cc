@@ -591,7 +591,7 @@ std::string recorded_command(const std::string& command, const std::vector<std::
   std::string text = "quadtune " + command;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& word = args[i];
-    bool drop = false;
+    bool drop = word == "--overwrite" || word.rfind("--overwrite=", 0) == 0;
     for (const std::string& option : dropped) {
       if (word == option) {
         ++i;  // Its value is the next word.

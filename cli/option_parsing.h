@@ -99,8 +99,9 @@ void parse_config_text(const std::string& text, const std::string& where,
                        ConfigKeyPlaces* earlier_files = nullptr);
 
 // "quadtune COMMAND ARGS..." for a file header, with the options in `dropped` and their values
-// left out (a file must not depend on its own name or on the thread count), each word quoted
-// for the shell where it needs it and control bytes shown as '?', so the result is one line.
+// left out (a file must not depend on its own name or on the thread count), and --overwrite (a
+// switch: whether the file may replace another, not what it holds), each word quoted for the
+// shell where it needs it and control bytes shown as '?', so the result is one line.
 std::string recorded_command(const std::string& command, const std::vector<std::string>& args,
                              const std::vector<std::string>& dropped);
 

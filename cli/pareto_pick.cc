@@ -11,6 +11,7 @@
 #include <fmt/ranges.h>
 
 #include "cli/flight_options.h"
+#include "cli/run_folder.h"
 #include "cli/usage_error.h"
 #include "core/atomic_file.h"
 #include "pareto/front.h"
@@ -56,6 +57,7 @@ po::options_description pareto_pick_options() {
     ("prefer", one_of(prefer_words())->default_value("knee"),
      "among the points kept: knee, or the objective to make lowest")
     ("out", text(), "the gains file to write (loadable by simulate and tune --gains)")
+    ("overwrite", switch_value(false), "replace the --out gains file if it exists (else refused)")
     ("help,h", "show this help");
   // clang-format on
   return d;
@@ -153,6 +155,7 @@ int run_pareto_pick(const CommandContext& context) {
   }
   const std::string dir = vm["pick"].as<std::string>();
   const std::string out = vm["out"].as<std::string>();
+  check_output_file("out", out, vm["overwrite"].as<bool>());
   PickRules rules;
   if (vm.count("max-rms")) rules.max_rms_m = vm["max-rms"].as<double>();
   if (vm.count("max-saturation")) rules.max_saturation = vm["max-saturation"].as<double>();

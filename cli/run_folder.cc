@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include "cli/run_lock.h"
 #include "cli/stop_signal.h"
 #include "cli/usage_error.h"
 
@@ -46,6 +47,22 @@ void prepare_output_folder(const std::string& out) {
   }
   ::close(fd);
   ::unlink(check.c_str());
+}
+
+void check_output_file(const std::string& option, const std::string& path, bool overwrite) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (path.empty() || fs::is_directory(status)) {
+    throw UsageError(
+        fmt::format("option '{}' = {}: is {}; must be a file name in a writable folder", option,
+                    quote(path), path.empty() ? "empty" : "a folder"));
+  }
+  if (fs::is_regular_file(status) && !overwrite) {
+    throw UsageError(fmt::format(
+        "option '{}' = {}: the file exists; give --overwrite to replace it, or another name",
+        option, quote(path)));
+  }
+  refuse_a_folder_in_use(path);
 }
 
 void refuse_to_replace_a_run(const std::string& out, bool overwrite,

@@ -15,6 +15,14 @@ namespace quadtune {
 // work, not a failure after the first checkpoint.
 void prepare_output_folder(const std::string& out);
 
+// Before any work, for a command that writes one file (`option` = `path`: simulate --trace,
+// sweep --out, export --out, pareto --pick --out, identify --out). A UsageError for an empty name,
+// a folder, or a file that exists unless `overwrite`, so that nothing is replaced by accident (a
+// trace over a run's best_gains.ini); a device or a FIFO (/dev/null) is written in place and not
+// refused (core/atomic_file.h). A std::runtime_error when a run holds the folder's lock
+// (refuse_a_folder_in_use, which the command calls again before it writes).
+void check_output_file(const std::string& option, const std::string& path, bool overwrite);
+
 // A new run in a folder that holds one of `files` would replace it: only with `overwrite`, so
 // that nothing computed is lost by accident. Throws UsageError naming the folder and the way out
 // (`quadtune COMMAND --resume`).

@@ -94,6 +94,24 @@ RunLock::~RunLock() {
   close(fd_);
 }
 
+void refuse_a_folder_in_use(const std::string& file) {
+  const std::string dir = std::filesystem::path(file).parent_path().string();
+  const std::string lock = folder_lock_path(dir.empty() ? "." : dir);
+  const int fd = open(lock.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return;  // No run has locked the folder (or it ended and removed its lock).
+  if (flock(fd, LOCK_SH | LOCK_NB) == 0) {
+    flock(fd, LOCK_UN);  // A lock file left by a run that ended.
+    close(fd);
+    return;
+  }
+  const std::string pid = held_pid(fd);
+  close(fd);
+  throw std::runtime_error(fmt::format(
+      "{} is in {}, which is in use by another quadtune (pid {}) that holds its lock {}; wait for "
+      "it to end, or write elsewhere",
+      quote(file), quote(dir.empty() ? "." : dir), pid.empty() ? "unknown" : pid, lock));
+}
+
 std::string folder_lock_path(const std::string& dir) { return dir + "/.quadtune-lock"; }
 
 std::string file_lock_path(const std::string& file) {

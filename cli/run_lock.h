@@ -29,6 +29,14 @@ class RunLock {
   int fd_ = -1;
 };
 
+// For a command that writes one file into a folder (simulate --trace, sweep --out, ...): throws
+// std::runtime_error ("FILE is in DIR, which is in use by quadtune (pid N) ...") when another
+// process holds the lock of that folder, a tune or a pareto run writing its files there. It takes
+// no lock itself, so that commands writing files of their own into one folder do not exclude
+// each other; a run started in the instant of the look (a shared flock, released at once) is
+// refused as if the folder were in use.
+void refuse_a_folder_in_use(const std::string& file);
+
 // The lock of a run folder (tune, pareto): DIR/.quadtune-lock.
 std::string folder_lock_path(const std::string& dir);
 // The lock of a single output file (sweep): a hidden file beside it, so that sweeps into one

@@ -12,6 +12,8 @@
 #include "cli/flight_options.h"
 #include "cli/json.h"
 #include "cli/plant_file.h"
+#include "cli/run_folder.h"
+#include "cli/run_lock.h"
 #include "cli/stop_signal.h"
 #include "cli/usage_error.h"
 #include "core/atomic_file.h"
@@ -30,6 +32,7 @@ po::options_description simulate_cli_options() {
     ("help,h", "show this help")
     ("config", text_list(), "INI file with any flight option (repeatable; a key in one file only)")
     ("trace", text(), "write a per-control-step CSV trace to this file")
+    ("overwrite", switch_value(false), "replace the --trace file if it exists (else refused)")
     ("json", "print one JSON object instead of a table");
   // clang-format on
   return d;
@@ -170,10 +173,7 @@ int run_simulate(const CommandContext& context) {
   if (vm.count("trace")) {
     const std::string path = vm["trace"].as<std::string>();
     constexpr const char* kAllowed = "must be a file name in a writable folder";
-    if (path.empty() || std::filesystem::is_directory(path)) {
-      throw UsageError(fmt::format("option 'trace' = {}: is {}; {}", quote(path),
-                                   path.empty() ? "empty" : "a folder", kAllowed));
-    }
+    check_output_file("trace", path, vm["overwrite"].as<bool>());
     install_stop_handlers();
     // Opened before the flight, so that an unwritable place is a usage error, not lost work.
     std::optional<AtomicFile> file;
@@ -198,6 +198,7 @@ int run_simulate(const CommandContext& context) {
                  signal_name(stop_signal()), path);
       return 128 + stop_signal();
     }
+    refuse_a_folder_in_use(path);  // A run that took the folder during the flight.
     file->commit();
   } else {
     result = fly(inputs);

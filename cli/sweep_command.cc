@@ -11,6 +11,7 @@
 #include "cli/commands.h"
 #include "cli/cost_options.h"
 #include "cli/flight_options.h"
+#include "cli/run_folder.h"
 #include "cli/run_lock.h"
 #include "cli/scenario_options.h"
 #include "cli/sweep_grid.h"
@@ -68,6 +69,7 @@ po::options_description sweep_cli_options() {
     ("help,h", "show this help")
     ("config", text_list(), "INI file with any sweep option (repeatable; a key in one file only)")
     ("out", text(), "the CSV file to write (required)")
+    ("overwrite", switch_value(false), "replace the --out file if it exists (else refused)")
     ("comment", text_list(),
      "a line for the CSV's comment header, e.g. how to regenerate it (repeatable)")
     ("threads", integer(1, kMaxThreads)->default_value(default_thread_count()),
@@ -192,6 +194,7 @@ int run_sweep(const CommandContext& context) {
 
   // A second sweep into the same table is refused while this one flies.
   const RunLock lock(file_lock_path(out), out, "sweep", *context.err);
+  check_output_file("out", out, vm["overwrite"].as<bool>());
 
   const std::size_t points = settings.grid.size();
   const int scenarios = settings.scenarios.count;
@@ -228,6 +231,7 @@ int run_sweep(const CommandContext& context) {
     end = config.find('\n', start);
     comments.push_back("config " + config.substr(start, end - start));
   }
+  refuse_a_folder_in_use(out);  // A run that took the folder while the sweep flew.
   write_file_atomically(out, sweep_csv(settings, rows, comments));
 
   std::size_t best = 0, failed = 0;

@@ -15,9 +15,9 @@ sets="gains=published,default_tune=$DEFAULT_GAINS"
 for axis in roll_pitch z; do
   layer=b2+b3
   [[ $axis == z ]] && layer=b1
-  run "$QUADTUNE" sweep --vary "$sets" --vary "$layer=0.01:100:21" --log "$layer" \
+  run "$QUADTUNE" sweep --overwrite --vary "$sets" --vary "$layer=0.01:100:21" --log "$layer" \
     "${SENSOR_NOISE[@]}" --threads "$THREADS" "${REGENERATE[@]}" --out "$out/b_$axis.csv"
-  run "$QUADTUNE" sweep --vary "$sets" --vary "$layer=0.01:100:21" --log "$layer" \
+  run "$QUADTUNE" sweep --overwrite --vary "$sets" --vary "$layer=0.01:100:21" --log "$layer" \
     --threads "$THREADS" "${REGENERATE[@]}" --out "$out/b_${axis}_noise_free.csv"
 done
 run "$PYTHON" "$STUDIES/plot/boundary_layer.py" "$out"

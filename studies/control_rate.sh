@@ -10,6 +10,6 @@ ensure_tuned_sets
 
 out=results/control_rate
 mkdir -p "$out"
-run "$QUADTUNE" sweep --vary "$COMPARED_SETS" --vary control-rate=1000,500,250,200,125,100,50 \
+run "$QUADTUNE" sweep --overwrite --vary "$COMPARED_SETS" --vary control-rate=1000,500,250,200,125,100,50 \
   --threads "$THREADS" "${REGENERATE[@]}" --out "$out/control_rate.csv"
 run "$PYTHON" "$STUDIES/plot/control_rate.py" "$out"

@@ -60,9 +60,9 @@ fly() {  # fly GAINS PLANT_OPTIONS...: one JSON line of the flight's metrics.
 } > "$work/cross_plant.jsonl"
 
 # (2) Identify, then tune.
-run "$QUADTUNE" simulate --plant-file "$work/true_plant.ini" --trace "$work/true_flight.csv" \
+run "$QUADTUNE" simulate --overwrite --plant-file "$work/true_plant.ini" --trace "$work/true_flight.csv" \
   > /dev/null
-run "$QUADTUNE" identify --trace "$work/true_flight.csv" --fit mass,inertia,motor-time-constant,drag \
+run "$QUADTUNE" identify --overwrite --trace "$work/true_flight.csv" --fit mass,inertia,motor-time-constant,drag \
   --out "$OUT/identified.ini" --json > "$OUT/identification.json"
 tune identified --plant-file "$OUT/identified.ini"
 # The default's rotor-limit budget (16.5 % of steps on the nominal plant) was set for crazys; a

@@ -55,7 +55,7 @@ for algo in $ALGORITHMS; do
     sets+="${sets:+,}$algo-$seed=$scratch/$algo-$seed/best_gains.ini"
   done
 done
-run "$QUADTUNE" sweep --vary "gains=$sets" --threads "$THREADS" \
+run "$QUADTUNE" sweep --overwrite --vary "gains=$sets" --threads "$THREADS" \
   --comment "regenerate: BUDGET=$BUDGET SEEDS=$SEEDS studies/optimizers.sh" \
   --out "$out/final_reflown.csv"
 run "$PYTHON" "$STUDIES/plot/optimizers.py" "$out" "$scratch" "$BUDGET" "$SEEDS" $ALGORITHMS

@@ -71,12 +71,12 @@ if ! run_is_current "$marked" "$key" pareto_command.txt; then
 fi
 cp "$marked/front.png" "$out/front.png"
 # shellcheck disable=SC2046
-run "$QUADTUNE" pareto --pick "$marked" $("$PYTHON" "$STUDIES/plot/pareto_pick.py" bounds "$marked") \
+run "$QUADTUNE" pareto --overwrite --pick "$marked" $("$PYTHON" "$STUDIES/plot/pareto_pick.py" bounds "$marked") \
   --prefer tracking --out "$out/recommended.ini"
 cp "$marked/knee.ini" "$scratch/knee.ini"
 # The recommended point, the knee, the default tune and the published set on plants neither the
 # tunes nor the front's validation drew (seed 7 of the validation stream), and the nominal one.
-run "$QUADTUNE" sweep --vary "gains=published,default=$DEFAULT_GAINS,recommended=$out/recommended.ini,knee=$scratch/knee.ini" \
+run "$QUADTUNE" sweep --overwrite --vary "gains=published,default=$DEFAULT_GAINS,recommended=$out/recommended.ini,knee=$scratch/knee.ini" \
   --scenarios $((VALIDATION + 1)) --scenario-stream validation --seed 7 --per-scenario \
   --threads "$THREADS" --out "$out/recommended_flights.csv" \
   --comment "regenerate: studies/pareto.sh (the recommended point against the default, the knee and the published set)"

@@ -18,14 +18,14 @@ mkdir -p "$out"
 sets="gains=published,public_95_6,public_100_5,public_90_10,default_tune=$DEFAULT_GAINS"
 sets+=",nominal_tune=$NOMINAL_GAINS,robust_worst=$ROBUST_WORST_GAINS"
 
-run "$QUADTUNE" sweep --vary "$sets" --vary plant=design,crazys --threads "$THREADS" \
+run "$QUADTUNE" sweep --overwrite --vary "$sets" --vary plant=design,crazys --threads "$THREADS" \
   "${REGENERATE[@]}" --out "$out/nominal_plants.csv"
 for how in mean worst; do
-  run "$QUADTUNE" sweep --vary "$sets" --scenarios 8 --aggregate "$how" --threads "$THREADS" \
+  run "$QUADTUNE" sweep --overwrite --vary "$sets" --scenarios 8 --aggregate "$how" --threads "$THREADS" \
     "${REGENERATE[@]}" --out "$out/training_$how.csv"
 done
-run "$QUADTUNE" sweep --vary "$sets" --scenarios 8 --per-scenario --threads "$THREADS" \
+run "$QUADTUNE" sweep --overwrite --vary "$sets" --scenarios 8 --per-scenario --threads "$THREADS" \
   "${REGENERATE[@]}" --out "$out/training_flights.csv"
-run "$QUADTUNE" sweep --vary "$sets" --scenarios 18 --scenario-stream validation --per-scenario \
+run "$QUADTUNE" sweep --overwrite --vary "$sets" --scenarios 18 --scenario-stream validation --per-scenario \
   --threads "$THREADS" "${REGENERATE[@]}" --out "$out/held_out_flights.csv"
 run "$PYTHON" "$STUDIES/plot/published_vs_tuned.py" "$out"

@@ -13,10 +13,10 @@ ensure_tuned_sets
 
 out=results/robustness
 mkdir -p "$out"
-run "$QUADTUNE" sweep --vary "$COMPARED_SETS" --vary mass-scale=0.7:1.3:13 --threads "$THREADS" \
+run "$QUADTUNE" sweep --overwrite --vary "$COMPARED_SETS" --vary mass-scale=0.7:1.3:13 --threads "$THREADS" \
   "${REGENERATE[@]}" --out "$out/mass.csv"
-run "$QUADTUNE" sweep --vary "$COMPARED_SETS" --vary wind-x=0:1:11 --threads "$THREADS" \
+run "$QUADTUNE" sweep --overwrite --vary "$COMPARED_SETS" --vary wind-x=0:1:11 --threads "$THREADS" \
   "${REGENERATE[@]}" --out "$out/wind.csv"
-run "$QUADTUNE" sweep --vary "$COMPARED_SETS" --vary wind-x=0:0.12:13 --threads "$THREADS" \
+run "$QUADTUNE" sweep --overwrite --vary "$COMPARED_SETS" --vary wind-x=0:0.12:13 --threads "$THREADS" \
   "${REGENERATE[@]}" --out "$out/wind_fine.csv"
 run "$PYTHON" "$STUDIES/plot/robustness.py" "$out"

@@ -16,12 +16,12 @@ scratch=$SCRATCH/seed_figures
 scenario=results/tuned/default/scenario.ini
 mkdir -p "$out" "$scratch"
 
-run "$QUADTUNE" sweep --config "$scenario" --vary "gains=published,default_tune=$DEFAULT_GAINS" \
+run "$QUADTUNE" sweep --overwrite --config "$scenario" --vary "gains=published,default_tune=$DEFAULT_GAINS" \
   --threads "$THREADS" "${REGENERATE[@]}" --out "$out/metrics.csv"
 for set in published default_tune; do
   gains=published
   [[ $set == default_tune ]] && gains=$DEFAULT_GAINS
-  run "$QUADTUNE" simulate --config "$scenario" --gains "$gains" --trace "$scratch/$set.csv" \
+  run "$QUADTUNE" simulate --overwrite --config "$scenario" --gains "$gains" --trace "$scratch/$set.csv" \
     > /dev/null
 done
 run "$PYTHON" "$STUDIES/plot/seed_figures.py" "$out" "$scratch" published default_tune

@@ -221,6 +221,28 @@ TEST(CliErrors, UnwritableOutputsAreUsageErrorsBeforeAnyWork) {
   EXPECT_TRUE(fs::is_regular_file(regular));
 }
 
+// A command that writes one file does not replace one that exists (a trace over a run's
+// best_gains.ini) unless --overwrite says so; each refuses before any work.
+TEST(CliErrors, AnExistingFileIsReplacedOnlyWithOverwrite) {
+  const std::string kept = file("kept.ini", "kept\n");
+  const std::string exists = "'" + kept + "': the file exists; give --overwrite to replace it";
+  expect_usage_errors({
+      {"simulate --trace " + kept + kShort, {"option 'trace' = " + exists}},
+      {"sweep --vary kd=1,2 --out " + kept + kShort, {"option 'out' = " + exists}},
+      {"export --format json --out " + kept, {"option 'out' = " + exists}},
+      {"pareto --pick " + scratch().string() + " --out " + kept, {"option 'out' = " + exists}},
+      {"identify --trace " + kept + " --out " + kept, {"option 'out' = " + exists}},
+  });
+  EXPECT_EQ(quadtune::testing::read_file_bytes(kept), "kept\n");
+  for (const std::string& replace :
+       {"simulate --trace " + kept + kShort, "sweep --vary kd=1,2 --out " + kept + kShort,
+        "export --format json --out " + kept}) {
+    const CommandResult r = quadtune(replace + " --overwrite");
+    EXPECT_EQ(r.exit_code, 0) << replace << "\n" << r.out;
+  }
+  EXPECT_EQ(quadtune::testing::read_file_bytes(kept).rfind("{\n  \"kp\": 40.0,", 0), 0u);
+}
+
 TEST(CliErrors, PositionalArgumentsRepeatsAndMissingValues) {
   expect_usage_errors({
       {"simulate design", {"unexpected argument 'design'"}},

@@ -93,8 +93,8 @@ TEST(Cli, SimulateShowsTheFourteenGainsItFlew) {
       << json.out;
   EXPECT_NE(json.out.find("\"gains_source\": \"published + options\""), std::string::npos)
       << json.out;
-  const std::string trace = temp_file("gains_trace.csv", "");
-  ASSERT_EQ(quadtune(options + " --trace " + trace).exit_code, 0);
+  const std::string trace = temp_file("gains_trace.csv", "");  // Exists: replaced when asked.
+  ASSERT_EQ(quadtune(options + " --trace " + trace + " --overwrite").exit_code, 0);
   std::ifstream in(trace);
   std::string header;
   for (std::string line; std::getline(in, line) && line.rfind("#", 0) == 0;) header += line + "\n";
@@ -257,6 +257,8 @@ TEST(Cli, TracesOfTheSameFlightInTwoFilesAreByteIdentical) {
   const auto first = dir / "quadtune_cli_test_trace_a.csv",
              second = dir / "quadtune_cli_test_b.csv";
   const std::string flight = "simulate --hold 0 --waypoints '0,0,0,1; 1,0.1,0,1' --noise-rate 0.01";
+  std::filesystem::remove(first);  // A trace is not written over an earlier run's.
+  std::filesystem::remove(second);
   ASSERT_EQ(quadtune(flight + " --trace " + first.string()).exit_code, 0);
   ASSERT_EQ(quadtune(flight + " --trace=" + second.string()).exit_code, 0);
   const std::string a = quadtune::testing::read_file_bytes(first);

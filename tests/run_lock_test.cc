@@ -160,6 +160,31 @@ TEST(RunLock, OfThreeTunesStartedAtOnceTheLockDecides) {
   EXPECT_EQ(ran, 1);
 }
 
+// A command that writes one file does not write it into the folder of a run in progress (a
+// sweep's table over a running tune's history.csv), --overwrite or not.
+TEST(RunLock, EveryCommandThatWritesAFileRefusesAFolderInUse) {
+  const fs::path dir = folder("single_files");
+  fs::create_directories(dir);
+  std::ostringstream warnings;
+  const quadtune::RunLock held(quadtune::folder_lock_path(dir.string()), dir.string(), "test",
+                               warnings);
+  const std::string in = (dir / "history.csv").string();
+  const std::string flight = " --plant design --hold 0 --waypoints '0,0,0,0; 0.2,0,0,0.1'";
+  for (const std::string& command :
+       {"simulate --trace " + in + flight, "sweep --vary kd=1,2 --out " + in + flight,
+        "export --format json --out " + in, "pareto --pick " + dir.string() + " --out " + in,
+        "identify --trace " + in + " --out " + in}) {
+    const CommandResult r = quadtune(command + " --overwrite");
+    EXPECT_EQ(r.exit_code, 1) << command << "\n" << r.out;
+    EXPECT_NE(r.out.find("'" + in + "' is in '" + dir.string() +
+                         "', which is in use by another quadtune (pid " + std::to_string(getpid())),
+              std::string::npos)
+        << command << "\n"
+        << r.out;
+  }
+  EXPECT_FALSE(fs::exists(in));
+}
+
 TEST(RunLock, ParetoAndSweepRefuseAnOutputInUse) {
   const fs::path dir = folder("pareto_sweep");
   fs::create_directories(dir);

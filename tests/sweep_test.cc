@@ -445,7 +445,8 @@ TEST(SweepCli, WritesTheSameCsvOnOneAndTwoThreads) {
   const CommandResult one = quadtune(args + " --threads 1");
   ASSERT_EQ(one.exit_code, 0) << one.out;
   const std::string first = read_file(out);
-  const CommandResult two = quadtune(args + " --threads=2");
+  // The same table replaced: --overwrite, like --threads, is not recorded in it.
+  const CommandResult two = quadtune(args + " --threads=2 --overwrite");
   ASSERT_EQ(two.exit_code, 0) << two.out;
   EXPECT_EQ(first, read_file(out));
   EXPECT_NE(one.out.find("swept 4 points x 2 scenarios = 8 flights"), std::string::npos) << one.out;
@@ -465,6 +466,7 @@ TEST(SweepCli, WritesTheSameCsvOnOneAndTwoThreads) {
 
 TEST(SweepCli, ConfigFileHoldsTheAxes) {
   const auto dir = std::filesystem::temp_directory_path() / "quadtune_sweep_test_config";
+  std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const auto config = dir / "sweep.ini";
   std::ofstream(config) << "vary = kd=1,2\nvary = plant=design\nhold = 1\n"

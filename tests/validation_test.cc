@@ -82,6 +82,7 @@ TEST_F(Validation, IsTheSweepItsConfigDescribes) {
 TEST_F(Validation, FliesPlantsTheTrainingNeverSaw) {
   // The training plants of the same seed, as sweep draws them.
   const fs::path training = dir_.parent_path() / "training.csv";
+  fs::remove(training);
   const CommandResult r =
       run_quadtune("sweep --vary gains=published --scenarios 6 --per-scenario --seed 7 --out " +
                    training.string());
