@@ -313,9 +313,21 @@ int run_tune(const CommandContext& context) {
     // Last: a summary that says "complete" vouches for the files above.
     write_file_atomically(dir + "summary.json", s.str() + "\n");
   };
+  // A file that cannot be written (a full disk) ends the run; the message says what the folder
+  // still holds and how to go on from it.
+  auto write_or_explain = [&](State state) {
+    try {
+      write_outputs(state);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(fmt::format(
+          "{}; {} holds the run's last checkpoint: continue it with quadtune tune --resume {} "
+          "once the cause is gone",
+          e.what(), job.out, job.out));
+    }
+  };
 
   TuneRecorder recorder(
-      history, log.rows, planned, job, [&] { write_outputs(State::kRunning); }, context);
+      history, log.rows, planned, job, [&] { write_or_explain(State::kRunning); }, context);
   recorder_ptr = &recorder;
   if (stop_signal() == 0) {
     job.settings.stop_requested = [] { return stop_signal() != 0; };
@@ -339,7 +351,7 @@ int run_tune(const CommandContext& context) {
     write_file_atomically(dir + "validation.csv", validation_csv(*validation, comments));
     write_file_atomically(dir + "validation.ini", validation_config(vm, *validation));
   }
-  write_outputs(complete ? State::kComplete : State::kInterrupted);
+  write_or_explain(complete ? State::kComplete : State::kInterrupted);
 
   std::ostream& out = *context.out;
   fmt::print(out, "{} on {} ({} scenario{}): {} evaluations, {} rollouts{}\n",

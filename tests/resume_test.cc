@@ -229,6 +229,37 @@ TEST_F(Resume, ARowTornByACrashIsCutOffAndFlownAgain) {
   }
 }
 
+// A file size limit fails a write as a full disk does (EFBIG for ENOSPC; SIGXFSZ ignored): the
+// run stops naming the cause, what its history keeps and how to go on, and the history resumes
+// to the uninterrupted run's files.
+TEST_F(Resume, AFailedWriteNamesItsCauseAndWhatWasKept) {
+  const fs::path reference = folder("full_reference"), run = folder("full");
+  const std::string options = "--budget 150 --checkpoint-seconds 0";
+  ASSERT_EQ(quadtune(tune(options, reference)).exit_code, 0);
+  const std::string command = "trap '' XFSZ; ulimit -f 64; exec " + std::string(QUADTUNE_BINARY) +
+                              " " + tune(options, run) + " 2>&1 >/dev/null";
+  FILE* pipe = popen(command.c_str(), "r");  // Through sh -c.
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  char buffer[4096];
+  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
+  const int status = pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1) << out;
+  const long rows = history_rows(run);
+  EXPECT_NE(out.find("appending to " + (run / "history.csv").string() +
+                     " failed: File too large; "
+                     "it keeps the " +
+                     std::to_string(rows) + " rows of its last checkpoint"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("continue it with quadtune tune --resume " + run.string()), std::string::npos)
+      << out;
+  const CommandResult r = quadtune("tune --resume " + shell_quote(run.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  expect_same_run(reference, run);
+}
+
 TEST_F(Resume, AHistoryShorterThanItsSummaryStillResumes) {
   const fs::path reference = folder("short_reference"), run = folder("short");
   const std::string options = "--budget 150";
