@@ -15,7 +15,6 @@
 #include <signal.h>
 
 #include <algorithm>
-#include <bit>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -65,14 +64,6 @@ const char* kHelp =
     "every feasible one. SIGINT or SIGTERM stops it after the generation in flight with every\n"
     "file complete; --resume DIR then continues it. --pick writes a point of a front as a gains\n"
     "file for simulate and tune --gains.\n\n";
-
-bool same_gains(const Gains& a, const Gains& b) {
-  const auto x = a.to_array(), y = b.to_array();
-  for (int i = 0; i < kGainCount; ++i) {
-    if (std::bit_cast<std::uint64_t>(x[i]) != std::bit_cast<std::uint64_t>(y[i])) return false;
-  }
-  return true;
-}
 
 // The objectives of a point by name, in physical units.
 std::string objectives_json(const std::vector<GainObjective>& objectives, const GainPoint& p) {
@@ -385,7 +376,7 @@ int run_pareto(const CommandContext& context) {
   job.search.stop_requested = [] { return stop_signal() != 0; };
   for (const ParetoRecord& r : log.rows) job.search.replay.fitness.push_back(r.point.fitness);
   job.search.replay.matches = [&](long index, const Eigen::VectorXd& u) {
-    return same_gains(space.to_gains(u), log.rows[index].point.evaluation.gains);
+    return gains_difference(space.to_gains(u), log.rows[index].point.evaluation.gains).empty();
   };
   job.search.replay.on_replayed = [&](long first, long count) {
     state.add({log.rows.begin() + first, log.rows.begin() + first + count});

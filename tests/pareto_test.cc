@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
@@ -200,6 +201,22 @@ TEST_F(Pareto, AnInterruptedRunResumesToTheFilesOfTheUninterruptedRun) {
               summary(read_file_bytes(dir_ / (std::string("ref_") + algo) / "summary.json")))
         << algo;
   }
+}
+
+// A law's own gains are searched values like the 14: an all.csv with one of them edited does not
+// resume.
+TEST_F(Pareto, AnEditedGainOfTheLawsOwnDoesNotResume) {
+  const std::string run = (dir_ / "edited").string();
+  ASSERT_EQ(pareto("--controller super-twisting --test-interrupt-after 13", "edited").exit_code,
+            130);
+  const std::string edited =
+      quadtune::testing::with_field(read_file_bytes(run + "/all.csv"), 5, "alpha1", "0.5");
+  std::ofstream(run + "/all.csv", std::ios::trunc) << edited;
+  const CommandResult r = run_quadtune("pareto --resume '" + run + "' --plot=false");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("evaluation 5: the search asked for another point than the log holds"),
+            std::string::npos)
+      << r.out;
 }
 
 // A front of four points with known figures: the rules must choose the row they say.

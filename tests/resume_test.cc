@@ -341,6 +341,22 @@ TEST_F(Resume, AnEditedHistoryIsARunTimeErrorNamingTheEvaluation) {
   }
 }
 
+// A law's own gains are searched values like the 14: one edited in the history is refused too.
+TEST_F(Resume, AnEditedGainOfTheLawsOwnIsARunTimeError) {
+  const fs::path run = folder("edited_alpha1");
+  ASSERT_EQ(
+      quadtune(tune("--budget 150 --controller super-twisting", run) + " --test-interrupt-after 40")
+          .exit_code,
+      130);
+  const std::string edited =
+      quadtune::testing::with_field(read(run / "history.csv"), 5, "alpha1", "0.5");
+  std::ofstream(run / "history.csv", std::ios::trunc) << edited;
+  const CommandResult r = quadtune("tune --resume " + shell_quote(run.string()));
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("evaluation 5 asks for alpha1 = "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("where the log holds 0.5"), std::string::npos) << r.out;
+}
+
 TEST_F(Resume, ANewRunRefusesAFolderThatHoldsARunUnlessTold) {
   const fs::path finished = folder("finished"), unfinished = folder("unfinished");
   const std::string options = "--budget 40";

@@ -4,11 +4,13 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace quadtune::testing {
 
@@ -44,6 +46,31 @@ inline std::string read_file_bytes(const std::filesystem::path& path) {
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+// `csv` (a history or all.csv: comment lines, a header row starting "index,", rows) with the
+// field in `column` of the row of `index` set to `value`.
+inline std::string with_field(const std::string& csv, long index, const std::string& column,
+                              const std::string& value) {
+  std::stringstream in(csv);
+  std::string out;
+  std::size_t at = 0;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> fields;
+    std::stringstream row(line);
+    for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+    if (line.rfind("index,", 0) == 0) {
+      at = static_cast<std::size_t>(std::find(fields.begin(), fields.end(), column) -
+                                    fields.begin());
+    }
+    if (line.rfind(std::to_string(index) + ",", 0) == 0) {
+      fields.at(at) = value;
+      line.clear();
+      for (const std::string& field : fields) line += (line.empty() ? "" : ",") + field;
+    }
+    out += line + "\n";
+  }
+  return out;
 }
 
 }  // namespace quadtune::testing

@@ -22,17 +22,6 @@ bool same_bits(double a, double b) {
   return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
 }
 
-// "" when `requested` is, bit for bit, what the log holds; else the first difference.
-std::string gains_difference(const Gains& requested, const Gains& logged) {
-  const auto r = requested.to_array(), l = logged.to_array();
-  for (int i = 0; i < kGainCount; ++i) {
-    if (!same_bits(r[i], l[i])) {
-      return fmt::format("{} = {} where the log holds {}", gain_names()[i], r[i], l[i]);
-    }
-  }
-  return "";
-}
-
 // "" when a flown evaluation reproduces the logged one bit for bit; else the first difference.
 std::string evaluation_difference(const Evaluation& flown, const Evaluation& logged) {
   const std::string gains = gains_difference(flown.gains, logged.gains);
@@ -151,6 +140,21 @@ constexpr const char* kReplayAdvice =
     "exactly; start it again without --resume";
 
 }  // namespace
+
+std::string gains_difference(const Gains& requested, const Gains& logged) {
+  if (requested.controller != logged.controller) {
+    return fmt::format("the {} controller where the log holds the {} controller",
+                       to_string(requested.controller), to_string(logged.controller));
+  }
+  const std::vector<double> r = gain_values(requested), l = gain_values(logged);
+  const std::vector<std::string_view> names = gain_names(requested.controller);
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    if (!same_bits(r[i], l[i])) {
+      return fmt::format("{} = {} where the log holds {}", names[i], r[i], l[i]);
+    }
+  }
+  return "";
+}
 
 TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneSettings& settings,
                      TuneObserver& observer) {

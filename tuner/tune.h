@@ -86,6 +86,11 @@ struct ReplayMismatch : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// "" when `requested` is, bit for bit, what `logged` holds: the same law and every gain it flies,
+// the 14 and its own (Gains::extra), each a value the search may have chosen; else the first
+// difference ("alpha1 = 2 where the log holds 3").
+std::string gains_difference(const Gains& requested, const Gains& logged);
+
 // Receives every evaluation in index order, from the thread that called run_tune; replayed ones
 // (index < settings.replay.size()) too.
 class TuneObserver {
