@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "core/atomic_file.h"
 #include "sim/rollout.h"
 #include "sim/trace_csv.h"
 #include "tuner/identify/identification.h"
@@ -38,7 +39,10 @@ PlantParams perturbed() {
   return p;
 }
 
-// An 8.5 s flight of the published set on `plant`, through quadtune's trace file.
+// An 8.5 s flight of the published set on `plant`, through quadtune's trace file. Written
+// atomically: each test runs in a process of its own (gtest_discover_tests), each writes the same
+// file at its start, and `ctest -j` runs them side by side, so a file truncated and written in
+// place could be read half written by another test (a torn row: "29 fields, the header has 39").
 std::string trace_file(const PlantParams& plant, const std::string& name) {
   const VehicleParams model = crazyflie2();
   const Gains gains = published_gains();
@@ -49,10 +53,11 @@ std::string trace_file(const PlantParams& plant, const std::string& name) {
   options.hold_s = 0.5;
   const RolloutInputs in{model, gains, trajectory, scenario, options, plant.crazys, plant.vehicle};
   const std::string path = (std::filesystem::temp_directory_path() / name).string();
-  std::ofstream out(path);
-  CsvTraceWriter writer(out, {"identify test"});
+  AtomicFile out(path);
+  CsvTraceWriter writer(out.stream(), {"identify test"});
   const RolloutResult r = fly(in, &writer);
   EXPECT_EQ(r.status, RolloutStatus::kOk);
+  out.commit();
   return path;
 }
 
@@ -190,7 +195,8 @@ TEST(Identify, ReadsAnyCsvThroughAColumnMapWithNonUniformTimes) {
   const std::string path =
       (std::filesystem::temp_directory_path() / "identify_other_logger.csv").string();
   {
-    std::ofstream out(path);
+    AtomicFile file(path);
+    std::ostream& out = file.stream();
     out << "# another logger\nt,px,py,pz,qx,qy,qz,r,p,yw,dr,dp,dy,m1,m2,m3,m4\n";
     for (std::size_t i = 0; i < ours.samples.size(); ++i) {
       const FlightSample& s = ours.samples[i];
@@ -202,6 +208,7 @@ TEST(Identify, ReadsAnyCsvThroughAColumnMapWithNonUniformTimes) {
                          s.euler_rate_rad_s[2], s.rotor_speed_rad_s[0], s.rotor_speed_rad_s[1],
                          s.rotor_speed_rad_s[2], s.rotor_speed_rad_s[3]);
     }
+    file.commit();
   }
   const FlightRecord other = read_flight_record(
       path, parse_column_map("time=t,x=px,y=py,z=pz,vx=qx,vy=qy,vz=qz,roll=r,pitch=p,yaw=yw,"
