@@ -1,6 +1,7 @@
 // Identification: known parameters of a perturbed plant come back from its simulated flight,
 // within 1 % without noise and within the reported standard deviations with sensor noise; the
 // flight's blind directions are named; bad records are clear errors.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -169,6 +170,37 @@ TEST(Identify, StandardDeviationsCoverTheErrorWithTheDefaultSensorNoiseSeeds1To3
 }
 TEST(Identify, StandardDeviationsCoverTheErrorWithTheDefaultSensorNoiseSeeds4To6) {
   expect_coverage(4, 6);
+}
+
+// Ceres orders the covariance by parameter index (the Subset manifold's tangent space), not by
+// the order the fit names them: each parameter must get its own standard deviation either way.
+TEST(Identify, EachParameterKeepsItsStandardDeviationInAnyOrderOfTheFit) {
+  const FlightRecord record =
+      with_sensor_noise(read_flight_record(perturbed_trace(), default_flight_columns()), 1);
+  IdentifyOptions sorted, shuffled;
+  sorted.fit = {kMass, kInertiaZz, kRotorDragCoefficient};
+  shuffled.fit = {kRotorDragCoefficient, kMass, kInertiaZz};
+  sorted.stride = shuffled.stride = 3 * kCoverageStride;  // 45 windows: enough, and fast.
+  const IdentifyReport a = identify_plant(record, nominal(), sorted);
+  const IdentifyReport b = identify_plant(record, nominal(), shuffled);
+  ASSERT_TRUE(a.covariance_ok && b.covariance_ok);
+  ASSERT_EQ(b.parameters.size(), 3u);
+  for (std::size_t i = 0; i < b.parameters.size(); ++i) {
+    EXPECT_EQ(b.parameters[i].parameter, shuffled.fit[i]);  // Reported in the order asked.
+    const auto same = std::find_if(a.parameters.begin(), a.parameters.end(), [&](auto& p) {
+      return p.parameter == b.parameters[i].parameter;
+    });
+    EXPECT_EQ(b.parameters[i].value, same->value) << same->key;
+    EXPECT_EQ(b.parameters[i].std_dev, same->std_dev) << same->key;
+  }
+  IdentifyOptions twice;
+  twice.fit = {kMass, kInertiaZz, kMass};
+  try {
+    identify_plant(record, nominal(), twice);
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "fit: mass is named twice");
+  }
 }
 
 TEST(Identify, NamesWhatTheFlightCannotIdentify) {

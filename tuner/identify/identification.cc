@@ -77,6 +77,11 @@ struct ParameterScaling {
 
 void check_options(const IdentifyOptions& o) {
   if (o.fit.empty()) throw std::invalid_argument("fit: name at least one parameter");
+  for (auto p = o.fit.begin(); p != o.fit.end(); ++p) {
+    if (std::find(o.fit.begin(), p, *p) != p) {
+      throw std::invalid_argument(fmt::format("fit: {} is named twice", parameter_table()[*p].key));
+    }
+  }
   if (o.horizon < 1) throw std::invalid_argument("horizon must be at least 1 sample");
   if (o.stride < 0) throw std::invalid_argument("stride must be at least 0");
   const auto positive = require_positive;
@@ -441,9 +446,9 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
   }
 
   // Covariance of the free parameters (Ceres, in the manifold's tangent space: the free ones in
-  // order), the nodes' share taken out: Ceres inverts the whole J'J, nodes included, and
-  // returns the parameters' block. The weights are the measured noise levels, so no further
-  // scale. SPARSE_QR (SuiteSparse's SPQR on the sparse Jacobian) and not DENSE_SVD: J'J has
+  // index order, free_index below), the nodes' share taken out: Ceres inverts the whole J'J, nodes
+  // included, and returns the parameters' block. The weights are the measured noise levels, so no
+  // further scale. SPARSE_QR (SuiteSparse's SPQR on the sparse Jacobian) and not DENSE_SVD: J'J has
   // 16 x windows + parameters columns (some 6000 on a 10 s flight), whose dense SVD takes
   // minutes and gigabytes, while the sparse QR of this block-diagonal-plus-a-band structure
   // takes a fraction of a second. SPARSE_QR gives no covariance where the flight cannot tell
@@ -467,7 +472,10 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
   // direction the flight cannot see.
   Eigen::MatrixXd information = marginal_information(jacobian, free, node_size);
   std::vector<bool> identifiable(free, true);
+  // The Subset manifold's tangent space, and so the covariance and the Jacobian's parameter
+  // columns, holds the free parameters in index order, whatever the order of options.fit.
   std::vector<int> free_index(options.fit.begin(), options.fit.end());
+  std::sort(free_index.begin(), free_index.end());
   Eigen::VectorXd unit(free);
   for (int col = 0; col < free; ++col) {
     const double d = information(col, col);
@@ -498,8 +506,9 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
   }
 
   report.plant = start;
-  for (int col = 0; col < free; ++col) {
-    const PlantParameter k = options.fit[col];
+  for (const PlantParameter k : options.fit) {
+    const int col =
+        static_cast<int>(std::find(free_index.begin(), free_index.end(), k) - free_index.begin());
     FittedParameter f;
     f.parameter = k;
     f.key = parameter_table()[k].key;
