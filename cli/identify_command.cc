@@ -62,6 +62,10 @@ po::options_description identify_options() {
      "where the loss leaves the quadratic (a residual block's RMS, in noise levels)")
     ("max-iterations", integer(1, 10000)->default_value(d.max_iterations),
      "Levenberg-Marquardt iterations at most")
+    ("max-memory", number(Range::above(0.0))->default_value(d.max_memory_mb),
+     "refuse, before it starts, a fit estimated to need more memory than this (MB): about 10 kB "
+     "per sample in the windows at the default horizon and stride, 0.9 GB for a 70 s record at "
+     "1 kHz")
     ("json", switch_value(), "print the report as one JSON object");
   // clang-format on
   return o;
@@ -109,7 +113,7 @@ std::string report_text(const IdentifyReport& r, const std::string& source,
   } else {
     for (const std::string& s : r.unidentifiable) line("not identifiable from this flight: " + s);
   }
-  if (!r.covariance_ok) line("Ceres could not compute the covariance: no standard deviations");
+  if (!r.covariance_ok) line("no standard deviations: the flight does not identify every one");
   return out;
 }
 
@@ -215,6 +219,7 @@ int run_identify(const CommandContext& context) {
                               : IdentifyLoss::kHuber;
   o.loss_scale = vm["loss-scale"].as<double>();
   o.max_iterations = vm["max-iterations"].as<int>();
+  o.max_memory_mb = vm["max-memory"].as<double>();
 
   std::map<std::string, std::string> columns = default_flight_columns();
   if (vm.count("columns")) {

@@ -290,6 +290,63 @@ TEST(Identify, RecoversTheMotorLagFromRotorCommandsAlone) {
   }
 }
 
+// Ceres logs each residual block it cannot evaluate, with its values, through Google logging on
+// stderr: a start plant of absurd inertia, whose predictions overflow, did so on every iteration.
+// The report says what matters; stderr stays empty.
+TEST(Identify, CeresLogsNothingOnAStartPlantItCannotEvaluate) {
+  const FlightRecord record = read_flight_record(perturbed_trace(), default_flight_columns());
+  PlantParams absurd = nominal();
+  absurd.vehicle.inertia_xx_kg_m2 = absurd.vehicle.inertia_yy_kg_m2 = 1e-11;
+  IdentifyOptions o = fit("mass,drag");
+  o.stride = 3 * kCoverageStride;
+  ::testing::internal::CaptureStderr();
+  identify_plant(record, absurd, o);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+}
+
+// Nothing is read without bound: the header row must come within the first 64 KiB and no line may
+// be longer, and a fit that would need more memory than allowed is refused before it starts.
+TEST(Identify, BoundsWhatItReadsAndTheMemoryOfTheFit) {
+  const auto dir = std::filesystem::temp_directory_path();
+  auto expect_error = [](const std::string& path, const std::string& message) {
+    try {
+      read_flight_record(path, default_flight_columns());
+      ADD_FAILURE() << path;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  };
+  const std::string comments = (dir / "identify_comments.csv").string();
+  {
+    std::ofstream out(comments);
+    for (int i = 0; i < 2000; ++i) out << "# a comment line of some forty characters\n";
+  }
+  expect_error(comments, "has no header row (CSV, columns named) in its first 64 KiB");
+  const std::string binary = (dir / "identify_binary.csv").string();
+  std::ofstream(binary) << std::string(200 << 10, 'x');
+  expect_error(binary, "has no header row (CSV, columns named) in its first 64 KiB");
+  std::string head;
+  {
+    std::ifstream in(perturbed_trace());
+    for (std::string line; std::getline(in, line) && head.find("\ntime_s,") == std::string::npos;)
+      head += line + "\n";
+  }
+  const std::string long_row = (dir / "identify_long_row.csv").string();
+  std::ofstream(long_row) << head << std::string(70 << 10, '1') << "\n";
+  expect_error(long_row, "is longer than 64 KiB: not a CSV record");
+
+  IdentifyOptions o = fit("mass");
+  o.max_memory_mb = 10.0;
+  try {
+    identify_plant(read_flight_record(perturbed_trace(), default_flight_columns()), nominal(), o);
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("MB, above the 10 MB allowed (--max-memory)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Identify, AMissingColumnAndATooShortFlightAreClearErrors) {
   try {
     read_flight_record(perturbed_trace(), parse_column_map("vz=climb_rate"));

@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -33,6 +34,31 @@ bool is_command(const std::string& quantity) { return quantity.rfind("w_cmd", 0)
 bool is_speed(const std::string& quantity) {
   return quantity.size() == 2 && quantity[0] == 'w' && quantity[1] >= '1' && quantity[1] <= '4';
 }
+
+// No line, and nothing before the header row, is longer than this: a file that is not a CSV (a
+// binary file, /dev/zero) is refused after this much, not read to the end of memory.
+constexpr std::streamsize kMaxLineBytes = 64 << 10;
+
+// The lines of a stream, each at most kMaxLineBytes long.
+class LineReader {
+ public:
+  enum class Result { kLine, kEnd, kTooLong };
+  explicit LineReader(std::istream& in) : in_(in), buffer_(kMaxLineBytes + 1) {}
+  // The next line into `line`, without its '\n' (the last one may lack it).
+  Result next(std::string& line) {
+    in_.getline(buffer_.data(), kMaxLineBytes + 1);
+    const std::streamsize extracted = in_.gcount();  // With the '\n', when there was one.
+    if (in_.fail() && !in_.eof()) return Result::kTooLong;
+    if (in_.fail() && extracted == 0) return Result::kEnd;
+    line.assign(buffer_.data(), static_cast<std::size_t>(in_.eof() ? extracted : extracted - 1));
+    if (in_.eof()) in_.clear(std::ios::eofbit);
+    return Result::kLine;
+  }
+
+ private:
+  std::istream& in_;
+  std::vector<char> buffer_;
+};
 
 std::string header_excerpt(const std::vector<std::string>& header) {
   return header.size() > 12
@@ -109,16 +135,26 @@ FlightRecord read_flight_record(const std::string& path,
   std::string line;
   long line_number = 0;
   std::vector<std::string> header;
-  while (std::getline(in, line)) {
+  LineReader lines(in);
+  std::streamsize before_header = 0;
+  while (before_header <= kMaxLineBytes) {
+    const LineReader::Result read = lines.next(line);
+    if (read == LineReader::Result::kEnd) break;
     ++line_number;
+    before_header += read == LineReader::Result::kTooLong
+                         ? kMaxLineBytes + 1
+                         : static_cast<std::streamsize>(line.size()) + 1;
+    if (before_header > kMaxLineBytes) break;
     const std::string t = trimmed(line);
     if (t.empty() || t[0] == '#') continue;
     header = split(t, ',');
     break;
   }
   if (header.empty()) {
-    throw std::invalid_argument(
-        fmt::format("{} has no header row (CSV, columns named)", record.source));
+    throw std::invalid_argument(fmt::format(
+        "{} has no header row (CSV, columns named){}", record.source,
+        before_header > kMaxLineBytes ? fmt::format(" in its first {} KiB", kMaxLineBytes >> 10)
+                                      : ""));
   }
   // Where each quantity sits in a row (-1: not there).
   std::map<std::string, int> index;
@@ -161,8 +197,12 @@ FlightRecord read_flight_record(const std::string& path,
   record.has_commands = commands == 4;
   record.has_speeds = speeds == 4;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  while (std::getline(in, line)) {
+  for (LineReader::Result read; (read = lines.next(line)) != LineReader::Result::kEnd;) {
     ++line_number;
+    if (read == LineReader::Result::kTooLong) {
+      throw std::invalid_argument(fmt::format("{} line {} is longer than {} KiB: not a CSV record",
+                                              record.source, line_number, kMaxLineBytes >> 10));
+    }
     const std::string t = trimmed(line);
     if (t.empty() || t[0] == '#') continue;
     const std::vector<std::string> fields = split(t, ',');

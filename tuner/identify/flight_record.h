@@ -3,7 +3,9 @@
 // column map, so that quadtune's own traces and any other log read the same way.
 //
 // The CSV: '#' comment lines anywhere, one header row naming the columns, then one row of numbers
-// per sample. Timestamps must strictly increase; they need not be uniform.
+// per sample. Timestamps must strictly increase; they need not be uniform. No line is longer than
+// 64 KiB and the header row comes within the first 64 KiB, so that a file that is no CSV is
+// refused at once, not read to the end of memory.
 #pragma once
 
 #include <array>
@@ -44,9 +46,9 @@ struct FlightRecord {
 };
 
 // Reads `path`; throws std::invalid_argument naming the file, the line and the column: a missing
-// file, a missing column (with the --columns entry that would map it), neither rotor speeds nor
-// rotor commands, a value that is not a
-// finite number, a row of the wrong width, timestamps that do not increase.
+// file, no header row within the first 64 KiB, a line above 64 KiB, a missing column (with the
+// --columns entry that would map it), neither rotor speeds nor rotor commands, a value that is
+// not a finite number, a row of the wrong width, timestamps that do not increase.
 FlightRecord read_flight_record(const std::string& path,
                                 const std::map<std::string, std::string>& columns);
 

@@ -4,11 +4,13 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
 #include <ceres/ceres.h>
 #include <fmt/format.h>
+#include <glog/logging.h>
 
 #include "core/value_checks.h"
 #include "tuner/identify/marginal_information.h"
@@ -92,6 +94,7 @@ void check_options(const IdentifyOptions& o) {
   positive(o.sigma_rate_rad_s, "sigma-rate");
   positive(o.sigma_rotor_speed_rad_s, "sigma-rotor-speed");
   positive(o.loss_scale, "loss-scale");
+  positive(o.max_memory_mb, "max-memory");
 }
 
 std::string joined_keys(const std::vector<int>& parameters, const std::vector<int>& free) {
@@ -152,6 +155,50 @@ WindowPlan plan_windows(const std::vector<Measurement>& samples, const IdentifyO
   }
   return plan;
 }
+
+// The memory a fit needs (MB), an upper estimate: the Jacobians of the residuals (Ceres' own and
+// the one evaluated for the report) take about 26 bytes per residual and column, the rest some
+// 50 MB (measured on records of 130 to 940 windows, with horizons of 20 and 40).
+double estimated_memory_mb(const std::vector<WindowSpan>& spans, int node_size, int free) {
+  double residuals = 0.0;
+  for (const WindowSpan& w : spans) residuals += (w.last - w.first + 1) * node_size;
+  return 64.0 + 32.0 * residuals * (free + node_size) / (1 << 20);
+}
+
+// Ceres logs through Google logging on stderr what the report says already (a residual block it
+// could not evaluate, with its values: hundreds of lines on a record the plant cannot fly). While
+// a fit runs only fatal messages pass; counted, so that fits on several threads restore the level
+// when the last one ends.
+class QuietCeres {
+ public:
+  QuietCeres() {
+    const std::lock_guard<std::mutex> lock(mutex());
+    if (fits()++ == 0) {
+      saved() = FLAGS_minloglevel;
+      FLAGS_minloglevel = google::GLOG_FATAL;
+    }
+  }
+  ~QuietCeres() {
+    const std::lock_guard<std::mutex> lock(mutex());
+    if (--fits() == 0) FLAGS_minloglevel = saved();
+  }
+  QuietCeres(const QuietCeres&) = delete;
+  QuietCeres& operator=(const QuietCeres&) = delete;
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static int& fits() {
+    static int n = 0;
+    return n;
+  }
+  static int& saved() {
+    static int level = 0;
+    return level;
+  }
+};
 
 // A robust loss whose quadratic part holds a block of `residuals` whose RMS is below
 // `loss_scale` noise levels.
@@ -353,6 +400,15 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
         warmup_s > 0.0 ? fmt::format(", after {:.3g} s of rotor commands", warmup_s) : "", needed));
   }
 
+  const double memory_mb = estimated_memory_mb(plan.spans, node_size, free);
+  if (memory_mb > options.max_memory_mb) {
+    throw std::invalid_argument(fmt::format(
+        "{}: a fit of its {} windows needs about {:.0f} MB, above the {:.0f} MB allowed "
+        "(--max-memory); fit every k-th window with --stride k x {} (k > 1), or allow more",
+        record.source, plan.spans.size(), memory_mb, options.max_memory_mb, options.horizon + 1));
+  }
+
+  const QuietCeres quiet;
   const ParameterScaling scaling(start);
   std::array<double, kParameterCount> theta{};
   const NoiseLevels assumed = {options.sigma_position_m, options.sigma_velocity_m_s,
@@ -445,27 +501,6 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
     }
   }
 
-  // Covariance of the free parameters (Ceres, in the manifold's tangent space: the free ones in
-  // index order, free_index below), the nodes' share taken out: Ceres inverts the whole J'J, nodes
-  // included, and returns the parameters' block. The weights are the measured noise levels, so no
-  // further scale. SPARSE_QR (SuiteSparse's SPQR on the sparse Jacobian) and not DENSE_SVD: J'J has
-  // 16 x windows + parameters columns (some 6000 on a 10 s flight), whose dense SVD takes
-  // minutes and gigabytes, while the sparse QR of this block-diagonal-plus-a-band structure
-  // takes a fraction of a second. SPARSE_QR gives no covariance where the flight cannot tell
-  // the parameters apart (rank deficiency): the report then says which, from the marginal
-  // information below.
-  ceres::Covariance::Options covariance_options;
-  covariance_options.algorithm_type = ceres::SPARSE_QR;
-  covariance_options.num_threads = 1;
-  ceres::Covariance covariance(covariance_options);
-  const std::vector<std::pair<const double*, const double*>> blocks = {
-      {theta.data(), theta.data()}};
-  std::vector<double> c(static_cast<std::size_t>(free * free),
-                        std::numeric_limits<double>::quiet_NaN());
-  report.covariance_ok =
-      covariance.Compute(blocks, &problem) &&
-      covariance.GetCovarianceBlockInTangentSpace(theta.data(), theta.data(), c.data());
-
   // Identifiability: the information about the parameters once the nodes have absorbed what
   // they can (tuner/identify/marginal_information.h), normalised to a unit diagonal; a relative
   // eigenvalue below 1e-12 (a singular value of the Jacobian below 1e-6 of the largest) is a
@@ -505,6 +540,21 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
         joined_keys(involved, free_index), std::sqrt(relative)));
   }
 
+  // The covariance of the free parameters (in the manifold's tangent space: free_index's order)
+  // is the inverse of that information: the parameters' block of (J'J)^-1, the nodes'
+  // uncertainty in it (the Schur complement's identity). It is the block Ceres' Covariance
+  // returns, without Ceres' factorisation of the whole J (a sparse QR that needs more memory
+  // than the fit). The weights are the measured noise levels, so no further scale. A direction
+  // the flight cannot see has no finite variance: then there are no standard deviations.
+  Eigen::MatrixXd c =
+      Eigen::MatrixXd::Constant(free, free, std::numeric_limits<double>::quiet_NaN());
+  report.covariance_ok = largest > 0.0 && values[0] >= 1e-12 * largest;
+  if (report.covariance_ok) {
+    const Eigen::MatrixXd& v = eigen.eigenvectors();
+    c = unit.asDiagonal() * v * values.cwiseInverse().asDiagonal() * v.transpose() *
+        unit.asDiagonal();
+  }
+
   report.plant = start;
   for (const PlantParameter k : options.fit) {
     const int col =
@@ -514,7 +564,7 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
     f.key = parameter_table()[k].key;
     f.start = scaling.start[k];
     f.value = scaling.start[k] + theta[k] * scaling.scale[k];
-    const double var = c[static_cast<std::size_t>(col * free + col)];
+    const double var = c(col, col);
     f.std_dev = report.covariance_ok ? std::sqrt(std::max(0.0, var)) * scaling.scale[k]
                                      : std::numeric_limits<double>::quiet_NaN();
     f.identifiable = identifiable[col];

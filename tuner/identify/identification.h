@@ -16,8 +16,9 @@
 // in variables): CrazyS's rotor drag turns a start velocity 5 mm/s off into a moment that the
 // fit explains by a wrong inertia (Ixx came out 3.4 times too large that way). A node is
 // estimated from all the window's samples, so its error is what the data cannot tell, and the
-// parameters' covariance, taken with the nodes (Ceres' Covariance inverts the whole J'J), holds
-// their uncertainty too. Why windows that are not chained: with no residual holding two nodes
+// parameters' covariance, taken with the nodes (the inverse of the parameters' information once
+// the nodes are eliminated, which is the parameters' block of the whole (J'J)^-1), holds their
+// uncertainty too. Why windows that are not chained: with no residual holding two nodes
 // the nodes form an independent set, so a Schur solver (DENSE_SCHUR) eliminates them window by
 // window; a chain of continuity residuals would make the reduced system as large as the
 // flight. What the chain would add (the record's information across window boundaries) is one
@@ -29,7 +30,7 @@
 // lowest sample) are left out: the prediction has no ground contact. Two solves: the second
 // weighs each channel group by the noise level the first one's residuals show.
 //
-// The report: the fitted values, their standard deviations from Ceres' covariance (with the
+// The report: the fitted values, their standard deviations from that covariance (with the
 // measured noise levels), the residual RMS per state in physical units, the noise levels, and
 // which fitted parameters the flight cannot identify (directions of the parameters' marginal
 // information, the nodes eliminated, with a relative singular value below 1e-6: e.g. mass
@@ -65,6 +66,11 @@ struct IdentifyOptions {
   IdentifyLoss loss = IdentifyLoss::kHuber;
   double loss_scale = 3.0;  // Where the loss leaves the quadratic: a block's RMS in noise levels.
   int max_iterations = 100;
+  // A fit estimated to need more memory than this (MB) is refused before it starts: the
+  // Jacobians Ceres keeps grow with the windows, by about 26 bytes per residual and column
+  // (fitted parameters plus the node's size), some 10 kB per sample at the default horizon and
+  // stride, above some 50 MB for the rest.
+  double max_memory_mb = 4096.0;
 };
 
 // "mass,inertia,motor-time-constant,drag" -> parameters. Names are the plant file's keys of the
@@ -79,7 +85,7 @@ struct FittedParameter {
   std::string key;
   double start = 0.0;
   double value = 0.0;
-  double std_dev = 0.0;  // NaN when Ceres' covariance could not be computed.
+  double std_dev = 0.0;  // NaN when a fitted parameter is not identifiable (covariance_ok).
   bool identifiable = true;
 };
 
@@ -107,12 +113,14 @@ struct IdentifyReport {
   double initial_cost = 0.0, final_cost = 0.0;
   std::string termination;  // Ceres' termination type and message.
   bool converged = false;
-  bool covariance_ok = false;
+  bool covariance_ok = false;  // Every fitted parameter identifiable: standard deviations.
 };
 
 // Fits `options.fit` of `start` to `record`. Throws std::invalid_argument for a record that
 // cannot identify them: too short (fewer usable windows than needed), no commands when the motor
-// lag is fitted, neither rotor speeds nor commands, a plant start point that is not valid.
+// lag is fitted, neither rotor speeds nor commands, a plant start point that is not valid, a fit
+// above options.max_memory_mb. Ceres' own log (Google logging on stderr: residual blocks it could
+// not evaluate, with their values) is silenced while it runs; the report says what matters.
 IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& start,
                               const IdentifyOptions& options);
 
