@@ -1,6 +1,7 @@
 // quadtune identify: fit plant parameters to a recorded flight (tuner/identify/identification.h)
 // and write the identified plant as a plant file.
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -66,7 +67,9 @@ po::options_description identify_options() {
      "refuse, before it starts, a fit estimated to need more memory than this (MB): about 10 kB "
      "per sample in the windows at the default horizon and stride, 0.9 GB for a 70 s record at "
      "1 kHz")
-    ("json", switch_value(), "print the report as one JSON object");
+    ("json", switch_value(), "print the report as one JSON object")
+    ("force", switch_value(false), "write --out although the fit does not match the record "
+     "(residuals far above the record's noise, a value outside its physical range)");
   // clang-format on
   return o;
 }
@@ -114,6 +117,15 @@ std::string report_text(const IdentifyReport& r, const std::string& source,
     for (const std::string& s : r.unidentifiable) line("not identifiable from this flight: " + s);
   }
   if (!r.covariance_ok) line("no standard deviations: the flight does not identify every one");
+  line(fmt::format(
+      "residuals over the noise the record shows: position {:.3g}, velocity {:.3g}, attitude "
+      "{:.3g}, body rate {:.3g}{}",
+      r.residual_to_record_noise[0], r.residual_to_record_noise[1], r.residual_to_record_noise[2],
+      r.residual_to_record_noise[3],
+      std::isnan(r.residual_to_record_noise[4])
+          ? ""
+          : fmt::format(", rotor speed {:.3g}", r.residual_to_record_noise[4])));
+  for (const std::string& s : r.mismatch) line("model mismatch: " + s);
   return out;
 }
 
@@ -161,6 +173,18 @@ std::string report_json(const IdentifyReport& r, const std::string& source,
     list += (i ? ", " : "") + json_quote(r.unidentifiable[i]);
   }
   j.add_raw("unidentifiable", list + "]");
+  JsonObject record_noise, ratio;
+  for (int g = 0; g < 5; ++g) {
+    record_noise.add(groups[g], r.record_noise_levels[g]);
+    ratio.add(groups[g], r.residual_to_record_noise[g]);
+  }
+  j.add_raw("record_noise_levels", record_noise.str(false));
+  j.add_raw("residual_to_record_noise", ratio.str(false));
+  std::string mismatch = "[";
+  for (std::size_t i = 0; i < r.mismatch.size(); ++i) {
+    mismatch += (i ? ", " : "") + json_quote(r.mismatch[i]);
+  }
+  j.add_raw("mismatch", mismatch + "]");
   return j.str() + "\n";
 }
 
@@ -231,6 +255,18 @@ int run_identify(const CommandContext& context) {
     }
   }
   const std::string path = vm["trace"].as<std::string>();
+  // Opened before the fit, so that a place the plant file cannot be written is a usage error now,
+  // not a finished fit lost.
+  const std::string out = vm.count("out") ? vm["out"].as<std::string>() : "";
+  std::optional<AtomicFile> plant_file;
+  if (!out.empty()) {
+    try {
+      plant_file.emplace(out);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(fmt::format(
+          "option 'out' = {}: {}; must be a file name in a writable folder", quote(out), e.what()));
+    }
+  }
   FlightRecord record;
   IdentifyReport report;
   try {
@@ -240,29 +276,40 @@ int run_identify(const CommandContext& context) {
     throw UsageError(e.what());  // The record cannot answer what was asked: the input's fault.
   }
 
-  if (vm.count("out")) {
-    PlantDescription identified = start;
-    identified.vehicle = report.plant.vehicle;
-    identified.crazys = report.plant.crazys;
-    std::vector<std::string> comments = {
-        fmt::format("quadtune identify: {} from {} (start plant {})", vm["fit"].as<std::string>(),
-                    record.source, start.name),
-        fmt::format("revision {}", kGitRevision)};
-    for (const FittedParameter& p : report.parameters) {
-      comments.push_back(fmt::format("{} = {} +- {} (start {}){}", p.key, p.value, p.std_dev,
-                                     p.start, p.identifiable ? "" : ", not identifiable"));
-    }
-    refuse_a_folder_in_use(vm["out"].as<std::string>());  // A run that took it during the fit.
-    write_file_atomically(vm["out"].as<std::string>(), format_plant_ini(identified, comments));
+  // The report first: whatever happens to the plant file, the fit is on stdout.
+  const bool json = vm["json"].as<bool>();
+  *context.out << (json ? report_json(report, record.source, start.name)
+                        : report_text(report, record.source, start.name));
+  context.out->flush();
+  if (!plant_file) return 0;
+  // A plant that does not explain the record, or could not be a vehicle, would pass for the
+  // vehicle's in every tune that flies it.
+  if (!report.mismatch.empty() && !vm["force"].as<bool>()) {
+    throw std::runtime_error(fmt::format(
+        "{} not written: the fitted plant does not match the record ({}{}); the fit is printed "
+        "above, and --force writes it anyway",
+        out, report.mismatch.front(),
+        report.mismatch.size() > 1 ? fmt::format(", and {} more", report.mismatch.size() - 1)
+                                   : ""));
   }
-  if (vm["json"].as<bool>()) {
-    *context.out << report_json(report, record.source, start.name);
-  } else {
-    *context.out << report_text(report, record.source, start.name);
-    if (vm.count("out")) {
-      fmt::print(*context.out, "plant file: {}\n", vm["out"].as<std::string>());
-    }
+  PlantDescription identified = start;
+  identified.vehicle = report.plant.vehicle;
+  identified.crazys = report.plant.crazys;
+  std::vector<std::string> comments = {
+      fmt::format("quadtune identify: {} from {} (start plant {})", vm["fit"].as<std::string>(),
+                  record.source, start.name),
+      fmt::format("revision {}", kGitRevision)};
+  for (const FittedParameter& p : report.parameters) {
+    comments.push_back(fmt::format("{} = {} +- {} (start {}){}", p.key, p.value, p.std_dev, p.start,
+                                   p.identifiable ? "" : ", not identifiable"));
   }
+  for (const std::string& m : report.mismatch) {
+    comments.push_back("written with --force despite a model mismatch: " + m);
+  }
+  refuse_a_folder_in_use(out);  // A run that took the folder during the fit.
+  plant_file->stream() << format_plant_ini(identified, comments);
+  plant_file->commit();
+  if (!json) fmt::print(*context.out, "plant file: {}\n", out);
   return 0;
 }
 

@@ -40,7 +40,7 @@ add_dependencies(sweep_test quadtune)
 quadtune_test(batch_rollout_test quadtune_sim)
 quadtune_test(rollout_allocation_test quadtune_sim)
 # Bad input, faults, interrupts and resume (issue 5).
-foreach(binary_test cli_errors_test resume_test validation_test)
+foreach(binary_test cli_errors_test resume_test validation_test identify_cli_test)
   quadtune_test(${binary_test})
   target_compile_definitions(${binary_test} PRIVATE QUADTUNE_BINARY="$<TARGET_FILE:quadtune>")
   add_dependencies(${binary_test} quadtune)

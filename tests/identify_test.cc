@@ -111,6 +111,7 @@ TEST(Identify, RecoversKnownParametersWithinOnePercentWithoutNoise) {
     EXPECT_TRUE(p.identifiable) << p.key;
   }
   EXPECT_TRUE(r.unidentifiable.empty());
+  EXPECT_TRUE(r.mismatch.empty()) << r.mismatch.front();
   EXPECT_GT(r.skipped_windows, 0);     // The take-off from the ground is left out.
   EXPECT_LT(r.residual_rms[0], 1e-6);  // m: the plant's own model predicts it exactly.
 }
@@ -150,6 +151,8 @@ void expect_coverage(int first_seed, int last_seed) {
   for (int seed = first_seed; seed <= last_seed; ++seed) {
     const IdentifyReport r = identify_plant(with_sensor_noise(clean, seed), nominal(), o);
     ASSERT_TRUE(r.covariance_ok);
+    EXPECT_TRUE(r.mismatch.empty()) << r.mismatch.front();  // The plant explains the record.
+    for (int g = 0; g < 4; ++g) EXPECT_NEAR(r.residual_to_record_noise[g], 1.0, 0.1) << g;
     for (const FittedParameter& p : r.parameters) {
       const double error = p.value - true_value(p.parameter);
       table += fmt::format("seed {} {:<26} error {:+.2f} sigma, sigma {:.3g} of the value\n", seed,
@@ -201,6 +204,35 @@ TEST(Identify, EachParameterKeepsItsStandardDeviationInAnyOrderOfTheFit) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "fit: mass is named twice");
   }
+}
+
+// Inertia and drag fitted while the mass and the motor lag are off too: the fit explains the
+// flight with a wrong inertia, and its residuals are far above the noise the record shows (none
+// here: its rounding and curvature). Reported as a mismatch, not as a fit.
+TEST(Identify, ResidualsFarAboveTheRecordsNoiseAreAModelMismatch) {
+  const FlightRecord record = read_flight_record(perturbed_trace(), default_flight_columns());
+  IdentifyOptions o = fit("inertia,drag");
+  o.stride = 3 * kCoverageStride;
+  const IdentifyReport r = identify_plant(record, nominal(), o);
+  EXPECT_GT(r.residual_to_record_noise[1], 10.0 * IdentifyReport::kMismatchRatio);
+  ASSERT_FALSE(r.mismatch.empty());
+  EXPECT_NE(r.mismatch.front().find("times the noise the record shows"), std::string::npos)
+      << r.mismatch.front();
+}
+
+TEST(Identify, ValuesNoVehicleCouldHaveAreOutsideThePhysicalRange) {
+  PlantParams p = nominal();
+  EXPECT_TRUE(physical_range_problems(p, {kMass, kInertiaXx}).empty());
+  p.vehicle.inertia_xx_kg_m2 = 2.34;  // kg m^2, on a 27 g vehicle of 46 mm arms.
+  p.vehicle.mass_kg = 0.05;           // Its rotors lift 0.036 kg.
+  const std::vector<std::string> problems = physical_range_problems(p, {kMass, kInertiaXx});
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_NE(problems[0].find("inertia-xx = 2.34 kg m^2 is above mass x (2 arm-length)^2"),
+            std::string::npos)
+      << problems[0];
+  EXPECT_NE(problems[1].find("the vehicle could not have flown the record"), std::string::npos)
+      << problems[1];
+  EXPECT_TRUE(physical_range_problems(p, {kRotorDragCoefficient}).empty());  // Not fitted.
 }
 
 TEST(Identify, NamesWhatTheFlightCannotIdentify) {

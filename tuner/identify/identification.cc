@@ -283,6 +283,61 @@ std::vector<double> evaluate(ceres::Problem& problem, double* theta, std::vector
   return residuals;
 }
 
+// The rotation from attitude q_WB `from` to `to` in `from`'s body axes, 2 vec(from^-1 to) (small
+// angles), as the attitude residual measures it.
+Eigen::Vector3d small_rotation(const Eigen::Vector4d& from, const Eigen::Vector4d& to) {
+  const double w = from[0] * to[0] + from[1] * to[1] + from[2] * to[2] + from[3] * to[3];
+  const Eigen::Vector3d v(from[0] * to[1] - from[1] * to[0] - from[2] * to[3] + from[3] * to[2],
+                          from[0] * to[2] + from[1] * to[3] - from[2] * to[0] - from[3] * to[1],
+                          from[0] * to[3] - from[1] * to[2] + from[2] * to[1] - from[3] * to[0]);
+  return (w < 0.0 ? -2.0 : 2.0) * v;
+}
+
+// IdentifyReport::record_noise_levels before the floor. For white noise of level s a sample's
+// departure from a (1 - b) previous + b next has the RMS s sqrt(1 + (1 - b)^2 + b^2), which it is
+// divided by; the median of |N(0, 1)| is 0.6745.
+NoiseLevels record_noise_levels(const std::vector<Measurement>& samples,
+                                const std::vector<WindowSpan>& spans, int node_size) {
+  std::array<std::vector<double>, 16> departures;
+  for (const WindowSpan& w : spans) {
+    for (int j = w.first + 1; j < w.last; ++j) {
+      const Measurement &p = samples[j - 1], &m = samples[j], &n = samples[j + 1];
+      const double b = (m.time_s - p.time_s) / (n.time_s - p.time_s), a = 1.0 - b;
+      const double norm = std::sqrt(1.0 + a * a + b * b);
+      auto add = [&](int channel, double previous, double here, double next) {
+        departures[channel].push_back(std::abs(here - (a * previous + b * next)) / norm);
+      };
+      const Eigen::Vector3d turned = small_rotation(p.attitude, m.attitude),
+                            turned_next = small_rotation(p.attitude, n.attitude);
+      for (int i = 0; i < 3; ++i) {
+        add(i, p.position_m[i], m.position_m[i], n.position_m[i]);
+        add(3 + i, p.velocity_m_s[i], m.velocity_m_s[i], n.velocity_m_s[i]);
+        add(6 + i, 0.0, turned[i], turned_next[i]);
+        add(9 + i, p.body_rate_rad_s[i], m.body_rate_rad_s[i], n.body_rate_rad_s[i]);
+      }
+      for (int i = 12; i < node_size; ++i) {
+        add(i, p.rotor_speed_rad_s[i - 12], m.rotor_speed_rad_s[i - 12],
+            n.rotor_speed_rad_s[i - 12]);
+      }
+    }
+  }
+  std::array<double, 5> sum{}, count{};
+  for (int channel = 0; channel < node_size; ++channel) {
+    std::vector<double>& d = departures[channel];
+    if (d.empty()) continue;
+    const auto middle = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);
+    std::nth_element(d.begin(), middle, d.end());
+    const double level = *middle / 0.6744897501960817;
+    sum[group_of_channel(channel)] += level * level;
+    ++count[group_of_channel(channel)];
+  }
+  NoiseLevels out;
+  for (int g = 0; g < 5; ++g) {
+    out[g] = count[g] > 0 ? std::sqrt(sum[g] / count[g]) : std::numeric_limits<double>::quiet_NaN();
+  }
+  return out;
+}
+
 // Per channel group, sum r^2 and count over the residuals (each block a multiple of the node's
 // layout, so that a residual's channel is its index modulo the node size).
 struct ChannelSums {
@@ -301,6 +356,42 @@ ChannelSums channel_sums(const std::vector<double>& residuals, int node_size) {
 }  // namespace
 
 const char* parameter_key(PlantParameter p) { return parameter_table()[p].key; }
+
+std::vector<std::string> physical_range_problems(const PlantParams& p,
+                                                 const std::vector<PlantParameter>& fit) {
+  auto fitted = [&](std::initializer_list<PlantParameter> any) {
+    return std::any_of(any.begin(), any.end(), [&](PlantParameter k) {
+      return std::find(fit.begin(), fit.end(), k) != fit.end();
+    });
+  };
+  std::vector<std::string> out;
+  const VehicleParams& v = p.vehicle;
+  const std::array<double, 3> inertia = {v.inertia_xx_kg_m2, v.inertia_yy_kg_m2,
+                                         v.inertia_zz_kg_m2};
+  const std::array<PlantParameter, 3> axes = {kInertiaXx, kInertiaYy, kInertiaZz};
+  if (fitted({kInertiaXx, kInertiaYy, kInertiaZz, kMass, kArmLength})) {
+    const double largest = v.mass_kg * 4.0 * v.arm_length_m * v.arm_length_m;
+    for (int i = 0; i < 3; ++i) {
+      if (inertia[i] > largest) {
+        out.push_back(fmt::format(
+            "{} = {:.4g} kg m^2 is above mass x (2 arm-length)^2 = {:.4g}, all the mass at twice "
+            "the arm's length from the axis",
+            parameter_key(axes[i]), inertia[i], largest));
+      }
+    }
+  }
+  if (fitted({kMass, kThrustCoefficient})) {
+    const double thrust_to_weight = 4.0 * v.thrust_coefficient * v.max_rotor_speed_rad_s *
+                                    v.max_rotor_speed_rad_s / (v.mass_kg * p.crazys.gravity_m_s2);
+    if (thrust_to_weight < 1.0) {
+      out.push_back(fmt::format(
+          "the thrust-to-weight ratio 4 thrust-coefficient max-rotor-speed^2 / (mass gravity) = "
+          "{:.3g} is below 1: the vehicle could not have flown the record",
+          thrust_to_weight));
+    }
+  }
+  return out;
+}
 
 const std::array<const char*, IdentifyReport::kStates>& IdentifyReport::state_names() {
   static const std::array<const char*, kStates> names = {
@@ -501,6 +592,40 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
     }
   }
 
+  // Model mismatch: residuals far above the noise the record shows on its own, values outside
+  // their physical range or pinned at the fit's bound.
+  report.record_noise_levels = record_noise_levels(samples, plan.spans, node_size);
+  for (int g = 0; g < 5; ++g) {
+    report.record_noise_levels[g] = std::max(report.record_noise_levels[g], 0.01 * assumed[g]);
+    double sum = 0.0;
+    int count = 0;
+    for (int i = 0; i < node_size; ++i) {
+      if (group_of_channel(i) != g) continue;
+      sum += report.residual_rms[i] * report.residual_rms[i];
+      ++count;
+    }
+    report.residual_to_record_noise[g] =
+        count > 0 ? std::sqrt(sum / count) / report.record_noise_levels[g]
+                  : std::numeric_limits<double>::quiet_NaN();
+    if (report.residual_to_record_noise[g] > IdentifyReport::kMismatchRatio) {
+      constexpr const char* kGroups[] = {"position (m)", "velocity (m/s)", "attitude (rad)",
+                                         "body rate (rad/s)", "rotor speed (rad/s)"};
+      report.mismatch.push_back(fmt::format(
+          "the {} residuals, RMS {:.3g}, are {:.3g} times the noise the record shows ({:.3g}): "
+          "the plant does not explain the record",
+          kGroups[g], std::sqrt(sum / count), report.residual_to_record_noise[g],
+          report.record_noise_levels[g]));
+    }
+  }
+  for (PlantParameter k : options.fit) {
+    if (k == kRotorHeight || k == kRotorDragCoefficient || k == kRollingMomentCoefficient) continue;
+    if (theta[k] <= -0.9 * scaling.start[k] / scaling.scale[k] * (1.0 - 1e-9)) {
+      report.mismatch.push_back(
+          fmt::format("{} ended at the fit's bound, a tenth of its start value {:.4g}",
+                      parameter_key(k), scaling.start[k]));
+    }
+  }
+
   // Identifiability: the information about the parameters once the nodes have absorbed what
   // they can (tuner/identify/marginal_information.h), normalised to a unit diagonal; a relative
   // eigenvalue below 1e-12 (a singular value of the Jacobian below 1e-6 of the largest) is a
@@ -570,6 +695,9 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
     f.identifiable = identifiable[col];
     *parameter_table()[k].field(report.plant) = f.value;
     report.parameters.push_back(f);
+  }
+  for (std::string& problem : physical_range_problems(report.plant, options.fit)) {
+    report.mismatch.push_back(std::move(problem));
   }
   return report;
 }

@@ -102,6 +102,23 @@ struct IdentifyReport {
   // (m/s), attitude (rad), body rate (rad/s), rotor speed (rad/s; the assumed one unless both
   // speeds and commands are recorded).
   std::array<double, 5> noise_levels{};
+  // The noise levels the record shows on its own, by group as noise_levels (rotor speed NaN
+  // unless its residuals are fitted): each sample's scatter about the line through its two
+  // neighbours, inside the windows, by a median (robust to glitches and to the controller's
+  // steps), kept above 1 % of the assumed level as the weights are. A noise-free record shows its
+  // rounding and its curvature.
+  std::array<double, 5> record_noise_levels{};
+  // Each group's residual RMS over record_noise_levels: about 1 when the plant explains the
+  // record down to its noise (NaN for a group not fitted).
+  std::array<double, 5> residual_to_record_noise{};
+  // Why the fitted plant is not the vehicle that flew the record, one sentence each: residuals
+  // more than kMismatchRatio times the record's noise, a fitted value outside its physical range
+  // or at the fit's bound. Empty when nothing says so. The record's noise is taken for white: a
+  // record filtered before it was logged shows less scatter than its errors have, and its fits
+  // read as mismatched.
+  std::vector<std::string> mismatch;
+  // Far above the ratio of a plant that explains a record with white noise (about 1).
+  static constexpr double kMismatchRatio = 2.0;
   int windows = 0;
   int samples = 0;
   int skipped_windows = 0;          // On the ground.
@@ -115,6 +132,14 @@ struct IdentifyReport {
   bool converged = false;
   bool covariance_ok = false;  // Every fitted parameter identifiable: standard deviations.
 };
+
+// The physical ranges a fitted plant must keep, one sentence for each that `plant` leaves (part
+// of IdentifyReport::mismatch): no principal inertia above all the mass at twice the arm's length
+// from the axis, and a thrust that lifts the vehicle (it flew the record). Only the ranges that a
+// parameter of `fitted` enters. Not the triangle inequality of the inertias: the simulated plants
+// perturbed axis by axis, the studies' hidden plant among them, break it.
+std::vector<std::string> physical_range_problems(
+    const PlantParams& plant, const std::vector<identify::PlantParameter>& fitted);
 
 // Fits `options.fit` of `start` to `record`. Throws std::invalid_argument for a record that
 // cannot identify them: too short (fewer usable windows than needed), no commands when the motor
