@@ -1,5 +1,7 @@
 // quadtune identify: fit plant parameters to a recorded flight (tuner/identify/identification.h)
 // and write the identified plant as a plant file.
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -188,6 +190,60 @@ std::string report_json(const IdentifyReport& r, const std::string& source,
   return j.str() + "\n";
 }
 
+// The progress line of a fit on a terminal, as tune's: the solve and its iteration, the cost, the
+// time an iteration takes and the time left in the solve. Where the cost's relative fall shrinks
+// from one iteration to the next (a record with noise, near its optimum), it shrinks about
+// geometrically, and the iterations left until it is below the convergence test are the logarithm
+// of their ratio; elsewhere (a noise-free record's cost falls by orders of magnitude to its end)
+// only the iterations left at most are known.
+class FitProgressLine {
+ public:
+  explicit FitProgressLine(std::ostream& err) : err_(err) {}
+  ~FitProgressLine() {
+    if (shown_) fmt::print(err_, "\n");
+  }
+  FitProgressLine(const FitProgressLine&) = delete;
+  FitProgressLine& operator=(const FitProgressLine&) = delete;
+
+  void show(const IdentifyProgress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    if (p.solve != solve_) {
+      solve_ = p.solve;
+      start_ = now;
+      previous_decrease_ = 0.0;
+    }
+    if (p.iteration == 0) {  // The start point's cost: nothing to time yet.
+      fmt::print(err_, "\r  solve {} of 2, starting at cost {:.4g}{:40}", p.solve, p.cost, "");
+      err_.flush();
+      shown_ = true;
+      return;
+    }
+    const double per_iteration = std::chrono::duration<double>(now - start_).count() / p.iteration;
+    const double most = p.max_iterations - p.iteration;
+    const double d = p.relative_decrease, ratio = d / previous_decrease_;
+    std::string eta = fmt::format("ETA at most {:.0f} s", most * per_iteration);
+    if (d > 0.0 && d < 0.1 && previous_decrease_ > 0.0 && ratio < 0.5) {
+      const double left =
+          std::clamp(std::ceil(std::log(p.converged_below / d) / std::log(ratio)), 1.0, most);
+      eta = fmt::format("ETA {:.2g} s", left * per_iteration);
+    }
+    if (d > 0.0) previous_decrease_ = d;
+    fmt::print(err_,
+               "\r  solve {} of 2, iteration {} (at most {}), cost {:.4g}, {:.2g} s an "
+               "iteration, {} for this solve     ",
+               p.solve, p.iteration, p.max_iterations, p.cost, per_iteration, eta);
+    err_.flush();
+    shown_ = true;
+  }
+
+ private:
+  std::ostream& err_;
+  int solve_ = 0;
+  std::chrono::steady_clock::time_point start_;
+  double previous_decrease_ = 0.0;
+  bool shown_ = false;
+};
+
 }  // namespace
 
 int run_identify(const CommandContext& context) {
@@ -271,6 +327,16 @@ int run_identify(const CommandContext& context) {
   IdentifyReport report;
   try {
     record = read_flight_record(path, columns);
+    std::optional<FitProgressLine> line;
+    if (context.shows_progress_line()) {
+      line.emplace(*context.err);
+      o.progress = [&](const IdentifyProgress& p) { line->show(p); };
+    } else if (context.progress) {
+      o.progress = [&](const IdentifyProgress& p) {
+        context.progress(
+            {(p.solve - 1) * p.max_iterations + p.iteration, 2 * p.max_iterations, p.cost});
+      };
+    }
     report = identify_plant(record, PlantParams{start.vehicle, start.crazys}, o);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());  // The record cannot answer what was asked: the input's fault.

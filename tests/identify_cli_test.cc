@@ -2,6 +2,7 @@
 // written as a plant file unless --force; the output is checked before the fit, and a fit whose
 // file cannot be written is still printed.
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -91,6 +92,26 @@ TEST(IdentifyCli, AFitIsPrintedEvenWhenItsFileCannotBeWritten) {
   EXPECT_NE(out.find("\nmass "), std::string::npos) << out;  // The fit, printed.
   EXPECT_NE(out.find("writing " + plant + " failed: File too large"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(plant));
+}
+
+// On a terminal (script(1) gives the command one) the fit shows its progress on stderr, as tune
+// does; in a pipe it does not.
+TEST(IdentifyCli, ShowsItsProgressOnATerminal) {
+  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "no script(1)";
+  const std::string identify = std::string(QUADTUNE_BINARY) + " identify --trace " +
+                               trace("heavier_terminal.csv", "--mass-scale 1.15") + kFast +
+                               " --fit mass";
+  FILE* pipe = popen(("script -qec '" + identify + "' /dev/null").c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  char buffer[4096];
+  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
+  pclose(pipe);
+  EXPECT_NE(out.find("\r  solve 1 of 2, iteration 1 (at most 100), cost "), std::string::npos)
+      << out;
+  EXPECT_NE(out.find(" for this solve"), std::string::npos) << out;
+  const CommandResult piped = run_quadtune(identify.substr(identify.find(" identify") + 1));
+  EXPECT_EQ(piped.out.find("solve 1 of 2"), std::string::npos) << piped.out;
 }
 
 }  // namespace

@@ -235,6 +235,37 @@ TEST(Identify, ValuesNoVehicleCouldHaveAreOutsideThePhysicalRange) {
   EXPECT_TRUE(physical_range_problems(p, {kRotorDragCoefficient}).empty());  // Not fitted.
 }
 
+// The progress hook sees every iteration of both solves, in order, and changes nothing in the fit.
+TEST(Identify, ReportsEachIterationOfBothSolvesWithoutChangingTheFit) {
+  const FlightRecord record = read_flight_record(perturbed_trace(), default_flight_columns());
+  IdentifyOptions o = fit("mass,inertia-zz");
+  o.stride = 3 * kCoverageStride;
+  const IdentifyReport quiet = identify_plant(record, nominal(), o);
+  std::vector<IdentifyProgress> seen;
+  o.progress = [&](const IdentifyProgress& p) { seen.push_back(p); };
+  const IdentifyReport watched = identify_plant(record, nominal(), o);
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.front().solve, 1);
+  EXPECT_EQ(seen.back().solve, 2);
+  // Iterations 0 (the start) to the last of each solve: the report's count, less the two starts.
+  EXPECT_EQ(static_cast<int>(seen.size()) - 2, watched.iterations);
+  for (std::size_t i = 1; i < seen.size(); ++i) {
+    if (seen[i].solve == seen[i - 1].solve) {
+      EXPECT_EQ(seen[i].iteration, seen[i - 1].iteration + 1);
+    }
+    EXPECT_EQ(seen[i].max_iterations, o.max_iterations);
+  }
+  for (std::size_t k = 0; k < quiet.parameters.size(); ++k) {
+    EXPECT_EQ(watched.parameters[k].value, quiet.parameters[k].value);
+  }
+  // A callback that throws (the Python module's, on Ctrl-C) ends the fit with its exception.
+  struct Stop {};
+  o.progress = [](const IdentifyProgress& p) {
+    if (p.iteration == 1) throw Stop{};
+  };
+  EXPECT_THROW(identify_plant(record, nominal(), o), Stop);
+}
+
 TEST(Identify, NamesWhatTheFlightCannotIdentify) {
   // Mass, kF, the drag and rolling moment coefficients, the inertia and Ip scaled together move
   // nothing (every force over the mass, every torque over the inertia stays the same): with all

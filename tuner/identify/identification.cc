@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -237,9 +238,42 @@ void add_windows(ceres::Problem& problem, const WindowContext& context,
   }
 }
 
+// Converged when an iteration changes the cost by less than this share of it (see solve()).
+constexpr double kFunctionTolerance = 1e-7;
+
+// Reports each iteration of solve number `solve` to options.progress. Nothing it throws crosses
+// Ceres: the solve is aborted and rethrow() throws it once Ceres has returned.
+class ProgressCallback : public ceres::IterationCallback {
+ public:
+  ProgressCallback(const IdentifyOptions& options, int solve) : options_(options), solve_(solve) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    const double before = s.cost + std::max(0.0, s.cost_change);
+    try {
+      options_.progress({solve_, s.iteration, options_.max_iterations, s.cost,
+                         before > 0.0 ? std::max(0.0, s.cost_change) / before : 0.0,
+                         kFunctionTolerance});
+    } catch (...) {
+      thrown_ = std::current_exception();
+      return ceres::SOLVER_ABORT;
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+  void rethrow() const {
+    if (thrown_) std::rethrow_exception(thrown_);
+  }
+
+ private:
+  const IdentifyOptions& options_;
+  int solve_;
+  std::exception_ptr thrown_;
+};
+
 ceres::Solver::Summary solve(ceres::Problem& problem, double* theta, std::vector<double>& nodes,
-                             int node_size, int max_iterations) {
+                             int node_size, const IdentifyOptions& options, int number) {
+  const int max_iterations = options.max_iterations;
+  ProgressCallback progress(options, number);
   ceres::Solver::Options solver;
+  if (options.progress) solver.callbacks.push_back(&progress);
   // The nodes are independent of one another (no residual holds two), so the Schur complement
   // eliminates them window by window and leaves a system as small as the parameters: the cost
   // of an iteration grows with the flight's length, not with its cube.
@@ -255,7 +289,7 @@ ceres::Solver::Summary solve(ceres::Problem& problem, double* theta, std::vector
   // flight (about half its residual count, 2e4 on a 10 s flight at every third window) that
   // moves the estimate by well under a tenth of its standard deviation (sqrt(2 dcost) sigma),
   // and a noise-free flight's cost falls by orders of magnitude per iteration to its end.
-  solver.function_tolerance = 1e-7;
+  solver.function_tolerance = kFunctionTolerance;
   solver.gradient_tolerance = 1e-12;
   // Relative to the whole vector, nodes included (rotor speeds of some 2000 rad/s): a step of
   // 1e-8 of it still moves the parameters, so this test is kept out of the way.
@@ -264,6 +298,7 @@ ceres::Solver::Summary solve(ceres::Problem& problem, double* theta, std::vector
   solver.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
+  progress.rethrow();
   return summary;
 }
 
@@ -542,8 +577,7 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
   // the weights, and the covariance, hold for the record's noise rather than the assumed one.
   // The measured level is corrected for the unknowns' share of the residuals and kept above
   // 1 % of the assumed one (a noise-free channel would otherwise weigh without limit).
-  const ceres::Solver::Summary first =
-      solve(problem, theta.data(), nodes, node_size, options.max_iterations);
+  const ceres::Solver::Summary first = solve(problem, theta.data(), nodes, node_size, options, 1);
   {
     const std::vector<double> residuals =
         evaluate(problem, theta.data(), nodes, node_size, nullptr);
@@ -560,8 +594,7 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
       noise[g] = std::max(0.01 * assumed[g], noise[g] * std::sqrt(sum[g] / count[g] * dof));
     }
   }
-  const ceres::Solver::Summary summary =
-      solve(problem, theta.data(), nodes, node_size, options.max_iterations);
+  const ceres::Solver::Summary summary = solve(problem, theta.data(), nodes, node_size, options, 2);
 
   IdentifyReport report;
   report.windows = static_cast<int>(plan.spans.size());

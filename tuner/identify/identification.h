@@ -39,6 +39,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,18 @@
 namespace quadtune {
 
 enum class IdentifyLoss { kHuber, kCauchy, kNone };
+
+// Where a fit has got, after each Levenberg-Marquardt iteration: for a progress line.
+struct IdentifyProgress {
+  int solve = 1;  // Of the two (see identify_plant).
+  int iteration = 0;
+  int max_iterations = 0;
+  double cost = 0.0;
+  // The iteration's fall of the cost over the cost before it (0 for a rejected step); the solve
+  // has converged once it is below converged_below.
+  double relative_decrease = 0.0;
+  double converged_below = 0.0;
+};
 
 struct IdentifyOptions {
   std::vector<identify::PlantParameter> fit;  // At least one.
@@ -71,6 +84,9 @@ struct IdentifyOptions {
   // (fitted parameters plus the node's size), some 10 kB per sample at the default horizon and
   // stride, above some 50 MB for the rest.
   double max_memory_mb = 4096.0;
+  // Called from the calling thread after each iteration, when set; it changes nothing in the fit.
+  // What it throws ends the fit and is thrown by identify_plant.
+  std::function<void(const IdentifyProgress&)> progress;
 };
 
 // "mass,inertia,motor-time-constant,drag" -> parameters. Names are the plant file's keys of the
