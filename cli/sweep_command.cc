@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <optional>
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -192,9 +193,14 @@ int run_sweep(const CommandContext& context) {
     }
   }
 
-  // A second sweep into the same table is refused while this one flies.
-  const RunLock lock(file_lock_path(out), out, "sweep", *context.err);
+  // A second sweep into the same table is refused while this one flies. A device or a FIFO
+  // (/dev/null) is written in place and holds no table to protect, and its folder no lock file.
   check_output_file("out", out, vm["overwrite"].as<bool>());
+  std::error_code ec;
+  const bool device =
+      std::filesystem::exists(out, ec) && !std::filesystem::is_regular_file(out, ec);
+  std::optional<RunLock> lock;
+  if (!device) lock.emplace(file_lock_path(out), out, "sweep", *context.err);
 
   const std::size_t points = settings.grid.size();
   const int scenarios = settings.scenarios.count;
