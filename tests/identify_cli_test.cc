@@ -1,7 +1,6 @@
 // quadtune identify through the binary: a fit that does not match its record is printed but not
 // written as a plant file unless --force; the output is checked before the fit, and a fit whose
 // file cannot be written is still printed.
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -83,12 +82,7 @@ TEST(IdentifyCli, AFitIsPrintedEvenWhenItsFileCannotBeWritten) {
   const std::string command = "trap '' XFSZ; ulimit -f 0; exec " + std::string(QUADTUNE_BINARY) +
                               " identify --trace " + record + kFast + " --fit mass --out " + plant +
                               " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string out;
-  char buffer[4096];
-  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
-  pclose(pipe);
+  const std::string out = quadtune::testing::run_shell(command).out;
   EXPECT_NE(out.find("\nmass "), std::string::npos) << out;  // The fit, printed.
   EXPECT_NE(out.find("writing " + plant + " failed: File too large"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(plant));
@@ -101,12 +95,8 @@ TEST(IdentifyCli, ShowsItsProgressOnATerminal) {
   const std::string identify = std::string(QUADTUNE_BINARY) + " identify --trace " +
                                trace("heavier_terminal.csv", "--mass-scale 1.15") + kFast +
                                " --fit mass";
-  FILE* pipe = popen(("script -qec '" + identify + "' /dev/null").c_str(), "r");
-  ASSERT_NE(pipe, nullptr);
-  std::string out;
-  char buffer[4096];
-  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
-  pclose(pipe);
+  const std::string out =
+      quadtune::testing::run_shell("script -qec '" + identify + "' /dev/null").out;
   EXPECT_NE(out.find("\r  solve 1 of 2, iteration 1 (at most 100), cost "), std::string::npos)
       << out;
   EXPECT_NE(out.find(" for this solve"), std::string::npos) << out;

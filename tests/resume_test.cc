@@ -238,14 +238,9 @@ TEST_F(Resume, AFailedWriteNamesItsCauseAndWhatWasKept) {
   ASSERT_EQ(quadtune(tune(options, reference)).exit_code, 0);
   const std::string command = "trap '' XFSZ; ulimit -f 64; exec " + std::string(QUADTUNE_BINARY) +
                               " " + tune(options, run) + " 2>&1 >/dev/null";
-  FILE* pipe = popen(command.c_str(), "r");  // Through sh -c.
-  ASSERT_NE(pipe, nullptr);
-  std::string out;
-  char buffer[4096];
-  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
-  const int status = pclose(pipe);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 1) << out;
+  const CommandResult failed = quadtune::testing::run_shell(command);
+  const std::string& out = failed.out;
+  EXPECT_EQ(failed.exit_code, 1) << out;
   const long rows = history_rows(run);
   EXPECT_NE(out.find("appending to " + (run / "history.csv").string() +
                      " failed: File too large; "

@@ -22,14 +22,8 @@ struct CommandResult {
 
 enum class Captured { kStdoutAndStderr, kStderrOnly };
 
-// `args` are shell words after the program name (quote them as the shell needs); `cwd`, when
-// given, is the folder the command runs in.
-inline CommandResult run_quadtune(const std::string& args,
-                                  Captured captured = Captured::kStdoutAndStderr,
-                                  const std::filesystem::path& cwd = {}) {
-  const char* redirect = captured == Captured::kStderrOnly ? " 2>&1 >/dev/null" : " 2>&1";
-  const std::string in = cwd.empty() ? "" : "cd '" + cwd.string() + "' && ";
-  const std::string command = in + std::string(QUADTUNE_BINARY) + " " + args + redirect;
+// Runs `command` through sh -c; `out` is its stdout (redirect stderr into it as needed).
+inline CommandResult run_shell(const std::string& command) {
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return {};
   std::string out;
@@ -38,6 +32,16 @@ inline CommandResult run_quadtune(const std::string& args,
   const int status = pclose(pipe);
   const bool exited = WIFEXITED(status);
   return {exited, exited ? WEXITSTATUS(status) : -1, out};
+}
+
+// `args` are shell words after the program name (quote them as the shell needs); `cwd`, when
+// given, is the folder the command runs in.
+inline CommandResult run_quadtune(const std::string& args,
+                                  Captured captured = Captured::kStdoutAndStderr,
+                                  const std::filesystem::path& cwd = {}) {
+  const char* redirect = captured == Captured::kStderrOnly ? " 2>&1 >/dev/null" : " 2>&1";
+  const std::string in = cwd.empty() ? "" : "cd '" + cwd.string() + "' && ";
+  return run_shell(in + std::string(QUADTUNE_BINARY) + " " + args + redirect);
 }
 
 // The whole file as bytes ("" when it cannot be read).
