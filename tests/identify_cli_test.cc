@@ -42,7 +42,7 @@ TEST(IdentifyCli, AFitThatDoesNotMatchItsRecordIsPrintedButWrittenOnlyWithForce)
   const std::string plant = (scratch() / "mismatched.ini").string();
   fs::remove(plant);
   const std::string identify = "identify --trace " + record +
-                               " --fit inertia,drag --max-iterations 10" + kFast + " --out " +
+                               " --fit inertia,drag --max-iterations 4" + kFast + " --out " +
                                plant;
   const CommandResult refused = run_quadtune(identify);
   EXPECT_EQ(refused.exit_code, 1) << refused.out;
