@@ -67,7 +67,7 @@ po::options_description identify_options() {
      "Levenberg-Marquardt iterations at most")
     ("max-memory", number(Range::above(0.0))->default_value(d.max_memory_mb),
      "refuse, before it starts, a fit estimated to need more memory than this (MB): about 10 kB "
-     "per sample in the windows at the default horizon and stride, 0.9 GB for a 70 s record at "
+     "per sample in the windows at the default horizon and stride, 0.7 GB for a 70 s record at "
      "1 kHz")
     ("json", switch_value(), "print the report as one JSON object")
     ("force", switch_value(false), "write --out although the fit does not match the record "
