@@ -1,6 +1,9 @@
 // quadtune identify: fit plant parameters to a recorded flight (tuner/identify/identification.h)
 // and write the identified plant as a plant file.
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -10,6 +13,8 @@
 #include "cli/json.h"
 #include "cli/option_parsing.h"
 #include "cli/plant_file.h"
+#include "cli/run_folder.h"
+#include "cli/run_lock.h"
 #include "cli/usage_error.h"
 #include "core/atomic_file.h"
 #include "core/build_info.h"
@@ -32,6 +37,7 @@ po::options_description identify_options() {
      "inertia, motor-time-constant, drag, rolling-moment")
     ("out", text(), "write the identified plant here (a plant file: the start plant with the "
      "fitted values)")
+    ("overwrite", switch_value(false), "replace the --out file if it exists (else refused)")
     ("plant", one_of(plant_preset_names()),
      "start plant preset (default crazys): the fit's start point and every value not fitted")
     ("plant-file", text(), "start plant file instead of a preset")
@@ -59,7 +65,13 @@ po::options_description identify_options() {
      "where the loss leaves the quadratic (a residual block's RMS, in noise levels)")
     ("max-iterations", integer(1, 10000)->default_value(d.max_iterations),
      "Levenberg-Marquardt iterations at most")
-    ("json", switch_value(), "print the report as one JSON object");
+    ("max-memory", number(Range::above(0.0))->default_value(d.max_memory_mb),
+     "refuse, before it starts, a fit estimated to need more memory than this (MB): about 10 kB "
+     "per sample in the windows at the default horizon and stride, 0.7 GB for a 70 s record at "
+     "1 kHz")
+    ("json", switch_value(), "print the report as one JSON object")
+    ("force", switch_value(false), "write --out although the fit does not match the record "
+     "(residuals far above the record's noise, a value outside its physical range)");
   // clang-format on
   return o;
 }
@@ -106,7 +118,16 @@ std::string report_text(const IdentifyReport& r, const std::string& source,
   } else {
     for (const std::string& s : r.unidentifiable) line("not identifiable from this flight: " + s);
   }
-  if (!r.covariance_ok) line("Ceres could not compute the covariance: no standard deviations");
+  if (!r.covariance_ok) line("no standard deviations: the flight does not identify every one");
+  line(fmt::format(
+      "residuals over the noise the record shows: position {:.3g}, velocity {:.3g}, attitude "
+      "{:.3g}, body rate {:.3g}{}",
+      r.residual_to_record_noise[0], r.residual_to_record_noise[1], r.residual_to_record_noise[2],
+      r.residual_to_record_noise[3],
+      std::isnan(r.residual_to_record_noise[4])
+          ? ""
+          : fmt::format(", rotor speed {:.3g}", r.residual_to_record_noise[4])));
+  for (const std::string& s : r.mismatch) line("model mismatch: " + s);
   return out;
 }
 
@@ -154,8 +175,74 @@ std::string report_json(const IdentifyReport& r, const std::string& source,
     list += (i ? ", " : "") + json_quote(r.unidentifiable[i]);
   }
   j.add_raw("unidentifiable", list + "]");
+  JsonObject record_noise, ratio;
+  for (int g = 0; g < 5; ++g) {
+    record_noise.add(groups[g], r.record_noise_levels[g]);
+    ratio.add(groups[g], r.residual_to_record_noise[g]);
+  }
+  j.add_raw("record_noise_levels", record_noise.str(false));
+  j.add_raw("residual_to_record_noise", ratio.str(false));
+  std::string mismatch = "[";
+  for (std::size_t i = 0; i < r.mismatch.size(); ++i) {
+    mismatch += (i ? ", " : "") + json_quote(r.mismatch[i]);
+  }
+  j.add_raw("mismatch", mismatch + "]");
   return j.str() + "\n";
 }
+
+// The progress line of a fit on a terminal, as tune's: the solve and its iteration, the cost, the
+// time an iteration takes and the time left in the solve. Where the cost's relative fall shrinks
+// from one iteration to the next (a record with noise, near its optimum), it shrinks about
+// geometrically, and the iterations left until it is below the convergence test are the logarithm
+// of their ratio; elsewhere (a noise-free record's cost falls by orders of magnitude to its end)
+// only the iterations left at most are known.
+class FitProgressLine {
+ public:
+  explicit FitProgressLine(std::ostream& err) : err_(err) {}
+  ~FitProgressLine() {
+    if (shown_) fmt::print(err_, "\n");
+  }
+  FitProgressLine(const FitProgressLine&) = delete;
+  FitProgressLine& operator=(const FitProgressLine&) = delete;
+
+  void show(const IdentifyProgress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    if (p.solve != solve_) {
+      solve_ = p.solve;
+      start_ = now;
+      previous_decrease_ = 0.0;
+    }
+    if (p.iteration == 0) {  // The start point's cost: nothing to time yet.
+      fmt::print(err_, "\r  solve {} of 2, starting at cost {:.4g}{:40}", p.solve, p.cost, "");
+      err_.flush();
+      shown_ = true;
+      return;
+    }
+    const double per_iteration = std::chrono::duration<double>(now - start_).count() / p.iteration;
+    const double most = p.max_iterations - p.iteration;
+    const double d = p.relative_decrease, ratio = d / previous_decrease_;
+    std::string eta = fmt::format("ETA at most {:.0f} s", most * per_iteration);
+    if (d > 0.0 && d < 0.1 && previous_decrease_ > 0.0 && ratio < 0.5) {
+      const double left =
+          std::clamp(std::ceil(std::log(p.converged_below / d) / std::log(ratio)), 1.0, most);
+      eta = fmt::format("ETA {:.2g} s", left * per_iteration);
+    }
+    if (d > 0.0) previous_decrease_ = d;
+    fmt::print(err_,
+               "\r  solve {} of 2, iteration {} (at most {}), cost {:.4g}, {:.2g} s an "
+               "iteration, {} for this solve     ",
+               p.solve, p.iteration, p.max_iterations, p.cost, per_iteration, eta);
+    err_.flush();
+    shown_ = true;
+  }
+
+ private:
+  std::ostream& err_;
+  int solve_ = 0;
+  std::chrono::steady_clock::time_point start_;
+  double previous_decrease_ = 0.0;
+  bool shown_ = false;
+};
 
 }  // namespace
 
@@ -174,6 +261,9 @@ int run_identify(const CommandContext& context) {
   }
   if (vm.count("trace") == 0) {
     throw UsageError("option 'trace' is required: the recorded flight, a CSV file");
+  }
+  if (vm.count("out")) {
+    check_output_file("out", vm["out"].as<std::string>(), vm["overwrite"].as<bool>());
   }
   if (vm.count("plant") && vm.count("plant-file")) {
     throw UsageError("options 'plant' and 'plant-file' are both given: give a preset or a file");
@@ -209,6 +299,7 @@ int run_identify(const CommandContext& context) {
                               : IdentifyLoss::kHuber;
   o.loss_scale = vm["loss-scale"].as<double>();
   o.max_iterations = vm["max-iterations"].as<int>();
+  o.max_memory_mb = vm["max-memory"].as<double>();
 
   std::map<std::string, std::string> columns = default_flight_columns();
   if (vm.count("columns")) {
@@ -220,37 +311,71 @@ int run_identify(const CommandContext& context) {
     }
   }
   const std::string path = vm["trace"].as<std::string>();
+  // Opened before the fit, so that a place the plant file cannot be written is a usage error now,
+  // not a finished fit lost.
+  const std::string out = vm.count("out") ? vm["out"].as<std::string>() : "";
+  std::optional<AtomicFile> plant_file;
+  if (!out.empty()) {
+    try {
+      plant_file.emplace(out);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(fmt::format(
+          "option 'out' = {}: {}; must be a file name in a writable folder", quote(out), e.what()));
+    }
+  }
   FlightRecord record;
   IdentifyReport report;
   try {
     record = read_flight_record(path, columns);
+    std::optional<FitProgressLine> line;
+    if (context.shows_progress_line()) {
+      line.emplace(*context.err);
+      o.progress = [&](const IdentifyProgress& p) { line->show(p); };
+    } else if (context.progress) {
+      o.progress = [&](const IdentifyProgress& p) {
+        context.progress(
+            {(p.solve - 1) * p.max_iterations + p.iteration, 2 * p.max_iterations, p.cost});
+      };
+    }
     report = identify_plant(record, PlantParams{start.vehicle, start.crazys}, o);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());  // The record cannot answer what was asked: the input's fault.
   }
 
-  if (vm.count("out")) {
-    PlantDescription identified = start;
-    identified.vehicle = report.plant.vehicle;
-    identified.crazys = report.plant.crazys;
-    std::vector<std::string> comments = {
-        fmt::format("quadtune identify: {} from {} (start plant {})", vm["fit"].as<std::string>(),
-                    record.source, start.name),
-        fmt::format("revision {}", kGitRevision)};
-    for (const FittedParameter& p : report.parameters) {
-      comments.push_back(fmt::format("{} = {} +- {} (start {}){}", p.key, p.value, p.std_dev,
-                                     p.start, p.identifiable ? "" : ", not identifiable"));
-    }
-    write_file_atomically(vm["out"].as<std::string>(), format_plant_ini(identified, comments));
+  // The report first: whatever happens to the plant file, the fit is on stdout.
+  const bool json = vm["json"].as<bool>();
+  *context.out << (json ? report_json(report, record.source, start.name)
+                        : report_text(report, record.source, start.name));
+  context.out->flush();
+  if (!plant_file) return 0;
+  // A plant that does not explain the record, or could not be a vehicle, would pass for the
+  // vehicle's in every tune that flies it.
+  if (!report.mismatch.empty() && !vm["force"].as<bool>()) {
+    throw std::runtime_error(fmt::format(
+        "{} not written: the fitted plant does not match the record ({}{}); the fit is printed "
+        "above, and --force writes it anyway",
+        out, report.mismatch.front(),
+        report.mismatch.size() > 1 ? fmt::format(", and {} more", report.mismatch.size() - 1)
+                                   : ""));
   }
-  if (vm["json"].as<bool>()) {
-    *context.out << report_json(report, record.source, start.name);
-  } else {
-    *context.out << report_text(report, record.source, start.name);
-    if (vm.count("out")) {
-      fmt::print(*context.out, "plant file: {}\n", vm["out"].as<std::string>());
-    }
+  PlantDescription identified = start;
+  identified.vehicle = report.plant.vehicle;
+  identified.crazys = report.plant.crazys;
+  std::vector<std::string> comments = {
+      fmt::format("quadtune identify: {} from {} (start plant {})", vm["fit"].as<std::string>(),
+                  record.source, start.name),
+      fmt::format("revision {}", kGitRevision)};
+  for (const FittedParameter& p : report.parameters) {
+    comments.push_back(fmt::format("{} = {} +- {} (start {}){}", p.key, p.value, p.std_dev, p.start,
+                                   p.identifiable ? "" : ", not identifiable"));
   }
+  for (const std::string& m : report.mismatch) {
+    comments.push_back("written with --force despite a model mismatch: " + m);
+  }
+  refuse_a_folder_in_use(out);  // A run that took the folder during the fit.
+  plant_file->stream() << format_plant_ini(identified, comments);
+  plant_file->commit();
+  if (!json) fmt::print(*context.out, "plant file: {}\n", out);
   return 0;
 }
 

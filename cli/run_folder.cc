@@ -1,5 +1,10 @@
 #include "cli/run_folder.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -7,9 +12,9 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include "cli/run_lock.h"
 #include "cli/stop_signal.h"
 #include "cli/usage_error.h"
-#include "core/atomic_file.h"
 
 namespace quadtune {
 
@@ -30,14 +35,34 @@ void prepare_output_folder(const std::string& out) {
                     "folder that can be created and written",
                     quote(out), ec ? ec.message() : "a file is in the way"));
   }
-  try {
-    write_file_atomically(out + "/" + kWriteCheck, "");
-  } catch (const std::exception& e) {
+  // A name of this process's own, created and removed, never renamed: runs started together
+  // into one folder each check their own file, and the folder's lock, taken next, decides which
+  // of them runs.
+  const std::string check = fmt::format("{}/{}-{}", out, kWriteCheck, ::getpid());
+  const int fd = ::open(check.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
     throw UsageError(fmt::format(
         "option 'out' = {}: files cannot be written in the folder ({}); must be a writable folder",
-        quote(out), e.what()));
+        quote(out), std::strerror(errno)));
   }
-  fs::remove(out + "/" + kWriteCheck, ec);
+  ::close(fd);
+  ::unlink(check.c_str());
+}
+
+void check_output_file(const std::string& option, const std::string& path, bool overwrite) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (path.empty() || fs::is_directory(status)) {
+    throw UsageError(
+        fmt::format("option '{}' = {}: is {}; must be a file name in a writable folder", option,
+                    quote(path), path.empty() ? "empty" : "a folder"));
+  }
+  if (fs::is_regular_file(status) && !overwrite) {
+    throw UsageError(fmt::format(
+        "option '{}' = {}: the file exists; give --overwrite to replace it, or another name",
+        option, quote(path)));
+  }
+  refuse_a_folder_in_use(path);
 }
 
 void refuse_to_replace_a_run(const std::string& out, bool overwrite,

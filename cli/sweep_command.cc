@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <optional>
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -12,6 +13,7 @@
 #include "cli/commands.h"
 #include "cli/cost_options.h"
 #include "cli/flight_options.h"
+#include "cli/run_folder.h"
 #include "cli/run_lock.h"
 #include "cli/scenario_options.h"
 #include "cli/sweep_grid.h"
@@ -72,6 +74,7 @@ po::options_description sweep_cli_options() {
     ("help,h", "show this help")
     ("config", text_list(), "INI file with any sweep option (repeatable; a key in one file only)")
     ("out", text(), "the CSV file to write (required)")
+    ("overwrite", switch_value(false), "replace the --out file if it exists (else refused)")
     ("comment", text_list(),
      "a line for the CSV's comment header, e.g. how to regenerate it (repeatable)")
     ("threads", integer(1, kMaxThreads)->default_value(default_thread_count()),
@@ -199,8 +202,14 @@ int run_sweep(const CommandContext& context) {
     }
   }
 
-  // A second sweep into the same table is refused while this one flies.
-  const RunLock lock(file_lock_path(out), out, "sweep", *context.err);
+  // A second sweep into the same table is refused while this one flies. A device or a FIFO
+  // (/dev/null) is written in place and holds no table to protect, and its folder no lock file.
+  check_output_file("out", out, vm["overwrite"].as<bool>());
+  std::error_code ec;
+  const bool device =
+      std::filesystem::exists(out, ec) && !std::filesystem::is_regular_file(out, ec);
+  std::optional<RunLock> lock;
+  if (!device) lock.emplace(file_lock_path(out), out, "sweep", *context.err);
 
   const std::size_t points = settings.grid.size();
   const int scenarios = settings.scenarios.total(settings.stream);
@@ -237,6 +246,7 @@ int run_sweep(const CommandContext& context) {
     end = config.find('\n', start);
     comments.push_back("config " + config.substr(start, end - start));
   }
+  refuse_a_folder_in_use(out);  // A run that took the folder while the sweep flew.
   write_file_atomically(out, sweep_csv(settings, rows, comments));
 
   std::size_t best = 0, failed = 0;

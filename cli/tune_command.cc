@@ -7,9 +7,11 @@
 // and the command exits 128 + signal. A second signal changes nothing: the writes go on.
 //
 // Checkpoints. Every --checkpoint-seconds (5 s; 0: after every batch), and whenever 1 MiB of
-// history rows is waiting (so that memory stays flat however fast the rollouts), the same three
-// files are rewritten with the work so far. The folder always holds complete files, so a crash or a
-// kill at any moment leaves the last checkpoint.
+// history rows is waiting (so that memory stays flat however fast the rollouts), the rows since
+// the last checkpoint are appended to history.csv and best_gains.ini and summary.json are
+// rewritten, each synced to the disk. The folder always holds complete files (history.csv's
+// complete rows, cli/tune_outputs.h), so a crash or a kill at any moment leaves the last
+// checkpoint.
 //
 // Resume. `tune --resume DIR` is a deterministic replay: the options come from DIR/config.ini,
 // the optimiser runs again from the start with the same seed, and the evaluations in
@@ -315,9 +317,21 @@ int run_tune(const CommandContext& context) {
     // Last: a summary that says "complete" vouches for the files above.
     write_file_atomically(dir + "summary.json", s.str() + "\n");
   };
+  // A file that cannot be written (a full disk) ends the run; the message says what the folder
+  // still holds and how to go on from it.
+  auto write_or_explain = [&](State state) {
+    try {
+      write_outputs(state);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(fmt::format(
+          "{}; {} holds the run's last checkpoint: continue it with quadtune tune --resume {} "
+          "once the cause is gone",
+          e.what(), job.out, job.out));
+    }
+  };
 
   TuneRecorder recorder(
-      history, log.rows, planned, job, [&] { write_outputs(State::kRunning); }, context);
+      history, log.rows, planned, job, [&] { write_or_explain(State::kRunning); }, context);
   recorder_ptr = &recorder;
   if (stop_signal() == 0) {
     job.settings.stop_requested = [] { return stop_signal() != 0; };
@@ -341,7 +355,7 @@ int run_tune(const CommandContext& context) {
     write_file_atomically(dir + "validation.csv", validation_csv(*validation, comments));
     write_file_atomically(dir + "validation.ini", validation_config(vm, *validation));
   }
-  write_outputs(complete ? State::kComplete : State::kInterrupted);
+  write_or_explain(complete ? State::kComplete : State::kInterrupted);
 
   std::ostream& out = *context.out;
   fmt::print(out, "{} on {} ({} scenario{}): {} evaluations, {} rollouts{}\n",

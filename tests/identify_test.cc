@@ -1,6 +1,7 @@
 // Identification: known parameters of a perturbed plant come back from its simulated flight,
 // within 1 % without noise and within the reported standard deviations with sensor noise; the
 // flight's blind directions are named; bad records are clear errors.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "core/atomic_file.h"
 #include "sim/rollout.h"
 #include "sim/trace_csv.h"
 #include "tuner/identify/identification.h"
@@ -38,7 +40,10 @@ PlantParams perturbed() {
   return p;
 }
 
-// An 8.5 s flight of the published set on `plant`, through quadtune's trace file.
+// An 8.5 s flight of the published set on `plant`, through quadtune's trace file. Written
+// atomically: each test runs in a process of its own (gtest_discover_tests), each writes the same
+// file at its start, and `ctest -j` runs them side by side, so a file truncated and written in
+// place could be read half written by another test (a torn row: "29 fields, the header has 39").
 std::string trace_file(const PlantParams& plant, const std::string& name) {
   const VehicleParams model = crazyflie2();
   const Gains gains = published_gains();
@@ -49,10 +54,11 @@ std::string trace_file(const PlantParams& plant, const std::string& name) {
   options.hold_s = 0.5;
   const RolloutInputs in{model, gains, trajectory, scenario, options, plant.crazys, plant.vehicle};
   const std::string path = (std::filesystem::temp_directory_path() / name).string();
-  std::ofstream out(path);
-  CsvTraceWriter writer(out, {"identify test"});
+  AtomicFile out(path);
+  CsvTraceWriter writer(out.stream(), {"identify test"});
   const RolloutResult r = fly(in, &writer);
   EXPECT_EQ(r.status, RolloutStatus::kOk);
+  out.commit();
   return path;
 }
 
@@ -105,6 +111,7 @@ TEST(Identify, RecoversKnownParametersWithinOnePercentWithoutNoise) {
     EXPECT_TRUE(p.identifiable) << p.key;
   }
   EXPECT_TRUE(r.unidentifiable.empty());
+  EXPECT_TRUE(r.mismatch.empty()) << r.mismatch.front();
   EXPECT_GT(r.skipped_windows, 0);     // The take-off from the ground is left out.
   EXPECT_LT(r.residual_rms[0], 1e-6);  // m: the plant's own model predicts it exactly.
 }
@@ -144,6 +151,8 @@ void expect_coverage(int first_seed, int last_seed) {
   for (int seed = first_seed; seed <= last_seed; ++seed) {
     const IdentifyReport r = identify_plant(with_sensor_noise(clean, seed), nominal(), o);
     ASSERT_TRUE(r.covariance_ok);
+    EXPECT_TRUE(r.mismatch.empty()) << r.mismatch.front();  // The plant explains the record.
+    for (int g = 0; g < 4; ++g) EXPECT_NEAR(r.residual_to_record_noise[g], 1.0, 0.1) << g;
     for (const FittedParameter& p : r.parameters) {
       const double error = p.value - true_value(p.parameter);
       table += fmt::format("seed {} {:<26} error {:+.2f} sigma, sigma {:.3g} of the value\n", seed,
@@ -164,6 +173,97 @@ TEST(Identify, StandardDeviationsCoverTheErrorWithTheDefaultSensorNoiseSeeds1To3
 }
 TEST(Identify, StandardDeviationsCoverTheErrorWithTheDefaultSensorNoiseSeeds4To6) {
   expect_coverage(4, 6);
+}
+
+// Ceres orders the covariance by parameter index (the Subset manifold's tangent space), not by
+// the order the fit names them: each parameter must get its own standard deviation either way.
+TEST(Identify, EachParameterKeepsItsStandardDeviationInAnyOrderOfTheFit) {
+  const FlightRecord record =
+      with_sensor_noise(read_flight_record(perturbed_trace(), default_flight_columns()), 1);
+  IdentifyOptions sorted, shuffled;
+  sorted.fit = {kMass, kInertiaZz, kRotorDragCoefficient};
+  shuffled.fit = {kRotorDragCoefficient, kMass, kInertiaZz};
+  sorted.stride = shuffled.stride = 3 * kCoverageStride;  // 45 windows: enough, and fast.
+  const IdentifyReport a = identify_plant(record, nominal(), sorted);
+  const IdentifyReport b = identify_plant(record, nominal(), shuffled);
+  ASSERT_TRUE(a.covariance_ok && b.covariance_ok);
+  ASSERT_EQ(b.parameters.size(), 3u);
+  for (std::size_t i = 0; i < b.parameters.size(); ++i) {
+    EXPECT_EQ(b.parameters[i].parameter, shuffled.fit[i]);  // Reported in the order asked.
+    const auto same = std::find_if(a.parameters.begin(), a.parameters.end(), [&](auto& p) {
+      return p.parameter == b.parameters[i].parameter;
+    });
+    EXPECT_EQ(b.parameters[i].value, same->value) << same->key;
+    EXPECT_EQ(b.parameters[i].std_dev, same->std_dev) << same->key;
+  }
+  IdentifyOptions twice;
+  twice.fit = {kMass, kInertiaZz, kMass};
+  try {
+    identify_plant(record, nominal(), twice);
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "fit: mass is named twice");
+  }
+}
+
+// Inertia and drag fitted while the mass and the motor lag are off too: the fit explains the
+// flight with a wrong inertia, and its residuals are far above the noise the record shows (none
+// here: its rounding and curvature). Reported as a mismatch, not as a fit.
+TEST(Identify, ResidualsFarAboveTheRecordsNoiseAreAModelMismatch) {
+  const FlightRecord record = read_flight_record(perturbed_trace(), default_flight_columns());
+  IdentifyOptions o = fit("inertia,drag");
+  o.stride = 3 * kCoverageStride;
+  const IdentifyReport r = identify_plant(record, nominal(), o);
+  EXPECT_GT(r.residual_to_record_noise[1], 10.0 * IdentifyReport::kMismatchRatio);
+  ASSERT_FALSE(r.mismatch.empty());
+  EXPECT_NE(r.mismatch.front().find("times the noise the record shows"), std::string::npos)
+      << r.mismatch.front();
+}
+
+TEST(Identify, ValuesNoVehicleCouldHaveAreOutsideThePhysicalRange) {
+  PlantParams p = nominal();
+  EXPECT_TRUE(physical_range_problems(p, {kMass, kInertiaXx}).empty());
+  p.vehicle.inertia_xx_kg_m2 = 2.34;  // kg m^2, on a 27 g vehicle of 46 mm arms.
+  p.vehicle.mass_kg = 0.05;           // Its rotors lift 0.036 kg.
+  const std::vector<std::string> problems = physical_range_problems(p, {kMass, kInertiaXx});
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_NE(problems[0].find("inertia-xx = 2.34 kg m^2 is above mass x (2 arm-length)^2"),
+            std::string::npos)
+      << problems[0];
+  EXPECT_NE(problems[1].find("the vehicle could not have flown the record"), std::string::npos)
+      << problems[1];
+  EXPECT_TRUE(physical_range_problems(p, {kRotorDragCoefficient}).empty());  // Not fitted.
+}
+
+// The progress hook sees every iteration of both solves, in order, and changes nothing in the fit.
+TEST(Identify, ReportsEachIterationOfBothSolvesWithoutChangingTheFit) {
+  const FlightRecord record = read_flight_record(perturbed_trace(), default_flight_columns());
+  IdentifyOptions o = fit("mass,inertia-zz");
+  o.stride = 3 * kCoverageStride;
+  const IdentifyReport quiet = identify_plant(record, nominal(), o);
+  std::vector<IdentifyProgress> seen;
+  o.progress = [&](const IdentifyProgress& p) { seen.push_back(p); };
+  const IdentifyReport watched = identify_plant(record, nominal(), o);
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.front().solve, 1);
+  EXPECT_EQ(seen.back().solve, 2);
+  // Iterations 0 (the start) to the last of each solve: the report's count, less the two starts.
+  EXPECT_EQ(static_cast<int>(seen.size()) - 2, watched.iterations);
+  for (std::size_t i = 1; i < seen.size(); ++i) {
+    if (seen[i].solve == seen[i - 1].solve) {
+      EXPECT_EQ(seen[i].iteration, seen[i - 1].iteration + 1);
+    }
+    EXPECT_EQ(seen[i].max_iterations, o.max_iterations);
+  }
+  for (std::size_t k = 0; k < quiet.parameters.size(); ++k) {
+    EXPECT_EQ(watched.parameters[k].value, quiet.parameters[k].value);
+  }
+  // A callback that throws (the Python module's, on Ctrl-C) ends the fit with its exception.
+  struct Stop {};
+  o.progress = [](const IdentifyProgress& p) {
+    if (p.iteration == 1) throw Stop{};
+  };
+  EXPECT_THROW(identify_plant(record, nominal(), o), Stop);
 }
 
 TEST(Identify, NamesWhatTheFlightCannotIdentify) {
@@ -190,7 +290,8 @@ TEST(Identify, ReadsAnyCsvThroughAColumnMapWithNonUniformTimes) {
   const std::string path =
       (std::filesystem::temp_directory_path() / "identify_other_logger.csv").string();
   {
-    std::ofstream out(path);
+    AtomicFile file(path);
+    std::ostream& out = file.stream();
     out << "# another logger\nt,px,py,pz,qx,qy,qz,r,p,yw,dr,dp,dy,m1,m2,m3,m4\n";
     for (std::size_t i = 0; i < ours.samples.size(); ++i) {
       const FlightSample& s = ours.samples[i];
@@ -202,6 +303,7 @@ TEST(Identify, ReadsAnyCsvThroughAColumnMapWithNonUniformTimes) {
                          s.euler_rate_rad_s[2], s.rotor_speed_rad_s[0], s.rotor_speed_rad_s[1],
                          s.rotor_speed_rad_s[2], s.rotor_speed_rad_s[3]);
     }
+    file.commit();
   }
   const FlightRecord other = read_flight_record(
       path, parse_column_map("time=t,x=px,y=py,z=pz,vx=qx,vy=qy,vz=qz,roll=r,pitch=p,yaw=yw,"
@@ -248,6 +350,63 @@ TEST(Identify, RecoversTheMotorLagFromRotorCommandsAlone) {
     ADD_FAILURE();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("neither rotor speeds"), std::string::npos) << e.what();
+  }
+}
+
+// Ceres logs each residual block it cannot evaluate, with its values, through Google logging on
+// stderr: a start plant of absurd inertia, whose predictions overflow, did so on every iteration.
+// The report says what matters; stderr stays empty.
+TEST(Identify, CeresLogsNothingOnAStartPlantItCannotEvaluate) {
+  const FlightRecord record = read_flight_record(perturbed_trace(), default_flight_columns());
+  PlantParams absurd = nominal();
+  absurd.vehicle.inertia_xx_kg_m2 = absurd.vehicle.inertia_yy_kg_m2 = 1e-11;
+  IdentifyOptions o = fit("mass,drag");
+  o.stride = 3 * kCoverageStride;
+  ::testing::internal::CaptureStderr();
+  identify_plant(record, absurd, o);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+}
+
+// Nothing is read without bound: the header row must come within the first 64 KiB and no line may
+// be longer, and a fit that would need more memory than allowed is refused before it starts.
+TEST(Identify, BoundsWhatItReadsAndTheMemoryOfTheFit) {
+  const auto dir = std::filesystem::temp_directory_path();
+  auto expect_error = [](const std::string& path, const std::string& message) {
+    try {
+      read_flight_record(path, default_flight_columns());
+      ADD_FAILURE() << path;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  };
+  const std::string comments = (dir / "identify_comments.csv").string();
+  {
+    std::ofstream out(comments);
+    for (int i = 0; i < 2000; ++i) out << "# a comment line of some forty characters\n";
+  }
+  expect_error(comments, "has no header row (CSV, columns named) in its first 64 KiB");
+  const std::string binary = (dir / "identify_binary.csv").string();
+  std::ofstream(binary) << std::string(200 << 10, 'x');
+  expect_error(binary, "has no header row (CSV, columns named) in its first 64 KiB");
+  std::string head;
+  {
+    std::ifstream in(perturbed_trace());
+    for (std::string line; std::getline(in, line) && head.find("\ntime_s,") == std::string::npos;)
+      head += line + "\n";
+  }
+  const std::string long_row = (dir / "identify_long_row.csv").string();
+  std::ofstream(long_row) << head << std::string(70 << 10, '1') << "\n";
+  expect_error(long_row, "is longer than 64 KiB: not a CSV record");
+
+  IdentifyOptions o = fit("mass");
+  o.max_memory_mb = 10.0;
+  try {
+    identify_plant(read_flight_record(perturbed_trace(), default_flight_columns()), nominal(), o);
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("MB, above the 10 MB allowed (--max-memory)"),
+              std::string::npos)
+        << e.what();
   }
 }
 

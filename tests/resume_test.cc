@@ -5,6 +5,7 @@
 // --test-interrupt-after sends the process SIGINT itself), at a moment the test does not choose,
 // in the last batch, before anything was evaluated, from a history shorter than its summary.
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -109,6 +110,10 @@ class Resume : public ::testing::Test {
     EXPECT_NE(summary.find("\"signal\": \"SIGINT\""), std::string::npos) << summary;
     EXPECT_GE(history_rows(run), after);  // The batch in flight was finished and written.
     EXPECT_LT(history_rows(run), history_rows(reference));
+    // Checkpointed in whole rows: a prefix of the uninterrupted run's history.
+    const std::string partial = read(run / "history.csv");
+    EXPECT_EQ(read(reference / "history.csv").rfind(partial, 0), 0u);
+    EXPECT_EQ(partial.back(), '\n');
     const CommandResult resumed = quadtune("tune --resume " + shell_quote(run.string()));
     ASSERT_EQ(resumed.exit_code, 0) << resumed.out;
     expect_same_run(reference, run);
@@ -176,6 +181,75 @@ TEST_F(Resume, FromAFolderThatHoldsOnlyItsConfig) {
   fs::create_directories(run);
   fs::copy_file(reference / "config.ini", run / "config.ini");
   std::ofstream(run / "history.csv.tmp-99999") << "torn";  // A killed run's temporary file.
+  const CommandResult r = quadtune("tune --resume " + shell_quote(run.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  expect_same_run(reference, run);
+}
+
+// A checkpoint appends the rows since the last one to the history on disk instead of writing the
+// whole file again: the file resumed is the file the interrupted run wrote, grown.
+TEST_F(Resume, AResumedRunAppendsToItsHistoryInPlace) {
+  const fs::path reference = folder("append_reference"), run = folder("append");
+  const std::string options = "--budget 150";
+  ASSERT_EQ(quadtune(tune(options, reference)).exit_code, 0);
+  ASSERT_EQ(
+      quadtune(tune(options, run) + " --checkpoint-seconds 0 --test-interrupt-after 40").exit_code,
+      130);
+  struct stat before {};
+  ASSERT_EQ(stat((run / "history.csv").c_str(), &before), 0);
+  const CommandResult r =
+      quadtune("tune --resume " + shell_quote(run.string()) + " --checkpoint-seconds 0");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  struct stat after {};
+  ASSERT_EQ(stat((run / "history.csv").c_str(), &after), 0);
+  EXPECT_EQ(after.st_ino, before.st_ino) << "history.csv was written anew, not appended to";
+  expect_same_run(reference, run);
+}
+
+// What a crash in the middle of an append leaves after the last complete row: part of the next
+// row, or zeros where a file system extended the file before it wrote the data. Resume cuts it
+// off and flies that row again.
+TEST_F(Resume, ARowTornByACrashIsCutOffAndFlownAgain) {
+  const fs::path reference = folder("torn_reference");
+  const std::string options = "--budget 100";
+  ASSERT_EQ(quadtune(tune(options, reference)).exit_code, 0);
+  const std::string complete = read(reference / "history.csv");
+  for (const std::string& tail : {std::string("half a row"), std::string(300, '\0')}) {
+    const fs::path run = folder("torn");
+    ASSERT_EQ(quadtune(tune(options, run) + " --test-interrupt-after 30").exit_code, 130);
+    const std::string rows = read(run / "history.csv");
+    ASSERT_EQ(complete.rfind(rows, 0), 0u);
+    const std::string next =
+        complete.substr(rows.size(), complete.find('\n', rows.size()) - rows.size());
+    std::ofstream(run / "history.csv", std::ios::app | std::ios::binary)
+        << (tail == "half a row" ? next.substr(0, next.size() / 2) : tail);
+    const CommandResult r = quadtune("tune --resume " + shell_quote(run.string()));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    expect_same_run(reference, run);
+  }
+}
+
+// A file size limit fails a write as a full disk does (EFBIG for ENOSPC; SIGXFSZ ignored): the
+// run stops naming the cause, what its history keeps and how to go on, and the history resumes
+// to the uninterrupted run's files.
+TEST_F(Resume, AFailedWriteNamesItsCauseAndWhatWasKept) {
+  const fs::path reference = folder("full_reference"), run = folder("full");
+  const std::string options = "--budget 150 --checkpoint-seconds 0";
+  ASSERT_EQ(quadtune(tune(options, reference)).exit_code, 0);
+  const std::string command = "trap '' XFSZ; ulimit -f 64; exec " + std::string(QUADTUNE_BINARY) +
+                              " " + tune(options, run) + " 2>&1 >/dev/null";
+  const CommandResult failed = quadtune::testing::run_shell(command);
+  const std::string& out = failed.out;
+  EXPECT_EQ(failed.exit_code, 1) << out;
+  const long rows = history_rows(run);
+  EXPECT_NE(out.find("appending to " + (run / "history.csv").string() +
+                     " failed: File too large; "
+                     "it keeps the " +
+                     std::to_string(rows) + " rows of its last checkpoint"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("continue it with quadtune tune --resume " + run.string()), std::string::npos)
+      << out;
   const CommandResult r = quadtune("tune --resume " + shell_quote(run.string()));
   ASSERT_EQ(r.exit_code, 0) << r.out;
   expect_same_run(reference, run);
@@ -260,6 +334,22 @@ TEST_F(Resume, AnEditedHistoryIsARunTimeErrorNamingTheEvaluation) {
     EXPECT_NE(r.out.find("other options"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("budget = 151"), std::string::npos) << r.out;
   }
+}
+
+// A law's own gains are searched values like the 14: one edited in the history is refused too.
+TEST_F(Resume, AnEditedGainOfTheLawsOwnIsARunTimeError) {
+  const fs::path run = folder("edited_alpha1");
+  ASSERT_EQ(
+      quadtune(tune("--budget 150 --controller super-twisting", run) + " --test-interrupt-after 40")
+          .exit_code,
+      130);
+  const std::string edited =
+      quadtune::testing::with_field(read(run / "history.csv"), 5, "alpha1", "0.5");
+  std::ofstream(run / "history.csv", std::ios::trunc) << edited;
+  const CommandResult r = quadtune("tune --resume " + shell_quote(run.string()));
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("evaluation 5 asks for alpha1 = "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("where the log holds 0.5"), std::string::npos) << r.out;
 }
 
 TEST_F(Resume, ANewRunRefusesAFolderThatHoldsARunUnlessTold) {

@@ -2,13 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
 #include <ceres/ceres.h>
 #include <fmt/format.h>
+#include <glog/logging.h>
 
 #include "core/value_checks.h"
 #include "tuner/identify/marginal_information.h"
@@ -77,6 +80,11 @@ struct ParameterScaling {
 
 void check_options(const IdentifyOptions& o) {
   if (o.fit.empty()) throw std::invalid_argument("fit: name at least one parameter");
+  for (auto p = o.fit.begin(); p != o.fit.end(); ++p) {
+    if (std::find(o.fit.begin(), p, *p) != p) {
+      throw std::invalid_argument(fmt::format("fit: {} is named twice", parameter_table()[*p].key));
+    }
+  }
   if (o.horizon < 1) throw std::invalid_argument("horizon must be at least 1 sample");
   if (o.stride < 0) throw std::invalid_argument("stride must be at least 0");
   const auto positive = require_positive;
@@ -87,6 +95,7 @@ void check_options(const IdentifyOptions& o) {
   positive(o.sigma_rate_rad_s, "sigma-rate");
   positive(o.sigma_rotor_speed_rad_s, "sigma-rotor-speed");
   positive(o.loss_scale, "loss-scale");
+  positive(o.max_memory_mb, "max-memory");
 }
 
 std::string joined_keys(const std::vector<int>& parameters, const std::vector<int>& free) {
@@ -148,6 +157,50 @@ WindowPlan plan_windows(const std::vector<Measurement>& samples, const IdentifyO
   return plan;
 }
 
+// The memory a fit needs (MB), an upper estimate: the Jacobians of the residuals (Ceres' own and
+// the one evaluated for the report) take about 26 bytes per residual and column, the rest some
+// 50 MB (measured on records of 130 to 940 windows, with horizons of 20 and 40).
+double estimated_memory_mb(const std::vector<WindowSpan>& spans, int node_size, int free) {
+  double residuals = 0.0;
+  for (const WindowSpan& w : spans) residuals += (w.last - w.first + 1) * node_size;
+  return 64.0 + 32.0 * residuals * (free + node_size) / (1 << 20);
+}
+
+// Ceres logs through Google logging on stderr what the report says already (a residual block it
+// could not evaluate, with its values: hundreds of lines on a record the plant cannot fly). While
+// a fit runs only fatal messages pass; counted, so that fits on several threads restore the level
+// when the last one ends.
+class QuietCeres {
+ public:
+  QuietCeres() {
+    const std::lock_guard<std::mutex> lock(mutex());
+    if (fits()++ == 0) {
+      saved() = FLAGS_minloglevel;
+      FLAGS_minloglevel = google::GLOG_FATAL;
+    }
+  }
+  ~QuietCeres() {
+    const std::lock_guard<std::mutex> lock(mutex());
+    if (--fits() == 0) FLAGS_minloglevel = saved();
+  }
+  QuietCeres(const QuietCeres&) = delete;
+  QuietCeres& operator=(const QuietCeres&) = delete;
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static int& fits() {
+    static int n = 0;
+    return n;
+  }
+  static int& saved() {
+    static int level = 0;
+    return level;
+  }
+};
+
 // A robust loss whose quadratic part holds a block of `residuals` whose RMS is below
 // `loss_scale` noise levels.
 ceres::LossFunction* loss_for(const IdentifyOptions& o, int residuals) {
@@ -185,9 +238,42 @@ void add_windows(ceres::Problem& problem, const WindowContext& context,
   }
 }
 
+// Converged when an iteration changes the cost by less than this share of it (see solve()).
+constexpr double kFunctionTolerance = 1e-7;
+
+// Reports each iteration of solve number `solve` to options.progress. Nothing it throws crosses
+// Ceres: the solve is aborted and rethrow() throws it once Ceres has returned.
+class ProgressCallback : public ceres::IterationCallback {
+ public:
+  ProgressCallback(const IdentifyOptions& options, int solve) : options_(options), solve_(solve) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
+    const double before = s.cost + std::max(0.0, s.cost_change);
+    try {
+      options_.progress({solve_, s.iteration, options_.max_iterations, s.cost,
+                         before > 0.0 ? std::max(0.0, s.cost_change) / before : 0.0,
+                         kFunctionTolerance});
+    } catch (...) {
+      thrown_ = std::current_exception();
+      return ceres::SOLVER_ABORT;
+    }
+    return ceres::SOLVER_CONTINUE;
+  }
+  void rethrow() const {
+    if (thrown_) std::rethrow_exception(thrown_);
+  }
+
+ private:
+  const IdentifyOptions& options_;
+  int solve_;
+  std::exception_ptr thrown_;
+};
+
 ceres::Solver::Summary solve(ceres::Problem& problem, double* theta, std::vector<double>& nodes,
-                             int node_size, int max_iterations) {
+                             int node_size, const IdentifyOptions& options, int number) {
+  const int max_iterations = options.max_iterations;
+  ProgressCallback progress(options, number);
   ceres::Solver::Options solver;
+  if (options.progress) solver.callbacks.push_back(&progress);
   // The nodes are independent of one another (no residual holds two), so the Schur complement
   // eliminates them window by window and leaves a system as small as the parameters: the cost
   // of an iteration grows with the flight's length, not with its cube.
@@ -203,7 +289,7 @@ ceres::Solver::Summary solve(ceres::Problem& problem, double* theta, std::vector
   // flight (about half its residual count, 2e4 on a 10 s flight at every third window) that
   // moves the estimate by well under a tenth of its standard deviation (sqrt(2 dcost) sigma),
   // and a noise-free flight's cost falls by orders of magnitude per iteration to its end.
-  solver.function_tolerance = 1e-7;
+  solver.function_tolerance = kFunctionTolerance;
   solver.gradient_tolerance = 1e-12;
   // Relative to the whole vector, nodes included (rotor speeds of some 2000 rad/s): a step of
   // 1e-8 of it still moves the parameters, so this test is kept out of the way.
@@ -212,6 +298,7 @@ ceres::Solver::Summary solve(ceres::Problem& problem, double* theta, std::vector
   solver.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
+  progress.rethrow();
   return summary;
 }
 
@@ -229,6 +316,61 @@ std::vector<double> evaluate(ceres::Problem& problem, double* theta, std::vector
   std::vector<double> residuals;
   problem.Evaluate(evaluate, &cost, &residuals, nullptr, jacobian);
   return residuals;
+}
+
+// The rotation from attitude q_WB `from` to `to` in `from`'s body axes, 2 vec(from^-1 to) (small
+// angles), as the attitude residual measures it.
+Eigen::Vector3d small_rotation(const Eigen::Vector4d& from, const Eigen::Vector4d& to) {
+  const double w = from[0] * to[0] + from[1] * to[1] + from[2] * to[2] + from[3] * to[3];
+  const Eigen::Vector3d v(from[0] * to[1] - from[1] * to[0] - from[2] * to[3] + from[3] * to[2],
+                          from[0] * to[2] + from[1] * to[3] - from[2] * to[0] - from[3] * to[1],
+                          from[0] * to[3] - from[1] * to[2] + from[2] * to[1] - from[3] * to[0]);
+  return (w < 0.0 ? -2.0 : 2.0) * v;
+}
+
+// IdentifyReport::record_noise_levels before the floor. For white noise of level s a sample's
+// departure from a (1 - b) previous + b next has the RMS s sqrt(1 + (1 - b)^2 + b^2), which it is
+// divided by; the median of |N(0, 1)| is 0.6745.
+NoiseLevels record_noise_levels(const std::vector<Measurement>& samples,
+                                const std::vector<WindowSpan>& spans, int node_size) {
+  std::array<std::vector<double>, 16> departures;
+  for (const WindowSpan& w : spans) {
+    for (int j = w.first + 1; j < w.last; ++j) {
+      const Measurement &p = samples[j - 1], &m = samples[j], &n = samples[j + 1];
+      const double b = (m.time_s - p.time_s) / (n.time_s - p.time_s), a = 1.0 - b;
+      const double norm = std::sqrt(1.0 + a * a + b * b);
+      auto add = [&](int channel, double previous, double here, double next) {
+        departures[channel].push_back(std::abs(here - (a * previous + b * next)) / norm);
+      };
+      const Eigen::Vector3d turned = small_rotation(p.attitude, m.attitude),
+                            turned_next = small_rotation(p.attitude, n.attitude);
+      for (int i = 0; i < 3; ++i) {
+        add(i, p.position_m[i], m.position_m[i], n.position_m[i]);
+        add(3 + i, p.velocity_m_s[i], m.velocity_m_s[i], n.velocity_m_s[i]);
+        add(6 + i, 0.0, turned[i], turned_next[i]);
+        add(9 + i, p.body_rate_rad_s[i], m.body_rate_rad_s[i], n.body_rate_rad_s[i]);
+      }
+      for (int i = 12; i < node_size; ++i) {
+        add(i, p.rotor_speed_rad_s[i - 12], m.rotor_speed_rad_s[i - 12],
+            n.rotor_speed_rad_s[i - 12]);
+      }
+    }
+  }
+  std::array<double, 5> sum{}, count{};
+  for (int channel = 0; channel < node_size; ++channel) {
+    std::vector<double>& d = departures[channel];
+    if (d.empty()) continue;
+    const auto middle = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);
+    std::nth_element(d.begin(), middle, d.end());
+    const double level = *middle / 0.6744897501960817;
+    sum[group_of_channel(channel)] += level * level;
+    ++count[group_of_channel(channel)];
+  }
+  NoiseLevels out;
+  for (int g = 0; g < 5; ++g) {
+    out[g] = count[g] > 0 ? std::sqrt(sum[g] / count[g]) : std::numeric_limits<double>::quiet_NaN();
+  }
+  return out;
 }
 
 // Per channel group, sum r^2 and count over the residuals (each block a multiple of the node's
@@ -249,6 +391,42 @@ ChannelSums channel_sums(const std::vector<double>& residuals, int node_size) {
 }  // namespace
 
 const char* parameter_key(PlantParameter p) { return parameter_table()[p].key; }
+
+std::vector<std::string> physical_range_problems(const PlantParams& p,
+                                                 const std::vector<PlantParameter>& fit) {
+  auto fitted = [&](std::initializer_list<PlantParameter> any) {
+    return std::any_of(any.begin(), any.end(), [&](PlantParameter k) {
+      return std::find(fit.begin(), fit.end(), k) != fit.end();
+    });
+  };
+  std::vector<std::string> out;
+  const VehicleParams& v = p.vehicle;
+  const std::array<double, 3> inertia = {v.inertia_xx_kg_m2, v.inertia_yy_kg_m2,
+                                         v.inertia_zz_kg_m2};
+  const std::array<PlantParameter, 3> axes = {kInertiaXx, kInertiaYy, kInertiaZz};
+  if (fitted({kInertiaXx, kInertiaYy, kInertiaZz, kMass, kArmLength})) {
+    const double largest = v.mass_kg * 4.0 * v.arm_length_m * v.arm_length_m;
+    for (int i = 0; i < 3; ++i) {
+      if (inertia[i] > largest) {
+        out.push_back(fmt::format(
+            "{} = {:.4g} kg m^2 is above mass x (2 arm-length)^2 = {:.4g}, all the mass at twice "
+            "the arm's length from the axis",
+            parameter_key(axes[i]), inertia[i], largest));
+      }
+    }
+  }
+  if (fitted({kMass, kThrustCoefficient})) {
+    const double thrust_to_weight = 4.0 * v.thrust_coefficient * v.max_rotor_speed_rad_s *
+                                    v.max_rotor_speed_rad_s / (v.mass_kg * p.crazys.gravity_m_s2);
+    if (thrust_to_weight < 1.0) {
+      out.push_back(fmt::format(
+          "the thrust-to-weight ratio 4 thrust-coefficient max-rotor-speed^2 / (mass gravity) = "
+          "{:.3g} is below 1: the vehicle could not have flown the record",
+          thrust_to_weight));
+    }
+  }
+  return out;
+}
 
 const std::array<const char*, IdentifyReport::kStates>& IdentifyReport::state_names() {
   static const std::array<const char*, kStates> names = {
@@ -348,6 +526,15 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
         warmup_s > 0.0 ? fmt::format(", after {:.3g} s of rotor commands", warmup_s) : "", needed));
   }
 
+  const double memory_mb = estimated_memory_mb(plan.spans, node_size, free);
+  if (memory_mb > options.max_memory_mb) {
+    throw std::invalid_argument(fmt::format(
+        "{}: a fit of its {} windows needs about {:.0f} MB, above the {:.0f} MB allowed "
+        "(--max-memory); fit every k-th window with --stride k x {} (k > 1), or allow more",
+        record.source, plan.spans.size(), memory_mb, options.max_memory_mb, options.horizon + 1));
+  }
+
+  const QuietCeres quiet;
   const ParameterScaling scaling(start);
   std::array<double, kParameterCount> theta{};
   const NoiseLevels assumed = {options.sigma_position_m, options.sigma_velocity_m_s,
@@ -390,8 +577,7 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
   // the weights, and the covariance, hold for the record's noise rather than the assumed one.
   // The measured level is corrected for the unknowns' share of the residuals and kept above
   // 1 % of the assumed one (a noise-free channel would otherwise weigh without limit).
-  const ceres::Solver::Summary first =
-      solve(problem, theta.data(), nodes, node_size, options.max_iterations);
+  const ceres::Solver::Summary first = solve(problem, theta.data(), nodes, node_size, options, 1);
   {
     const std::vector<double> residuals =
         evaluate(problem, theta.data(), nodes, node_size, nullptr);
@@ -408,8 +594,7 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
       noise[g] = std::max(0.01 * assumed[g], noise[g] * std::sqrt(sum[g] / count[g] * dof));
     }
   }
-  const ceres::Solver::Summary summary =
-      solve(problem, theta.data(), nodes, node_size, options.max_iterations);
+  const ceres::Solver::Summary summary = solve(problem, theta.data(), nodes, node_size, options, 2);
 
   IdentifyReport report;
   report.windows = static_cast<int>(plan.spans.size());
@@ -440,26 +625,39 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
     }
   }
 
-  // Covariance of the free parameters (Ceres, in the manifold's tangent space: the free ones in
-  // order), the nodes' share taken out: Ceres inverts the whole J'J, nodes included, and
-  // returns the parameters' block. The weights are the measured noise levels, so no further
-  // scale. SPARSE_QR (SuiteSparse's SPQR on the sparse Jacobian) and not DENSE_SVD: J'J has
-  // 16 x windows + parameters columns (some 6000 on a 10 s flight), whose dense SVD takes
-  // minutes and gigabytes, while the sparse QR of this block-diagonal-plus-a-band structure
-  // takes a fraction of a second. SPARSE_QR gives no covariance where the flight cannot tell
-  // the parameters apart (rank deficiency): the report then says which, from the marginal
-  // information below.
-  ceres::Covariance::Options covariance_options;
-  covariance_options.algorithm_type = ceres::SPARSE_QR;
-  covariance_options.num_threads = 1;
-  ceres::Covariance covariance(covariance_options);
-  const std::vector<std::pair<const double*, const double*>> blocks = {
-      {theta.data(), theta.data()}};
-  std::vector<double> c(static_cast<std::size_t>(free * free),
-                        std::numeric_limits<double>::quiet_NaN());
-  report.covariance_ok =
-      covariance.Compute(blocks, &problem) &&
-      covariance.GetCovarianceBlockInTangentSpace(theta.data(), theta.data(), c.data());
+  // Model mismatch: residuals far above the noise the record shows on its own, values outside
+  // their physical range or pinned at the fit's bound.
+  report.record_noise_levels = record_noise_levels(samples, plan.spans, node_size);
+  for (int g = 0; g < 5; ++g) {
+    report.record_noise_levels[g] = std::max(report.record_noise_levels[g], 0.01 * assumed[g]);
+    double sum = 0.0;
+    int count = 0;
+    for (int i = 0; i < node_size; ++i) {
+      if (group_of_channel(i) != g) continue;
+      sum += report.residual_rms[i] * report.residual_rms[i];
+      ++count;
+    }
+    report.residual_to_record_noise[g] =
+        count > 0 ? std::sqrt(sum / count) / report.record_noise_levels[g]
+                  : std::numeric_limits<double>::quiet_NaN();
+    if (report.residual_to_record_noise[g] > IdentifyReport::kMismatchRatio) {
+      constexpr const char* kGroups[] = {"position (m)", "velocity (m/s)", "attitude (rad)",
+                                         "body rate (rad/s)", "rotor speed (rad/s)"};
+      report.mismatch.push_back(fmt::format(
+          "the {} residuals, RMS {:.3g}, are {:.3g} times the noise the record shows ({:.3g}): "
+          "the plant does not explain the record",
+          kGroups[g], std::sqrt(sum / count), report.residual_to_record_noise[g],
+          report.record_noise_levels[g]));
+    }
+  }
+  for (PlantParameter k : options.fit) {
+    if (k == kRotorHeight || k == kRotorDragCoefficient || k == kRollingMomentCoefficient) continue;
+    if (theta[k] <= -0.9 * scaling.start[k] / scaling.scale[k] * (1.0 - 1e-9)) {
+      report.mismatch.push_back(
+          fmt::format("{} ended at the fit's bound, a tenth of its start value {:.4g}",
+                      parameter_key(k), scaling.start[k]));
+    }
+  }
 
   // Identifiability: the information about the parameters once the nodes have absorbed what
   // they can (tuner/identify/marginal_information.h), normalised to a unit diagonal; a relative
@@ -467,7 +665,10 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
   // direction the flight cannot see.
   Eigen::MatrixXd information = marginal_information(jacobian, free, node_size);
   std::vector<bool> identifiable(free, true);
+  // The Subset manifold's tangent space, and so the covariance and the Jacobian's parameter
+  // columns, holds the free parameters in index order, whatever the order of options.fit.
   std::vector<int> free_index(options.fit.begin(), options.fit.end());
+  std::sort(free_index.begin(), free_index.end());
   Eigen::VectorXd unit(free);
   for (int col = 0; col < free; ++col) {
     const double d = information(col, col);
@@ -497,20 +698,39 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
         joined_keys(involved, free_index), std::sqrt(relative)));
   }
 
+  // The covariance of the free parameters (in the manifold's tangent space: free_index's order)
+  // is the inverse of that information: the parameters' block of (J'J)^-1, the nodes'
+  // uncertainty in it (the Schur complement's identity). It is the block Ceres' Covariance
+  // returns, without Ceres' factorisation of the whole J (a sparse QR that needs more memory
+  // than the fit). The weights are the measured noise levels, so no further scale. A direction
+  // the flight cannot see has no finite variance: then there are no standard deviations.
+  Eigen::MatrixXd c =
+      Eigen::MatrixXd::Constant(free, free, std::numeric_limits<double>::quiet_NaN());
+  report.covariance_ok = largest > 0.0 && values[0] >= 1e-12 * largest;
+  if (report.covariance_ok) {
+    const Eigen::MatrixXd& v = eigen.eigenvectors();
+    c = unit.asDiagonal() * v * values.cwiseInverse().asDiagonal() * v.transpose() *
+        unit.asDiagonal();
+  }
+
   report.plant = start;
-  for (int col = 0; col < free; ++col) {
-    const PlantParameter k = options.fit[col];
+  for (const PlantParameter k : options.fit) {
+    const int col =
+        static_cast<int>(std::find(free_index.begin(), free_index.end(), k) - free_index.begin());
     FittedParameter f;
     f.parameter = k;
     f.key = parameter_table()[k].key;
     f.start = scaling.start[k];
     f.value = scaling.start[k] + theta[k] * scaling.scale[k];
-    const double var = c[static_cast<std::size_t>(col * free + col)];
+    const double var = c(col, col);
     f.std_dev = report.covariance_ok ? std::sqrt(std::max(0.0, var)) * scaling.scale[k]
                                      : std::numeric_limits<double>::quiet_NaN();
     f.identifiable = identifiable[col];
     *parameter_table()[k].field(report.plant) = f.value;
     report.parameters.push_back(f);
+  }
+  for (std::string& problem : physical_range_problems(report.plant, options.fit)) {
+    report.mismatch.push_back(std::move(problem));
   }
   return report;
 }

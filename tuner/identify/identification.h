@@ -16,8 +16,9 @@
 // in variables): CrazyS's rotor drag turns a start velocity 5 mm/s off into a moment that the
 // fit explains by a wrong inertia (Ixx came out 3.4 times too large that way). A node is
 // estimated from all the window's samples, so its error is what the data cannot tell, and the
-// parameters' covariance, taken with the nodes (Ceres' Covariance inverts the whole J'J), holds
-// their uncertainty too. Why windows that are not chained: with no residual holding two nodes
+// parameters' covariance, taken with the nodes (the inverse of the parameters' information once
+// the nodes are eliminated, which is the parameters' block of the whole (J'J)^-1), holds their
+// uncertainty too. Why windows that are not chained: with no residual holding two nodes
 // the nodes form an independent set, so a Schur solver (DENSE_SCHUR) eliminates them window by
 // window; a chain of continuity residuals would make the reduced system as large as the
 // flight. What the chain would add (the record's information across window boundaries) is one
@@ -29,7 +30,7 @@
 // lowest sample) are left out: the prediction has no ground contact. Two solves: the second
 // weighs each channel group by the noise level the first one's residuals show.
 //
-// The report: the fitted values, their standard deviations from Ceres' covariance (with the
+// The report: the fitted values, their standard deviations from that covariance (with the
 // measured noise levels), the residual RMS per state in physical units, the noise levels, and
 // which fitted parameters the flight cannot identify (directions of the parameters' marginal
 // information, the nodes eliminated, with a relative singular value below 1e-6: e.g. mass
@@ -38,6 +39,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -48,6 +50,18 @@
 namespace quadtune {
 
 enum class IdentifyLoss { kHuber, kCauchy, kNone };
+
+// Where a fit has got, after each Levenberg-Marquardt iteration: for a progress line.
+struct IdentifyProgress {
+  int solve = 1;  // Of the two (see identify_plant).
+  int iteration = 0;
+  int max_iterations = 0;
+  double cost = 0.0;
+  // The iteration's fall of the cost over the cost before it (0 for a rejected step); the solve
+  // has converged once it is below converged_below.
+  double relative_decrease = 0.0;
+  double converged_below = 0.0;
+};
 
 struct IdentifyOptions {
   std::vector<identify::PlantParameter> fit;  // At least one.
@@ -65,6 +79,14 @@ struct IdentifyOptions {
   IdentifyLoss loss = IdentifyLoss::kHuber;
   double loss_scale = 3.0;  // Where the loss leaves the quadratic: a block's RMS in noise levels.
   int max_iterations = 100;
+  // A fit estimated to need more memory than this (MB) is refused before it starts: the
+  // Jacobians Ceres keeps grow with the windows, by about 26 bytes per residual and column
+  // (fitted parameters plus the node's size), some 10 kB per sample at the default horizon and
+  // stride, above some 50 MB for the rest.
+  double max_memory_mb = 4096.0;
+  // Called from the calling thread after each iteration, when set; it changes nothing in the fit.
+  // What it throws ends the fit and is thrown by identify_plant.
+  std::function<void(const IdentifyProgress&)> progress;
 };
 
 // "mass,inertia,motor-time-constant,drag" -> parameters. Names are the plant file's keys of the
@@ -79,7 +101,7 @@ struct FittedParameter {
   std::string key;
   double start = 0.0;
   double value = 0.0;
-  double std_dev = 0.0;  // NaN when Ceres' covariance could not be computed.
+  double std_dev = 0.0;  // NaN when a fitted parameter is not identifiable (covariance_ok).
   bool identifiable = true;
 };
 
@@ -96,6 +118,23 @@ struct IdentifyReport {
   // (m/s), attitude (rad), body rate (rad/s), rotor speed (rad/s; the assumed one unless both
   // speeds and commands are recorded).
   std::array<double, 5> noise_levels{};
+  // The noise levels the record shows on its own, by group as noise_levels (rotor speed NaN
+  // unless its residuals are fitted): each sample's scatter about the line through its two
+  // neighbours, inside the windows, by a median (robust to glitches and to the controller's
+  // steps), kept above 1 % of the assumed level as the weights are. A noise-free record shows its
+  // rounding and its curvature.
+  std::array<double, 5> record_noise_levels{};
+  // Each group's residual RMS over record_noise_levels: about 1 when the plant explains the
+  // record down to its noise (NaN for a group not fitted).
+  std::array<double, 5> residual_to_record_noise{};
+  // Why the fitted plant is not the vehicle that flew the record, one sentence each: residuals
+  // more than kMismatchRatio times the record's noise, a fitted value outside its physical range
+  // or at the fit's bound. Empty when nothing says so. The record's noise is taken for white: a
+  // record filtered before it was logged shows less scatter than its errors have, and its fits
+  // read as mismatched.
+  std::vector<std::string> mismatch;
+  // Far above the ratio of a plant that explains a record with white noise (about 1).
+  static constexpr double kMismatchRatio = 2.0;
   int windows = 0;
   int samples = 0;
   int skipped_windows = 0;          // On the ground.
@@ -107,12 +146,22 @@ struct IdentifyReport {
   double initial_cost = 0.0, final_cost = 0.0;
   std::string termination;  // Ceres' termination type and message.
   bool converged = false;
-  bool covariance_ok = false;
+  bool covariance_ok = false;  // Every fitted parameter identifiable: standard deviations.
 };
+
+// The physical ranges a fitted plant must keep, one sentence for each that `plant` leaves (part
+// of IdentifyReport::mismatch): no principal inertia above all the mass at twice the arm's length
+// from the axis, and a thrust that lifts the vehicle (it flew the record). Only the ranges that a
+// parameter of `fitted` enters. Not the triangle inequality of the inertias: the simulated plants
+// perturbed axis by axis, the studies' hidden plant among them, break it.
+std::vector<std::string> physical_range_problems(
+    const PlantParams& plant, const std::vector<identify::PlantParameter>& fitted);
 
 // Fits `options.fit` of `start` to `record`. Throws std::invalid_argument for a record that
 // cannot identify them: too short (fewer usable windows than needed), no commands when the motor
-// lag is fitted, neither rotor speeds nor commands, a plant start point that is not valid.
+// lag is fitted, neither rotor speeds nor commands, a plant start point that is not valid, a fit
+// above options.max_memory_mb. Ceres' own log (Google logging on stderr: residual blocks it could
+// not evaluate, with their values) is silenced while it runs; the report says what matters.
 IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& start,
                               const IdentifyOptions& options);
 
