@@ -52,7 +52,8 @@ PhaseTimes split(const RolloutInputs& in) {
   const double final_window_start =
       opt.hold_s > 0.0 ? in.trajectory.end_time() : std::max(0.0, duration - 1.0);
   MetricsAccumulator<T> metrics(final_window_start, hover_rotor_speed(in.model),
-                                opt.max_commanded_tilt_rad, opt.max_commanded_tilt_peak_rad);
+                                opt.max_commanded_tilt_rad, opt.max_commanded_tilt_peak_rad,
+                                opt.max_heading_error_rad);
   const MaskOf<T> active = uniform_mask<T>(true);
   const Vec3<T> wind = Vec3<T>::Constant(T(0.0));
 

@@ -16,9 +16,23 @@ foreach(preset ${QUADTUNE_PLANT_PRESET_NAMES})
 endforeach()
 configure_file(plant_presets.cc.in ${CMAKE_CURRENT_BINARY_DIR}/plant_presets.cc @ONLY)
 
+# The tune presets (presets/*.ini), likewise; the default first.
+set(QUADTUNE_TUNE_PRESET_NAMES robust handout)
+set(QUADTUNE_TUNE_PRESETS "")
+foreach(preset ${QUADTUNE_TUNE_PRESET_NAMES})
+  file(READ ${PROJECT_SOURCE_DIR}/presets/${preset}.ini preset_text)
+  string(APPEND QUADTUNE_TUNE_PRESETS
+         "      {\"${preset}\", R\"quadtune_preset(${preset_text})quadtune_preset\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+               ${PROJECT_SOURCE_DIR}/presets/${preset}.ini)
+endforeach()
+configure_file(tune_presets.cc.in ${CMAKE_CURRENT_BINARY_DIR}/tune_presets.cc @ONLY)
+
 add_library(quadtune_cli
   ${CMAKE_CURRENT_BINARY_DIR}/front_plot_script.cc
   ${CMAKE_CURRENT_BINARY_DIR}/plant_presets.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/tune_presets.cc
+  tune_preset.cc
   bench_command.cc
   commands.cc
   controller_options.cc

@@ -49,7 +49,7 @@ po::options_description cost_options() {
      "cost per share of the flight spent violating a constraint")
     ("failure-base", number(penalty)->default_value(w.failure_base),
      fmt::format("cost added to a failed flight; at least the most a flown one can cost (every "
-                 "metric at its cap, plus constraint-base and 3 x constraint-per-violation: {:g} "
+                 "metric at its cap, plus constraint-base and 4 x constraint-per-violation: {:g} "
                  "with the default weights)",
                  max_flown_cost(w))
          .c_str())

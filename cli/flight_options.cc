@@ -222,6 +222,9 @@ po::options_description flight_options() {
      "model, the tilt beyond which full thrust cannot hold the weight, 41.1 deg for the "
      "handout's Crazyflie), a constraint of the cost: the outer loop may command more in at most "
      "0.5 % of control steps; 90 turns it off")
+    ("max-heading-error", number(Range::open_closed(0.0, 180.0))->default_value(180.0),
+     "heading-error limit (deg), a constraint of the cost: |yaw - yaw reference| may exceed it in "
+     "at most 0.5 % of control steps; 180 turns it off")
     ("max-commanded-tilt-peak", number(Range::open_closed(0.0, 90.0))->default_value(60.0),
      "commanded-tilt peak (deg), a constraint of the cost: never commanded in any control step; "
      "90 turns it off")
@@ -392,6 +395,7 @@ FlightSetup read_flight_setup(const po::variables_map& vm) {
     o.max_commanded_tilt_rad = degrees * kRadPerDeg;
   }
   o.max_commanded_tilt_peak_rad = vm["max-commanded-tilt-peak"].as<double>() * kRadPerDeg;
+  o.max_heading_error_rad = vm["max-heading-error"].as<double>() * kRadPerDeg;
   if (o.max_commanded_tilt_peak_rad < o.max_commanded_tilt_rad) {
     throw UsageError(fmt::format(
         "option 'max-commanded-tilt-peak' = {}: must be at least max-commanded-tilt = {} (deg)",

@@ -1,8 +1,11 @@
 #include "cli/json.h"
 
+#include <charconv>
 #include <cmath>
 
 #include <fmt/format.h>
+
+#include "cli/structure_options.h"
 
 namespace quadtune {
 
@@ -85,6 +88,20 @@ std::string gains_json(const Gains& gains) {
   const auto names = gain_names(gains.controller);
   const auto values = gain_values(gains);
   for (std::size_t i = 0; i < names.size(); ++i) o.add(names[i], values[i]);
+  // A structure other than the seed's, by the keys of a gains file, so that the object flies as
+  // the file does: switches as booleans, numbers as numbers, words as strings.
+  for (const auto& [key, text] : structure_keys(gains.structure)) {
+    double number = 0.0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, number);
+    if (text == "true" || text == "false") {
+      o.add(key, text == "true");
+    } else if (ec == std::errc() && ptr == end) {
+      o.add(key, number);
+    } else {
+      o.add(key, std::string_view(text));
+    }
+  }
   return o.str(false);
 }
 

@@ -173,7 +173,7 @@ int run_pareto(const CommandContext& context) {
     if (fs::exists(dir + "all.csv")) {
       try {
         log = read_pareto_log(dir + "all.csv", job.objectives, base.problem.weights,
-                              base.flight.gains.controller);
+                              base.flight.gains);
       } catch (const std::runtime_error& e) {
         throw std::runtime_error(
             fmt::format("cannot resume {}: {}; start the run again without --resume",

@@ -65,7 +65,9 @@ std::string pareto_row(const ParetoRecord& r, const ValidationSummary* v, bool f
 }
 
 ParetoLog read_pareto_log(const std::string& path, const std::vector<GainObjective>& objectives,
-                          const CostWeights& weights, ControllerKind controller) {
+                          const CostWeights& weights, const Gains& start) {
+  // Every row flies the start gains' law and structure (read_history's rule).
+  const ControllerKind controller = start.controller;
   const std::size_t m = objectives.size();
   const std::size_t evaluation_fields = evaluation_field_count();
   const std::size_t columns =
@@ -80,6 +82,7 @@ ParetoLog read_pareto_log(const std::string& path, const std::vector<GainObjecti
     GainPoint& p = record.point;
     p.index = static_cast<long>(r);
     p.evaluation.gains.controller = controller;
+    p.evaluation.gains.structure = start.structure;
     bool ok = std::from_chars(f[1].data(), f[1].data() + f[1].size(), record.generation).ec ==
               std::errc();
     p.fitness.resize(m);

@@ -34,7 +34,6 @@ struct ParetoLog {
   std::vector<ParetoRecord> rows;
 };
 ParetoLog read_pareto_log(const std::string& path, const std::vector<GainObjective>& objectives,
-                          const CostWeights& weights,
-                          ControllerKind controller = ControllerKind::kSeed);
+                          const CostWeights& weights, const Gains& start);
 
 }  // namespace quadtune

@@ -68,6 +68,9 @@ std::string metrics_json(const FlightSetup& setup, const RolloutResult& r, const
       .add("commanded_tilt_max_deg", m.commanded_tilt_max_deg)
       .add("commanded_tilt_over_limit_fraction", m.commanded_tilt_over_limit_fraction)
       .add("commanded_tilt_over_peak_fraction", m.commanded_tilt_over_peak_fraction)
+      .add("max_yaw_error_rad", m.max_yaw_error_rad)
+      .add("yaw_error_over_limit_fraction", m.yaw_error_over_limit_fraction)
+      .add("max_heading_error_deg", setup.options.max_heading_error_rad * 57.29577951308232)
       .add("max_commanded_tilt_deg", setup.options.max_commanded_tilt_rad * 57.29577951308232)
       .add("max_commanded_tilt_peak_deg",
            setup.options.max_commanded_tilt_peak_rad * 57.29577951308232)
@@ -129,6 +132,11 @@ void print_table(std::ostream& out, const FlightSetup& setup, const RolloutResul
       setup.options.max_commanded_tilt_rad * 57.29577951308232,
       100.0 * m.commanded_tilt_over_peak_fraction,
       setup.options.max_commanded_tilt_peak_rad * 57.29577951308232);
+  fmt::print(out,
+             "heading error     max {:.1f} deg; {:.2f} % of steps above the {:.0f} deg limit "
+             "(0.5 % allowed)\n",
+             m.max_yaw_error_rad * 57.29577951308232, 100.0 * m.yaw_error_over_limit_fraction,
+             setup.options.max_heading_error_rad * 57.29577951308232);
   fmt::print(out,
              "cost              {:.4g} (tracking {:.3g}, heading {:.3g}, saturation {:.3g}, "
              "chattering {:.3g}, constraint {:.3g}, failure {:.3g})\n",

@@ -16,7 +16,7 @@ constexpr double kRadPerDeg = 0.017453292519943295;
 bool apply_fields(const po::variables_map& vm, ControllerStructure& s) {
   bool given = false;
   if (vm.count("tilt-limit")) {
-    s.max_tilt_rad = vm["tilt-limit"].as<double>() * kRadPerDeg;
+    s.max_tilt_deg = vm["tilt-limit"].as<double>();
     given = true;
   }
   if (vm.count("thrust-priority")) {
@@ -27,12 +27,20 @@ bool apply_fields(const po::variables_map& vm, ControllerStructure& s) {
     s.max_thrust_fraction = vm["thrust-budget"].as<double>();
     given = true;
   }
+  if (vm.count("horizontal-margin")) {
+    s.horizontal_margin = vm["horizontal-margin"].as<double>();
+    given = true;
+  }
   if (vm.count("allocation")) {
     s.allocation = parse_allocation_mode(vm["allocation"].as<std::string>());
     given = true;
   }
   if (vm.count("yaw-margin")) {
     s.yaw_margin = vm["yaw-margin"].as<double>();
+    given = true;
+  }
+  if (vm.count("yaw-margin-ramp")) {
+    s.yaw_margin_ramp_deg = vm["yaw-margin-ramp"].as<double>();
     given = true;
   }
   if (vm.count("heading")) {
@@ -62,12 +70,19 @@ po::options_description structure_options() {
      "allows: altitude first")
     ("thrust-budget", number(Range::open_closed(0.0, 1.0)),
      "the share of the model's full thrust the thrust priority may spend (default 1)")
+    ("horizontal-margin", number(Range::closed_open(0.0, 1.0)),
+     "thrust priority: the share of the available thrust kept for the horizontal command however "
+     "much the vertical asks for (PX4's MPC_THR_XY_MARG; default 0: altitude first, always)")
     ("allocation", one_of({"clamp", "desaturate"}),
      "clamp (each rotor on its own, the seed's) or desaturate (thrust, then roll and pitch, then "
      "yaw scaled back until the rotors can give them; yaw first)")
     ("yaw-margin", number(Range::closed(0.0, 1.0)),
      "desaturation: the share of the rotors' range yaw may take above the top, paid for in "
      "thrust (default 0: yaw is given up before any thrust; PX4 keeps 0.15)")
+    ("yaw-margin-ramp", number(Range::closed(0.0, 180.0)),
+     "heading protection (deg): yaw gets the share |yaw error| / ramp of --yaw-margin, all of it "
+     "beyond the ramp, so that it is given up first near its reference and held as it strays "
+     "(default 0: the whole margin always)")
     ("heading", one_of({"reference", "measured"}),
      "the frame the outer loop turns its force into: the reference yaw's (the seed's) or the "
      "measured yaw's");
@@ -88,7 +103,7 @@ bool apply_structure_options(const po::variables_map& vm, const VehicleParams& m
           "limit its command to; give --tilt-limit or a model that can fly",
           thrust_to_weight(model)));
     }
-    s = seed ? seed_structure() : flight_stack_structure(tilt);
+    s = seed ? seed_structure() : flight_stack_structure(tilt / kRadPerDeg);
     given = true;
   }
   if (apply_fields(vm, s)) given = true;
@@ -104,7 +119,8 @@ ControllerStructure read_structure_from_file(const po::variables_map& vm, const 
   if (vm.count("structure")) {
     throw UsageError(fmt::format(
         "gains file {}: 'structure' is a command-line shorthand; a gains file gives the fields "
-        "(tilt-limit, thrust-priority, thrust-budget, allocation, yaw-margin, heading)",
+        "(tilt-limit, thrust-priority, thrust-budget, horizontal-margin, allocation, yaw-margin, "
+        "yaw-margin-ramp, heading)",
         quote(path)));
   }
   ControllerStructure s = seed_structure();
@@ -117,26 +133,52 @@ ControllerStructure read_structure_from_file(const po::variables_map& vm, const 
   return s;
 }
 
-std::string format_structure_ini(const ControllerStructure& s) {
+std::vector<std::pair<std::string, std::string>> structure_keys(const ControllerStructure& s) {
   const ControllerStructure seed = seed_structure();
-  std::string out;
-  if (s.max_tilt_rad != seed.max_tilt_rad) {
-    out += fmt::format("tilt-limit = {}\n", s.max_tilt_rad / kRadPerDeg);
-  }
+  std::vector<std::pair<std::string, std::string>> keys;
+  const auto number = [&keys](const char* key, double value) {
+    keys.emplace_back(key, fmt::format("{}", value));
+  };
+  if (s.max_tilt_deg != seed.max_tilt_deg) number("tilt-limit", s.max_tilt_deg);
   if (s.thrust_priority != seed.thrust_priority) {
-    out += fmt::format("thrust-priority = {}\n", s.thrust_priority ? "true" : "false");
+    keys.emplace_back("thrust-priority", s.thrust_priority ? "true" : "false");
   }
   if (s.max_thrust_fraction != seed.max_thrust_fraction) {
-    out += fmt::format("thrust-budget = {}\n", s.max_thrust_fraction);
+    number("thrust-budget", s.max_thrust_fraction);
+  }
+  if (s.horizontal_margin != seed.horizontal_margin) {
+    number("horizontal-margin", s.horizontal_margin);
   }
   if (s.allocation != seed.allocation) {
-    out += fmt::format("allocation = {}\n", to_string(s.allocation));
+    keys.emplace_back("allocation", std::string(to_string(s.allocation)));
   }
-  if (s.yaw_margin != seed.yaw_margin) out += fmt::format("yaw-margin = {}\n", s.yaw_margin);
+  if (s.yaw_margin != seed.yaw_margin) number("yaw-margin", s.yaw_margin);
+  if (s.yaw_margin_ramp_deg != seed.yaw_margin_ramp_deg) {
+    number("yaw-margin-ramp", s.yaw_margin_ramp_deg);
+  }
   if (s.measured_heading != seed.measured_heading) {
-    out += fmt::format("heading = {}\n", s.measured_heading ? "measured" : "reference");
+    keys.emplace_back("heading", s.measured_heading ? "measured" : "reference");
   }
+  return keys;
+}
+
+std::string format_structure_ini(const ControllerStructure& s) {
+  std::string out;
+  for (const auto& [key, value] : structure_keys(s)) out += fmt::format("{} = {}\n", key, value);
   return out;
+}
+
+bool is_structure_key(const std::string& key) {
+  return key != "structure" && structure_options().find_nothrow(key, false) != nullptr;
+}
+
+ControllerStructure structure_from_keys(
+    const std::vector<std::pair<std::string, std::string>>& keys, const std::string& where) {
+  std::string text;
+  for (const auto& [key, value] : keys) text += fmt::format("{} = {}\n", key, value);
+  po::variables_map vm;
+  parse_config_text(text, where, structure_options(), vm);
+  return read_structure_from_file(vm, where);
 }
 
 }  // namespace quadtune

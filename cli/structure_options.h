@@ -7,6 +7,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cli/option_parsing.h"
 #include "core/controller_structure.h"
@@ -27,8 +29,18 @@ bool apply_structure_options(const po::variables_map& vm, const VehicleParams& m
 // the file.
 ControllerStructure read_structure_from_file(const po::variables_map& vm, const std::string& path);
 
-// "key = value" lines for the fields that differ from the seed's ("" for the seed's), for a
-// gains file.
+// The keys and values (as a gains file writes them) of the fields that differ from the seed's.
+std::vector<std::pair<std::string, std::string>> structure_keys(const ControllerStructure& s);
+
+// "key = value" lines of structure_keys ("" for the seed's), for a gains file.
 std::string format_structure_ini(const ControllerStructure& structure);
+
+// Whether `key` names a field of the structure (a gains file's key: not the shorthand).
+bool is_structure_key(const std::string& key);
+
+// The structure `keys` give (each a field's key and its value as text), checked as a gains
+// file's are; throws UsageError naming `where`.
+ControllerStructure structure_from_keys(
+    const std::vector<std::pair<std::string, std::string>>& keys, const std::string& where);
 
 }  // namespace quadtune

@@ -241,6 +241,8 @@ std::vector<std::string> sweep_columns(const SweepSettings& s) {
                            "commanded_tilt_max_deg",
                            "commanded_tilt_over_limit_fraction",
                            "commanded_tilt_over_peak_fraction",
+                           "max_yaw_error_rad",
+                           "yaw_error_over_limit_fraction",
                            "cost",
                            "cost_tracking",
                            "cost_heading",
@@ -300,6 +302,7 @@ std::string sweep_csv(const SweepSettings& s, const std::vector<SweepRow>& rows,
                        m.chattering_rad_s2, m.control_effort_rad_s, m.commanded_tilt_p99_deg,
                        m.commanded_tilt_max_deg, m.commanded_tilt_over_limit_fraction,
                        m.commanded_tilt_over_peak_fraction);
+    out += fmt::format(",{},{}", m.max_yaw_error_rad, m.yaw_error_over_limit_fraction);
     out += fmt::format(",{},{},{},{},{},{},{}", r.cost.total(), r.cost.tracking, r.cost.heading,
                        r.cost.saturation, r.cost.chattering, r.cost.constraint, r.cost.failure);
     for (const double g : r.gains.to_array()) out += fmt::format(",{}", g);

@@ -42,6 +42,7 @@
 #include "cli/stop_signal.h"
 #include "cli/tune_job.h"
 #include "cli/tune_outputs.h"
+#include "cli/tune_preset.h"
 #include "cli/tune_report.h"
 #include "cli/tune_validation.h"
 #include "cli/usage_error.h"
@@ -165,6 +166,31 @@ const char* kHelp =
     "SIGINT or SIGTERM stops it after the batch in flight with every file complete (exit 130\n"
     "or 143); --resume DIR then continues it and ends with the files of the uninterrupted run.\n\n";
 
+// What each training scenario is, what it flies and, with reference scales, its tracking scale.
+std::string training_json(const TuneJob& job) {
+  std::string out = "[";
+  const TuningProblem& p = job.problem;
+  for (std::size_t k = 0; k < p.scenarios.size(); ++k) {
+    const Scenario& s = p.scenarios[k];
+    JsonObject o;
+    o.add("kind", to_string(scenario_kind(static_cast<int>(k), job.scenario_set.ranges)))
+        .add("trajectory", job.scenario_trajectory_specs[k].empty()
+                               ? std::string("own")
+                               : job.scenario_trajectory_specs[k])
+        .add("mass_scale", s.mismatch.mass_scale)
+        .add("inertia_scale", s.mismatch.inertia_scale)
+        .add("thrust_coefficient_scale", s.mismatch.thrust_coefficient_scale)
+        .add("moment_coefficient_scale", s.mismatch.moment_coefficient_scale)
+        .add("motor_time_constant_scale", s.mismatch.motor_time_constant_scale)
+        .add("control_delay", s.disturbances.control_delay_steps)
+        .add("wind_m_s", s.disturbances.wind.mean_m_s.norm())
+        .add("gust_intensity_m_s", s.disturbances.wind.gust_intensity_m_s);
+    if (!p.tracking_scales_m.empty()) o.add("tracking_scale_m", p.tracking_scales_m[k]);
+    out += (k == 0 ? "" : ", ") + o.str(false);
+  }
+  return out + "]";
+}
+
 }  // namespace
 
 int run_tune(const CommandContext& context) {
@@ -187,6 +213,7 @@ int run_tune(const CommandContext& context) {
         resume_arguments(vm, {"threads", "checkpoint-seconds", "test-interrupt-after"}, "tune");
     vm = parse_arguments(args, cli_all, configurable);
   }
+  apply_tune_preset(vm, configurable);
 
   TuneJob job = read_job(vm);
   const SearchSpace space = make_search_space(job);
@@ -208,7 +235,7 @@ int run_tune(const CommandContext& context) {
   if (resuming) {
     if (fs::exists(dir + "history.csv")) {
       try {
-        log = read_history(dir + "history.csv", job.flight.gains.controller);
+        log = read_history(dir + "history.csv", job.flight.gains);
       } catch (const std::runtime_error& e) {
         throw std::runtime_error(
             fmt::format("cannot resume {}: {}; start the run again without --resume",
@@ -299,6 +326,8 @@ int run_tune(const CommandContext& context) {
         .add_raw("published", evaluation_json(published))
         .add_raw("best_gains", gains_json(best.gains))
         .add("start_gains", job.flight.gains_source)
+        .add("structure", describe(job.flight.gains.structure))
+        .add_raw("training", training_json(job))
         .add("searched", fmt::format("{}", fmt::join(space.coordinate_names(), ",")));
     if (state == State::kComplete) {
       s.add("stop_reason", to_string(outcome->search.stop_reason))

@@ -12,6 +12,7 @@
 
 #include "cli/cost_options.h"
 #include "cli/scenario_options.h"
+#include "cli/tune_preset.h"
 #include "cli/usage_error.h"
 
 namespace quadtune {
@@ -194,7 +195,8 @@ po::options_description gain_space_options() {
 
 po::options_description tune_configurable_options() {
   po::options_description d;
-  d.add(search_options())
+  d.add(tune_preset_options())
+      .add(search_options())
       .add(scenario_set_options(kDefaultTrainingPlants))
       .add(cost_options())
       .add(flight_options());

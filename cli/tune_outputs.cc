@@ -65,6 +65,9 @@ constexpr HistoryColumn kEvaluationColumns[] = {
      [](Evaluation& e) -> double& { return e.metrics.commanded_tilt_over_limit_fraction; }},
     {"commanded_tilt_over_peak_fraction",
      [](Evaluation& e) -> double& { return e.metrics.commanded_tilt_over_peak_fraction; }},
+    {"max_yaw_error_rad", [](Evaluation& e) -> double& { return e.metrics.max_yaw_error_rad; }},
+    {"yaw_error_over_limit_fraction",
+     [](Evaluation& e) -> double& { return e.metrics.yaw_error_over_limit_fraction; }},
     {"flown_time_s", [](Evaluation& e) -> double& { return e.metrics.flown_time_s; }},
 };
 constexpr int kEvaluationColumnCount = std::size(kEvaluationColumns);
@@ -317,7 +320,8 @@ CsvLog read_csv_log(const std::string& path, const std::string& header_row, std:
   return log;
 }
 
-HistoryLog read_history(const std::string& path, ControllerKind controller) {
+HistoryLog read_history(const std::string& path, const Gains& start) {
+  const ControllerKind controller = start.controller;
   CsvLog csv =
       read_csv_log(path, history_header_row(controller), history_columns(controller),
                    controller == ControllerKind::kSeed
@@ -328,6 +332,7 @@ HistoryLog read_history(const std::string& path, ControllerKind controller) {
   for (std::size_t r = 0; r < csv.rows.size(); ++r) {
     Evaluation e;
     e.gains.controller = controller;
+    e.gains.structure = start.structure;
     if (!parse_evaluation_fields(csv.rows[r], 1, e) ||
         !parse_gains_fields(csv.rows[r], 1 + kEvaluationFieldCount, e.gains)) {
       throw std::runtime_error(

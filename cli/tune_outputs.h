@@ -92,7 +92,9 @@ struct HistoryLog {
 };
 // Throws std::runtime_error naming the file and line for anything but a history as HistoryWriter
 // writes it.
-HistoryLog read_history(const std::string& path, ControllerKind controller = ControllerKind::kSeed);
+// Every row's gains fly `start`'s law and structure: history.csv holds the searched numbers, and
+// a run's law and structure are its start gains' (config.ini).
+HistoryLog read_history(const std::string& path, const Gains& start);
 
 // A CSV log as HistoryWriter writes it: comment lines, `header_row`, then rows of `columns`
 // fields whose first is the index 0, 1, 2, ... A last line without its '\n', or a line with a NUL

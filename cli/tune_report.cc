@@ -26,6 +26,8 @@ std::string comparison(const std::string& title, const Metrics& best, const Metr
                   1e3 * published.rms_axis_error_m.y(), 1e3 * published.rms_axis_error_m.z()));
   row("RMS yaw error", fmt::format("{:.3f} rad", best.rms_yaw_error_rad),
       fmt::format("{:.3f} rad", published.rms_yaw_error_rad));
+  row("  max yaw error", fmt::format("{:.1f} deg", best.max_yaw_error_rad * 57.29577951308232),
+      fmt::format("{:.1f} deg", published.max_yaw_error_rad * 57.29577951308232));
   row("saturation", percent(best.saturation_fraction), percent(published.saturation_fraction));
   row("chattering (rad/s^2)", fmt::format("{:.4g}", best.chattering_rad_s2),
       fmt::format("{:.4g}", published.chattering_rad_s2));
@@ -87,7 +89,9 @@ std::string evaluation_json(const Evaluation& e) {
       .add("commanded_tilt_p99_deg", m.commanded_tilt_p99_deg)
       .add("commanded_tilt_max_deg", m.commanded_tilt_max_deg)
       .add("commanded_tilt_over_limit_fraction", m.commanded_tilt_over_limit_fraction)
-      .add("commanded_tilt_over_peak_fraction", m.commanded_tilt_over_peak_fraction);
+      .add("commanded_tilt_over_peak_fraction", m.commanded_tilt_over_peak_fraction)
+      .add("max_yaw_error_rad", m.max_yaw_error_rad)
+      .add("yaw_error_over_limit_fraction", m.yaw_error_over_limit_fraction);
   JsonObject o;
   o.add("cost", e.cost)
       .add("tracking", e.terms.tracking)

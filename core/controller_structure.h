@@ -32,8 +32,9 @@ AllocationMode parse_allocation_mode(std::string_view name);
 
 struct ControllerStructure {
   // The most tilt (body z from world z) the outer loop commands, in (0, 90] deg. At 90 deg the
-  // tilt is the seed's, bounded only by the asin clamp.
-  double max_tilt_rad = 1.5707963267948966;
+  // tilt is the seed's, bounded only by the asin clamp. Degrees, as gains files hold them, so
+  // that a file read back flies the same bits.
+  double max_tilt_deg = 90.0;
   // Thrust priority: the commanded tilt is at most acos(T_z / T_avail), where T_z is the vertical
   // thrust the z law asks for and T_avail = max_thrust_fraction x the model's full thrust
   // 4 kF w_max^2, so that the vehicle holds its altitude before it tilts.
@@ -41,26 +42,35 @@ struct ControllerStructure {
   // The share of the full thrust the thrust priority may spend, in (0, 1]; the rest is left for
   // the attitude laws' differential thrust.
   double max_thrust_fraction = 1.0;
+  // With thrust priority, the share of the available thrust kept for the horizontal command
+  // however much the vertical asks for, in [0, 1) (PX4's MPC_THR_XY_MARG, 0.3 by default): a
+  // vehicle short of thrust gives up some altitude to keep moving. 0: altitude first, always.
+  double horizontal_margin = 0.0;
   AllocationMode allocation = AllocationMode::kClamp;
   // The share of the rotors' w^2 range by which the yaw pass of desaturation may raise the top
   // (then paid for in thrust), in [0, 1]: PX4's MINIMUM_YAW_MARGIN is 0.15. 0 gives up yaw
   // entirely before any thrust.
   double yaw_margin = 0.0;
+  // Heading protection: with a ramp > 0 (deg), the yaw pass gets the share |psi - psi_d| / ramp
+  // of the yaw margin (all of it from the ramp on), so that yaw is given up first while the
+  // heading is near its reference and held, at thrust's expense, as it strays. 0: the whole
+  // margin always.
+  double yaw_margin_ramp_deg = 0.0;
   // The frame the outer loop turns its horizontal force into before the tilt: the measured yaw's
   // (the thrust then points where the force asks whatever the heading) or, as the seed does,
   // the reference yaw's (0 on the seed's flights), right only once the yaw is tracked.
   bool measured_heading = false;
 
   // Whether the outer loop limits its tilt command at all (the seed's does not).
-  bool limits_tilt() const { return thrust_priority || max_tilt_rad < 1.5707963267948966; }
+  bool limits_tilt() const { return thrust_priority || max_tilt_deg < 90.0; }
   bool operator==(const ControllerStructure&) const = default;
 };
 
-// The seed's structure (the default value) and the flight stack's: a tilt limit of `max_tilt_rad`,
+// The seed's structure (the default value) and the flight stack's: a tilt limit of `max_tilt_deg`,
 // thrust priority over the full thrust, desaturation without a yaw margin and the measured
 // heading.
 ControllerStructure seed_structure();
-ControllerStructure flight_stack_structure(double max_tilt_rad);
+ControllerStructure flight_stack_structure(double max_tilt_deg);
 
 // Throws std::invalid_argument naming the field and what is allowed.
 void validate(const ControllerStructure& structure);

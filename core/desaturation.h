@@ -42,24 +42,19 @@ class Desaturation {
   // The rotors' w^2 for the wrench U = (u1, u2, u3, u4), desaturated as above (not yet clamped).
   template <typename T>
   Vec4<T> squared_speeds(const Vec4<T>& wrench) const {
-    Vec4<T> q;
-    for (int i = 0; i < 4; ++i) {
-      q[i] = (column_[0][i] * wrench[0] + column_[1][i] * wrench[1]) + column_[2][i] * wrench[2];
-    }
-    desaturate(q, kThrust, max_, true);
-    desaturate(q, kRoll, max_, false);
-    desaturate(q, kPitch, max_, false);
-    for (int i = 0; i < 4; ++i) q[i] = q[i] + column_[kYaw][i] * wrench[3];
-    desaturate(q, kYaw, yaw_max_, false);
-    desaturate(q, kThrust, max_, true);
-    return q;
+    return mix(wrench, yaw_max_);
+  }
+  // The same with `margin_share` (in [0, 1], per lane) of the yaw margin.
+  template <typename T>
+  Vec4<T> squared_speeds(const Vec4<T>& wrench, const T& margin_share) const {
+    return mix(wrench, T(max_ + margin_share * (yaw_max_ - max_)));
   }
 
   // The step along `axis`'s column that desaturates q best (PX4's computeDesaturationGain): over
   // the rotors outside [min, top], the steps that bring each back to its limit; the smallest
   // (or 0) plus the largest (or 0).
-  template <typename T>
-  T gain(const Vec4<T>& q, int axis, double top) const {
+  template <typename T, typename Top>
+  T gain(const Vec4<T>& q, int axis, const Top& top) const {
     T least = T(0.0), largest = T(0.0);
     for (int i = 0; i < 4; ++i) {
       const T below = (min_ - q[i]) * inverse_column_[axis][i];
@@ -74,11 +69,27 @@ class Desaturation {
  private:
   static constexpr int kThrust = 0, kRoll = 1, kPitch = 2, kYaw = 3;
 
+  // The passes, the yaw pass's top `yaw_top` (a double, or one per lane).
+  template <typename T, typename Top>
+  Vec4<T> mix(const Vec4<T>& wrench, const Top& yaw_top) const {
+    Vec4<T> q;
+    for (int i = 0; i < 4; ++i) {
+      q[i] = (column_[0][i] * wrench[0] + column_[1][i] * wrench[1]) + column_[2][i] * wrench[2];
+    }
+    desaturate(q, kThrust, max_, true);
+    desaturate(q, kRoll, max_, false);
+    desaturate(q, kPitch, max_, false);
+    for (int i = 0; i < 4; ++i) q[i] = q[i] + column_[kYaw][i] * wrench[3];
+    desaturate(q, kYaw, yaw_top, false);
+    desaturate(q, kThrust, max_, true);
+    return q;
+  }
+
   // One axis's pass (PX4's desaturateActuators): the gain in full, then half of the gain left.
   // `lower_only`: a lane whose first gain would raise the axis (thrust: the column is positive)
   // is left as it is.
-  template <typename T>
-  void desaturate(Vec4<T>& q, int axis, double top, bool lower_only) const {
+  template <typename T, typename Top>
+  void desaturate(Vec4<T>& q, int axis, const Top& top, bool lower_only) const {
     const T first = gain(q, axis, top);
     const MaskOf<T> moves = lower_only ? MaskOf<T>(!(first > 0.0)) : uniform_mask<T>(true);
     const T applied = select(moves, first, T(0.0));

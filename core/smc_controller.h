@@ -121,7 +121,7 @@ class SmcController {
       }
     }
     if (structure_.limits_tilt()) {
-      const double sine = std::sin(structure_.max_tilt_rad);
+      const double sine = std::sin(structure_.max_tilt_deg * kRadPerDeg);
       sin2_max_tilt_ = sine * sine;
       const double full_thrust = 4.0 * model.thrust_coefficient * model.max_rotor_speed_rad_s *
                                  model.max_rotor_speed_rad_s;
@@ -267,7 +267,10 @@ class SmcController {
     // Where the wrench is out of the rotors' reach, the desaturated speeds instead (still
     // clamped below: what the passes leave outside the limits).
     if (desaturation_ && any(saturated)) {
-      const Vec4<T> desaturated = desaturation_->squared_speeds(wrench);
+      const Vec4<T> desaturated =
+          structure_.yaw_margin_ramp_deg > 0.0
+              ? desaturation_->squared_speeds(wrench, yaw_margin_share(yaw, ref.yaw_rad))
+              : desaturation_->squared_speeds(wrench);
       for (int i = 0; i < 4; ++i) {
         unclamped[i] = select(saturated, T(sqrt(max_of(desaturated[i], T(0.0)))), unclamped[i]);
       }
@@ -288,21 +291,42 @@ class SmcController {
 
  private:
   static constexpr double kMinTiltCosine = 1e-6;
+  static constexpr double kRadPerDeg = 0.017453292519943295;
+
+  // The share of the yaw margin the heading error earns (ControllerStructure::
+  // yaw_margin_ramp_deg): |wrap(psi - psi_d)| / ramp, at most 1.
+  T yaw_margin_share(const T& yaw, double yaw_reference) const {
+    using std::abs;
+    const T error = abs(wrap_angle(T(yaw - yaw_reference)));
+    return min_of(T(error * (1.0 / (structure_.yaw_margin_ramp_deg * kRadPerDeg))), T(1.0));
+  }
 
   // The structure's tilt limit on the horizontal force (fx, fy) the outer loop asks for: the
   // force is scaled, its direction kept, so that sin^2 of the tilt it asks for, to first order
   // (fx^2 + fy^2) / u1^2, which bounds the commanded tilt's 1 - cos^2(phi_d) cos^2(theta_d), is
-  // at most sin^2 of the allowed tilt: the structure's max_tilt_rad and, with thrust priority,
+  // at most sin^2 of the allowed tilt: the structure's max_tilt_deg and, with thrust priority,
   // acos(T_z / T_avail), the tilt at which the thrust available still holds the vertical thrust
-  // T_z = m [bracket of the z law] (no tilt at all when T_z >= T_avail).
+  // T_z = m [bracket of the z law] (no tilt at all when T_z >= T_avail), unless the structure
+  // keeps a horizontal margin: then T_z counts for at most sqrt(T_avail^2 - h^2), h =
+  // min(|F_h|, margin T_avail), so that a vehicle short of thrust still moves (PX4's
+  // MPC_THR_XY_MARG), giving up some altitude for it.
   void limit_tilt(T& force_x, T& force_y, const T& inverse_u1, const T& bracket_z) const {
     using std::sqrt;
     T allowed = T(sin2_max_tilt_);
+    const T horizontal2 = force_x * force_x + force_y * force_y;
     if (structure_.thrust_priority) {
       const T ratio = max_of(T((model_.mass_kg * bracket_z) * inverse_available_thrust_), T(0.0));
-      allowed = min_of(allowed, max_of(T(1.0 - ratio * ratio), T(0.0)));
+      T vertical2 = ratio * ratio;  // (T_z / T_avail)^2.
+      if (structure_.horizontal_margin > 0.0) {
+        // The vertical share is capped so that min(|F_h|, margin T_avail) stays horizontal.
+        const T kept2 =
+            min_of(T(horizontal2 * (inverse_available_thrust_ * inverse_available_thrust_)),
+                   T(structure_.horizontal_margin * structure_.horizontal_margin));
+        vertical2 = min_of(vertical2, T(1.0 - kept2));
+      }
+      allowed = min_of(allowed, max_of(T(1.0 - vertical2), T(0.0)));
     }
-    const T asked = (force_x * force_x + force_y * force_y) * (inverse_u1 * inverse_u1);
+    const T asked = horizontal2 * (inverse_u1 * inverse_u1);
     const MaskOf<T> over = asked > allowed;
     if (!any(over)) return;
     const T scale = select(over, T(sqrt(allowed / asked)), T(1.0));
@@ -325,7 +349,7 @@ class SmcController {
   LawGains<T> gains_;
   Allocation allocation_;
   ControllerStructure structure_;             // The same in every lane.
-  double sin2_max_tilt_ = 1.0;                // sin^2 of structure_.max_tilt_rad.
+  double sin2_max_tilt_ = 1.0;                // sin^2 of structure_.max_tilt_deg.
   double inverse_available_thrust_ = 0.0;     // 1 / (max_thrust_fraction 4 kF w_max^2) (1/N).
   std::optional<Desaturation> desaturation_;  // With AllocationMode::kDesaturate.
   // Products of the model's constants and the gains, once: I k and I lambda of the attitude laws

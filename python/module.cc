@@ -17,6 +17,8 @@
 
 #include "cli/controller_options.h"
 #include "cli/flight_options.h"
+#include "cli/json.h"
+#include "cli/structure_options.h"
 #include "cli/tune_job.h"
 #include "cli/usage_error.h"
 #include "core/atomic_file.h"
@@ -40,6 +42,11 @@ py::dict gains_dict(const Gains& gains) {
   const auto names = gain_names(gains.controller);
   const auto values = gain_values(gains);
   for (std::size_t i = 0; i < names.size(); ++i) d[py::str(std::string(names[i]))] = values[i];
+  // The structure as gains_json writes it (cli/json.h): the same keys, the same types.
+  const py::dict parsed =
+      py::module_::import("json").attr("loads")(gains_json(gains)).cast<py::dict>();
+  for (const auto& [key, text] : structure_keys(gains.structure))
+    d[py::str(key)] = parsed[py::str(key)];
   return d;
 }
 
@@ -71,9 +78,20 @@ Gains gains_from_dict(const py::dict& d) {
   const std::vector<std::string_view> names = gain_names(gains.controller);
   std::vector<double> values(names.size());
   std::vector<bool> given(names.size());
+  std::vector<std::pair<std::string, std::string>> structure;
   for (const auto& [key, value] : d) {
     const std::string name = py::str(key);
     if (name == "controller") continue;
+    if (is_structure_key(name)) {
+      // As a gains file writes it: switches as true/false, numbers in their shortest form.
+      const bool flag = py::isinstance<py::bool_>(value);
+      structure.emplace_back(name,
+                             flag ? (py::cast<bool>(value) ? "true" : "false")
+                             : py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value)
+                                 ? fmt::format("{}", py::cast<double>(value))
+                                 : std::string(py::str(value)));
+      continue;
+    }
     const auto at = std::find(names.begin(), names.end(), name);
     if (at == names.end()) {
       try {
@@ -104,9 +122,12 @@ Gains gains_from_dict(const py::dict& d) {
   }
   try {
     set_gain_values(gains, values);
+    gains.structure = structure_from_keys(structure, "the gains' structure");
     validate(gains);
   } catch (const std::invalid_argument& e) {
     throw py::value_error(e.what());
+  } catch (const UsageError& e) {
+    throw py::value_error(one_line(e.what()));
   }
   return gains;
 }

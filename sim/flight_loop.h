@@ -241,7 +241,8 @@ void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, Trace
                    shared.trajectory.sample(0.0).position_m);
   SmcController<T, Law<T>> controller(shared.model, gains_ptr, period);
   MetricsAccumulator<T> metrics(final_window_start, hover_rotor_speed(shared.model),
-                                opt.max_commanded_tilt_rad, opt.max_commanded_tilt_peak_rad);
+                                opt.max_commanded_tilt_rad, opt.max_commanded_tilt_peak_rad,
+                                opt.max_heading_error_rad);
   const double min_tilt_cosine = std::cos(limits.max_tilt_rad);
   const double max_squared_error = largest_square_within(limits.max_position_error_m);
   const double min_speed = shared.model.min_rotor_speed_rad_s;

@@ -42,6 +42,10 @@ struct Metrics {
   double commanded_tilt_max_deg = 0.0;
   double commanded_tilt_over_limit_fraction = 0.0;
   double commanded_tilt_over_peak_fraction = 0.0;
+  // The heading error |psi - psi_d| (wrapped): its largest value, and the share of control steps
+  // above the heading limit (SimulationOptions::max_heading_error_rad).
+  double max_yaw_error_rad = 0.0;
+  double yaw_error_over_limit_fraction = 0.0;
   double flown_time_s = 0.0;
 };
 
@@ -113,13 +117,15 @@ template <typename T>
 class MetricsAccumulator {
  public:
   // Samples at or after `final_window_start_s` count toward the final rotor speed; a commanded
-  // tilt above `tilt_limit_rad` (`tilt_peak_rad`) counts toward the over-limit (-peak) share.
+  // tilt above `tilt_limit_rad` (`tilt_peak_rad`) counts toward the over-limit (-peak) share, a
+  // heading error above `heading_limit_rad` toward the heading's.
   MetricsAccumulator(double final_window_start_s, double hover_speed_rad_s, double tilt_limit_rad,
-                     double tilt_peak_rad)
+                     double tilt_peak_rad, double heading_limit_rad)
       : final_window_start_s_(final_window_start_s),
         hover_speed_(hover_speed_rad_s),
         tilt_limit_sin2_(std::sin(tilt_limit_rad) * std::sin(tilt_limit_rad)),
-        tilt_peak_sin2_(std::sin(tilt_peak_rad) * std::sin(tilt_peak_rad)) {}
+        tilt_peak_sin2_(std::sin(tilt_peak_rad) * std::sin(tilt_peak_rad)),
+        heading_limit_rad_(heading_limit_rad) {}
 
   void add(double time_s, const Vec3<T>& position_error_m, const Vec3<T>& attitude_error_rad,
            const Vec4<T>& rotor_command_rad_s, const Vec4<T>& rotor_speed_rad_s,
@@ -136,6 +142,9 @@ class MetricsAccumulator {
     max_err2_ = select(active, max_of(max_err2_, err2), max_err2_);
     accumulate(sum_sq_attitude_, squared_norm(attitude_error_rad));
     accumulate(sum_sq_yaw_, attitude_error_rad[2] * attitude_error_rad[2]);
+    const T heading_error = abs(attitude_error_rad[2]);
+    max_yaw_ = select(active, max_of(max_yaw_, heading_error), max_yaw_);
+    accumulate(over_heading_steps_, select(heading_error > heading_limit_rad_, T(1.0), T(0.0)));
     accumulate(saturated_steps_, select(saturated, T(1.0), T(0.0)));
     const T fastest = max_of(max_of(rotor_speed_rad_s[0], rotor_speed_rad_s[1]),
                              max_of(rotor_speed_rad_s[2], rotor_speed_rad_s[3]));
@@ -191,6 +200,8 @@ class MetricsAccumulator {
         tilt_deg_of_sin2(std::min(tilt_histogram_.quantile_sin2(lane_index, 0.99), max_tilt_sin2));
     m.commanded_tilt_over_limit_fraction = at(over_tilt_steps_) / n;
     m.commanded_tilt_over_peak_fraction = at(over_peak_steps_) / n;
+    m.max_yaw_error_rad = at(max_yaw_);
+    m.yaw_error_over_limit_fraction = at(over_heading_steps_) / n;
     return m;
   }
 
@@ -199,6 +210,7 @@ class MetricsAccumulator {
   double hover_speed_;
   double tilt_limit_sin2_;
   double tilt_peak_sin2_;
+  double heading_limit_rad_;
   bool started_ = false;
   T samples_ = T(0.0);
   T sum_sq_axis_[3] = {T(0.0), T(0.0), T(0.0)};
@@ -215,6 +227,8 @@ class MetricsAccumulator {
   T max_tilt_sin2_ = T(0.0);
   T over_tilt_steps_ = T(0.0);
   T over_peak_steps_ = T(0.0);
+  T max_yaw_ = T(0.0);
+  T over_heading_steps_ = T(0.0);
   TiltHistogram<kLaneCount<T>> tilt_histogram_;
 };
 

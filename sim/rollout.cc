@@ -111,6 +111,10 @@ void validate(const SimulationOptions& o) {
         "max-commanded-tilt-peak = {} deg: must be in [max-commanded-tilt, 90] = [{}, 90] deg",
         o.max_commanded_tilt_peak_rad * 180 / M_PI, o.max_commanded_tilt_rad * 180 / M_PI));
   }
+  if (!(o.max_heading_error_rad > 0.0 && o.max_heading_error_rad <= M_PI)) {
+    throw std::invalid_argument(fmt::format("max-heading-error = {} deg: must be in (0, 180] deg",
+                                            o.max_heading_error_rad * 180 / M_PI));
+  }
   positive(o.limits.max_position_error_m, "max-position-error");
   positive(o.limits.max_tilt_rad, "max-tilt");
   positive(o.limits.max_impact_speed_m_s, "max-impact-speed");
@@ -168,10 +172,9 @@ bool same_bytes(const T& a, const T& b) {
 
 bool can_share_lanes(const RolloutInputs& a, const RolloutInputs& b) {
   return a.scenario.plant == b.scenario.plant && a.gains.controller == b.gains.controller &&
-         a.gains.structure == b.gains.structure &&
-         same_bytes(a.model, b.model) && same_bytes(a.plant_preset(), b.plant_preset()) &&
-         same_bytes(a.options, b.options) && same_bytes(a.crazys, b.crazys) &&
-         same_waypoints(a.trajectory, b.trajectory);
+         a.gains.structure == b.gains.structure && same_bytes(a.model, b.model) &&
+         same_bytes(a.plant_preset(), b.plant_preset()) && same_bytes(a.options, b.options) &&
+         same_bytes(a.crazys, b.crazys) && same_waypoints(a.trajectory, b.trajectory);
 }
 
 // n <= W flights in W lanes, the short group padded with copies of its last flight (their

@@ -45,6 +45,10 @@ struct SimulationOptions {
   // full thrust the vehicle then falls at a third of g.
   double max_commanded_tilt_rad = 0.6981317007977318;       // 40 deg.
   double max_commanded_tilt_peak_rad = 1.0471975511965976;  // 60 deg.
+  // The heading limit the metrics grade against (Metrics::yaw_error_*), which the cost treats
+  // as a constraint like the commanded tilt's: |psi - psi_d| above it in at most 0.5 % of the
+  // control steps. pi (the default) never binds.
+  double max_heading_error_rad = 3.141592653589793;
   FailureLimits limits;
 };
 

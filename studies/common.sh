@@ -51,14 +51,16 @@ run_is_current() {
 DEFAULT_GAINS=results/tuned/default/best_gains.ini
 NOMINAL_GAINS=results/tuned/nominal/best_gains.ini
 ROBUST_WORST_GAINS=results/tuned/robust_worst/best_gains.ini
+HANDOUT_GAINS=results/tuned/handout/best_gains.ini
 ensure_tuned_sets() {
-  if [[ ! -f $DEFAULT_GAINS || ! -f $NOMINAL_GAINS || ! -f $ROBUST_WORST_GAINS ]]; then
+  if [[ ! -f $DEFAULT_GAINS || ! -f $NOMINAL_GAINS || ! -f $ROBUST_WORST_GAINS ||
+        ! -f $HANDOUT_GAINS ]]; then
     bash "$STUDIES/tuned_sets.sh"
   fi
 }
-# The gains axis: the published set and the three tunes, labelled.
+# The gains axis: the published set and the four tunes, labelled.
 COMPARED_SETS="gains=published,default_tune=$DEFAULT_GAINS,nominal_tune=$NOMINAL_GAINS"
-COMPARED_SETS+=",robust_worst=$ROBUST_WORST_GAINS"
+COMPARED_SETS+=",robust_worst=$ROBUST_WORST_GAINS,handout_tune=$HANDOUT_GAINS"
 # A Crazyflie's sensor noise (the default tune's noisy plants), for the flights that need it:
 # the nominal plant, like CrazyS's odometry, is noise-free by default.
 SENSOR_NOISE=(--noise-position 5e-4 --noise-velocity 5e-3 --noise-attitude 1e-3 --noise-rate 5e-3)

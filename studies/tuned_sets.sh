@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # The tuned gain sets the studies compare with the published one, into results/tuned/:
-#   default       quadtune tune: the default tune (CMA-ES, 16000 rollouts over 8 training plants:
-#                 the nominal CrazyS plant, the same with a Crazyflie's sensor noise, and six
-#                 perturbed copies with sensor noise and a 0-1 step control delay; mean cost;
-#                 commanded-tilt constraint; the default seed, 0)
+#   default       quadtune tune: the default tune, the robust preset (presets/robust.ini: the
+#                 flight stack's structure, CMA-ES over 12 training plants of a wide box flying
+#                 trajectory families, survival-first validation; the default seed, 0)
 #   nominal       quadtune tune --scenarios 1: the nominal plant alone, noise-free, as the seed
 #                 flew it (the same 16000 rollouts on one plant): what over-fitting one plant gives
-#   robust_worst  quadtune tune --aggregate worst: the default's 8 plants priced by the worst
+#   robust_worst  quadtune tune --aggregate worst: the default's training plants priced by the
+#                 worst
+#   handout       quadtune tune --preset handout: the earlier default (the seed's structure,
+#                 eight plants on the handout flight alone), for comparison
 # Each folder gets best_gains.ini, config.ini, scenario.ini (each under a line naming this
 # script), summary.json (without the wall time and thread count, which vary from run to run;
 # its `validation` holds the tune's held-out check) and tune_command.txt; the full tune folder,
@@ -44,4 +46,5 @@ tune_set() {
 tune_set default
 tune_set nominal --scenarios 1
 tune_set robust_worst --aggregate worst
-run "$PYTHON" "$STUDIES/plot/tuned_sets.py" results/tuned default nominal robust_worst
+tune_set handout --preset handout
+run "$PYTHON" "$STUDIES/plot/tuned_sets.py" results/tuned default nominal robust_worst handout

@@ -320,12 +320,15 @@ TEST(Cli, TrajectoryUsageErrorsNameTheOptionAndWhatIsAllowed) {
              "handout, step, circle, figure8, lissajous, random, file"}},
            {"simulate --trajectory circle:radius=-1", {"option 'trajectory'", "(0, 100]"}},
            {"simulate --trajectory circle:laps=1000:segment=3600", {"times must be in [0, 3600]"}},
-           {"simulate --trajectory file:/nonexistent/t.csv", {"/nonexistent/t.csv", "cannot be read"}},
+           {"simulate --trajectory file:/nonexistent/t.csv",
+            {"/nonexistent/t.csv", "cannot be read"}},
            {"simulate --time-scale 0", {"option 'time-scale' = '0'", "[0.01, 100]"}},
            {"simulate --time-scale 60", {"option 'time-scale' = 60", "times must be in [0, 3600]"}},
            {"simulate --time-scale 55 --hold 30", {"option 'hold' = 30", "at most 3600 s"}},
-           {"simulate --waypoints '0,0,0,0,0,0; 1,0,0,1'", {"option 'waypoints'", "not four or five"}},
-           {"simulate --waypoints '0,0,0,0,2000; 1,0,0,1'", {"option 'waypoints'", "yaws must be in"}},
+           {"simulate --waypoints '0,0,0,0,0,0; 1,0,0,1'",
+            {"option 'waypoints'", "not four or five"}},
+           {"simulate --waypoints '0,0,0,0,2000; 1,0,0,1'",
+            {"option 'waypoints'", "yaws must be in"}},
        }) {
     const CommandResult r = quadtune(c.args);
     EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.out;
@@ -344,8 +347,8 @@ TEST(Cli, TheRunFolderRecordsTheTrajectoryWithAnAbsolutePath) {
   std::ofstream(dir / "up.csv") << "t,x,y,z,yaw\n0,0,0,0\n1,0,0,0.3,0.2\n";
   const std::string run = (dir / "run").string();
   const CommandResult tune = quadtune::testing::run_quadtune(
-      "tune --plant design --hold 2 --trajectory file:up.csv:time-scale=2 --time-scale 0.5 "
-      "--free kp,kd,k1 --scenarios 1 --validation-plants 2 --budget 40 --out " +
+      "tune --preset handout --plant design --hold 2 --trajectory file:up.csv:time-scale=2 "
+      "--time-scale 0.5 --free kp,kd,k1 --scenarios 1 --validation-plants 2 --budget 40 --out " +
           run,
       quadtune::testing::Captured::kStdoutAndStderr, dir);
   ASSERT_EQ(tune.exit_code, 0) << tune.out;
@@ -374,6 +377,52 @@ TEST(Cli, TheRunFolderRecordsTheTrajectoryWithAnAbsolutePath) {
   const std::string rows = read_text(run + "/validation.csv");
   const std::string check = read_text(run + "/check.csv");
   EXPECT_EQ(rows.substr(rows.find("\npoint,")), check.substr(check.find("\npoint,")));
+}
+
+}  // namespace
+
+namespace {
+
+std::string file_text(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The robust preset is the default; the handout preset sets nothing, so that it is the earlier
+// default; the command line and --config files win over a preset; config.ini records every value
+// a preset set, so that a folder re-runs without it.
+TEST(Cli, PresetsSitBeneathTheCommandLine) {
+  const auto dir = std::filesystem::temp_directory_path() / "quadtune_cli_presets";
+  std::filesystem::remove_all(dir);
+  const std::string small =
+      " --plant design --hold 1 --waypoints '0,0,0,0; 1,0,0,0.3' --free kp --budget 24 "
+      "--validation-plants 1 --out ";
+  const auto robust = quadtune::testing::run_quadtune(
+      "tune --scenarios 3 --validation-trajectories 1 --validation-wide-plants 1" + small +
+      (dir / "robust").string());
+  ASSERT_EQ(robust.exit_code, 0) << robust.out;
+  const std::string config = file_text(dir / "robust" / "config.ini");
+  for (const char* line :
+       {"preset = robust\n", "structure = flight-stack\n", "tracking-scales = reference\n",
+        "max-commanded-tilt = vehicle\n", "scenarios = 3\n", "validation-trajectories = 1\n"}) {
+    EXPECT_NE(config.find(line), std::string::npos) << line << config;
+  }
+  EXPECT_NE(file_text(dir / "robust" / "best_gains.ini").find("allocation = desaturate"),
+            std::string::npos);
+  const auto handout = quadtune::testing::run_quadtune("tune --preset handout --scenarios 3" +
+                                                       small + (dir / "handout").string());
+  ASSERT_EQ(handout.exit_code, 0) << handout.out;
+  const std::string earlier = file_text(dir / "handout" / "config.ini");
+  EXPECT_EQ(earlier.find("structure ="), std::string::npos) << earlier;
+  EXPECT_NE(earlier.find("max-commanded-tilt = 40\n"), std::string::npos) << earlier;
+  EXPECT_NE(earlier.find("tracking-scales = fixed\n"), std::string::npos) << earlier;
+  EXPECT_EQ(file_text(dir / "handout" / "best_gains.ini").find("allocation"), std::string::npos);
+  // An unknown preset is a usage error naming the choices.
+  const auto unknown =
+      quadtune::testing::run_quadtune("tune --preset fast" + small + (dir / "unknown").string());
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.out.find("robust"), std::string::npos) << unknown.out;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/desaturation.h"
 #include "core/lanes.h"
 #include "core/smc_controller.h"
 #include "sim/rollout.h"
@@ -39,13 +40,13 @@ TEST(ControllerStructure, TheDefaultIsTheSeedsAndDescribesItself) {
   EXPECT_EQ(Gains{}.structure, seed_structure());
   EXPECT_FALSE(seed_structure().limits_tilt());
   EXPECT_EQ(describe(seed_structure()), "seed");
-  EXPECT_EQ(describe(flight_stack_structure(40 * kRadPerDeg)),
+  EXPECT_EQ(describe(flight_stack_structure(40)),
             "tilt-limit 40 deg, thrust priority, desaturate, measured heading");
 }
 
 TEST(ControllerStructure, BadFieldsAreNamed) {
   ControllerStructure s;
-  s.max_tilt_rad = 0.0;
+  s.max_tilt_deg = 0.0;
   EXPECT_THROW(validate(s), std::invalid_argument);
   s = {};
   s.max_thrust_fraction = 1.5;
@@ -67,7 +68,7 @@ TEST(ControllerStructure, BadFieldsAreNamed) {
 TEST(ControllerStructure, TheTiltLimitCapsTheCommandAlongOneAxis) {
   const VehicleParams model = crazyflie2();
   ControllerStructure s;
-  s.max_tilt_rad = 20 * kRadPerDeg;
+  s.max_tilt_deg = 20;
   SmcController<double> limited(model, with(s));
   SmcController<double> seed(model, published_gains());
   const Measurement<double> behind = at_rest({-0.5, 0, 1});
@@ -91,7 +92,7 @@ TEST(ControllerStructure, TheTiltLimitCapsTheCommandAlongOneAxis) {
 TEST(ControllerStructure, TheTiltLimitKeepsTheDirection) {
   const VehicleParams model = crazyflie2();
   ControllerStructure s;
-  s.max_tilt_rad = 25 * kRadPerDeg;
+  s.max_tilt_deg = 25;
   SmcController<double> limited(model, with(s));
   const ControlOutput<double> out = limited.update(at_rest({-0.6, 0.3, 1}), hover_at({0, 0, 1}));
   // Behind in x by twice what it is ahead in y: sin(pitch_d) = -2 sin(roll_d), as unlimited.
@@ -118,6 +119,64 @@ TEST(ControllerStructure, ThrustPriorityLeavesTheVerticalThrustItsShare) {
   EXPECT_LT(commanded_tilt_rad(low.update(at_rest({-1.0, 0, 0.95}), hover_at({0, 0, 1}))), allowed);
   SmcController<double> sinking(model, with(s));
   EXPECT_EQ(sinking.update(at_rest({-1.0, 0, 0.0}), hover_at({0, 0, 1})).commanded_tilt_sin2, 0.0);
+}
+
+// A horizontal margin keeps a share of the thrust for the horizontal command however much the
+// vertical asks for (PX4's MPC_THR_XY_MARG): far below the reference the z law asks for more
+// than full thrust, which leaves no tilt without the margin and asin(margin) with it.
+TEST(ControllerStructure, AHorizontalMarginKeepsTiltWhenThrustIsShort) {
+  const VehicleParams model = crazyflie2();
+  ControllerStructure s;
+  s.thrust_priority = true;
+  SmcController<double> altitude_first(model, with(s));
+  const Measurement<double> low_and_behind = at_rest({-1.0, 0, 0.0});
+  EXPECT_EQ(altitude_first.update(low_and_behind, hover_at({0, 0, 1})).commanded_tilt_sin2, 0.0);
+  s.horizontal_margin = 0.3;
+  SmcController<double> keeps(model, with(s));
+  const ControlOutput<double> out = keeps.update(low_and_behind, hover_at({0, 0, 1}));
+  EXPECT_NEAR(std::sin(out.pitch_desired_rad), 0.3, 1e-12);
+  // A small horizontal force is kept whole: the margin never asks for more than the force.
+  SmcController<double> small(model, with(s));
+  const ControlOutput<double> near = small.update(at_rest({-0.001, 0, 0.0}), hover_at({0, 0, 1}));
+  SmcController<double> unlimited(model, published_gains());
+  EXPECT_NEAR(near.pitch_desired_rad,
+              unlimited.update(at_rest({-0.001, 0, 0.0}), hover_at({0, 0, 1})).pitch_desired_rad,
+              1e-15);
+}
+
+// Heading protection: the yaw pass gets |yaw error| / ramp of the margin. At no yaw error the
+// allocation is the margin-free one, bit for bit; beyond the ramp it has the whole margin.
+TEST(ControllerStructure, TheYawMarginGrowsWithTheHeadingError) {
+  const VehicleParams model = crazyflie2();
+  const Allocation allocation(model);
+  const double top = model.max_rotor_speed_rad_s * model.max_rotor_speed_rad_s;
+  const Desaturation none(allocation, 0.0, top, 0.0), whole(allocation, 0.0, top, 0.15);
+  const Eigen::Vector4d u(model.mass_kg * model.gravity_m_s2, 1e-4, 2e-4, -5e-3);
+  EXPECT_EQ(whole.squared_speeds(u, 0.0), none.squared_speeds(u));
+  EXPECT_LT((whole.squared_speeds(u, 1.0) - whole.squared_speeds(u)).norm(), 1e-9 * top);
+  // Half the share: a yaw torque between none's and the whole margin's (both negative).
+  const Mixer mixer(model);
+  const double half = mixer.wrench(Eigen::Vector4d(whole.squared_speeds(u, 0.5)))[3];
+  EXPECT_LT(half, mixer.wrench(Eigen::Vector4d(none.squared_speeds(u)))[3]);
+  EXPECT_GT(half, mixer.wrench(Eigen::Vector4d(whole.squared_speeds(u)))[3]);
+  // In the controller: a yaw error far beyond the ramp earns the whole margin, none earns none.
+  ControllerStructure ramped = flight_stack_structure(90);
+  ramped.yaw_margin = 0.15;
+  ramped.yaw_margin_ramp_deg = 45;
+  ControllerStructure fixed = ramped;
+  fixed.yaw_margin_ramp_deg = 0;
+  ControllerStructure free = ramped;
+  free.yaw_margin = 0;
+  auto commands = [&](const ControllerStructure& st, double yaw) {
+    SmcController<double> c(model, with(st));
+    Measurement<double> y = at_rest({0, 0, 0.9});  // Low: the z law asks for much thrust.
+    y.euler_rad.z() = yaw;
+    y.euler_rate_rad_s.z() = 20.0;  // And the yaw law for much torque.
+    return c.update(y, hover_at({0, 0, 1})).rotor_speed_command;
+  };
+  EXPECT_EQ(commands(ramped, 0.0), commands(free, 0.0));
+  EXPECT_LT((commands(ramped, 2.0) - commands(fixed, 2.0)).norm(), 1e-6);
+  EXPECT_NE(commands(ramped, 2.0), commands(free, 2.0));
 }
 
 // The measured heading: with the vehicle turned 90 deg (nose along world +y), a reference
@@ -149,7 +208,7 @@ TEST(ControllerStructure, TheMeasuredHeadingTurnsTheForceIntoTheBodysFrame) {
 TEST(ControllerStructure, LanesShareOneStructure) {
   const VehicleParams model = crazyflie2();
   const Gains seed = published_gains();
-  const Gains stack = with(flight_stack_structure(40 * kRadPerDeg));
+  const Gains stack = with(flight_stack_structure(40));
   const Gains* mixed[4] = {&seed, &stack, &seed, &seed};
   EXPECT_THROW((SmcController<Lanes<4>>(model, mixed, 1e-3)), std::logic_error);
 
@@ -182,8 +241,7 @@ TEST(ControllerStructure, TheFlightStackSurvivesAnInfeasibleReference) {
   heavy.mismatch.mass_scale = 1.2;
   SimulationOptions options;
   const RolloutResult seed = fly({model, published_gains(), fast, heavy, options});
-  const RolloutResult stack =
-      fly({model, with(flight_stack_structure(M_PI / 2)), fast, heavy, options});
+  const RolloutResult stack = fly({model, with(flight_stack_structure(90)), fast, heavy, options});
   EXPECT_NE(seed.status, RolloutStatus::kOk);
   EXPECT_EQ(stack.status, RolloutStatus::kOk) << describe(stack, options.limits);
 }

@@ -60,7 +60,8 @@ TEST(Cost, TheMostAFlightWithinTheConstraintsCostsIsEveryCappedTermAtTheCap) {
   heavy.constraint_base = 1e9;
   heavy.failure_base = 1e10;
   heavy.nominal_saturation_limit = 1.0;  // One flight's terms; the budget is judge()'s.
-  EXPECT_DOUBLE_EQ(cost_terms(ok_flight(1e9, 1e9, 1.0, 1e12), heavy).total(), performance_cap(heavy));
+  EXPECT_DOUBLE_EQ(cost_terms(ok_flight(1e9, 1e9, 1.0, 1e12), heavy).total(),
+                   performance_cap(heavy));
   EXPECT_EQ(performance_cap(heavy), kTermCap * 4e6);
   // With the nominal budget in force its price joins the bound.
   heavy.nominal_saturation_limit = 0.165;
@@ -82,7 +83,7 @@ TEST(Cost, ValidationRejectsAFailureBaseBelowTheMostAFlownFlightCosts) {
     const std::string message = e.what();
     // 14 weights' worth of metrics and the nominal budget's 40 at 100 scales, the constraint
     // base 1e5 and three violations of up to 1e5.
-    EXPECT_NE(message.find("failure-base = 0: must be at least 405400"), std::string::npos)
+    EXPECT_NE(message.find("failure-base = 0: must be at least 505400"), std::string::npos)
         << message;
     EXPECT_NE(message.find("never costs less than a flown one"), std::string::npos) << message;
   }
@@ -122,15 +123,23 @@ TEST(Cost, ConstraintsRankEveryViolationBelowEveryFlightWithinThem) {
   EXPECT_DOUBLE_EQ(cost_terms(allowed, w).constraint,
                    w.constraint_base + w.constraint_per_violation * 0.5 / 0.995);
   EXPECT_GT(t.total(), worst_ok);
+  // The heading limit is a constraint of the same kind: 0.5 % of the steps allowed, graded.
+  RolloutResult heading = ok_flight(0.05, 0.05, 0.1, 100.0);
+  heading.metrics.yaw_error_over_limit_fraction = 0.004;
+  EXPECT_EQ(cost_terms(heading, w).constraint, 0.0);
+  heading.metrics.yaw_error_over_limit_fraction = 0.105;
+  EXPECT_DOUBLE_EQ(cost_terms(heading, w).constraint,
+                   w.constraint_base + w.constraint_per_violation * 0.1 / 0.995);
   // Graded: more of the flight above the limit costs more.
   RolloutResult more = barely;
   more.metrics.commanded_tilt_over_limit_fraction = 0.5;
   EXPECT_GT(cost_terms(more, w).total(), t.total());
-  // The worst violation (every step over both limits) is the most a flown flight costs, and
-  // still below the latest failure.
+  // The worst violation (every step over both tilt limits and the heading limit) is the most a
+  // flown flight costs, and still below the latest failure.
   RolloutResult worst_violation = ok_flight(1e9, 1e9, 1.0, 1e12);
   worst_violation.metrics.commanded_tilt_over_limit_fraction = 1.0;
   worst_violation.metrics.commanded_tilt_over_peak_fraction = 1.0;
+  worst_violation.metrics.yaw_error_over_limit_fraction = 1.0;
   CostWeights saturating = w;
   saturating.max_saturation_fraction = 0.0;
   saturating.nominal_saturation_limit = 0.0;

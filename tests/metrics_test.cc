@@ -81,3 +81,44 @@ TEST(PositionErrorLimit, SquaredThresholdIsExact) {
 
 }  // namespace
 }  // namespace quadtune
+
+namespace quadtune {
+namespace {
+
+// Collects the true yaw of every control step.
+class YawTrace : public TraceSink {
+ public:
+  void record(const TraceRow& row) override { yaw.push_back(row.euler_rad.z()); }
+  std::vector<double> yaw;
+};
+
+// The heading metrics against their definition on a flight's own trace: the largest |psi - 0|
+// and the share of steps above the limit.
+TEST(HeadingMetrics, AreTheTracesLargestErrorAndShareAboveTheLimit) {
+  const VehicleParams model = crazyflie2();
+  const QuinticTrajectory trajectory = default_trajectory();
+  const Scenario scenario;
+  SimulationOptions options;
+  options.max_heading_error_rad = 0.05;
+  YawTrace trace;
+  const RolloutResult r = fly({model, published_gains(), trajectory, scenario, options}, &trace);
+  ASSERT_EQ(r.status, RolloutStatus::kOk);
+  double largest = 0.0;
+  long over = 0;
+  for (const double yaw : trace.yaw) {
+    largest = std::max(largest, std::abs(yaw));
+    over += std::abs(yaw) > 0.05;
+  }
+  EXPECT_EQ(r.metrics.max_yaw_error_rad, largest);
+  EXPECT_DOUBLE_EQ(r.metrics.yaw_error_over_limit_fraction,
+                   static_cast<double>(over) / static_cast<double>(trace.yaw.size()));
+  EXPECT_GT(over, 0);
+  // The default limit (pi) never binds.
+  options.max_heading_error_rad = M_PI;
+  EXPECT_EQ(fly({model, published_gains(), trajectory, scenario, options})
+                .metrics.yaw_error_over_limit_fraction,
+            0.0);
+}
+
+}  // namespace
+}  // namespace quadtune

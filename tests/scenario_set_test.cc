@@ -8,6 +8,9 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "core/trajectory_spec.h"
+#include "tuner/evaluator.h"
+
 namespace quadtune {
 namespace {
 
@@ -83,8 +86,7 @@ TEST(ScenarioSet, WithoutSensorNoiseTheCornerComesFirstAndWithoutCornerAllAreDra
 
 TEST(ScenarioSet, TheValidationStreamHasNoCorner) {
   const PerturbationRanges r;
-  const std::vector<Scenario> v =
-      make_scenarios(Scenario{}, 40, 7, r, ScenarioStream::kValidation);
+  const std::vector<Scenario> v = make_scenarios(Scenario{}, 40, 7, r, ScenarioStream::kValidation);
   for (int i = 2; i < 40; ++i) {
     EXPECT_EQ(scenario_kind(i, r, ScenarioStream::kValidation), ScenarioKind::kPerturbed);
     EXPECT_NE(v[i].mismatch.mass_scale, 1 + r.mass) << i;
@@ -198,6 +200,142 @@ TEST(ScenarioSet, CvarAveragesCvarCountScenarios) {
   std::vector<CostTerms> costs(100);
   for (int i = 0; i < 100; ++i) costs[i].tracking = i;  // The costliest 7 are 93..99.
   EXPECT_DOUBLE_EQ(aggregate(costs, Aggregate::kCvar, 0.07, CostWeights{}).total(), 96.0);
+}
+
+}  // namespace
+}  // namespace quadtune
+
+namespace quadtune {
+namespace {
+
+// The perturbed training plants fly the families in turn, each a spec drawn from its family;
+// the nominal scenarios and the corner fly the base trajectory.
+TEST(ScenarioSet, PerturbedTrainingPlantsFlyTheFamiliesInTurn) {
+  PerturbationRanges r;
+  r.trajectory_families = {"base:time-scale=0.5..1", "step:dx=-1..1:duration=1..4"};
+  const ScenarioSet set = make_scenario_set(Scenario{}, 7, 3, r, ScenarioStream::kTraining);
+  ASSERT_EQ(set.scenarios.size(), 7u);
+  ASSERT_EQ(set.trajectories.size(), 7u);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(set.trajectories[k], "") << k;  // Nominals, corner.
+  EXPECT_EQ(set.kinds[2], ScenarioKind::kHardestCorner);
+  for (int k = 3; k < 7; ++k) {
+    EXPECT_EQ(set.kinds[k], ScenarioKind::kPerturbed);
+    const std::string& t = set.trajectories[k];
+    EXPECT_EQ(t.rfind(k % 2 == 1 ? "base:time-scale=" : "step:", 0), 0u) << t;
+  }
+  // The plants are make_scenarios' own; the draws are the seed's alone.
+  const std::vector<Scenario> plain = make_scenarios(Scenario{}, 7, 3, r);
+  for (int k = 0; k < 7; ++k) EXPECT_EQ(set.scenarios[k].seed, plain[k].seed);
+  EXPECT_EQ(make_scenario_set(Scenario{}, 7, 3, r, ScenarioStream::kTraining).trajectories,
+            set.trajectories);
+  EXPECT_NE(make_scenario_set(Scenario{}, 7, 4, r, ScenarioStream::kTraining).trajectories,
+            set.trajectories);
+  // A base time scale flies the base trajectory scaled.
+  const QuinticTrajectory base = default_trajectory();
+  const QuinticTrajectory scaled = scenario_trajectory(base, set.trajectories[3]);
+  const double scale = std::stod(set.trajectories[3].substr(16));
+  EXPECT_DOUBLE_EQ(scaled.end_time(), base.end_time() * scale);
+  EXPECT_EQ(scenario_trajectory(base, "").end_time(), base.end_time());
+}
+
+// The validation stream's held-out groups follow its plants: trajectories on the nominal plant,
+// then wide plants drawn from the wider box, none of them like training's.
+TEST(ScenarioSet, HeldOutGroupsFollowTheValidationPlants) {
+  PerturbationRanges r;
+  r.trajectory_families = {"circle:segment=1..2", "figure8:size=0.3..0.6"};
+  HeldOutGroups held_out;
+  held_out.trajectories = 3;
+  held_out.families = r.trajectory_families;
+  held_out.wide_plants = 4;
+  held_out.wide = r;
+  held_out.wide.mass = 0.4;
+  const ScenarioSet set =
+      make_scenario_set(Scenario{}, 5, 9, r, ScenarioStream::kValidation, held_out);
+  ASSERT_EQ(set.scenarios.size(), 12u);
+  // The validation plants themselves fly the base: families are for training and the groups.
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(set.trajectories[k], "");
+  for (int k = 5; k < 8; ++k) {
+    EXPECT_EQ(set.kinds[k], ScenarioKind::kHeldOutTrajectory);
+    EXPECT_EQ(set.scenarios[k].mismatch.mass_scale, 1.0);  // The nominal plant.
+    EXPECT_EQ(set.trajectories[k].rfind(k % 2 == 1 ? "circle:" : "figure8:", 0), 0u);
+  }
+  bool beyond_training_box = false;
+  for (int k = 8; k < 12; ++k) {
+    EXPECT_EQ(set.kinds[k], ScenarioKind::kWidePlant);
+    const double mass = set.scenarios[k].mismatch.mass_scale;
+    EXPECT_GE(mass, 0.6);
+    EXPECT_LE(mass, 1.4);
+    beyond_training_box = beyond_training_box || std::abs(mass - 1.0) > r.mass;
+    EXPECT_GT(set.scenarios[k].disturbances.noise.position_m, 0.0);  // Sensor noise.
+  }
+  EXPECT_TRUE(beyond_training_box);
+  // A training set holds no held-out groups.
+  EXPECT_EQ(make_scenario_set(Scenario{}, 5, 9, r, ScenarioStream::kTraining).scenarios.size(), 5u);
+}
+
+TEST(ScenarioSet, BadFamiliesAreNamed) {
+  EXPECT_NO_THROW(validate_trajectory_families({"base", "base:time-scale=0.5..2"}));
+  try {
+    validate_trajectory_families({"base:dx=1"});
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("takes time-scale only"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(validate_trajectory_families({"step:duration=4..1"}), std::invalid_argument);
+  HeldOutGroups g;
+  g.trajectories = 2;
+  EXPECT_THROW(validate(g), std::invalid_argument);  // Nothing to draw them from.
+}
+
+}  // namespace
+}  // namespace quadtune
+
+namespace quadtune {
+namespace {
+
+// Each scenario flies its own trajectory, and the reference scales are the reference's RMS
+// error there (a tenth of the fixed scale at least; the fixed scale where it fails).
+TEST(ScenarioSet, ScenariosFlyTheirTrajectoriesAndTheReferenceSetsTheirScales) {
+  TuningProblem p;
+  p.options.hold_s = 1.0;
+  p.scenarios = make_scenarios(Scenario{}, 3, 1, PerturbationRanges{});
+  p.scenario_trajectories = {trajectory_from_spec("step:dx=0.5:duration=2:takeoff=2:settle=1"),
+                             trajectory_from_spec("step:dx=0:duration=1:takeoff=3:settle=0"),
+                             trajectory_from_spec("step:dx=1:duration=0.2:takeoff=2:settle=1")};
+  Gains failing = published_gains();
+  failing.kp = 0.0;  // No position loop: the vehicle lags; bounded, but far.
+  failing.kd = 0.0;
+  Evaluator evaluator(p, 1);
+  const std::vector<RolloutResult> flights = evaluator.fly_batch({published_gains()}, 0);
+  for (int k = 0; k < 3; ++k) {
+    const RolloutResult alone =
+        fly({p.model, published_gains(), p.scenario_trajectories[k], p.scenarios[k], p.options});
+    EXPECT_EQ(flights[k].metrics.rms_position_error_m, alone.metrics.rms_position_error_m) << k;
+    EXPECT_EQ(flights[k].flight_duration_s, p.scenario_trajectories[k].end_time() + 1.0);
+  }
+  const std::vector<double> scales = reference_tracking_scales(p, published_gains(), 2);
+  ASSERT_EQ(scales.size(), 3u);
+  const double floor = kReferenceScaleFloor * p.weights.tracking_scale_m;
+  for (int k = 0; k < 3; ++k) {
+    const double rms = flights[k].metrics.rms_position_error_m;
+    if (flights[k].status == RolloutStatus::kOk) {
+      EXPECT_EQ(scales[k], std::max(rms, floor)) << k;
+    } else {
+      EXPECT_EQ(scales[k], p.weights.tracking_scale_m) << k;
+    }
+  }
+  EXPECT_EQ(scales[1], floor);  // A hover tracked to well under the floor.
+  // Priced with the scales, each scenario's tracking term is the weight times its RMS ratio.
+  p.tracking_scales_m = scales;
+  Evaluator scaled(p, 1);
+  const Evaluation e = scaled.evaluate({published_gains()}, 0).front();
+  double expected = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    expected += p.weights.tracking * flights[k].metrics.rms_position_error_m / scales[k];
+  }
+  EXPECT_NEAR(e.terms.tracking, expected / 3.0, 1e-12);
+  p.tracking_scales_m = {1.0};
+  EXPECT_THROW(Evaluator(p, 1), std::invalid_argument);  // One scale per scenario.
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ std::string temp_file(const std::string& name, const std::string& text) {
 
 TEST(StructureOptions, AGainsFileCarriesItsStructure) {
   Gains g = published_gains();
-  g.structure = flight_stack_structure(35.0 * M_PI / 180.0);
+  g.structure = flight_stack_structure(35.0);
   g.structure.yaw_margin = 0.05;
   g.structure.max_thrust_fraction = 0.9;
   const std::string text = format_gains_ini(g, {"test"});

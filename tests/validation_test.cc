@@ -55,7 +55,9 @@ class Validation : public ::testing::Test {
     // the tune into a folder of its own.
     dir_ = fresh_folder("tune_" + std::to_string(::getpid()));
     const CommandResult r = run_quadtune(
-        "tune --budget 240 --scenarios 3 --validation-plants 4 --seed 7 --out " + dir_.string());
+        "tune --budget 240 --scenarios 3 --validation-plants 4 --validation-trajectories 3 "
+        "--validation-wide-plants 2 --seed 7 --out " +
+        dir_.string());
     ASSERT_EQ(r.exit_code, 0) << r.out;
     out_ = r.out;
   }
@@ -72,9 +74,10 @@ TEST_F(Validation, IsTheSweepItsConfigDescribes) {
                                        quadtune::testing::Captured::kStdoutAndStderr, dir_);
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const std::vector<std::string> validation = data_lines(dir_ / "validation.csv");
-  // The best and the published set on the nominal plant, the nominal plant with sensor noise
-  // and the four held-out plants: a header and 12 rows.
-  ASSERT_EQ(validation.size(), 13u);
+  // The best and the published set on the nominal plant, the nominal plant with sensor noise,
+  // the four held-out plants, three held-out trajectories and two wide plants: a header and 22
+  // rows.
+  ASSERT_EQ(validation.size(), 23u);
   EXPECT_EQ(validation, data_lines(check));
   fs::remove(check);
 }
@@ -117,14 +120,47 @@ TEST_F(Validation, ReportsItsVerdictAndTheDefaultKeepsTheTiltConstraint) {
   EXPECT_EQ(json_number(summary, "plants", validation), 4.0);
   EXPECT_NE(out_.find("validation: on 4 held-out plants the tuned gains are"), std::string::npos)
       << out_;
-  // The best candidate's flights keep the commanded tilt within 40 deg in all but 0.5 % of the
-  // control steps, and never above 60 deg.
+  // The best candidate's flights keep the commanded tilt within the vehicle's sustainable tilt,
+  // acos(1 / 1.327) = 41.09 deg, in all but 0.5 % of the control steps, and never above 60 deg.
   const std::size_t best = summary.find("\"best\"");
   EXPECT_LE(json_number(summary, "commanded_tilt_over_limit_fraction", best), 0.005);
   EXPECT_EQ(json_number(summary, "commanded_tilt_over_peak_fraction", best), 0.0);
   const std::size_t nominal = summary.find("\"nominal\"", validation);
-  EXPECT_LT(json_number(summary, "commanded_tilt_p99_deg", nominal), 40.0);
+  EXPECT_LT(json_number(summary, "commanded_tilt_p99_deg", nominal), 41.1);
   EXPECT_LT(json_number(summary, "commanded_tilt_max_deg", nominal), 60.0);
+  // The held-out groups are counted, each case of them once.
+  const std::size_t trajectories = summary.find("\"trajectories\"", validation);
+  EXPECT_EQ(json_number(summary, "cases", trajectories), 3.0);
+  const std::size_t wide = summary.find("\"wide_plants\"", validation);
+  EXPECT_EQ(json_number(summary, "cases", wide), 2.0);
+}
+
+// Survival first: a best set that crashes where the published set flies is never better, and
+// every such case is named, in summary.json and in the verdict.
+TEST(ValidationVerdict, NamesEveryCaseTheBestCrashesOnAndThePublishedSetFlies) {
+  const fs::path dir = fresh_folder("tune_dead_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  // Roll and pitch laws far too weak to hold the attitude (k2 = k3 = 2, lambda2 = lambda3 = 1,
+  // not searched): the vehicle tips over once it moves.
+  std::ofstream(dir / "dead.ini") << "kp = 40\nkd = 1\nk1 = 15\nk2 = 2\nk3 = 2\nk4 = 10\n"
+                                     "lambda1 = 7\nlambda2 = 1\nlambda3 = 1\nlambda4 = 5\n"
+                                     "b1 = 1\nb2 = 1\nb3 = 1\nb4 = 1\n";
+  const CommandResult r =
+      run_quadtune("tune --gains " + (dir / "dead.ini").string() +
+                   " --free kp --algo random --budget 24 --scenarios 3 --validation-plants 2 "
+                   "--validation-trajectories 2 --validation-wide-plants 1 --out " +
+                   (dir / "run").string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("WORSE than the published set"), std::string::npos) << r.out;
+  // Every group's crash is named by its kind, index and what makes it that case.
+  for (const char* name : {"they crash on ", "perturbed 3: mass x",
+                           "held_out_trajectory 4: base:", "wide_plant 6: mass x"}) {
+    EXPECT_NE(r.out.find(name), std::string::npos) << name << "\n" << r.out;
+  }
+  const std::string summary = read_file_bytes(dir / "run" / "summary.json");
+  EXPECT_NE(summary.find("\"lost\":[\"perturbed 3: mass x"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"verdict\":\"worse\""), std::string::npos) << summary;
+  fs::remove_all(dir);
 }
 
 }  // namespace

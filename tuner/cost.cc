@@ -92,7 +92,9 @@ CostTerms cost_terms(const RolloutResult& r, const CostWeights& w) {
   const double tilt_violation =
       std::max(0.0, m.commanded_tilt_over_limit_fraction - kCommandedTiltAllowance) /
           (1.0 - kCommandedTiltAllowance) +
-      std::clamp(m.commanded_tilt_over_peak_fraction, 0.0, 1.0);
+      std::clamp(m.commanded_tilt_over_peak_fraction, 0.0, 1.0) +
+      std::max(0.0, m.yaw_error_over_limit_fraction - kCommandedTiltAllowance) /
+          (1.0 - kCommandedTiltAllowance);
   // A NaN metric (a broken flight) counts as the largest violation.
   const double violation = std::isfinite(tilt_violation) ? tilt_violation : kMaxViolation;
   // A failed flight ranks among failures by how far it flew; what it commanded on the way does

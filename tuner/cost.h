@@ -45,9 +45,9 @@ inline constexpr double kTermCap = 100.0;  // Scales a metric counts up to.
 // within the constraint has its 99th percentile within the limit with a margin that no
 // quantile convention or histogram resolution can erase (an optimiser settles on the boundary).
 inline constexpr double kCommandedTiltAllowance = 0.005;
-// The most a flight can violate the constraints: the tilt limit, the tilt peak and the
-// saturation limit, each at most 1.
-inline constexpr double kMaxViolation = 3.0;
+// The most a flight can violate the constraints: the tilt limit, the tilt peak, the heading
+// limit and the saturation limit, each at most 1.
+inline constexpr double kMaxViolation = 4.0;
 
 // Weights, scales and constraints of the cost. Each scale is what the published set scores on
 // the nominal plant (tracking 78.5 mm, heading 0.056 rad, saturation 17 %) or, for chattering,

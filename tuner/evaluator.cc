@@ -111,6 +111,8 @@ Metrics mean_metrics(std::span<const RolloutResult> flights, const std::vector<i
     m.commanded_tilt_max_deg += f.commanded_tilt_max_deg;
     m.commanded_tilt_over_limit_fraction += f.commanded_tilt_over_limit_fraction;
     m.commanded_tilt_over_peak_fraction += f.commanded_tilt_over_peak_fraction;
+    m.max_yaw_error_rad += f.max_yaw_error_rad;
+    m.yaw_error_over_limit_fraction += f.yaw_error_over_limit_fraction;
     m.flown_time_s += f.flown_time_s;
   }
   if (used.empty()) return m;
@@ -129,6 +131,8 @@ Metrics mean_metrics(std::span<const RolloutResult> flights, const std::vector<i
   m.commanded_tilt_max_deg /= n;
   m.commanded_tilt_over_limit_fraction /= n;
   m.commanded_tilt_over_peak_fraction /= n;
+  m.max_yaw_error_rad /= n;
+  m.yaw_error_over_limit_fraction /= n;
   m.flown_time_s /= n;
   return m;
 }

@@ -22,6 +22,10 @@ SET_COLOURS = {
     "default_tune": "#1f77b4",
     "nominal_tune": "#ff7f0e",
     "robust_worst": "#2ca02c",
+    "handout_tune": "#7f7f7f",
+    "sigmoid_tune": "#17becf",
+    "super-twisting_tune": "#bcbd22",
+    "smooth_tune": "#9edae5",
 }
 SET_NAMES = {
     "published": "published (seed V.B)",
@@ -30,11 +34,15 @@ SET_NAMES = {
     "public_90_10": "public 90/10",
     "default_tune": "default tune",
     "nominal_tune": "nominal tune (1 plant)",
-    "robust_worst": "worst-of-8 tune",
+    "robust_worst": "worst-of-plants tune",
+    "handout_tune": "handout preset's tune",
+    "sigmoid_tune": "sigmoid law's tune",
+    "super-twisting_tune": "super-twisting's tune",
+    "smooth_tune": "smooth law's tune",
 }
 # The short names of the sets in the keys of values.json ("def_rms_1000", ...).
 SET_KEYS = {"published": "pub", "default_tune": "def", "nominal_tune": "nom",
-            "robust_worst": "worst"}
+            "robust_worst": "worst", "handout_tune": "hand"}
 ROTOR_LIMIT = 2618.0
 
 plt.rcParams.update({

@@ -19,12 +19,13 @@ for n in names:
         for line in f:
             if "=" in line and not line.startswith("#"):
                 key, value = (part.strip() for part in line.split("=", 1))
-                gains[key] = float(value)
+                if key in GAINS:  # The structure's keys follow the gains.
+                    gains[key] = float(value)
     columns[n] = gains
     with open(f"{root}/{n}/summary.json") as f:
         summaries[n] = json.load(f)
 
-label = {"default": "default_tune", "nominal": "nominal_tune"}
+label = {"default": "default_tune", "nominal": "nominal_tune", "handout": "handout_tune"}
 rows = [[g] + [L.sig(columns[c][g], 3) for c in columns] for g in GAINS]
 table = L.md_table(["gain"] + [L.set_label(label.get(c, c)) for c in columns], rows)
 runs = []

@@ -145,7 +145,11 @@ class SweepAndTune(Scratch):
                                 scenarios=1, validation_plants=1, out=out, **SHORT)
         best = summary["best_gains"]
         self.assertEqual(best["controller"], "super-twisting")
-        self.assertEqual(list(best), ["controller"] + quadtune.gain_names("super-twisting"))
+        # The law's gains, then the structure the default preset tuned it with.
+        names = ["controller"] + quadtune.gain_names("super-twisting")
+        self.assertEqual(list(best)[:len(names)], names)
+        self.assertEqual(best["allocation"], "desaturate")
+        self.assertIs(best["thrust-priority"], True)
         self.assertTrue(same_bits(quadtune.read_gains(os.path.join(out, "best_gains.ini")), best))
         # The tuned set flies again from its dict as from its file.
         flown = quadtune.simulate(gains=best, **SHORT)
