@@ -1,4 +1,7 @@
 // quadtune bench: the throughput figures, as a table or JSON.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -9,8 +12,11 @@
 #include "cli/commands.h"
 #include "cli/json.h"
 #include "cli/option_parsing.h"
+#include "cli/tune_job.h"
+#include "cli/tune_preset.h"
 #include "core/build_info.h"
 #include "sim/rollout.h"
+#include "tuner/tune.h"
 
 namespace quadtune {
 
@@ -43,6 +49,38 @@ void print_controllers(std::ostream& out, const std::vector<ControllerRolloutTim
   }
 }
 
+// The default tune, `quadtune tune` with no options (the robust preset), on `fraction` of its
+// budget and `threads` threads: its reference flights, search and refinement timed (not the
+// validation, whose flights do not depend on the budget), in seconds, scaled to the whole
+// budget (CMA-ES and Sbplx take time in proportion to their evaluations).
+double time_default_tune(double fraction, int threads) {
+  po::options_description cli_all;
+  cli_all.add(tune_cli_options()).add(tune_hidden_options());
+  const po::options_description configurable = tune_configurable_options();
+  po::variables_map vm =
+      parse_arguments({"--threads", std::to_string(threads)}, cli_all, configurable);
+  apply_tune_preset(vm, configurable);
+  TuneJob job = read_job(vm);
+  const long scenarios = static_cast<long>(job.problem.scenarios.size());
+  const long whole = job.settings.budget_rollouts;
+  job.settings.budget_rollouts = std::max(
+      2 * scenarios, static_cast<long>(std::lround(fraction * static_cast<double>(whole))));
+  const auto start = std::chrono::steady_clock::now();
+  if (job.reference_scales) {
+    job.problem.tracking_scales_m =
+        reference_tracking_scales(job.problem, job.flight.gains, threads);
+  }
+  const SearchSpace space = make_search_space(job);
+  Evaluator evaluator(job.problem, threads);
+  struct Silent : TuneObserver {
+    void on_evaluation(long, const Gains&, const Evaluation&) override {}
+  } observer;
+  run_tune(evaluator, space, job.settings, observer);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return seconds * static_cast<double>(whole) / static_cast<double>(job.settings.budget_rollouts);
+}
+
 }  // namespace
 
 int run_bench(const CommandContext& context) {
@@ -65,6 +103,9 @@ int run_bench(const CommandContext& context) {
      "plants per evaluation in the timed tune")
     ("scaling-pairs", integer(1, 1000)->default_value(defaults.scaling_pairs),
      "adjacent 1- and 2-thread tunes timed for the scaling (the median ratio is reported)")
+    ("default-tune-fraction", number(Range::open_closed(0.0, 1.0))->default_value(0.25),
+     "share of the default tune's budget (quadtune tune with no options, on 2 threads) that is "
+     "timed and scaled to the whole")
     ("robust-tune-fraction",
      number(Range::open_closed(0.0, 1.0))->default_value(defaults.robust_tune_fraction),
      "share of the robust tune (16 plants x 3000 candidates, 2 threads) that is timed and "
@@ -101,6 +142,8 @@ int run_bench(const CommandContext& context) {
     return 0;
   }
   const BenchReport r = run_benchmarks(s);
+  const double default_fraction = vm["default-tune-fraction"].as<double>();
+  const double default_tune_s = time_default_tune(default_fraction, 2);
   const double gazebo_ms = 65000.0;  // Gazebo flies the 65 s trajectory in real time.
   const PhaseTimes& p = r.phases;
   const double phase_sum = p.plant_ms + p.odometry_ms + p.controller_ms + p.noise_ms + p.metrics_ms;
@@ -150,6 +193,8 @@ int run_bench(const CommandContext& context) {
         .add("tune_scenarios", s.tune_scenarios)
         .add("robust_tune_s", r.robust_tune_s)
         .add("robust_tune_fraction", s.robust_tune_fraction)
+        .add("default_tune_s", default_tune_s)
+        .add("default_tune_fraction", default_fraction)
         .add("peak_memory_mb", r.peak_memory_mb)
         .add_raw("controllers", controllers_json(laws))
         .add("batch_width", static_cast<std::int64_t>(batch_width()))
@@ -214,6 +259,10 @@ int run_bench(const CommandContext& context) {
   fmt::print(*context.out,
              "robust tune, {} plants x {} candidates on 2 threads: {:.1f} s ({:g} of it timed)\n",
              kRobustTuneScenarios, kRobustTuneCandidates, r.robust_tune_s, s.robust_tune_fraction);
+  fmt::print(*context.out,
+             "default tune (quadtune tune, the robust preset) on 2 threads: {:.0f} s, its search "
+             "and refinement scaled from {:g} of the budget (the validation's flights besides)\n",
+             default_tune_s, default_fraction);
   print_controllers(*context.out, laws, s.repetitions);
   fmt::print(*context.out, "peak memory {:.1f} MB\n", r.peak_memory_mb);
   return 0;
