@@ -18,6 +18,15 @@ def load(path):
         return json.load(f)
 
 
+def group(v, name):
+    """A held-out group's flown counts and share tracked better, or "-" without the group."""
+    g = v.get(name)
+    if not g or not g["cases"]:
+        return "-"
+    share = f"{100 * g['best_lower_rms'] / g['both_flown']:.0f} %" if g["both_flown"] else "-"
+    return f"{g['flown_best']} ({g['flown_published']}) of {g['cases']}, {share}"
+
+
 published = load(f"{runs}/published_nominal.json")
 rows, ratios, yaw_ratios, violating_published = [], [], [], []
 for s in seeds:
@@ -41,17 +50,24 @@ for s in seeds:
         f"{L.mm(v['rms_best_median_m'])} mm ({L.sig(1e3 * v['rms_published_median_m'], 3)})",
         f"{L.pct(v['saturation_best_median'])} % ({L.pct(v['saturation_published_median'])})",
         f"{v['violating_best']} ({v['violating_published']})",
+        group(v, "trajectories"),
+        group(v, "wide_plants"),
+        str(len(v.get("lost", []))),
     ])
 headers = ["seed", "nominal RMS (z)", "saturation", "chattering", "commanded tilt p99 / max",
            "yaw", "noisy nominal RMS", "held-out: flown (published)", "tracks better",
            "median RMS (published)", "median saturation (published)",
-           "breaking the tilt constraint (published)"]
+           "breaking the tilt constraint (published)",
+           "held-out trajectories: flown (published), tracked better",
+           "wider box: flown (published), tracked better", "lost"]
 text = (L.md_table(headers, rows) + "\nNominal: the CrazyS plant noise-free, as the seed flew it "
         f"(the published set: {L.mm(published['rms_position_error_m'])} mm, z "
         f"{L.sig(1e3 * published['rms_error_z_m'], 2)} mm, "
         f"{L.pct(published['saturation_fraction'])} %, chattering "
         f"{L.sig(published['chattering'], 3)}, yaw {published['rms_yaw_error_rad']:.3f} rad); "
-        "held-out: each tune's own validation on 16 plants of its seed's validation stream.\n")
+        "held-out: each tune's own validation on 16 plants of its seed's validation stream, 16 "
+        "held-out trajectories on the nominal plant and 16 plants of a box 1.5 times as wide; "
+        "lost: held-out cases the published set flies and the tune does not.\n")
 L.write_text(f"{out}/summary.md", text)
 print(text)
 L.write_values(out, {
