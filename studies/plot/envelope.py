@@ -87,19 +87,13 @@ L.footer(fig, "regenerate: studies/envelope.sh")
 fig.tight_layout(rect=(0, 0.03, 1, 1))
 L.save(fig, f"{out}/envelope.png")
 
-summary = f"""# The envelope of each gain set
-
-The edge of what each set flies along five axes, each value from the mildest on (the handout at
+summary = f"""The edge of what each set flies along five axes, each value from the mildest on (the handout at
 its own speed, no step beyond 0.1 m, the model's mass and kF, no wind) flown, with the RMS 3-D
 error at the edge; `none`: even the mildest value fails. The sets fly with the structure their
 gains files name (the tunes: the flight stack's, but for the handout preset's tune and the
 published set: the seed's).
 
 {table}
-
-![envelope](envelope.png)
-
-regenerate: studies/envelope.sh
 """
 L.write_text(f"{out}/summary.md", summary)
 L.write_values(out, values)
