@@ -13,7 +13,7 @@ if [[ "${1:-}" == "--fresh" ]]; then
   mkdir -p "$SCRATCH"
 fi
 for study in tuned_sets default_seeds refinements published_vs_tuned seed_figures boundary_layer robustness control_rate \
-             optimizers generalisation pareto controllers identification envelope; do
+             optimizers generalisation pareto controllers identification envelope battery; do
   echo "=== $study" >&2
   bash "$STUDIES/$study.sh"
 done

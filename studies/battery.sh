@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# Study: an out-of-distribution battery. The published set, the default tune and the handout
+# preset's tune (the earlier default), each with the structure its gains name, on cases none of
+# them was tuned on, one kind at a time, on the CrazyS plant, noise-free unless the case is noise:
+#   trajectories: the handout at 0.5-0.8 and 1.5 x its segment times; sideways steps of 0.1-1 m in
+#     0.2-12 s, diagonal and vertical moves; circles and figure-eights at 1-2 s a waypoint;
+#     Lissajous curves; random sequences within 0.2-0.4 m/s;
+#   plants: mass 0.7-1.2 x, kF 0.88-1.1 x, inertia 0.7-1.3 x, motor lag 0.5-3 x, control delay
+#     1-5 periods, the multibody preset;
+#   disturbances: sensor noise 1-10 x a Crazyflie's, steady wind up to 0.05 m/s along x and y,
+#     gusts of 0.05 m/s.
+# For each set: the cases it flies, those the published set flies that it does not (lost, by
+# name) and the share of the cases both fly on which it tracks better. Writes results/battery/:
+# trajectories.csv, plants_<axis>.csv, noise.csv, summary.md, values.json.
+# Usage: studies/battery.sh [--help]
+set -euo pipefail
+if [[ "${1:-}" == "--help" || "${1:-}" == "-h" ]]; then
+  sed -n '2,/^set -euo/p' "$0" | sed '$d' | sed 's/^# \{0,1\}//'
+  exit 0
+fi
+source "$(dirname "$0")/common.sh"
+ensure_tuned_sets
+
+out=results/battery
+mkdir -p "$out"
+sets="gains=published,default_tune=$DEFAULT_GAINS,handout_tune=$HANDOUT_GAINS"
+sweep() {
+  local name=$1
+  shift
+  run "$QUADTUNE" sweep --overwrite --vary "$sets" "$@" --threads "$THREADS" "${REGENERATE[@]}" \
+    --out "$out/$name.csv"
+}
+
+# The trajectories, each its own spec (LABEL=SPEC items of a trajectory axis).
+t=""
+for s in 0.5 0.55 0.6 0.7 0.8 1.5; do t+="handout_x$s=handout:time-scale=$s,"; done
+for case in 1:2 1:3 1:4 1:5 1:6 1:8 1:12 0.5:1 0.5:1.5 0.5:2 0.5:3 0.25:0.5 0.25:1 0.25:2 \
+            0.1:0.2 0.1:0.5; do
+  d=${case%:*} T=${case#*:}
+  t+="step_${d}m_${T}s=step:dx=$d:duration=$T:takeoff=5:settle=5,"
+done
+t+="diagonal_1m_4s=step:dx=0.7071:dy=0.7071:duration=4,diagonal_1m_6s=step:dx=0.7071:dy=0.7071:duration=6,"
+t+="climb_0.5m_1s=step:dx=0:dz=0.5:duration=1,"
+for seg in 1 1.25 1.5 2; do
+  t+="circle_${seg}s=circle:segment=$seg:laps=2,figure8_${seg}s=figure8:segment=$seg:laps=2,"
+done
+t+="lissajous=lissajous:segment=1,lissajous_slow=lissajous:segment=1.5,"
+for seed in 1 2 3; do t+="random_$seed=random:seed=$seed:max-speed=0.3,"; done
+t+="random_fast=random:seed=4:max-speed=0.4,random_slow=random:seed=5:max-speed=0.2"
+sweep trajectories --vary "trajectory=$t"
+
+sweep plants_mass --vary mass-scale=0.7,0.8,0.9,1.1,1.12,1.15,1.18,1.2
+sweep plants_thrust --vary thrust-coefficient-scale=0.88,0.9,0.95,1.05,1.1
+sweep plants_inertia --vary inertia-scale=0.7,1.3
+sweep plants_motor --vary motor-time-constant-scale=0.5,2,3
+sweep plants_delay --vary control-delay=1,2,3,5
+sweep plants_multibody --vary plant=crazys-multibody
+sweep wind_x --vary wind-x=0.02,0.05
+sweep wind_y --vary wind-y=0.02,0.05
+sweep gusts --vary gust-intensity=0.05
+# Sensor noise: a Crazyflie's times 1, 3 and 10, every channel at once (one config per level).
+for k in 1 3 10; do
+  cat > "$SCRATCH/noise_x$k.ini" <<EOF
+noise-position = $(awk "BEGIN {print 5e-4 * $k}")
+noise-velocity = $(awk "BEGIN {print 5e-3 * $k}")
+noise-attitude = $(awk "BEGIN {print 1e-3 * $k}")
+noise-rate = $(awk "BEGIN {print 5e-3 * $k}")
+EOF
+  sweep "noise_x$k" --config "$SCRATCH/noise_x$k.ini"
+done
+run "$PYTHON" "$STUDIES/plot/battery.py" "$out"
