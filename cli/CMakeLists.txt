@@ -4,28 +4,25 @@ configure_file(front_plot_script.cc.in ${CMAKE_CURRENT_BINARY_DIR}/front_plot_sc
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${PROJECT_SOURCE_DIR}/scripts/plot_front.py)
 
-# The plant presets (plants/*.ini), compiled in for the same reason; the default first.
-set(QUADTUNE_PLANT_PRESET_NAMES crazys design crazyflie crazys-multibody)
-set(QUADTUNE_PLANT_PRESETS "")
-foreach(preset ${QUADTUNE_PLANT_PRESET_NAMES})
-  file(READ ${PROJECT_SOURCE_DIR}/plants/${preset}.ini preset_text)
-  string(APPEND QUADTUNE_PLANT_PRESETS
-         "      {\"${preset}\", R\"quadtune_plant(${preset_text})quadtune_plant\"},\n")
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-               ${PROJECT_SOURCE_DIR}/plants/${preset}.ini)
-endforeach()
-configure_file(plant_presets.cc.in ${CMAKE_CURRENT_BINARY_DIR}/plant_presets.cc @ONLY)
+# Named INI files compiled in as a C++ table of {name, text} (VARIABLE, for configure_file):
+# FOLDER/NAME.ini for each NAME, in order, each a raw string delimited by TAG.
+function(quadtune_embed_ini variable folder tag)
+  set(table "")
+  foreach(name ${ARGN})
+    file(READ ${PROJECT_SOURCE_DIR}/${folder}/${name}.ini text)
+    string(APPEND table "      {\"${name}\", R\"${tag}(${text})${tag}\"},\n")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+                 ${PROJECT_SOURCE_DIR}/${folder}/${name}.ini)
+  endforeach()
+  set(${variable} "${table}" PARENT_SCOPE)
+endfunction()
 
+# The plant presets (plants/*.ini), compiled in for the same reason; the default first.
+quadtune_embed_ini(QUADTUNE_PLANT_PRESETS plants quadtune_plant
+                   crazys design crazyflie crazys-multibody)
+configure_file(plant_presets.cc.in ${CMAKE_CURRENT_BINARY_DIR}/plant_presets.cc @ONLY)
 # The tune presets (presets/*.ini), likewise; the default first.
-set(QUADTUNE_TUNE_PRESET_NAMES robust handout)
-set(QUADTUNE_TUNE_PRESETS "")
-foreach(preset ${QUADTUNE_TUNE_PRESET_NAMES})
-  file(READ ${PROJECT_SOURCE_DIR}/presets/${preset}.ini preset_text)
-  string(APPEND QUADTUNE_TUNE_PRESETS
-         "      {\"${preset}\", R\"quadtune_preset(${preset_text})quadtune_preset\"},\n")
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-               ${PROJECT_SOURCE_DIR}/presets/${preset}.ini)
-endforeach()
+quadtune_embed_ini(QUADTUNE_TUNE_PRESETS presets quadtune_preset robust handout)
 configure_file(tune_presets.cc.in ${CMAKE_CURRENT_BINARY_DIR}/tune_presets.cc @ONLY)
 
 add_library(quadtune_cli
