@@ -59,7 +59,9 @@ struct ControlOutput {
   // asin clamp, 90 deg); the metrics grade it against the commanded-tilt limit.
   T commanded_tilt_sin2;
   Vec4<T> surface;      // s1 (z), s2 (roll), s3 (pitch), s4 (yaw).
-  MaskOf<T> saturated;  // Some rotor command was clamped at a limit.
+  // The wrench asked for needs some rotor at or beyond a limit: its command was clamped, or,
+  // with the structure's desaturation, the wrench was cut back to fit.
+  MaskOf<T> saturated;
 };
 
 // The 14 gains as the laws use them, one set per lane, with 1 / b.
