@@ -16,8 +16,13 @@ using quadtune::testing::CommandResult;
 using quadtune::testing::read_file_bytes;
 using quadtune::testing::run_quadtune;
 
+// A folder of the running test's own: ctest runs each test in a process of its own, two at a time
+// under -j2, and a test that lists its folder must not see another's files being written there
+// (a trace's temporary file while simulate writes it).
 fs::path scratch() {
-  const fs::path dir = fs::temp_directory_path() / "quadtune_identify_cli_test";
+  const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path dir =
+      fs::temp_directory_path() / (std::string("quadtune_identify_cli_") + test->name());
   fs::create_directories(dir);
   return dir;
 }
@@ -42,8 +47,7 @@ TEST(IdentifyCli, AFitThatDoesNotMatchItsRecordIsPrintedButWrittenOnlyWithForce)
   const std::string plant = (scratch() / "mismatched.ini").string();
   fs::remove(plant);
   const std::string identify = "identify --trace " + record +
-                               " --fit inertia,drag --max-iterations 4" + kFast + " --out " +
-                               plant;
+                               " --fit inertia,drag --max-iterations 4" + kFast + " --out " + plant;
   const CommandResult refused = run_quadtune(identify);
   EXPECT_EQ(refused.exit_code, 1) << refused.out;
   EXPECT_NE(refused.out.find("\ninertia-zz "), std::string::npos) << refused.out;  // The values.
