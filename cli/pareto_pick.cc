@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <sstream>
 
@@ -35,12 +36,15 @@ std::vector<std::string> split(const std::string& line) {
   return fields;
 }
 
+// Whether `text` is a number as from_chars reads one ("nan" and "inf" are).
+bool parse_number(const std::string& text, double& value) {
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  return !text.empty() && ec == std::errc() && ptr == text.data() + text.size();
+}
+
 double number_or_nan(const std::string& text) {
   double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  return !text.empty() && ec == std::errc() && ptr == text.data() + text.size()
-             ? v
-             : std::numeric_limits<double>::quiet_NaN();
+  return parse_number(text, v) ? v : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace
@@ -70,10 +74,12 @@ int FrontTable::column(const std::string& name) const {
   return -1;
 }
 
-FrontTable read_front_table(const std::string& path) {
+FrontTable read_front_table(const std::string& path, const PickRules& rules) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(fmt::format("cannot read {}", path));
   FrontTable t;
+  std::vector<long> lines;  // The file's line of each row.
+  std::vector<std::vector<std::string>> texts;
   std::string line;
   for (long number = 1; std::getline(in, line); ++number) {
     if (line.rfind("#", 0) == 0) continue;
@@ -81,7 +87,7 @@ FrontTable read_front_table(const std::string& path) {
       t.columns = split(line);
       continue;
     }
-    const std::vector<std::string> fields = split(line);
+    std::vector<std::string> fields = split(line);
     if (fields.size() != t.columns.size()) {
       throw std::runtime_error(fmt::format("{} line {}: {} fields where the header has {}", path,
                                            number, fields.size(), t.columns.size()));
@@ -89,13 +95,77 @@ FrontTable read_front_table(const std::string& path) {
     std::vector<double> row;
     for (const std::string& f : fields) row.push_back(number_or_nan(f));
     t.rows.push_back(std::move(row));
+    texts.push_back(std::move(fields));
+    lines.push_back(number);
   }
   if (t.columns.empty()) throw std::runtime_error(fmt::format("{}: no header row", path));
-  for (const std::string_view gain : gain_names()) {
-    if (t.column(std::string(gain)) < 0) {
+  if (t.rows.empty()) throw std::runtime_error(fmt::format("{}: no point under its header", path));
+  auto require = [&](const std::string& name) {
+    const int c = t.column(name);
+    if (c < 0) {
       throw std::runtime_error(
-          fmt::format("{}: no column '{}'; not the front.csv of quadtune pareto", path, gain));
+          fmt::format("{}: no column '{}'; not the front.csv of quadtune pareto", path, name));
     }
+    return c;
+  };
+  // Each value of column `c` read as a number, then `problem` of it ("" when it is in range).
+  auto check = [&](int c, const std::function<std::string(double)>& problem) {
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+      const std::string& text = texts[r][c];
+      double v = 0.0;
+      const std::string why = parse_number(text, v) ? problem(v) : "not a number";
+      if (!why.empty()) {
+        throw std::runtime_error(fmt::format("{} line {}, column '{}': {}: {}", path, lines[r],
+                                             t.columns[c], quote(text), why));
+      }
+    }
+  };
+  check(require("index"), [](double v) {
+    return v >= 0.0 && v == std::floor(v) && v < 1e15 ? "" : "must be a whole number >= 0";
+  });
+  std::vector<std::string> metrics = {"rms_position_error_m", "saturation_fraction",
+                                      "chattering_rad_s2"};
+  if (rules.prefer != "knee")
+    metrics.push_back(objective_column(objective_from_name(rules.prefer)));
+  for (const std::string& metric : metrics) {
+    check(require(metric), [](double v) { return v >= 0.0 ? "" : "must be a number >= 0"; });
+  }
+  if (rules.prefer == "knee") {
+    bool any = false;
+    for (std::size_t c = 0; c < t.columns.size(); ++c) {
+      if (t.columns[c].rfind("fitness_", 0) != 0) continue;
+      any = true;
+      check(static_cast<int>(c), [](double v) { return std::isnan(v) ? "must be a number" : ""; });
+    }
+    if (!any) {
+      throw std::runtime_error(fmt::format(
+          "{}: no fitness_ column for the knee; not the front.csv of quadtune pareto", path));
+    }
+  }
+  // The law: the one whose own gains are columns (their names are unique across the laws).
+  ControllerKind law = ControllerKind::kSeed;
+  for (const ControllerKind kind : all_controller_kinds()) {
+    const auto specs = extra_gain_specs(kind);
+    if (specs.empty() || t.column(std::string(specs[0].name)) < 0) continue;
+    if (law != ControllerKind::kSeed) {
+      throw std::runtime_error(fmt::format("{}: columns of the gains of both the {} and the {} law",
+                                           path, to_string(law), to_string(kind)));
+    }
+    law = kind;
+  }
+  const std::vector<std::string_view> names = gain_names(law);
+  std::vector<int> gain_columns;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    gain_columns.push_back(require(std::string(names[i])));
+    check(gain_columns.back(), [&](double v) { return gain_value_problem(law, i, v); });
+  }
+  for (const std::vector<double>& row : t.rows) {
+    Gains gains;
+    gains.controller = law;
+    std::vector<double> values;
+    for (const int c : gain_columns) values.push_back(row[c]);
+    set_gain_values(gains, values);
+    t.gains.push_back(gains);
   }
   return t;
 }
@@ -168,7 +238,7 @@ int run_pareto_pick(const CommandContext& context) {
                     "folder of quadtune pareto",
                     quote(dir)));
   }
-  const FrontTable front = read_front_table(path);
+  const FrontTable front = read_front_table(path, rules);
   const int row = pick_row(front, rules);
   if (row < 0) {
     auto lowest = [&](const char* column) {
@@ -183,22 +253,8 @@ int run_pareto_pick(const CommandContext& context) {
         path, front.rows.size(), lowest("rms_position_error_m"), lowest("saturation_fraction"),
         lowest("chattering_rad_s2")));
   }
-  std::array<double, kGainCount> values{};
-  for (int i = 0; i < kGainCount; ++i) {
-    values[i] = front.rows[row][front.column(std::string(gain_names()[i]))];
-  }
-  Gains gains = Gains::from_array(values);
-  // The extra gains' names are unique across the laws, so the columns name the controller.
-  for (const ControllerKind kind : all_controller_kinds()) {
-    const auto specs = extra_gain_specs(kind);
-    if (specs.empty() || front.column(std::string(specs[0].name)) < 0) continue;
-    gains.controller = kind;
-    for (std::size_t i = 0; i < specs.size(); ++i) {
-      gains.extra[i] = front.rows[row][front.column(std::string(specs[i].name))];
-    }
-  }
   const std::vector<double>& r = front.rows[row];
-  const int index = static_cast<int>(r[front.column("index")]);
+  const long index = static_cast<long>(r[front.column("index")]);
   const std::string rule = fmt::format(
       "prefer {}{}{}{}", rules.prefer,
       rules.max_rms_m >= 0 ? fmt::format(", rms <= {}", rules.max_rms_m) : "",
@@ -207,9 +263,10 @@ int run_pareto_pick(const CommandContext& context) {
           ? fmt::format(", chattering <= {}", rules.max_chattering_rad_s2)
           : "");
   write_file_atomically(
-      out, format_gains_ini(
-               gains, {fmt::format("quadtune pareto --pick {}: front.csv index {}", dir, index),
-                       "rule: " + rule}));
+      out,
+      format_gains_ini(front.gains[row],
+                       {fmt::format("quadtune pareto --pick {}: front.csv index {}", dir, index),
+                        "rule: " + rule}));
   fmt::print(*context.out,
              "picked front.csv index {} ({}): RMS {:.1f} mm, saturation {:.1f} %, chattering "
              "{:.4g} rad/s^2 on the training plants\nwrote {}\n",

@@ -73,24 +73,34 @@ void set_gain_values(Gains& gains, const std::vector<double>& values) {
   std::copy(values.begin() + kGainCount, values.end(), gains.extra.begin());
 }
 
+std::string gain_value_problem(ControllerKind kind, std::size_t i, double value) {
+  if (i < static_cast<std::size_t>(kGainCount)) {
+    const bool is_boundary_layer = i >= static_cast<std::size_t>(gain_index("b1"));
+    if (std::isfinite(value) && value >= 0.0 && !(is_boundary_layer && value == 0.0)) return "";
+    return is_boundary_layer ? "must be finite and > 0" : "must be finite and >= 0";
+  }
+  const ExtraGainSpec& spec = extra_gain_specs(kind)[i - kGainCount];
+  if (std::isfinite(value) && !(spec.log_scaled && value < 0.0)) return "";
+  return spec.log_scaled ? "must be finite and >= 0" : "must be finite";
+}
+
 void validate(const Gains& gains) {
   const auto values = gains.to_array();
   for (int i = 0; i < kGainCount; ++i) {
-    const bool is_boundary_layer = i >= gain_index("b1");
-    const double v = values[i];
-    if (!std::isfinite(v) || v < 0.0 || (is_boundary_layer && v == 0.0)) {
-      throw std::invalid_argument(fmt::format("gain {} = {}: must be finite and {}",
-                                              gain_names()[i], v,
-                                              is_boundary_layer ? "> 0" : ">= 0"));
+    const std::string problem = gain_value_problem(gains.controller, i, values[i]);
+    if (!problem.empty()) {
+      throw std::invalid_argument(
+          fmt::format("gain {} = {}: {}", gain_names()[i], values[i], problem));
     }
   }
   const auto specs = extra_gain_specs(gains.controller);
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const double v = gains.extra[i];
-    if (!std::isfinite(v) || (specs[i].log_scaled && v < 0.0)) {
-      throw std::invalid_argument(fmt::format("gain {} = {} of the {} controller: must be finite{}",
+    const std::string problem = gain_value_problem(gains.controller, kGainCount + i, v);
+    if (!problem.empty()) {
+      throw std::invalid_argument(fmt::format("gain {} = {} of the {} controller: {}",
                                               specs[i].name, v, to_string(gains.controller),
-                                              specs[i].log_scaled ? " and >= 0" : ""));
+                                              problem));
     }
   }
   validate(gains.structure);

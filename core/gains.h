@@ -55,6 +55,9 @@ void assign_shared_gains(Gains& gains, const std::array<double, kGainCount>& val
 // Throws std::invalid_argument naming the gain: every gain finite and >= 0, each b > 0; the
 // extra gains finite, the scales among them >= 0.
 void validate(const Gains& gains);
+// Why `value` cannot be gain `i` of gain_names(kind) ("must be finite and >= 0"), or "" when it
+// can: the rule validate() applies to that gain.
+std::string gain_value_problem(ControllerKind kind, std::size_t i, double value);
 
 // The set the seed paper published (section V.B), tuned by hand on the CrazyS plant.
 Gains published_gains();

@@ -261,6 +261,62 @@ TEST_F(Pareto, PickRulesChooseThePointTheySay) {
   EXPECT_FALSE(fs::exists(dir_ / "x.ini"));
 }
 
+// Every column the pick reads is checked when front.csv is read, and every value in it: a missing
+// column, text, NaN or a value out of range is an error naming the file, the line and the column,
+// and no gains file is written.
+TEST_F(Pareto, PickChecksEveryColumnItReadsAndEveryValueThere) {
+  const std::string header =
+      "index,feasibility,fitness_tracking,rms_position_error_m,saturation_fraction,"
+      "chattering_rad_s2,kp,kd,k1,k2,k3,k4,lambda1,lambda2,lambda3,lambda4,b1,b2,b3,b4";
+  const std::string good = "0,feasible,0.2,0.016,0.30,2e5,1,1,1,1,1,1,1,1,1,1,1,1,1,1";
+  // The good row with field `at` replaced.
+  auto row = [&](std::size_t at, const std::string& value) {
+    std::vector<std::string> fields;
+    std::stringstream in(good);
+    for (std::string f; std::getline(in, f, ',');) fields.push_back(f);
+    fields.at(at) = value;
+    std::string out;
+    for (const std::string& f : fields) out += (out.empty() ? "" : ",") + f;
+    return out;
+  };
+  const std::string front = (dir_ / "front").string(), csv = front + "/front.csv";
+  struct Case {
+    std::string header, first_row, second_row, rules, message;
+  };
+  const Case cases[] = {
+      {header.substr(6), good.substr(2), good.substr(2), "", csv + ": no column 'index'"},
+      {header, good, row(0, "1.5"), "",
+       csv + " line 4, column 'index': '1.5': must be a whole number >= 0"},
+      {header, good, row(7, "nan"), "",
+       csv + " line 4, column 'kd': 'nan': must be finite and >= 0"},
+      {header, good, row(7, "-1"), "", csv + " line 4, column 'kd': '-1': must be finite and >= 0"},
+      {header, good, row(7, "fast"), "", csv + " line 4, column 'kd': 'fast': not a number"},
+      {header, row(16, "0"), good, "", csv + " line 3, column 'b1': '0': must be finite and > 0"},
+      {header, good, row(3, "-0.1"), "",
+       "column 'rms_position_error_m': '-0.1': must be a number >= 0"},
+      {header, good, row(5, "nan"), "", "column 'chattering_rad_s2': 'nan': must be a number >= 0"},
+      {header, good, row(2, "nan"), "", "column 'fitness_tracking': 'nan': must be a number"},
+      {header, good, good, "--prefer heading", csv + ": no column 'rms_yaw_error_rad'"},
+      {header + ",alpha1", good + ",1", good + ",1", "", csv + ": no column 'alpha2'"},
+  };
+  fs::create_directories(front);
+  const std::string out = (dir_ / "picked.ini").string();
+  for (const Case& c : cases) {
+    std::ofstream(csv, std::ios::trunc) << "# a front written by hand\n"
+                                        << c.header << "\n"
+                                        << c.first_row << "\n"
+                                        << c.second_row << "\n";
+    const CommandResult r =
+        run_quadtune("pareto --pick '" + front + "' " + c.rules + " --out '" + out + "'");
+    EXPECT_EQ(r.exit_code, 1) << c.message << ": " << r.out;
+    EXPECT_NE(r.out.find(c.message), std::string::npos) << c.message << ": " << r.out;
+    EXPECT_FALSE(fs::exists(out)) << c.message;
+  }
+  // The good rows pick.
+  std::ofstream(csv, std::ios::trunc) << header << "\n" << good << "\n";
+  EXPECT_EQ(run_quadtune("pareto --pick '" + front + "' --out '" + out + "'").exit_code, 0);
+}
+
 // front.png with Debian's matplotlib (skipped without it; the run itself never needs it).
 TEST_F(Pareto, DrawsFrontPngWhereMatplotlibIsInstalled) {
   const bool matplotlib =
