@@ -75,7 +75,8 @@ po::options_description export_options() {
 constexpr const char* kHelp =
     "usage: quadtune export --format ros-yaml|python|json|cpp [--gains SET|FILE] [--out FILE]\n\n"
     "Writes the 14 gains where they are used: a ROS parameter file, Python constants, JSON or\n"
-    "a C++ header. Every number is the shortest that reads back to the same double.\n\n";
+    "a C++ header, with a law's own gains and the controller's structure where they are not the\n"
+    "seed's. Every number is the shortest that reads back to the same double.\n\n";
 
 }  // namespace
 
@@ -101,6 +102,13 @@ int run_export(const CommandContext& context) {
                       vm["format"].as<std::string>()));
     }
     export_options.name = vm["name"].as<std::string>();
+    const std::string problem = export_options.format == ExportFormat::kCpp
+                                    ? cpp_variable_problem(export_options.name)
+                                    : "";
+    if (!problem.empty()) {
+      throw UsageError(fmt::format("option 'name' = {}: {}; the C++ variable must be an identifier",
+                                   quote(export_options.name), problem));
+    }
   }
   if (vm.count("out")) {
     check_output_file("out", vm["out"].as<std::string>(), vm["overwrite"].as<bool>());

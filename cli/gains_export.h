@@ -43,7 +43,16 @@ struct ExportOptions {
 inline constexpr const char* kDefaultRosNode = "smc_controller";
 inline constexpr const char* kDefaultCppName = "kExportedGains";
 
+// Every format carries the law (another than the seed's) and its own gains, and the controller's
+// structure when it is not the seed's (every field of ControllerStructure under its own name: a
+// nested `structure` mapping under the ROS node, constants in Python, a "structure" object in
+// JSON, `.structure = {...}` in C++); a set of the seed's law and structure is written as it always
+// was. The ROS node's key is quoted where YAML 1.1 would read it as a boolean or null (`on`, `no`).
 std::string export_gains(const Gains& gains, const ExportOptions& options);
+
+// Why `name` (letters, digits and '_', a letter first) cannot be the exported C++ variable, or ""
+// when it can: a keyword, a namespace the header uses, or a name reserved to the implementation.
+std::string cpp_variable_problem(std::string_view name);
 
 // `value` (finite) in its shortest round-trip form, always with a '.' before any exponent and a
 // signed exponent: "40.0", "0.1", "1.0e-05", "-0.0". YAML 1.1 (PyYAML, rosparam) reads a number

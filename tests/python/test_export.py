@@ -40,15 +40,20 @@ def run(*args):
     return subprocess.run([BINARY, *args], capture_output=True, text=True, check=False)
 
 
-def compile_and_run(folder, name, source):
-    """Builds `source` against the library's headers and an exported header in `folder`, runs
-    it and returns the words it prints."""
+def compile_command(folder, name, source, standard="c++20"):
     program = os.path.join(folder, f"{name}.cc")
     with open(program, "w") as f:
         f.write(source)
     executable = os.path.join(folder, name)
-    subprocess.run([CXX, "-std=c++20", "-Wall", "-Werror", "-I", SOURCE_DIR, "-I", folder,
-                    program, "-o", executable], check=True)
+    return [CXX, f"-std={standard}", "-Wall", "-Werror", "-I", SOURCE_DIR, "-I", folder, program,
+            "-o", executable], executable
+
+
+def compile_and_run(folder, name, source):
+    """Builds `source` against the library's headers and an exported header in `folder`, runs
+    it and returns the words it prints."""
+    command, executable = compile_command(folder, name, source)
+    subprocess.run(command, check=True)
     return subprocess.run([executable], capture_output=True, text=True, check=True).stdout.split()
 
 
@@ -102,6 +107,12 @@ class ExportRoundTrip(unittest.TestCase):
             '  for (double v : g.b) std::printf("%a\\n", v);\n'
             "}\n")
         self.assert_same_bits(dict(zip(NAMES, map(float.fromhex, printed))))
+
+    def test_ros_node_names_yaml_would_read_as_booleans_or_null_stay_names(self):
+        for name in ["on", "no", "Yes", "y", "OFF", "null", "true"]:
+            document = yaml.safe_load(self.export("ros-yaml", "--name", name))
+            self.assertEqual(list(document), [name], name)
+            self.assert_same_bits(document[name])
 
     def test_out_writes_the_same_text_as_stdout(self):
         path = os.path.join(self.dir.name, "gains.yaml")
@@ -167,6 +178,95 @@ class ExportOtherLaw(unittest.TestCase):
             self.assertEqual(bits(float.fromhex(text)), bits(value), name)
 
 
+class ExportStructure(unittest.TestCase):
+    """A set with a controller structure of its own carries every field of ControllerStructure in
+    every format, and reads back to the same values; the seed's structure adds nothing."""
+
+    FIELDS = ["max_tilt_rad", "thrust_priority", "max_thrust_fraction", "allocation",
+              "yaw_margin", "measured_heading"]
+    # The gains file's keys and what ControllerStructure holds for them (the tilt in degrees
+    # there, times the same double of radians per degree as the reader's).
+    KEYS = {"tilt-limit": "40", "thrust-priority": "true", "thrust-budget": "0.875",
+            "allocation": "desaturate", "yaw-margin": "0.15", "heading": "measured"}
+    EXPECTED = {"max_tilt_rad": 40 * 0.017453292519943295, "thrust_priority": True,
+                "max_thrust_fraction": 0.875, "allocation": "desaturate", "yaw_margin": 0.15,
+                "measured_heading": True}
+
+    def setUp(self):
+        self.dir = tempfile.TemporaryDirectory()
+        self.addCleanup(self.dir.cleanup)
+        self.gains_file = os.path.join(self.dir.name, "structure.ini")
+        with open(self.gains_file, "w") as f:
+            f.writelines(f"{name} = {value}\n" for name, value in AWKWARD.items())
+            f.writelines(f"{key} = {value}\n" for key, value in self.KEYS.items())
+
+    def export(self, fmt, *extra):
+        result = run("export", "--gains", self.gains_file, "--format", fmt, *extra)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        return result.stdout
+
+    def assert_structure(self, structure):
+        self.assertEqual(list(structure), self.FIELDS)
+        for name, value in self.EXPECTED.items():
+            self.assertIs(type(structure[name]), type(value), name)
+            if isinstance(value, float):
+                self.assertEqual(bits(structure[name]), bits(value), name)
+            else:
+                self.assertEqual(structure[name], value, name)
+
+    def assert_gains(self, values):
+        for name in NAMES:
+            self.assertEqual(bits(values[name]), bits(float(AWKWARD[name])), name)
+
+    def test_every_text_format_reads_back_to_the_structure(self):
+        node = yaml.safe_load(self.export("ros-yaml"))["smc_controller"]
+        self.assertEqual(list(node), [*NAMES, "structure"])
+        self.assert_gains(node)
+        self.assert_structure(node["structure"])
+        namespace = {}
+        exec(compile(self.export("python"), "gains.py", "exec"), {}, namespace)
+        self.assertEqual(list(namespace), [*NAMES, *self.FIELDS])
+        self.assert_gains(namespace)
+        self.assert_structure({name: namespace[name] for name in self.FIELDS})
+        document = json.loads(self.export("json"))
+        self.assertEqual(list(document), [*NAMES, "structure"])
+        self.assert_gains(document)
+        self.assert_structure(document["structure"])
+
+    def test_cpp_header_holds_the_structure(self):
+        header = os.path.join(self.dir.name, "exported_gains.h")
+        self.export("cpp", "--out", header)
+        printed = compile_and_run(
+            self.dir.name, "print_structure",
+            '#include <cstdio>\n#include "exported_gains.h"\n'
+            "static_assert(kExportedGains.structure.allocation ==\n"
+            "              quadtune::AllocationMode::kDesaturate);\n"
+            "int main() {\n"
+            "  const quadtune::ControllerStructure& s = kExportedGains.structure;\n"
+            '  std::printf("%a %d %a %a %d %a\\n", s.max_tilt_rad, s.thrust_priority,\n'
+            "              s.max_thrust_fraction, s.yaw_margin, s.measured_heading, kExportedGains.kd);\n"
+            "}\n")
+        e = self.EXPECTED
+        self.assertEqual(printed[1::3], ["1", "1"])  # thrust_priority, measured_heading.
+        for text, value in zip(printed[0:1] + printed[2:4] + printed[5:],
+                               [e["max_tilt_rad"], e["max_thrust_fraction"], e["yaw_margin"],
+                                float(AWKWARD["kd"])]):
+            self.assertEqual(bits(float.fromhex(text)), bits(value), text)
+
+    def test_the_seed_structure_adds_nothing(self):
+        seed = os.path.join(self.dir.name, "seed.ini")
+        with open(seed, "w") as f:
+            f.writelines(f"{name} = {value}\n" for name, value in AWKWARD.items())
+        with open(self.gains_file, "w") as f:
+            f.writelines(f"{name} = {value}\n" for name, value in AWKWARD.items())
+            f.write("tilt-limit = 90\nallocation = clamp\n")  # The seed's values, written out.
+        for fmt in ["ros-yaml", "python", "json", "cpp"]:
+            # Past the first line, the comment that names the gains file.
+            self.assertEqual(self.export(fmt).split("\n", 1)[1],
+                             run("export", "--gains", seed, "--format", fmt).stdout.split("\n", 1)[1],
+                             fmt)
+
+
 class ExportErrors(unittest.TestCase):
     """Exit 2 and one line that names the option and what is allowed."""
 
@@ -194,6 +294,14 @@ class ExportErrors(unittest.TestCase):
                                     "option 'gains'", "lacks kd")
             self.expect_usage_error(["--format", "cpp", "--name", "1st"], "option 'name' = '1st'",
                                     "a letter, then letters, digits or '_'")
+            self.expect_usage_error(["--format", "cpp", "--name", "int"],
+                                    "option 'name' = 'int': a C++ keyword")
+            self.expect_usage_error(["--format", "cpp", "--name", "and"],
+                                    "option 'name' = 'and': a C++ keyword")
+            self.expect_usage_error(["--format", "cpp", "--name", "std"], "option 'name' = 'std'",
+                                    "a namespace the header uses")
+            self.expect_usage_error(["--format", "cpp", "--name", "my__gains"],
+                                    "reserved to the C++ implementation")
             self.expect_usage_error(["--format", "json", "--name", "x"],
                                     "option 'name' with --format json", "ros-yaml", "cpp")
             self.expect_usage_error(["--format", "json", "--out", scratch], "option 'out'",
