@@ -192,7 +192,12 @@ std::string cpp_header(const Gains& g, const ExportOptions& options) {
   if (!structure.empty()) structure = "    .structure = {\n" + structure + "    },\n";
   std::string out = comments(options.comment_lines, "//");
   out += fmt::format(
-      "#pragma once\n\n#include \"core/gains.h\"\n\n"
+      "#pragma once\n\n"
+      "// C++20: the designated initializers below, and core/gains.h, are C++20.\n"
+      "#if (defined(_MSVC_LANG) ? _MSVC_LANG : __cplusplus) < 202002L\n"
+      "#error \"this header needs C++20 (-std=c++20): designated initializers, core/gains.h\"\n"
+      "#endif\n\n"
+      "#include \"core/gains.h\"\n\n"
       "// k, lambda and b: the z, roll, pitch and yaw laws, in that order.\n"
       "inline constexpr quadtune::Gains {}{{\n"
       "    .kp = {},\n"

@@ -23,7 +23,8 @@ enum class ExportFormat {
   kPython,
   // One object with the gains as keys (and the law's name, for a law other than the seed's).
   kJson,
-  // A header defining an `inline constexpr quadtune::Gains` with designated initializers.
+  // A header defining an `inline constexpr quadtune::Gains` with designated initializers: C++20,
+  // as core/gains.h is (std::span, defaulted comparisons), and it says so (an #error before C++20).
   kCpp,
 };
 

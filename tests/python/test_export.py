@@ -108,6 +108,17 @@ class ExportRoundTrip(unittest.TestCase):
             "}\n")
         self.assert_same_bits(dict(zip(NAMES, map(float.fromhex, printed))))
 
+    def test_cpp_header_says_it_needs_cpp20(self):
+        header = os.path.join(self.dir.name, "exported_gains.h")
+        self.export("cpp", "--out", header)
+        with open(header) as f:
+            self.assertIn("C++20", f.read())
+        command, _ = compile_command(self.dir.name, "cpp17", '#include "exported_gains.h"\n'
+                                     "int main() {}\n", standard="c++17")
+        result = subprocess.run(command, capture_output=True, text=True, check=False)
+        self.assertNotEqual(result.returncode, 0)
+        self.assertIn("this header needs C++20 (-std=c++20)", result.stderr)
+
     def test_ros_node_names_yaml_would_read_as_booleans_or_null_stay_names(self):
         for name in ["on", "no", "Yes", "y", "OFF", "null", "true"]:
             document = yaml.safe_load(self.export("ros-yaml", "--name", name))
