@@ -5,6 +5,8 @@
 #include <cmath>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "sim/crazys_plant.h"
 #include "sim/flight_loop.h"
 
@@ -143,5 +145,23 @@ PhaseTimes split(const RolloutInputs& in) {
 }  // namespace
 
 PhaseTimes time_phases(const RolloutInputs& flight) { return split<Lanes<kBatchWidth>>(flight); }
+
+double phase_sum_ms(const PhaseTimes& t) {
+  return t.plant_ms + t.odometry_ms + t.controller_ms + t.noise_ms + t.metrics_ms;
+}
+
+double loop_rest_ms(const PhaseTimes& t, double rollout_ms) {
+  return std::max(0.0, rollout_ms - phase_sum_ms(t));
+}
+
+std::string phase_line(const PhaseTimes& t, double rollout_ms) {
+  const std::string phases =
+      fmt::format("plant {:.2f}, odometry {:.2f}, controller {:.2f}, noise {:.2f}, metrics {:.2f}",
+                  t.plant_ms, t.odometry_ms, t.controller_ms, t.noise_ms, t.metrics_ms);
+  const double over = phase_sum_ms(t) - rollout_ms;
+  if (over <= 0.0) return fmt::format("{}, the rest of the loop {:.2f}", phases, -over);
+  return fmt::format("{}; together {:.2f} ms more than the whole loop, which overlaps them", phases,
+                     over);
+}
 
 }  // namespace quadtune

@@ -11,6 +11,8 @@
 // the sum.
 #pragma once
 
+#include <string>
+
 #include "sim/rollout.h"
 
 namespace quadtune {
@@ -28,5 +30,15 @@ struct PhaseTimes {
 // `flight` must be a CrazyS flight that starts on the ground, without gusts or a command delay,
 // and does not fail (every lane flies it all).
 PhaseTimes time_phases(const RolloutInputs& flight);
+
+// The phases' lone times added up (ms).
+double phase_sum_ms(const PhaseTimes& times);
+// What the loop spends besides the phases, `rollout_ms` (the whole rollout's time) less their
+// sum, and never below 0: the lone times can add up to more than the loop, which overlaps them.
+double loop_rest_ms(const PhaseTimes& times, double rollout_ms);
+// The bench's line of the split: "plant 0.52, odometry 0.04, ..., the rest of the loop 0.12", or
+// where the lone times add up past `rollout_ms`, "...; together 0.05 ms more than the whole loop,
+// which overlaps them".
+std::string phase_line(const PhaseTimes& times, double rollout_ms);
 
 }  // namespace quadtune

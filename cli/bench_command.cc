@@ -5,6 +5,7 @@
 #include <fmt/ostream.h>
 
 #include "bench/controller_rollouts.h"
+#include "bench/phase_split.h"
 #include "bench/throughput.h"
 #include "cli/commands.h"
 #include "cli/json.h"
@@ -103,7 +104,6 @@ int run_bench(const CommandContext& context) {
   const BenchReport r = run_benchmarks(s);
   const double gazebo_ms = 65000.0;  // Gazebo flies the 65 s trajectory in real time.
   const PhaseTimes& p = r.phases;
-  const double phase_sum = p.plant_ms + p.odometry_ms + p.controller_ms + p.noise_ms + p.metrics_ms;
   if (vm["json"].as<bool>()) {
     JsonObject json;
     json.add("steps_per_second_crazys", r.steps_per_second_crazys)
@@ -133,7 +133,7 @@ int run_bench(const CommandContext& context) {
         .add("phase_ms_controller", p.controller_ms)
         .add("phase_ms_noise", p.noise_ms)
         .add("phase_ms_metrics", p.metrics_ms)
-        .add("phase_ms_rest", r.rollout_ms_crazys_noisy - phase_sum)
+        .add("phase_ms_rest", loop_rest_ms(p, r.rollout_ms_crazys_noisy))
         .add("gazebo_speedup_crazys", gazebo_ms / r.rollout_ms_crazys)
         .add("tune_evals_per_second_1t", r.tune_evals_per_second_1t)
         .add("tune_evals_per_second_2t", r.tune_evals_per_second_2t)
@@ -189,10 +189,8 @@ int run_bench(const CommandContext& context) {
              r.rollout_ms_design / r.rollout_ms_design_reference_native);
   fmt::print(*context.out,
              "noisy crazys batch rollout by phase, each timed alone on the flight's inputs (ms):\n"
-             "  plant {:.2f}, odometry {:.2f}, controller {:.2f}, noise {:.2f}, metrics {:.2f}, "
-             "the rest of the loop {:.2f}\n",
-             p.plant_ms, p.odometry_ms, p.controller_ms, p.noise_ms, p.metrics_ms,
-             r.rollout_ms_crazys_noisy - phase_sum);
+             "  {}\n",
+             phase_line(p, r.rollout_ms_crazys_noisy));
   fmt::print(
       *context.out,
       "tune ({} scenario{}): {:.1f} evaluations/s on 1 thread, {:.1f} on 2; scaling {:.2f}x "

@@ -371,13 +371,12 @@ int run_tune(const CommandContext& context) {
   fmt::print(out, "{}\n", published_comparison_line(best, published, static_cast<int>(scenarios)));
   if (complete) {
     const OptimizerResult& search = outcome->search;
-    fmt::print(out, "search stopped: {} ({}) after {} of {} rollouts\n",
-               to_string(search.stop_reason), search.detail, search.evaluations * scenarios,
-               job.settings.budget_rollouts);
+    fmt::print(out, "search stopped: {} after {} of {} rollouts\n", stop_description(search),
+               search.evaluations * scenarios, job.settings.budget_rollouts);
     if (outcome->refine) {
-      fmt::print(out, "refined by {} from the search's best: {} ({}) after {} rollouts\n",
-                 job.settings.refine_algorithm, to_string(outcome->refine->stop_reason),
-                 outcome->refine->detail, outcome->refine->evaluations * scenarios);
+      fmt::print(out, "refined by {} from the search's best: {} after {} rollouts\n",
+                 job.settings.refine_algorithm, stop_description(*outcome->refine),
+                 outcome->refine->evaluations * scenarios);
     }
   }
   if (complete && outcome->polish) fmt::print(out, "{}\n", polish_summary_line(*outcome->polish));

@@ -181,7 +181,9 @@ TEST(Cli, TuneSaysWhyTheSearchStoppedAndNamesEveryFileItWrote) {
   const CommandResult r =
       quadtune(short_tune("--algo bobyqa --budget 2000", "quadtune_cli_stop_reason"));
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_NE(r.out.find("search stopped: converged (NLopt "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("search stopped: converged ("), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("ROUNDOFF_LIMITED"), std::string::npos)
+      << r.out;  // NLopt's words, not ours.
   const auto at = r.out.find("search stopped:");
   ASSERT_NE(at, std::string::npos);
   const std::string line = r.out.substr(at, r.out.find('\n', at) - at);
@@ -320,12 +322,15 @@ TEST(Cli, TrajectoryUsageErrorsNameTheOptionAndWhatIsAllowed) {
              "handout, step, circle, figure8, lissajous, random, file"}},
            {"simulate --trajectory circle:radius=-1", {"option 'trajectory'", "(0, 100]"}},
            {"simulate --trajectory circle:laps=1000:segment=3600", {"times must be in [0, 3600]"}},
-           {"simulate --trajectory file:/nonexistent/t.csv", {"/nonexistent/t.csv", "cannot be read"}},
+           {"simulate --trajectory file:/nonexistent/t.csv",
+            {"/nonexistent/t.csv", "cannot be read"}},
            {"simulate --time-scale 0", {"option 'time-scale' = '0'", "[0.01, 100]"}},
            {"simulate --time-scale 60", {"option 'time-scale' = 60", "times must be in [0, 3600]"}},
            {"simulate --time-scale 55 --hold 30", {"option 'hold' = 30", "at most 3600 s"}},
-           {"simulate --waypoints '0,0,0,0,0,0; 1,0,0,1'", {"option 'waypoints'", "not four or five"}},
-           {"simulate --waypoints '0,0,0,0,2000; 1,0,0,1'", {"option 'waypoints'", "yaws must be in"}},
+           {"simulate --waypoints '0,0,0,0,0,0; 1,0,0,1'",
+            {"option 'waypoints'", "not four or five"}},
+           {"simulate --waypoints '0,0,0,0,2000; 1,0,0,1'",
+            {"option 'waypoints'", "yaws must be in"}},
        }) {
     const CommandResult r = quadtune(c.args);
     EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.out;

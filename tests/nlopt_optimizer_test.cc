@@ -95,6 +95,26 @@ TEST_P(EveryNloptAlgorithm, UsesItsBudgetOrSaysTruthfullyWhyNot) {
   }
 }
 
+// The detail is for a person: no NLopt enum (FORCED_STOP after every run its budget ended, or
+// XTOL_REACHED), and a stop the budget forced adds nothing to the stop reason's "budget".
+TEST_P(EveryNloptAlgorithm, SaysWhyItStoppedInWords) {
+  for (const long budget : {30L, 2000L}) {
+    NloptOptimizer optimizer(GetParam());
+    Recorder recorder;
+    const OptimizerResult r =
+        optimizer.minimize(recorder.objective(), kStart, kBox, settings_with(budget));
+    for (const char* code : {"FORCED_STOP", "_REACHED", "SUCCESS", "ROUNDOFF", "FAILURE"}) {
+      EXPECT_EQ(r.detail.find(code), std::string::npos) << budget << ": " << r.detail;
+    }
+    if (r.stop_reason == StopReason::kConverged) {
+      EXPECT_FALSE(r.detail.empty());
+    }
+    if (r.stop_reason == StopReason::kBudget && r.detail.empty()) {
+      EXPECT_EQ(stop_description(r), "budget");
+    }
+  }
+}
+
 TEST(NloptOptimizer, PraxisSpendsTheBudgetItsOutOfBoundsProposalsTook) {
   Recorder recorder;
   const OptimizerResult r =

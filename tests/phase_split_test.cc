@@ -26,5 +26,23 @@ TEST(PhaseSplit, RecordsTheFlightThatFlyFlies) {
   }
 }
 
+// The lone times can add up to more than the loop, which overlaps them: no negative rest then.
+TEST(PhaseSplit, TheRestOfTheLoopIsNeverNegative) {
+  PhaseTimes t;
+  t.plant_ms = 1.0;
+  t.odometry_ms = 0.25;
+  t.controller_ms = 0.5;
+  t.noise_ms = 0.125;
+  t.metrics_ms = 0.125;  // 2 ms in all.
+  EXPECT_EQ(loop_rest_ms(t, 2.5), 0.5);
+  EXPECT_EQ(phase_line(t, 2.5),
+            "plant 1.00, odometry 0.25, controller 0.50, noise 0.12, metrics 0.12, the rest of the "
+            "loop 0.50");
+  EXPECT_EQ(loop_rest_ms(t, 1.95), 0.0);
+  const std::string over = phase_line(t, 1.95);
+  EXPECT_EQ(over.find('-'), std::string::npos) << over;
+  EXPECT_NE(over.find("together 0.05 ms more than the whole loop"), std::string::npos) << over;
+}
+
 }  // namespace
 }  // namespace quadtune

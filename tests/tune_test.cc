@@ -423,6 +423,31 @@ TEST(Tune, ThePolishSpendsItsBudgetOnIterationsAndSaysWhatCeresDid) {
   EXPECT_FALSE(p.message.empty());
 }
 
+// Why Ceres stopped, in words: our budget callback's stop is not "USER_SUCCESS (User callback
+// returned SOLVER_TERMINATE_SUCCESSFULLY.)".
+TEST(Tune, ThePolishLineSaysWhyCeresStoppedInWords) {
+  PolishResult p;
+  p.ran = true;
+  p.iterations = 3;
+  p.successful_steps = 2;
+  p.termination = "USER_SUCCESS";
+  p.message = "User callback returned SOLVER_TERMINATE_SUCCESSFULLY.";
+  p.rollouts = 98;
+  const std::string budget = polish_summary_line(p);
+  EXPECT_EQ(budget.find("USER_SUCCESS"), std::string::npos) << budget;
+  EXPECT_EQ(budget.find("User callback"), std::string::npos) << budget;
+  EXPECT_NE(budget.find("3 iterations (2 accepted), stopped by its budget: one more step would "
+                        "fly more rollouts than it has left; cost"),
+            std::string::npos)
+      << budget;
+  p.stopped_on_request = true;
+  EXPECT_NE(polish_summary_line(p).find(", stopped on request; cost"), std::string::npos);
+  p.termination = "CONVERGENCE";
+  p.message = "Function tolerance reached. |cost_change|/cost: 1e-07 <= 1e-06";
+  EXPECT_NE(polish_summary_line(p).find(", converged (Function tolerance reached."),
+            std::string::npos);
+}
+
 TEST(Tune, APolishBudgetBelowAJacobianAndAStepIsSkippedAndSaysSo) {
   Recorder recorder;
   const TuneOutcome out = short_polished_tune(100, 0.13, recorder);  // 13 flights < 2 x 7.

@@ -60,6 +60,32 @@ void check(nlopt_result result, const char* what) {
   }
 }
 
+// Why NLopt's algorithm ended, in words rather than NLopt's enum; "" for a stop this wrapper
+// forced (the budget, a stop request, a non-finite proposal), which the stop reason and the rest
+// of the detail say.
+std::string ending_in_words(nlopt_result result) {
+  switch (result) {
+    case NLOPT_SUCCESS:
+      return "the algorithm's own convergence test passed";
+    case NLOPT_STOPVAL_REACHED:
+      return "the target cost reached";
+    case NLOPT_FTOL_REACHED:
+      return "the cost changed by less than its relative tolerance";
+    case NLOPT_XTOL_REACHED:
+      return "the steps became shorter than their relative tolerance";
+    case NLOPT_MAXEVAL_REACHED:
+      return "the evaluations it was given counted";
+    case NLOPT_MAXTIME_REACHED:
+      return "out of time";
+    case NLOPT_ROUNDOFF_LIMITED:
+      return "rounding errors kept it from going further";
+    case NLOPT_FORCED_STOP:
+      return "";
+    default:
+      return fmt::format("the algorithm failed ({})", nlopt_result_to_string(result));
+  }
+}
+
 void set_tolerances(nlopt_opt opt, double ftol_rel, double xtol_rel) {
   check(nlopt_set_ftol_rel(opt, ftol_rel), "ftol_rel");
   check(nlopt_set_xtol_rel(opt, xtol_rel), "xtol_rel");
@@ -209,23 +235,30 @@ OptimizerResult NloptOptimizer::minimize(const BatchObjective& objective,
     x.assign(ledger.best_point().data(), ledger.best_point().data() + ledger.best_point().size());
   }
 
-  std::string detail = fmt::format("NLopt {}", nlopt_result_to_string(result));
-  if (run.clamped > 0) detail += fmt::format(", {} points clamped into the bounds", run.clamped);
-  if (run.non_finite_proposal) detail += ", stopped on a non-finite proposal";
+  // The budget's end is the stop reason's to say; MAXEVAL_REACHED then only repeats it.
+  std::vector<std::string> parts;
+  const bool budget_used = ledger.remaining() <= 0 && result == NLOPT_MAXEVAL_REACHED;
+  if (const std::string words = ending_in_words(result); !words.empty() && !budget_used) {
+    parts.push_back(words);
+  }
+  if (run.clamped > 0)
+    parts.push_back(fmt::format("{} points clamped into the bounds", run.clamped));
+  if (run.non_finite_proposal) parts.push_back("stopped on a non-finite proposal");
   if (unevaluated > 0) {
-    detail += fmt::format(", {} proposals outside the bounds counted by NLopt but not evaluated",
-                          unevaluated);
+    parts.push_back(fmt::format(
+        "{} proposals outside the bounds counted by NLopt but not evaluated", unevaluated));
   }
   if (restarts > 0) {
-    detail += fmt::format(", restarted {} time{} from the best point with the budget left",
-                          restarts, restarts > 1 ? "s" : "");
+    parts.push_back(fmt::format("restarted {} time{} from the best point with the budget left",
+                                restarts, restarts > 1 ? "s" : ""));
   }
   if (restart_evaluated_nothing) {
-    detail += fmt::format(
-        ", stopped: the last restart proposed only points outside the bounds ({} of the budget "
+    parts.push_back(fmt::format(
+        "stopped: the last restart proposed only points outside the bounds ({} of the budget "
         "unused)",
-        ledger.remaining());
+        ledger.remaining()));
   }
+  const std::string detail = fmt::format("{}", fmt::join(parts, ", "));
   if (ledger.target_reached()) return ledger.result(StopReason::kTarget, detail);
   if (run.stopped_by_wrapper == StopReason::kStopRequested) {
     return ledger.result(StopReason::kStopRequested, detail);

@@ -106,7 +106,7 @@ OptbenchResult run_optbench(const OptbenchConfig& config) {
     run.success = first_hit > 0;
     run.evaluations = run.success ? first_hit : r.evaluations;
     run.best_cost = r.best_cost;
-    run.stop = fmt::format("{}: {}", to_string(r.stop_reason), r.detail);
+    run.stop = stop_description(r);
     result.runs.push_back(std::move(run));
   }
   summarise(result);

@@ -24,6 +24,12 @@ const char* to_string(StopReason reason) {
   return "unknown";
 }
 
+std::string stop_description(const OptimizerResult& result) {
+  return result.detail.empty()
+             ? std::string(to_string(result.stop_reason))
+             : fmt::format("{} ({})", to_string(result.stop_reason), result.detail);
+}
+
 void validate_problem(const Eigen::VectorXd& start, const Box& bounds,
                       const OptimizerSettings& settings) {
   const Eigen::Index n = bounds.lower.size();

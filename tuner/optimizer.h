@@ -65,8 +65,12 @@ struct OptimizerResult {
   double best_cost = std::numeric_limits<double>::infinity();
   long evaluations = 0;
   StopReason stop_reason = StopReason::kBudget;
-  std::string detail;  // Algorithm-specific, e.g. "IPOP restart 3, tolfun" or NLopt's result code.
+  // Algorithm-specific, in words: "IPOP restart 3, tolfun", "the cost changed by less than its
+  // relative tolerance"; may be empty (an NLopt run its budget ended).
+  std::string detail;
 };
+// The stop as a report line says it: "budget", or with a detail "converged (the cost ...)".
+std::string stop_description(const OptimizerResult& result);
 
 class Optimizer {
  public:

@@ -207,14 +207,16 @@ class BudgetCallback : public ceres::IterationCallback {
   BudgetCallback(const FlightResiduals& residuals, const PolishSettings& settings)
       : residuals_(residuals), settings_(settings) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
-    const bool stop = settings_.stop_requested && settings_.stop_requested();
-    return stop || residuals_.rollouts() + residuals_.flights_per_iteration() >
-                       settings_.max_rollouts
+    stopped_on_request_ = settings_.stop_requested && settings_.stop_requested();
+    return stopped_on_request_ || residuals_.rollouts() + residuals_.flights_per_iteration() >
+                                      settings_.max_rollouts
                ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
                : ceres::SOLVER_CONTINUE;
   }
+  bool stopped_on_request() const { return stopped_on_request_; }
 
  private:
+  bool stopped_on_request_ = false;
   const FlightResiduals& residuals_;
   const PolishSettings& settings_;
 };
@@ -277,6 +279,8 @@ PolishResult polish(Evaluator& evaluator, const SearchSpace& space, const Eigen:
   result.iterations = result.successful_steps + summary.num_unsuccessful_steps;
   result.termination = ceres::TerminationTypeToString(summary.termination_type);
   result.message = summary.message;
+  result.stopped_on_request =
+      summary.termination_type == ceres::USER_SUCCESS && budget.stopped_on_request();
   result.ceres_initial_cost = summary.initial_cost;
   result.ceres_final_cost = summary.final_cost;
   result.report = summary.BriefReport();
@@ -291,10 +295,24 @@ PolishResult polish(Evaluator& evaluator, const SearchSpace& space, const Eigen:
 
 std::string polish_summary_line(const PolishResult& r) {
   if (!r.ran) return fmt::format("polish: skipped, {}", r.message);
+  // USER_SUCCESS is our callback's stop, whose message ("User callback returned ...") says
+  // nothing a reader needs; the other terminations keep Ceres' message, which names the test.
+  std::string why;
+  if (r.termination == "USER_SUCCESS") {
+    why = r.stopped_on_request
+              ? "stopped on request"
+              : "stopped by its budget: one more step would fly more rollouts than it has left";
+  } else if (r.termination == "CONVERGENCE") {
+    why = fmt::format("converged ({})", r.message);
+  } else if (r.termination == "NO_CONVERGENCE") {
+    why = fmt::format("stopped at its iteration limit ({})", r.message);
+  } else {
+    why = fmt::format("failed ({})", r.message);
+  }
   return fmt::format(
-      "polish: Ceres Levenberg-Marquardt, {} iterations ({} accepted), {} ({}); cost {:.5g} -> "
+      "polish: Ceres Levenberg-Marquardt, {} iterations ({} accepted), {}; cost {:.5g} -> "
       "{:.5g}{}, {} rollouts",
-      r.iterations, r.successful_steps, r.termination, r.message, r.cost_before, r.cost_after,
+      r.iterations, r.successful_steps, why, r.cost_before, r.cost_after,
       r.improved ? "" : " (no better point: the search's best is kept)", r.rollouts);
 }
 

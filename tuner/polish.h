@@ -63,6 +63,7 @@ struct PolishResult {
   // "SKIPPED" when Ceres did not run.
   std::string termination = "SKIPPED";
   std::string message;              // The summary's message, or why the polish was skipped.
+  bool stopped_on_request = false;  // USER_SUCCESS by settings.stop_requested, not the budget.
   double cost_before = 0.0;         // J of the start.
   double cost_after = 0.0;          // J of best.
   double ceres_initial_cost = 0.0;  // Ceres' 1/2 |r|^2 at the start and at its final point.
@@ -70,8 +71,10 @@ struct PolishResult {
   std::string report;  // Ceres' brief report, or the reason it was skipped.
 };
 
-// One line for a run's report: "polish: Ceres Levenberg-Marquardt, 12 iterations (7 accepted),
-// CONVERGENCE (...); cost 1.86 -> 1.69, 300 rollouts", or "polish: skipped, ...".
+// One line for a run's report, why Ceres stopped in words rather than its enum: "polish: Ceres
+// Levenberg-Marquardt, 12 iterations (7 accepted), converged (Function tolerance reached. ...);
+// cost 1.86 -> 1.69, 300 rollouts", "..., stopped by its budget: another step would pass 600
+// rollouts; ...", or "polish: skipped, ...".
 std::string polish_summary_line(const PolishResult& result);
 
 // `record(index, evaluation)` is called for every evaluation, in order, starting at

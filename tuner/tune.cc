@@ -128,9 +128,10 @@ OptimizerResult combined(const std::vector<TuneOutcome::RefineRun>& runs) {
   result.detail = fmt::format("{} runs side by side, the best run {}", runs.size(), best + 1);
   for (std::size_t k = 0; k < runs.size(); ++k) {
     result.evaluations += runs[k].result.evaluations;
-    result.detail += fmt::format("; run {} (step {}): {}, {} evaluations, {}", k + 1,
+    const std::string& detail = runs[k].result.detail;
+    result.detail += fmt::format("; run {} (step {}): {}, {} evaluations{}{}", k + 1,
                                  runs[k].step_fraction, to_string(runs[k].result.stop_reason),
-                                 runs[k].result.evaluations, runs[k].result.detail);
+                                 runs[k].result.evaluations, detail.empty() ? "" : ", ", detail);
   }
   return result;
 }
@@ -238,8 +239,8 @@ TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneS
       if (difference.empty() && !same_bits(row.cost, row.terms.total() + row.nominal_excess)) {
         std::string flown_again = first_differing_row(evaluator, replay, index + 1);
         if (flown_again.empty()) {
-          flown_again = fmt::format("evaluation {} holds cost {}, not the sum of its terms",
-                                    index, row.cost);
+          flown_again =
+              fmt::format("evaluation {} holds cost {}, not the sum of its terms", index, row.cost);
         }
         throw ReplayMismatch(fmt::format("{}: {}", flown_again, kReplayAdvice));
       }
@@ -292,9 +293,9 @@ TuneOutcome run_tune(Evaluator& evaluator, const SearchSpace& space, const TuneS
     // refinement of the search's best; a run that converges ends the refinement instead.
     CmaesOptions refine_options = cmaes_options;
     refine_options.max_restarts = 0;
-    const std::unique_ptr<Optimizer> refiner = cmaes_refine
-                                                   ? std::make_unique<CmaesOptimizer>(refine_options)
-                                                   : make_optimizer(settings.refine_algorithm);
+    const std::unique_ptr<Optimizer> refiner =
+        cmaes_refine ? std::make_unique<CmaesOptimizer>(refine_options)
+                     : make_optimizer(settings.refine_algorithm);
     outcome.refine_step_fraction = rs.initial_step_fraction;
     // Never more runs than evaluations: each run flies at least one.
     const long runs = std::min<long>(settings.refine_runs, refine_evaluations);
