@@ -5,6 +5,7 @@
 # usage: bench/mpi_scaling.sh [QUADTUNE_BINARY] [PAIRS] [BUDGET]
 #   PAIRS (3) adjacent runs of each layout, BUDGET (4000) rollouts of the default tune's design.
 set -euo pipefail
+if [[ "${1:-}" == "--help" || "${1:-}" == "-h" ]]; then sed -n '2,/^[^#]/s/^# \{0,1\}//p' "$0"; exit 0; fi
 binary=${1:-build/quadtune} pairs=${2:-3} budget=${3:-4000}
 launcher=(mpirun -n 2 ${MPI_OPTIONS:-})
 if [[ $(id -u) -eq 0 ]]; then launcher+=(--allow-run-as-root); fi

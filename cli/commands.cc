@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "cli/usage_error.h"
+#include "core/nearest_name.h"
 
 namespace quadtune {
 
@@ -21,10 +22,12 @@ int run_command(const std::string& name, const CommandContext& context) {
   if (name == "bench") return run_bench(context);
   if (name == "export") return run_export(context);
   if (name == "identify") return run_identify(context);
+  const std::string nearest = nearest_name(
+      name, {"tune", "simulate", "optbench", "sweep", "bench", "export", "pareto", "identify"});
   throw UsageError(fmt::format(
-      "unknown command '{}'; commands: tune, simulate, optbench, sweep, bench, export, pareto, "
+      "unknown command '{}'{}; commands: tune, simulate, optbench, sweep, bench, export, pareto, "
       "identify",
-      name));
+      name, nearest.empty() ? "" : fmt::format(" (did you mean '{}'?)", nearest)));
 }
 
 }  // namespace quadtune

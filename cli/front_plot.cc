@@ -9,17 +9,12 @@
 
 #include <fmt/format.h>
 
+#include "cli/usage_error.h"
 #include "core/atomic_file.h"
 
 namespace quadtune {
 
 namespace {
-
-std::string shell_quote(const std::string& text) {
-  std::string out = "'";
-  for (const char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
 
 std::string python() {
   // Debian's interpreter first: Debian installs matplotlib for it (README, Python).

@@ -175,11 +175,10 @@ int run_pareto(const CommandContext& context) {
         log = read_pareto_log(dir + "all.csv", job.objectives, base.problem.weights,
                               base.flight.gains.controller);
       } catch (const std::runtime_error& e) {
-        throw std::runtime_error(
-            fmt::format("cannot resume {}: {}; start the run again without --resume",
-                        quote(base.out), e.what()));
+        throw std::runtime_error(fmt::format("cannot resume {}: {}; {}", quote(base.out), e.what(),
+                                             start_afresh_advice("pareto", base.out)));
       }
-      check_logged_options(log.comments, header, base.out, "all.csv");
+      check_logged_options(log.comments, header, base.out, "all.csv", "pareto");
     }
     const long rows = static_cast<long>(log.rows.size());
     if (holds_complete_run(base.out, rows)) {
@@ -390,7 +389,8 @@ int run_pareto(const CommandContext& context) {
                        static_cast<int>(job.objectives.size()), space.unit_box(), job.search,
                        on_generation);
     } catch (const MooReplayMismatch& e) {
-      throw std::runtime_error(fmt::format("cannot resume {}: {}", quote(base.out), e.what()));
+      throw std::runtime_error(fmt::format("cannot resume {}: {}; {}", quote(base.out), e.what(),
+                                           start_afresh_advice("pareto", base.out)));
     }
     if (context.shows_progress_line()) fmt::print(*context.err, "\n");
   }

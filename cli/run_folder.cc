@@ -137,9 +137,15 @@ std::vector<std::string> resume_arguments(const po::variables_map& vm,
   return args;
 }
 
+std::string start_afresh_advice(const std::string& command, const std::string& out) {
+  return fmt::format(
+      "start it afresh, replacing its files: quadtune {} --config {} --out {} --overwrite", command,
+      shell_quote(out + "/config.ini"), shell_quote(out));
+}
+
 void check_logged_options(const std::vector<std::string>& logged_comments,
                           const std::vector<std::string>& header, const std::string& out,
-                          const std::string& file) {
+                          const std::string& file, const std::string& command) {
   std::vector<std::string> logged, now;
   for (const std::string& line : logged_comments) {
     if (line.rfind("config ", 0) == 0) logged.push_back(line);
@@ -149,9 +155,8 @@ void check_logged_options(const std::vector<std::string>& logged_comments,
   }
   if (logged != now) {
     throw std::runtime_error(fmt::format(
-        "cannot resume {}: {} was written with other options than config.ini now gives ({}); "
-        "start the run again without --resume",
-        quote(out), file, first_difference(logged, now)));
+        "cannot resume {}: {} was written with other options than config.ini now gives ({}); {}",
+        quote(out), file, first_difference(logged, now), start_afresh_advice(command, out)));
   }
 }
 

@@ -41,12 +41,17 @@ std::vector<std::string> resume_arguments(const po::variables_map& vm,
                                           const std::vector<std::string>& kept,
                                           const std::string& command);
 
-// Throws std::runtime_error ("cannot resume OUT: FILE was written with other options ...") unless
-// the "config ..." lines of a log's comments are those of `header`, the comment lines the run now
-// writes.
+// What to do with a run in `out` that cannot be resumed: "start it afresh, replacing its files:
+// quadtune COMMAND --config 'OUT/config.ini' --out 'OUT' --overwrite", a command that then runs
+// (a new run into the folder needs --overwrite).
+std::string start_afresh_advice(const std::string& command, const std::string& out);
+
+// Throws std::runtime_error ("cannot resume OUT: FILE was written with other options ...; start it
+// afresh ...") unless the "config ..." lines of a log's comments are those of `header`, the
+// comment lines the run now writes.
 void check_logged_options(const std::vector<std::string>& logged_comments,
                           const std::vector<std::string>& header, const std::string& out,
-                          const std::string& file);
+                          const std::string& file, const std::string& command);
 
 // Whether DIR/summary.json says "complete" with `evaluations` evaluations.
 bool holds_complete_run(const std::string& dir, long evaluations);

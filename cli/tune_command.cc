@@ -210,11 +210,10 @@ int run_tune(const CommandContext& context) {
       try {
         log = read_history(dir + "history.csv", job.flight.gains.controller);
       } catch (const std::runtime_error& e) {
-        throw std::runtime_error(
-            fmt::format("cannot resume {}: {}; start the run again without --resume",
-                        quote(job.out), e.what()));
+        throw std::runtime_error(fmt::format("cannot resume {}: {}; {}", quote(job.out), e.what(),
+                                             start_afresh_advice("tune", job.out)));
       }
-      check_logged_options(log.comments, header, job.out, "history.csv");
+      check_logged_options(log.comments, header, job.out, "history.csv", "tune");
     }
     const long rows = static_cast<long>(log.rows.size());
     if (holds_complete_run(job.out, rows) && fs::exists(dir + "best_gains.ini")) {
@@ -339,7 +338,8 @@ int run_tune(const CommandContext& context) {
     try {
       outcome = run_tune(evaluator, space, job.settings, recorder);
     } catch (const ReplayMismatch& e) {
-      throw std::runtime_error(fmt::format("cannot resume {}: {}", quote(job.out), e.what()));
+      throw std::runtime_error(fmt::format("cannot resume {}: {}; {}", quote(job.out), e.what(),
+                                           start_afresh_advice("tune", job.out)));
     }
     recorder.finish();
   }

@@ -35,6 +35,13 @@ inline std::string quote(std::string_view text) {
   return out + "'";
 }
 
+// `text` as one word of a POSIX shell command, in single quotes.
+inline std::string shell_quote(std::string_view text) {
+  std::string out = "'";
+  for (const char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
 // A message made safe for one line of stderr: control bytes written as \xNN.
 inline std::string one_line(std::string_view message) {
   std::string out;

@@ -5,9 +5,10 @@ marked.
 
 usage: /usr/bin/python3 scripts/plot_front.py DIR
 
-quadtune pareto runs it itself (the binary holds a copy of this file). Exit status 3 when
-matplotlib is missing (the run then says so and goes on without the picture). The picture is
-written atomically: to a temporary name, then renamed.
+DIR is the folder of a quadtune pareto run (its summary.json, front.csv and all.csv). quadtune
+pareto runs it itself (the binary holds a copy of this file). Exit status 2 for a wrong argument
+(with this usage), 3 when matplotlib is missing (the run then says so and goes on without the
+picture). The picture is written atomically: to a temporary name, then renamed.
 """
 import csv
 import itertools
@@ -30,11 +31,36 @@ def read_rows(path):
         return list(csv.DictReader(line for line in f if not line.startswith("#")))
 
 
+def pareto_summary(folder):
+    """The summary.json of the pareto run in `folder`, or why `folder` holds none."""
+    if not os.path.isdir(folder):
+        return None, "no such folder"
+    for name in ("summary.json", "front.csv", "all.csv"):
+        if not os.path.isfile(os.path.join(folder, name)):
+            return None, "no " + name + " there"
+    try:
+        with open(os.path.join(folder, "summary.json")) as f:
+            summary = json.load(f)
+    except (OSError, ValueError) as e:
+        return None, "its summary.json cannot be read: {}".format(e)
+    if not isinstance(summary, dict) or "objectives" not in summary:
+        return None, "its summary.json is not a pareto run's (no objectives; a tune folder?)"
+    return summary, None
+
+
 def main():
+    if sys.argv[1:] in (["--help"], ["-h"]):
+        print(__doc__.strip())
+        return 0
     if len(sys.argv) != 2:
-        print(__doc__, file=sys.stderr)
+        print(__doc__.strip(), file=sys.stderr)
         return 2
     folder = sys.argv[1]
+    summary, problem = pareto_summary(folder)
+    if problem:
+        print("plot_front.py: {}: {}; must be the folder of a quadtune pareto run\n\n{}".format(
+            folder, problem, __doc__.strip()), file=sys.stderr)
+        return 2
     try:
         import matplotlib
 
@@ -43,8 +69,6 @@ def main():
     except ImportError:
         print("matplotlib is missing for " + sys.executable, file=sys.stderr)
         return 3
-    with open(os.path.join(folder, "summary.json")) as f:
-        summary = json.load(f)
     objectives = summary["objectives"]  # name -> column
     front = read_rows(os.path.join(folder, "front.csv"))
     feasible = [r for r in read_rows(os.path.join(folder, "all.csv"))

@@ -4,6 +4,7 @@
 # already there. Usage: scripts/setup.sh [--studies]   (--studies adds the cmaes library of
 # studies/optbench_reference.py; numpy and matplotlib, which the tests use, are always installed)
 set -euo pipefail
+if [[ "${1:-}" == "--help" || "${1:-}" == "-h" ]]; then sed -n '2,/^[^#]/s/^# \{0,1\}//p' "$0"; exit 0; fi
 cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake git pkg-config libeigen3-dev libnlopt-dev libnlopt-cxx-dev

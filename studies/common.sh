@@ -1,13 +1,22 @@
 # Sourced by every study script: where things are, the binary, Python, and small helpers.
 #
-#   QUADTUNE  the binary (default build/quadtune, configured and built first if missing, brought up
-#             to date with `cmake --build build` otherwise; set it to skip building)
+#   QUADTUNE  the binary (default build/quadtune, as scripts/setup.sh builds it; used as it is)
+#   BUILD=1   configure build/ if it is missing and bring it up to date (cmake --build build)
+#             before the study, when QUADTUNE is not set
 #   PYTHON    an interpreter with Debian's matplotlib and numpy (default /usr/bin/python3;
 #             scripts/setup.sh --studies installs them)
 #   THREADS   threads for the rollouts (default: all cores; the results do not depend on it)
 # Raw outputs that are not results (traces, tune folders, logs with wall times) go to
-# runs/studies/, which git ignores.
+# runs/studies/, which git ignores. --help prints the study's header and these variables, and
+# runs nothing.
 set -euo pipefail
+
+if [[ "${1:-}" == "--help" || "${1:-}" == "-h" ]]; then
+  sed -n '2,/^[^#]/s/^# \{0,1\}//p' "$0"
+  echo
+  sed -n '/^#   QUADTUNE/,/^#   THREADS/s/^# \{0,1\}//p' "${BASH_SOURCE[0]}"
+  exit 0
+fi
 
 STUDIES=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 REPO=$(cd "$STUDIES/.." && pwd)
@@ -19,10 +28,24 @@ mkdir -p "$SCRATCH"
 
 if [[ -z "${QUADTUNE:-}" ]]; then
   QUADTUNE=build/quadtune
-  if [[ ! -x $QUADTUNE ]]; then
-    cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >&2
+  if [[ "${BUILD:-}" == 1 ]]; then
+    if [[ ! -x $QUADTUNE ]]; then
+      cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >&2
+    fi
+    cmake --build build -j"$(nproc)" >&2
   fi
-  cmake --build build -j"$(nproc)" >&2
+fi
+if [[ ! -x $QUADTUNE ]]; then
+  echo "$(basename "$0"): no $QUADTUNE; build it (scripts/setup.sh), set QUADTUNE, or run with" \
+    "BUILD=1" >&2
+  exit 1
+fi
+# A binary of another revision stamps that revision into the results: say so, do not rebuild.
+binary_revision=$("$QUADTUNE" --version | sed -n 's/.*(\([0-9a-f]*\).*/\1/p')
+tree_revision=$(git -C "$REPO" rev-parse --short=12 HEAD 2>/dev/null || true)
+if [[ -n $tree_revision && $binary_revision != "$tree_revision" ]]; then
+  echo "$(basename "$0"): note: $QUADTUNE is of revision $binary_revision, the tree is at" \
+    "$tree_revision (BUILD=1 rebuilds it)" >&2
 fi
 export QUADTUNE PYTHON THREADS
 

@@ -3,8 +3,8 @@
 # results/README.md. `studies/run_all.sh --fresh` deletes results/ and runs/studies/ first, so
 # nothing is reused (the tunes and the optimiser runs are otherwise skipped when they are up to
 # date for this revision). See results/README.md ("Run times") for how long each part takes;
-# runs/studies/timing.log has the times of the last runs. Building first (when QUADTUNE is not
-# set) keeps the revision stamped into the CSVs that of the tree before any result is rewritten.
+# runs/studies/timing.log has the times of the last runs. BUILD=1 brings build/ up to date first
+# (when QUADTUNE is not set), so that the revision stamped into the CSVs is the tree's.
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 

@@ -70,6 +70,12 @@ add_test(NAME PlotTrace.DrawsTheSeedsFiguresFromATraceAlone
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_trace_check.sh $<TARGET_FILE:quadtune>
                  ${PROJECT_SOURCE_DIR}/scripts/plot_trace.py)
 set_tests_properties(PlotTrace.DrawsTheSeedsFiguresFromATraceAlone PROPERTIES SKIP_RETURN_CODE 77)
+# Every script a user runs answers --help and runs nothing; the studies rebuild only when asked.
+if(Python3_Interpreter_FOUND)
+  add_test(NAME scripts.help_and_no_rebuild
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts_check.sh ${PROJECT_SOURCE_DIR}
+                   ${Python3_EXECUTABLE})
+endif()
 # No fused multiply-add anywhere in the simulator, whatever QUADTUNE_ARCH is.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_OBJDUMP)
   foreach(target quadtune batch_rollout_test)

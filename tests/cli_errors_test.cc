@@ -72,6 +72,7 @@ TEST(CliErrors, UnknownOptionsAndKeysSuggestTheNearest) {
       {"simulate --config " + dashed, {"line 1", "'--kd'", "without '--'"}},
       {"tune --config " + cli_key, {"line 1", "'out'", "command-line option"}},
       {"fly", {"unknown command 'fly'", "tune, simulate, optbench"}},
+      {"simluate", {"unknown command 'simluate' (did you mean 'simulate'?)", "commands: tune"}},
   });
 }
 

@@ -5,6 +5,7 @@
 # threads. Not run by ctest (resume_test is the fast check).
 # usage: tests/interrupt_stress.sh BINARY TRIALS MAX_DELAY_S [--kill] [tune options...]
 # e.g.   tests/interrupt_stress.sh build/quadtune 20 0.5 --algo bobyqa --budget 300
+if [[ "${1:-}" == "--help" || "${1:-}" == "-h" ]]; then sed -n '2,/^[^#]/s/^# \{0,1\}//p' "$0"; exit 0; fi
 binary=$1 trials=$2 max_delay=$3
 shift 3
 signals=(INT TERM)

@@ -3,6 +3,7 @@
 # plant), to check that memory stays flat however long the run. Not run by ctest (memory_test is
 # the fast check); usage: tests/measure_tune_memory.sh [build/quadtune] [algorithm] [budgets...]
 set -e
+if [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then sed -n '2,/^[^#]/s/^# \{0,1\}//p' "$0"; exit 0; fi
 binary=${1:-build/quadtune}
 algorithm=${2:-cmaes}
 shift 2 2>/dev/null || shift $#

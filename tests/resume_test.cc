@@ -57,8 +57,8 @@ std::string comparable_summary(const fs::path& dir) {
   return out;
 }
 
-const std::vector<std::string> kRunFiles = {"history.csv",    "best_gains.ini", "config.ini",
-                                            "scenario.ini",   "validation.csv", "validation.ini",
+const std::vector<std::string> kRunFiles = {"history.csv",  "best_gains.ini", "config.ini",
+                                            "scenario.ini", "validation.csv", "validation.ini",
                                             "summary.json"};
 
 void expect_same_run(const fs::path& expected, const fs::path& actual) {
@@ -131,8 +131,8 @@ TEST_F(Resume, BobyqaResumesToTheFilesOfTheUninterruptedRun) {
 
 TEST_F(Resume, APolishInterruptedHalfwayResumes) {
   // 70 search evaluations, then the polish: stopped inside it.
-  interrupt_and_resume("--budget 100 --refine none --polish --polish-share 0.3 --free kp,kd,k1",
-                       73, "polish");
+  interrupt_and_resume("--budget 100 --refine none --polish --polish-share 0.3 --free kp,kd,k1", 73,
+                       "polish");
 }
 
 TEST_F(Resume, ARefinementInterruptedHalfwayResumes) {
@@ -333,6 +333,16 @@ TEST_F(Resume, AnEditedHistoryIsARunTimeErrorNamingTheEvaluation) {
     EXPECT_EQ(r.exit_code, 1) << r.out;
     EXPECT_NE(r.out.find("other options"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("budget = 151"), std::string::npos) << r.out;
+    // The advice is a command that works: the run started afresh from its config.ini.
+    const std::string advice = "start it afresh, replacing its files: quadtune ";
+    const auto at = r.out.find(advice);
+    ASSERT_NE(at, std::string::npos) << r.out;
+    const std::string command =
+        r.out.substr(at + advice.size(), r.out.find('\n', at) - at - advice.size());
+    EXPECT_EQ(command, "tune --config '" + (run / "config.ini").string() + "' --out '" +
+                           run.string() + "' --overwrite");
+    EXPECT_EQ(quadtune(command).exit_code, 0);
+    EXPECT_EQ(history_rows(run), 151);
   }
 }
 

@@ -138,7 +138,7 @@ OptimizerResult combined(const std::vector<TuneOutcome::RefineRun>& runs) {
 
 constexpr const char* kReplayAdvice =
     "the history was written by other code or with other options, so the run cannot be resumed "
-    "exactly; start it again without --resume";
+    "exactly";
 
 }  // namespace
 
