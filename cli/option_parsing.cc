@@ -18,6 +18,7 @@
 #include <omp.h>
 
 #include "cli/usage_error.h"
+#include "core/file_checks.h"
 #include "core/nearest_name.h"
 #include "core/text_fields.h"
 
@@ -447,6 +448,13 @@ void parse_config_text(const std::string& text, const std::string& where,
         throw UsageError(fmt::format("{}: key {}: write the key without '--', as '{} = {}'", at,
                                      quote(key), bare(key), value));
       }
+      // A command's config file has its keys in --help; a gains or plant file's are listed here.
+      if (command_line_only == nullptr && nearest_option(key, description).empty()) {
+        std::vector<std::string> keys;
+        for (const auto& known : description.options()) keys.push_back(known->long_name());
+        throw UsageError(fmt::format("{}: unknown key {}; the keys it may hold: {}", at, quote(key),
+                                     join(keys, ", ")));
+      }
       throw UsageError(unknown_message(at + ": unknown key", key, description));
     }
     // Values from two files would not combine: the first file's would win unseen.
@@ -499,14 +507,11 @@ void parse_config_file(const std::string& path, const po::options_description& d
                        const po::options_description* command_line_only,
                        ConfigKeyPlaces* earlier_files) {
   const std::string where = fmt::format("{} {}", kind, quote(path));
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
   if (path.empty()) throw UsageError(fmt::format("{}: no file name given", where));
-  if (!std::filesystem::exists(status)) {
-    throw UsageError(fmt::format("{} does not exist (a readable text file is needed)", where));
-  }
-  if (std::filesystem::is_directory(status)) {
-    throw UsageError(fmt::format("{} is a folder, not a file", where));
+  if (const std::string reason = unreadable_file_reason(path); !reason.empty()) {
+    throw UsageError(
+        fmt::format("{} {}{}", where, reason,
+                    reason == "does not exist" ? " (a readable text file is needed)" : ""));
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {

@@ -87,8 +87,10 @@ using ConfigKeyPlaces = std::map<std::string, std::string>;
 // Parses an INI file against `description` into `vm` (keys already in `vm` win; their values in
 // the file are still checked). Throws UsageError naming the file (as `kind`, e.g. "gains file")
 // and the line: a missing, unreadable or oversized file, a folder, binary bytes, a line that is
-// not "key = value", a section header, an unknown or repeated key, a bad value. Keys of
-// `command_line_only`, when given, are named as such. With `earlier_files`, a key that an earlier
+// not "key = value", a section header, an unknown or repeated key (named with the nearest key; with
+// none near, the keys of a file without `command_line_only`, a gains or plant file, are listed,
+// since --help lists only a command's), a bad value. Keys of `command_line_only`, when given, are
+// named as such. With `earlier_files`, a key that an earlier
 // file set is an error naming both places, and the file's own keys are added to it.
 void parse_config_file(const std::string& path, const po::options_description& description,
                        po::variables_map& vm, const std::string& kind = "config file",

@@ -120,6 +120,23 @@ std::vector<std::string> resume_arguments(const po::variables_map& vm,
         "before anything else); start the run without --resume",
         quote(dir), command));
   }
+  // config.ini's first line names the command that wrote it ("# quadtune pareto options"): a
+  // folder of the other command is said to be one, not read key by key as this command's.
+  std::ifstream config(dir + "/config.ini");
+  std::string first;
+  std::getline(config, first);
+  const std::string prefix = "# quadtune ", suffix = " options";
+  if (first.rfind(prefix, 0) == 0 && first.size() > prefix.size() + suffix.size() &&
+      first.compare(first.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    const std::string writer =
+        first.substr(prefix.size(), first.size() - prefix.size() - suffix.size());
+    if (writer != command) {
+      throw UsageError(fmt::format(
+          "option 'resume' = {}: this folder holds a {} run, not a {} run; resume it with "
+          "quadtune {} --resume {}",
+          quote(dir), writer, command, writer, shell_quote(dir)));
+    }
+  }
   std::vector<std::string> args = {"--config", dir + "/config.ini", "--out", dir};
   for (const std::string& name : kept) {
     if (vm.count(name) && !vm[name].defaulted()) {

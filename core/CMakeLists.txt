@@ -2,6 +2,7 @@ add_library(quadtune_core
   atomic_file.cc
   controller_structure.cc
   controllers/controller_kind.cc
+  file_checks.cc
   gains.cc
   mixer.cc
   nearest_name.cc

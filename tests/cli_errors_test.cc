@@ -152,7 +152,8 @@ TEST(CliErrors, OutOfRangeValuesSayWhatIsAllowed) {
        {"option failure-base = 0", "must be at least 405400", "never costs less than a flown one"}},
       {"simulate --failure-base 405399.5",
        {"option failure-base = 405399.5", "must be at least 405400"}},
-      {"simulate --constraint-base 5399", {"option constraint-base = 5399", "must be at least 5400"}},
+      {"simulate --constraint-base 5399",
+       {"option constraint-base = 5399", "must be at least 5400"}},
       {"simulate --max-commanded-tilt 50 --max-commanded-tilt-peak 45",
        {"option 'max-commanded-tilt-peak' = 45", "at least max-commanded-tilt = 50"}},
       {"optbench --dim 100000000", {"option 'dim' = '100000000'", "[1, 1000]"}},
@@ -264,6 +265,46 @@ TEST(CliErrors, ResumeTakesNoOtherOptions) {
       {"tune --resume /nonexistent/run", {"option 'resume'", "nothing to resume"}},
       {"tune --resume " + empty.string(), {"option 'resume'", "nothing to resume", "config.ini"}},
       {"tune --resume " + file("not_a_folder", "x"), {"option 'resume'", "output folder"}},
+  });
+}
+
+// A folder of the other command is named as such, not read key by key as this command's config.
+TEST(CliErrors, ResumingAFolderOfTheOtherCommandSaysWhatItHolds) {
+  const fs::path pareto = scratch() / "a_pareto_run", tune = scratch() / "a_tune_run";
+  fs::create_directories(pareto);
+  fs::create_directories(tune);
+  std::ofstream(pareto / "config.ini") << "# quadtune pareto options\nalgo = nsga2\n";
+  std::ofstream(tune / "config.ini") << "# quadtune tune options\nalgo = cmaes\n";
+  expect_usage_errors({
+      {"tune --resume " + pareto.string(),
+       {"this folder holds a pareto run, not a tune run", "quadtune pareto --resume"}},
+      {"pareto --resume " + tune.string(),
+       {"this folder holds a tune run, not a pareto run", "quadtune tune --resume"}},
+  });
+}
+
+// Why a file cannot be read: a loop of symbolic links is not a missing file, a folder given as a
+// trace is not a trace without a header, and a plant file's unknown key lists the plant-file keys
+// (--help lists only the command's).
+TEST(CliErrors, AFileThatCannotBeReadSaysWhy) {
+  const fs::path a = scratch() / "loop_a", b = scratch() / "loop_b";
+  fs::remove(a);
+  fs::remove(b);
+  fs::create_symlink(b, a);
+  fs::create_symlink(a, b);
+  const fs::path dangling = scratch() / "dangling_link";
+  fs::remove(dangling);
+  fs::create_symlink(scratch() / "nothing_here", dangling);
+  const std::string loop = "cannot be read: it is a loop of symbolic links";
+  expect_usage_errors({
+      {"simulate --gains " + a.string(), {"gains file '" + a.string() + "' " + loop}},
+      {"simulate --config " + a.string(), {"config file", loop}},
+      {"simulate --plant-file " + a.string(), {"plant file", loop}},
+      {"identify --trace " + a.string(), {"trace '" + a.string() + "' " + loop}},
+      {"identify --trace " + scratch().string(), {"is a folder, not a file"}},
+      {"simulate --config " + dangling.string(), {"is a symbolic link to nothing"}},
+      {"simulate --plant-file " + file("unknown_key.ini", "dynamics = design\nzzzzzz = 1\n"),
+       {"line 2: unknown key 'zzzzzz'; the keys it may hold: dynamics, mass,", "rotor-height"}},
   });
 }
 

@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "core/file_checks.h"
 #include "core/text_fields.h"
 
 namespace quadtune {
@@ -126,6 +127,9 @@ FlightRecord read_flight_record(const std::string& path,
                                 const std::map<std::string, std::string>& columns) {
   FlightRecord record;
   record.source = fmt::format("trace '{}'", path);
+  if (const std::string reason = unreadable_file_reason(path); !reason.empty()) {
+    throw std::invalid_argument(fmt::format("{} {}", record.source, reason));
+  }
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(fmt::format("{} cannot be read", record.source));
   std::string line;
