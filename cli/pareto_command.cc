@@ -165,7 +165,9 @@ int run_pareto(const CommandContext& context) {
   const std::string config = format_config(vm, configurable);
   std::vector<std::string> header = {"quadtune pareto all evaluations",
                                      fmt::format("revision {}", kGitRevision)};
-  for (const std::string& line : lines_of(config)) header.push_back("config " + line);
+  for (const std::string& line : lines_of(format_config(vm, configurable, {"plot"}))) {
+    header.push_back("config " + line);
+  }
 
   remove_stale_temporaries(base.out, kOutputFiles);
   ParetoLog log;

@@ -40,8 +40,10 @@ std::string reference_problem(const std::string& text) {
 
 }  // namespace
 
-po::options_description pareto_cli_options() {
-  po::options_description d = run_cli_options("pareto", "runs/pareto");
+po::options_description pareto_cli_options() { return run_cli_options("pareto", "runs/pareto"); }
+
+po::options_description pareto_output_options() {
+  po::options_description d("Outputs");
   d.add_options()("plot", switch_value(true),
                   "draw front.png (with /usr/bin/python3 and matplotlib; skipped without them)");
   return d;
@@ -84,6 +86,7 @@ po::options_description pareto_search_options() {
 po::options_description pareto_configurable_options() {
   po::options_description d;
   d.add(pareto_search_options())
+      .add(pareto_output_options())
       .add(gain_space_options())
       .add(scenario_set_options(kDefaultTrainingPlants))
       .add(cost_options())

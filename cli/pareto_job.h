@@ -13,12 +13,15 @@
 
 namespace quadtune {
 
-// --help, --config, --out, --threads, --resume, --overwrite (tune's), --plot.
+// --help, --config, --out, --threads, --resume, --overwrite (tune's).
 po::options_description pareto_cli_options();
 // --algo, --objectives, --population, --generations, --budget, --hv-reference, --mark.
 po::options_description pareto_search_options();
-// Everything config.ini holds: pareto's search options, then tune's searched-gains, scenario-set,
-// cost and flight options.
+// --plot: which files the run writes, so config.ini keeps it and a resumed run writes the files of
+// the uninterrupted one; all.csv's header leaves it out, since it changes no evaluation.
+po::options_description pareto_output_options();
+// Everything config.ini holds: pareto's search and output options, then tune's searched-gains,
+// scenario-set, cost and flight options.
 po::options_description pareto_configurable_options();
 
 // The default objectives: what a user trades by eye (README, "pareto"). Heading belongs with

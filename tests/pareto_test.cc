@@ -174,9 +174,18 @@ TEST_F(Pareto, AnInterruptedRunResumesToTheFilesOfTheUninterruptedRun) {
     ASSERT_EQ(stopped.exit_code, 130) << stopped.out;
     EXPECT_NE(read_file_bytes(run + "/summary.json").find("\"status\": \"interrupted\""),
               std::string::npos);
-    const CommandResult resumed =
-        run_quadtune("pareto --resume '" + run + "' --threads 1 --plot=false");
+    // Without --plot: the run's own --plot false holds, so no front.png appears.
+    const CommandResult resumed = run_quadtune("pareto --resume '" + run + "' --threads 1");
     ASSERT_EQ(resumed.exit_code, 0) << resumed.out;
+    auto files = [](const fs::path& folder) {
+      std::vector<std::string> names;
+      for (const auto& entry : fs::directory_iterator(folder)) {
+        names.push_back(entry.path().filename().string());
+      }
+      std::sort(names.begin(), names.end());
+      return names;
+    };
+    EXPECT_EQ(files(run), files(dir_ / (std::string("ref_") + algo))) << algo;
     for (const char* file : {"front.csv", "all.csv", "knee.ini", "config.ini"}) {
       EXPECT_EQ(read_file_bytes(run + "/" + file),
                 read_file_bytes(dir_ / (std::string("ref_") + algo) / file))
