@@ -230,6 +230,15 @@ void check_command_line(const po::parsed_options& parsed, const po::options_desc
           quote(join(o.original_tokens.empty() ? o.value : o.original_tokens, " "))));
     }
     const po::option_description* option = all.find_nothrow(o.string_key, false);
+    // "--out --gains=x": the word after an option that needs a value is another option, not the
+    // value (Boost takes it as one; `out=True` in Python gave a file of that name).
+    if (option != nullptr && option->semantic()->min_tokens() > 0 &&
+        o.original_tokens.size() == 2 && o.original_tokens[1].rfind("--", 0) == 0) {
+      throw UsageError(fmt::format(
+          "option '{}' needs a value: the word after it, {}, is an option (a value that starts "
+          "with '--' is given as --{}=VALUE)",
+          o.string_key, quote(o.original_tokens[1]), o.string_key));
+    }
     if (option == nullptr || is_list(*option) || option->semantic()->max_tokens() == 0) continue;
     auto [it, first] = seen.emplace(o.string_key, o.value);
     if (!first) {

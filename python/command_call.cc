@@ -97,6 +97,12 @@ CommandCall call_command(const std::string& command, const std::vector<std::stri
   }
   call.out = out.str();
   call.err = err.str();
+  // A signal Python caught while the command ran, past its last progress call: for a command that
+  // finished, its handler runs now and what it raises goes back with the output.
+  if (failure == Failure::kNone && call.exit_code == 0 && PyErr_CheckSignals() != 0) {
+    py::error_already_set interrupt;
+    call.late_interrupt = interrupt.value();
+  }
   switch (failure) {
     case Failure::kUsage:
       throw py::value_error(message);

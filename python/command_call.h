@@ -18,6 +18,10 @@ struct CommandCall {
   // The exception the progress callable raised (KeyboardInterrupt included), or None. A tune
   // stops on it as on SIGINT and writes its files; any other command is abandoned.
   pybind11::object callback_error = pybind11::none();
+  // A KeyboardInterrupt (or what Python's SIGINT handler raised) for a Ctrl-C that came after the
+  // command had finished, exit 0 and its files written; None otherwise. Taken here, so that it
+  // does not strike after the call and take the command's output with it.
+  pybind11::object late_interrupt = pybind11::none();
 };
 
 // Runs `command` with `args` (without the program and command names) with the GIL released,

@@ -173,11 +173,12 @@ PYBIND11_MODULE(_quadtune, m) {
          const py::object& progress) {
         CommandCall call = call_command(command, args, progress);
         return py::make_tuple(call.exit_code, py::bytes(call.out), py::bytes(call.err),
-                              call.callback_error);
+                              call.callback_error, call.late_interrupt);
       },
       py::arg("command"), py::arg("args"), py::arg("progress") = py::none(),
       "Runs a quadtune command in-process: (exit code, stdout, stderr, the progress callable's "
-      "exception or None). Usage errors raise ValueError, failures RuntimeError.");
+      "exception or None, the exception of a Ctrl-C after the command had finished or None). "
+      "Usage errors raise ValueError, failures RuntimeError.");
 
   m.def(
       "gain_names",

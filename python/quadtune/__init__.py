@@ -7,8 +7,9 @@ same command function (no copy of its options lives here), so results are the CL
         is  quadtune simulate --plant=design --kd=5 --noise-position=0.001 --json
 
 Options are the CLI's with underscores for dashes; True gives a switch alone (`polish=True` is
-`--polish`), False gives `--name=false`, a list or tuple repeats the option (`vary=[...]`), None
-leaves it out, and floats are passed in their shortest round-trip form. Usage errors raise
+`--polish`; on an option that takes a value, `out=True`, it is the CLI's usage error), False gives
+`--name=false`, a list or tuple repeats the option (`vary=[...]`), None leaves it out, and floats
+are passed in their shortest round-trip form. Usage errors raise
 ValueError and failures at run time RuntimeError, each with the CLI's message.
 
 The law on the four surfaces is the CLI's too: `simulate(controller="super-twisting", alpha1=2)`.
@@ -77,12 +78,23 @@ def _gain_options(gains, options):
 
 
 def _run(command, words, progress=None):
-    """Runs a command; returns its stdout. Passes its stderr notes on to sys.stderr."""
-    code, out, err, callback_error = _quadtune.run(command, words, progress)
+    """Runs a command; returns its stdout. Passes its stderr notes on to sys.stderr.
+
+    A Ctrl-C that comes after the command has finished (its files written) raises its
+    KeyboardInterrupt with the output kept: printed on sys.stdout, and as the exception's
+    `output`."""
+    code, out, err, callback_error, late_interrupt = _quadtune.run(command, words, progress)
     out, err = out.decode(), err.decode()
     lines = err.splitlines()
     if code == 0:
         sys.stderr.write(err)
+        if late_interrupt is not None:
+            sys.stdout.write(out)
+            if isinstance(late_interrupt, KeyboardInterrupt):
+                late_interrupt.args = (f"quadtune {command}: interrupted after it had finished: "
+                                       "every file it wrote is complete, its output is above",)
+            late_interrupt.output = out
+            raise late_interrupt
         return out
     # A stopped command's last line says why and what it left.
     message = lines[-1] if lines else f"quadtune {command}: stopped"

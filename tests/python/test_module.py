@@ -317,7 +317,41 @@ class Gains(Scratch):
         self.assertIn("lacks kd", str(raised.exception))
 
 
-class AnyCommand(unittest.TestCase):
+class AnyCommand(Scratch):
+    def test_true_on_an_option_that_takes_a_value_is_an_error(self):
+        # --out alone would take the next option for its value: a file named '--gains=...'.
+        os.chdir(self.dir)
+        self.addCleanup(os.chdir, os.path.dirname(os.path.abspath(__file__)))
+        for options in [dict(out=True, gains="published"), dict(gains="published", out=True)]:
+            with self.assertRaises(ValueError) as raised:
+                quadtune.run("export", format="json", **options)
+            self.assertIn("option 'out' needs a value", str(raised.exception))
+        self.assertEqual(os.listdir(self.dir), [])
+
+    def test_a_ctrl_c_after_identify_finished_keeps_its_result(self):
+        trace, plant = self.path("flight.csv"), self.path("fitted.ini")
+        cli("simulate", *SHORT_CLI, "--mass-scale", "1.05", "--trace", trace)
+
+        # A timer 0.1 ms long, set again by its handler until the plant file is written; then the
+        # handler raises KeyboardInterrupt, as Python's for a Ctrl-C in the fit's last moments
+        # (after its last progress call: Python runs handlers only there and after the call).
+        def handler(signum, frame):
+            if not os.path.exists(plant):
+                signal.setitimer(signal.ITIMER_REAL, 1e-4)
+                return
+            raise KeyboardInterrupt
+        previous = signal.signal(signal.SIGALRM, handler)
+        signal.siginterrupt(signal.SIGALRM, False)  # The command's system calls go on.
+        self.addCleanup(signal.signal, signal.SIGALRM, previous)
+        self.addCleanup(signal.setitimer, signal.ITIMER_REAL, 0)
+        signal.setitimer(signal.ITIMER_REAL, 1e-4)
+        with self.assertRaises(KeyboardInterrupt) as raised:
+            quadtune.run("identify", trace=trace, fit="mass", stride=189, out=plant)
+        self.assertIn("interrupted after it had finished", str(raised.exception))
+        self.assertIn("\nmass ", raised.exception.output)  # The fit, kept.
+        self.assertIn("plant file: " + plant, raised.exception.output)
+        self.assertTrue(os.path.exists(plant))
+
     def test_run_returns_the_cli_stdout(self):
         self.assertEqual(quadtune.run("export", format="ros-yaml", gains="public_90_10"),
                          cli("export", "--format", "ros-yaml", "--gains", "public_90_10").stdout)
