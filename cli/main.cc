@@ -43,7 +43,14 @@ int main(int argc, char** argv) {
 #ifdef QUADTUNE_WITH_MPI
   // Under mpirun or srun: rank 0 runs the command, the other ranks fly its batches.
   if (quadtune::MpiJob::launched_by_mpi()) {
-    quadtune::MpiJob job(&argc, &argv);
+    std::optional<quadtune::MpiJob> joined;
+    try {
+      joined.emplace(&argc, &argv);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "quadtune: cannot run under MPI: {}\n", e.what());
+      return 1;
+    }
+    quadtune::MpiJob& job = *joined;
     if (job.rank() != 0) return job.serve();
     quadtune::install_flight_runner(&job.runner());
     const int code = run(argc, argv);

@@ -21,8 +21,8 @@ namespace quadtune {
 namespace {
 
 enum Tag : int {
-  kTagFly = 1,      // Rank 0 to a rank: the threads (int32), then encode_flights' bytes.
-  kTagResults = 2,  // Back: a status byte (1 ok), its flying time (double), results or the error.
+  kTagFly = 1,      // Rank 0 to a rank: encode_batch's bytes.
+  kTagResults = 2,  // Back: encode_reply's or encode_error_reply's.
   kTagEnd = 3,      // Rank 0 to a rank: no more batches.
 };
 
@@ -67,24 +67,24 @@ class MpiJob::Runner : public FlightRunner {
            int threads) override {
     if (count == 0) return;
     const auto start = std::chrono::steady_clock::now();
+    const std::uint64_t batch = batches_begun_++;
     // Narrower lane groups where the batch has fewer full ones than ranks x threads.
     const std::vector<std::size_t> bounds = block_bounds(count, size_, threads);
-    auto block_begin = [&](int r) { return bounds[r]; };
+    auto sent_to = [&](int r) { return bounds[r] != bounds[r + 1]; };
+    // Every message is made before the first is sent: nothing that throws comes between a send
+    // and the receive of its reply. Every rank flies on as many threads as rank 0.
     std::vector<std::vector<char>> messages(size_);
+    for (int r = 1; r < size_; ++r) {
+      if (sent_to(r))
+        messages[r] = encode_batch(batch, threads, inputs + bounds[r], bounds[r + 1] - bounds[r]);
+    }
     std::vector<MPI_Request> requests;
     for (int r = 1; r < size_; ++r) {
-      const std::size_t begin = block_begin(r), end = block_begin(r + 1);
-      if (begin == end) continue;
-      // The threads (int32) ahead of the flights: every rank flies on as many as rank 0.
-      std::vector<char>& m = messages[r];
-      const std::int32_t each = threads;
-      m = encode_flights(inputs + begin, end - begin);
-      m.insert(m.begin(), reinterpret_cast<const char*>(&each),
-               reinterpret_cast<const char*>(&each) + sizeof each);
-      stats_.bytes_sent += static_cast<double>(m.size());
+      if (!sent_to(r)) continue;
+      stats_.bytes_sent += static_cast<double>(messages[r].size());
       requests.emplace_back();
-      MPI_Isend(m.data(), static_cast<int>(m.size()), MPI_BYTE, r, kTagFly, MPI_COMM_WORLD,
-                &requests.back());
+      MPI_Isend(messages[r].data(), static_cast<int>(messages[r].size()), MPI_BYTE, r, kTagFly,
+                MPI_COMM_WORLD, &requests.back());
     }
     // Delivered before rank 0 flies its own block: a message above OpenMPI's eager limit (4 kB
     // in shared memory) moves only while the sender is inside an MPI call, so a send left in
@@ -94,30 +94,21 @@ class MpiJob::Runner : public FlightRunner {
     std::vector<double> busy(size_, 0.0);
     std::exception_ptr error;
     try {
-      fly_here(inputs, block_begin(1), results, threads);
+      fly_here(inputs, bounds[1], results, threads);
     } catch (...) {
       error = std::current_exception();
     }
     busy[0] = seconds_since(start);
-    std::string failure;
+    // Every reply is received before any is read, so that a failure leaves none queued for the
+    // next batch to take for its own.
+    std::vector<std::vector<char>> replies(size_);
     for (int r = 1; r < size_; ++r) {
-      const std::size_t begin = block_begin(r), end = block_begin(r + 1);
-      if (begin == end) continue;
-      const std::vector<char> reply = receive(r, kTagResults);
-      stats_.bytes_received += static_cast<double>(reply.size());
-      const std::size_t head = 1 + sizeof(double);
-      if (reply.size() < head) throw std::runtime_error(fmt::format("rank {} sent no results", r));
-      std::memcpy(&busy[r], reply.data() + 1, sizeof(double));
-      const std::span<const char> body(reply.data() + head, reply.size() - head);
-      if (reply[0] != 1) {
-        if (failure.empty())
-          failure = fmt::format("rank {}: {}", r, std::string(body.begin(), body.end()));
-        continue;
-      }
-      decode_results(body, results + begin, end - begin);
+      if (!sent_to(r)) continue;
+      replies[r] = receive(r, kTagResults);
+      stats_.bytes_received += static_cast<double>(replies[r].size());
     }
     if (error) std::rethrow_exception(error);
-    if (!failure.empty()) throw std::runtime_error(failure);
+    read_replies(batch, replies, bounds, results, busy);
     ++stats_.batches;
     stats_.flights += static_cast<long>(count);
     stats_.busiest_s += *std::max_element(busy.begin(), busy.end());
@@ -130,6 +121,7 @@ class MpiJob::Runner : public FlightRunner {
 
  private:
   int size_;
+  std::uint64_t batches_begun_ = 0;  // The next batch's number, as its messages carry it.
   MpiRunnerStats stats_;
 };
 
@@ -140,9 +132,22 @@ bool MpiJob::launched_by_mpi() {
   return false;
 }
 
+std::string thread_level_problem(int provided) {
+  if (provided >= MPI_THREAD_FUNNELED) return "";
+  return fmt::format(
+      "the MPI library provides thread level {} (MPI_THREAD_SINGLE), and quadtune needs "
+      "MPI_THREAD_FUNNELED ({}): its OpenMP threads fly while the main thread calls MPI",
+      provided, MPI_THREAD_FUNNELED);
+}
+
 MpiJob::MpiJob(int* argc, char*** argv) {
   int provided = 0;
   MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+  // Every rank has the same library, so every rank refuses: none is left waiting for the others.
+  if (const std::string problem = thread_level_problem(provided); !problem.empty()) {
+    MPI_Finalize();
+    throw std::runtime_error(problem);
+  }
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
   if (rank_ == 0) {
@@ -170,24 +175,18 @@ int MpiJob::serve() {
     }
     const std::vector<char> message = receive(0, kTagFly);
     const auto start = std::chrono::steady_clock::now();
-    std::vector<char> reply(1 + sizeof(double), 1);
+    std::uint64_t batch = 0;
+    std::vector<char> reply;
     try {
-      std::int32_t threads = 0;
-      if (message.size() < sizeof threads) throw std::runtime_error("an empty batch message");
-      std::memcpy(&threads, message.data(), sizeof threads);
-      const DecodedFlights flights(
-          std::span<const char>(message.data() + sizeof threads, message.size() - sizeof threads));
+      const BatchMessage m = decode_batch(message);
+      batch = m.batch;
+      const DecodedFlights flights(m.flights);
       std::vector<RolloutResult> results(flights.size());
-      fly_here(flights.inputs(), flights.size(), results.data(), threads);
-      const std::vector<char> bytes = encode_results(results);
-      reply.insert(reply.end(), bytes.begin(), bytes.end());
+      fly_here(flights.inputs(), flights.size(), results.data(), m.threads);
+      reply = encode_reply(batch, seconds_since(start), results);
     } catch (const std::exception& e) {
-      reply.assign(1 + sizeof(double), 0);
-      const std::string what = e.what();
-      reply.insert(reply.end(), what.begin(), what.end());
+      reply = encode_error_reply(batch, seconds_since(start), e.what());
     }
-    const double busy = seconds_since(start);
-    std::memcpy(reply.data() + 1, &busy, sizeof busy);
     MPI_Send(reply.data(), static_cast<int>(reply.size()), MPI_BYTE, 0, kTagResults,
              MPI_COMM_WORLD);
   }

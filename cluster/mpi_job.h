@@ -16,6 +16,7 @@
 
 #include <chrono>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "tuner/flight_runner.h"
@@ -33,6 +34,9 @@ struct MpiRunnerStats {
   double mean_busy_s = 0.0;
 };
 
+// Why the thread level MPI_Init_thread provided will not do (below MPI_THREAD_FUNNELED), or "".
+std::string thread_level_problem(int provided);
+
 class MpiJob {
  public:
   // Whether an MPI launcher started this process (its rank in the environment: OpenMPI's
@@ -40,7 +44,9 @@ class MpiJob {
   // same binary runs as a single process with no MPI start-up at all.
   static bool launched_by_mpi();
 
-  // Joins the job (MPI_Init_thread, funneled: only the main thread calls MPI).
+  // Joins the job (MPI_Init_thread, funneled: only the main thread calls MPI). Throws
+  // std::runtime_error (thread_level_problem) when the library cannot give that level, after
+  // MPI_Finalize.
   MpiJob(int* argc, char*** argv);
   // Rank 0: tells the other ranks to end. Every rank: MPI_Finalize.
   ~MpiJob();
