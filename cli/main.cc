@@ -1,15 +1,22 @@
 // quadtune: tune the gains of a quadrotor sliding-mode controller on a fast simulator.
+#include <chrono>
+#include <cstdlib>
 #include <exception>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <fmt/format.h>
 
 #include "cli/commands.h"
+#include "cli/stop_signal.h"
 #include "cli/usage_error.h"
 #include "core/build_info.h"
+#include "tuner/flight_runner.h"
 #ifdef QUADTUNE_WITH_MPI
 #include "cluster/mpi_job.h"
 #endif
@@ -30,6 +37,50 @@ commands:
 
 Exit codes: 0 success, 1 failure at run time, 2 usage error.
 )";
+
+// A test hook, for the tests that act on a running command from outside (a signal, a killed MPI
+// rank) and must not race its clock: with QUADTUNE_TEST_HOLD_BEFORE_BATCH=N:FILE in the
+// environment, the process (rank 0) creates FILE.held before its Nth batch of flights and waits
+// until FILE exists, or a stop signal came (cli/stop_signal.h), or 120 s passed, before it flies
+// it. The batches before are flown and checkpointed as always.
+class HoldingRunner : public quadtune::FlightRunner {
+ public:
+  HoldingRunner(quadtune::FlightRunner* inner, long batch, std::string file)
+      : inner_(inner), batch_(batch), file_(std::move(file)) {}
+  void fly(const quadtune::RolloutInputs* const* inputs, std::size_t count,
+           quadtune::RolloutResult* results, int threads) override {
+    if (++flown_ == batch_) {
+      std::ofstream(file_ + ".held") << "held before batch " << batch_ << "\n";
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+      while (!std::filesystem::exists(file_) && quadtune::stop_signal() == 0 &&
+             std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+    }
+    if (inner_ != nullptr) {
+      inner_->fly(inputs, count, results, threads);
+    } else {
+      quadtune::fly_here(inputs, count, results, threads);
+    }
+  }
+
+ private:
+  quadtune::FlightRunner* inner_;
+  long batch_;
+  std::string file_;
+  long flown_ = 0;
+};
+
+// The hook QUADTUNE_TEST_HOLD_BEFORE_BATCH asks for around `inner` (nullptr: fly_here), if any.
+std::optional<HoldingRunner> test_hold(quadtune::FlightRunner* inner) {
+  const char* hold = std::getenv("QUADTUNE_TEST_HOLD_BEFORE_BATCH");
+  if (hold == nullptr) return std::nullopt;
+  const std::string spec = hold;
+  const auto colon = spec.find(':');
+  if (colon == std::string::npos) return std::nullopt;
+  return std::optional<HoldingRunner>(
+      std::in_place, inner, std::atol(spec.substr(0, colon).c_str()), spec.substr(colon + 1));
+}
 
 }  // namespace
 
@@ -52,7 +103,8 @@ int main(int argc, char** argv) {
     }
     quadtune::MpiJob& job = *joined;
     if (job.rank() != 0) return job.serve();
-    quadtune::install_flight_runner(&job.runner());
+    std::optional<HoldingRunner> held = test_hold(&job.runner());
+    quadtune::install_flight_runner(held ? &*held : &job.runner());
     const int code = run(argc, argv);
     quadtune::install_flight_runner(nullptr);
     const quadtune::MpiRunnerStats& s = job.stats();
@@ -66,7 +118,11 @@ int main(int argc, char** argv) {
     return code;
   }
 #endif
-  return run(argc, argv);
+  std::optional<HoldingRunner> held = test_hold(nullptr);
+  if (held) quadtune::install_flight_runner(&*held);
+  const int code = run(argc, argv);
+  quadtune::install_flight_runner(nullptr);
+  return code;
 }
 
 namespace {

@@ -3,6 +3,8 @@
 # flight with every file complete (rank 0 exits 143 and says so; mpirun itself exits 1, as OpenMPI
 # does whenever it was signalled); a rank killed mid-run fails the job with mpirun's message naming
 # it, and leaves only complete files, from which --resume ends with the uninterrupted run's files.
+# The rank is killed while rank 0 waits before its third batch (QUADTUNE_TEST_HOLD_BEFORE_BATCH,
+# cli/main.cc), so the run cannot finish first however loaded the machine.
 # Skipped (exit 77) where the binary was built without MPI or mpirun is missing.
 # usage: tests/mpi_signals.sh QUADTUNE_BINARY MPI_BUILD(ON|OFF) MPIEXEC
 set -euo pipefail
@@ -60,15 +62,29 @@ wait "$job" || status=$?
 ((status == 143)) || fail "exit $status after SIGTERM to rank 0, not 143: $(cat "$work/rank0.err")"
 
 # Rank 1 killed: the job fails naming it; what is left resumes to the uninterrupted run.
-start_run dead 3000
-kill -KILL "$(rank_pid "$job" 1)"
+QUADTUNE_TEST_HOLD_BEFORE_BATCH="3:$work/dead.go" \
+  "${launcher[@]}" "$binary" "${tune[@]}" --budget 3000 --out "$work/dead" --checkpoint-seconds 0 \
+  > /dev/null 2> "$work/dead.err" &
+job=$!
+for ((i = 0; i < 600; ++i)); do
+  [[ -f $work/dead.go.held ]] && break
+  sleep 0.05
+done
+[[ -f $work/dead.go.held ]] || fail "rank 0 never reached its third batch: $(cat "$work/dead.err")"
+rank1=""
+for ((i = 0; i < 100; ++i)); do
+  rank1=$(rank_pid "$job" 1)
+  [[ -n $rank1 ]] && break
+  sleep 0.05
+done
+[[ -n $rank1 ]] || fail "no rank 1 among the children of mpirun $job"
+kill -KILL "$rank1"
+touch "$work/dead.go"
 status=0
 wait "$job" || status=$?
 ((status != 0)) || fail "mpirun exited 0 with a rank killed"
 grep -q "rank 1 .*exited on signal 9" "$work/dead.err" || fail "no message names rank 1: $(cat "$work/dead.err")"
-if grep -q '"status": "complete"' "$work/dead/summary.json"; then
-  fail "the run finished before rank 1 was killed; the test needs a longer run"
-fi
+! grep -q '"status": "complete"' "$work/dead/summary.json" || fail "the run finished anyway"
 "$binary" tune --resume "$work/dead" > /dev/null 2> "$work/resume.err" ||
   fail "resume after a dead rank failed: $(cat "$work/resume.err")"
 grep -q "taking over the lock" "$work/resume.err" || fail "the killed run's lock was not taken over"

@@ -387,13 +387,18 @@ TEST_F(Resume, ANewRunRefusesAFolderThatHoldsARunUnlessTold) {
   EXPECT_EQ(history_rows(unfinished), 40);
 }
 
-// SIGTERM (twice) from outside at a moment the test does not choose: once the first
-// checkpoint is on disk.
-TEST_F(Resume, SigtermFromOutsideAtAnyMoment) {
+// SIGTERM (twice) from outside, sent while the run waits before its third batch (two are
+// checkpointed): QUADTUNE_TEST_HOLD_BEFORE_BATCH (cli/main.cc) holds it there until the test lets
+// it go, so that the run cannot finish before the signal however loaded the machine.
+TEST_F(Resume, SigtermFromOutside) {
   const fs::path reference = folder("sigterm_reference"), run = folder("sigterm");
+  const fs::path go = run.parent_path() / "sigterm.go", held = go.string() + ".held";
+  fs::remove(go);
+  fs::remove(held);
   const std::string options = "--budget 1500";
   ASSERT_EQ(quadtune(tune(options, reference)).exit_code, 0);
-  const std::string command = "exec " + std::string(QUADTUNE_BINARY) + " " + tune(options, run) +
+  const std::string command = "QUADTUNE_TEST_HOLD_BEFORE_BATCH=3:" + shell_quote(go.string()) +
+                              " exec " + std::string(QUADTUNE_BINARY) + " " + tune(options, run) +
                               " --checkpoint-seconds 0 >/dev/null 2>&1";
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
@@ -401,16 +406,22 @@ TEST_F(Resume, SigtermFromOutsideAtAnyMoment) {
     execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (history_rows(run) < 20 && std::chrono::steady_clock::now() < deadline) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(held) && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
+  ASSERT_TRUE(fs::exists(held)) << "the run never reached its third batch";
+  const long checkpointed = history_rows(run);
+  EXPECT_GT(checkpointed, 0);
   kill(pid, SIGTERM);
   kill(pid, SIGTERM);  // A second signal does not cut the writes short.
+  std::ofstream(go) << "go\n";
   int status = 0;
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
   EXPECT_EQ(WEXITSTATUS(status), 143);
+  // The batch that was held, flown and written; the run stopped long before its end.
+  EXPECT_GT(history_rows(run), checkpointed);
   EXPECT_LT(history_rows(run), history_rows(reference));
   EXPECT_NE(read(run / "summary.json").find("\"signal\": \"SIGTERM\""), std::string::npos);
   const CommandResult r = quadtune("tune --resume " + shell_quote(run.string()));
