@@ -27,7 +27,7 @@ add_compile_options(-Wno-psabi)
 # compiler's default (also on other processors). Set QUADTUNE_ARCH=x86-64-v3 for a binary that
 # runs on any AVX2 machine, or "" for the compiler's default. Every level computes the same bits
 # (with GCC): no FMA and no auto-vectoriser (below), and Eigen's own SIMD is off, so that its
-# reductions do not follow the vector width (tests/no_fma_check.cmake; README, Build options).
+# reductions do not follow the vector width (tests/no_fma_check.sh; README, Build options).
 set(QUADTUNE_ARCH "auto" CACHE STRING "Target for -march: auto, a level such as x86-64-v3, or empty")
 if(QUADTUNE_ARCH STREQUAL "auto")
   set(QUADTUNE_ARCH "")
@@ -47,7 +47,7 @@ endif()
 # pairs despite -ffp-contract=off (with AVX-512 even under -mno-fma, whose EVEX forms belong to
 # AVX512F), which made a lone rollout differ in the last bit from the same rollout in a batch
 # (tests/batch_rollout_test.cc caught it). The lane code is vectorised by hand, so GCC's
-# auto-vectorisers are off; tests/no_fma_check.cmake checks the binary.
+# auto-vectorisers are off; tests/no_fma_check.sh checks the binary.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_compile_options(-mno-fma -fno-tree-vectorize)
   list(APPEND QUADTUNE_DETERMINISM_FLAGS -mno-fma -fno-tree-vectorize)

@@ -8,7 +8,7 @@ target_link_libraries(quadtune_bench PUBLIC quadtune_tuner quadtune_sim)
 
 # The reference flight once more, compiled as a straightforward build would: -O3 -march=native,
 # which turns FMA contraction, the auto-vectoriser and errno back on (later flags win). Only
-# this object may hold FMA instructions (tests/no_fma_check.cmake skips its functions).
+# this object may hold FMA instructions (tests/no_fma_check.sh skips its functions).
 add_library(quadtune_reference_native OBJECT reference_design_flight.cc)
 target_include_directories(quadtune_reference_native PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(quadtune_reference_native

@@ -4,15 +4,25 @@ include(GoogleTest)
 set(QUADTUNE_TEST_TMPDIR ${CMAKE_BINARY_DIR}/test-tmp)
 file(MAKE_DIRECTORY ${QUADTUNE_TEST_TMPDIR})
 
+# quadtune_test(NAME [SLOW FILTER] LIBRARIES...): tests/NAME.cc against the libraries; the tests
+# that match the gtest filter FILTER get the label "slow", which `ctest -LE slow` leaves out.
 function(quadtune_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "SLOW" "")
   add_executable(${name} ${name}.cc)
-  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${arg_UNPARSED_ARGUMENTS} GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   # A temporary folder per build tree: tests that write under fixed names there cannot collide
   # with the tests of another build of the same checkout running at the same time.
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT "TMPDIR=${QUADTUNE_TEST_TMPDIR}")
+  if(arg_SLOW)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${arg_SLOW}"
+                         PROPERTIES ENVIRONMENT "TMPDIR=${QUADTUNE_TEST_TMPDIR}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${arg_SLOW}"
+                         PROPERTIES ENVIRONMENT "TMPDIR=${QUADTUNE_TEST_TMPDIR}" LABELS slow)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                         PROPERTIES ENVIRONMENT "TMPDIR=${QUADTUNE_TEST_TMPDIR}")
+  endif()
 endfunction()
 
 quadtune_test(vehicle_test quadtune_core)
@@ -56,7 +66,8 @@ quadtune_test(structure_options_test quadtune_cli)
 quadtune_test(plant_file_test quadtune_cli)
 target_compile_definitions(plant_file_test PRIVATE QUADTUNE_BINARY="$<TARGET_FILE:quadtune>")
 add_dependencies(plant_file_test quadtune)
-quadtune_test(identify_test quadtune_identify)
+# The sensor-noise coverage: six fits of seven parameters, the slowest of the identify tests.
+quadtune_test(identify_test SLOW "Identify.StandardDeviationsCover*" quadtune_identify)
 quadtune_test(rollout_faults_test quadtune_tuner)
 quadtune_test(flight_runner_test quadtune_tuner)
 quadtune_test(memory_test quadtune_tuner quadtune_cli)
@@ -76,13 +87,22 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts_check.sh ${PROJECT_SOURCE_DIR}
                    ${Python3_EXECUTABLE})
 endif()
-# No fused multiply-add anywhere in the simulator, whatever QUADTUNE_ARCH is.
+# No fused multiply-add anywhere in the simulator, whatever QUADTUNE_ARCH is; and the check finds
+# the one a sample holds on purpose.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_OBJDUMP)
   foreach(target quadtune batch_rollout_test)
     add_test(NAME NoFusedMultiplyAdd.${target}
-             COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${CMAKE_OBJDUMP} -DBINARY=$<TARGET_FILE:${target}>
-                     -P ${CMAKE_CURRENT_SOURCE_DIR}/no_fma_check.cmake)
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/no_fma_check.sh ${CMAKE_OBJDUMP}
+                     $<TARGET_FILE:${target}>)
   endforeach()
+  add_executable(fma_sample fma_sample.cc)
+  target_compile_options(fma_sample PRIVATE -mfma -ffp-contract=fast)
+  set_target_properties(fma_sample PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  add_test(NAME NoFusedMultiplyAdd.FindsTheOneOfASample
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/no_fma_check.sh ${CMAKE_OBJDUMP}
+                   $<TARGET_FILE:fma_sample>)
+  set_tests_properties(NoFusedMultiplyAdd.FindsTheOneOfASample PROPERTIES
+                       PASS_REGULAR_EXPRESSION "fma_sample: [1-9][0-9]* FMA instructions \\(vfn?m")
 endif()
 
 # Python's own readers (/usr/bin/python3, see the top CMakeLists.txt) and the C++ compiler read
