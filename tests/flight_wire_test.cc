@@ -70,15 +70,20 @@ TEST(FlightWire, DecodedFlightsFlyToTheSameBitsAsTheOriginals) {
   EXPECT_NE(here[0].metrics.rms_position_error_m, here[3].metrics.rms_position_error_m);
 }
 
-TEST(FlightWire, AMessageCutShortIsRefused) {
+// One short flight of the published set, and the pointer a batch of it is.
+struct OneFlight {
   const VehicleParams model = crazyflie2();
-  const QuinticTrajectory trajectory({{0, {0, 0, 0}}, {1, {0, 0, 0.3}}});
+  const QuinticTrajectory trajectory{{{0, {0, 0, 0}}, {1, {0, 0, 0.3}}}};
   const Gains gains = published_gains();
   const Scenario scenario;
   const SimulationOptions options;
   const RolloutInputs in{model, gains, trajectory, scenario, options};
   const RolloutInputs* pointer = &in;
-  std::vector<char> bytes = encode_flights(&pointer, 1);
+};
+
+TEST(FlightWire, AMessageCutShortIsRefused) {
+  const OneFlight flight;
+  std::vector<char> bytes = encode_flights(&flight.pointer, 1);
   bytes.pop_back();
   EXPECT_THROW(DecodedFlights{bytes}, std::runtime_error);
   bytes.push_back(0);
@@ -222,14 +227,8 @@ TEST(FlightWire, EveryReplyIsReadBeforeAFailureIsReported) {
 }
 
 TEST(FlightWire, ABatchCarriesItsNumberAndThreads) {
-  const VehicleParams model = crazyflie2();
-  const QuinticTrajectory trajectory({{0, {0, 0, 0}}, {1, {0, 0, 0.3}}});
-  const Gains gains = published_gains();
-  const Scenario scenario;
-  const SimulationOptions options;
-  const RolloutInputs in{model, gains, trajectory, scenario, options};
-  const RolloutInputs* pointer = &in;
-  const std::vector<char> message = encode_batch(41, 3, &pointer, 1);
+  const OneFlight flight;
+  const std::vector<char> message = encode_batch(41, 3, &flight.pointer, 1);
   const BatchMessage m = decode_batch(message);
   EXPECT_EQ(m.batch, 41u);
   EXPECT_EQ(m.threads, 3);

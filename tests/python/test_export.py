@@ -57,19 +57,30 @@ def compile_and_run(folder, name, source):
     return subprocess.run([executable], capture_output=True, text=True, check=True).stdout.split()
 
 
-class ExportRoundTrip(unittest.TestCase):
+class GainsFileExport(unittest.TestCase):
+    """Exports of a gains file of the AWKWARD gains and the class's EXTRA_LINES, in a scratch
+    folder of the test's own."""
+
+    EXTRA_LINES = []
+
     def setUp(self):
         self.dir = tempfile.TemporaryDirectory()
         self.addCleanup(self.dir.cleanup)
-        self.gains_file = os.path.join(self.dir.name, "awkward.ini")
+        self.gains_file = os.path.join(self.dir.name, "gains.ini")
         with open(self.gains_file, "w") as f:
             f.writelines(f"{name} = {value}\n" for name, value in AWKWARD.items())
-        self.expected = {name: float(value) for name, value in AWKWARD.items()}
+            f.writelines(self.EXTRA_LINES)
 
     def export(self, fmt, *extra):
         result = run("export", "--gains", self.gains_file, "--format", fmt, *extra)
         self.assertEqual(result.returncode, 0, result.stderr)
         return result.stdout
+
+
+class ExportRoundTrip(GainsFileExport):
+    def setUp(self):
+        super().setUp()
+        self.expected = {name: float(value) for name, value in AWKWARD.items()}
 
     def assert_same_bits(self, values):
         self.assertEqual(list(values), NAMES)  # All 14, in index order, nothing else.
@@ -140,25 +151,13 @@ class ExportRoundTrip(unittest.TestCase):
         self.assertTrue(math.isclose(other["b1"], 0.9))
 
 
-class ExportOtherLaw(unittest.TestCase):
+class ExportOtherLaw(GainsFileExport):
     """A gains file of another law comes out with its law and its own gains, in every format."""
 
     EXTRA = {"alpha1": 0.25, "alpha2": 1.5, "alpha3": 1.5, "alpha4": 0.125,
              "beta1": 0.75, "beta2": 0.5, "beta3": 0.5, "beta4": 0.3333333333333333}
-
-    def setUp(self):
-        self.dir = tempfile.TemporaryDirectory()
-        self.addCleanup(self.dir.cleanup)
-        self.gains_file = os.path.join(self.dir.name, "super_twisting.ini")
-        with open(self.gains_file, "w") as f:
-            f.writelines(f"{name} = {value}\n" for name, value in AWKWARD.items())
-            f.write("controller = super-twisting\n")
-            f.writelines(f"{name} = {value!r}\n" for name, value in self.EXTRA.items())
-
-    def export(self, fmt, *extra):
-        result = run("export", "--gains", self.gains_file, "--format", fmt, *extra)
-        self.assertEqual(result.returncode, 0, result.stderr)
-        return result.stdout
+    EXTRA_LINES = ["controller = super-twisting\n",
+                   *(f"{name} = {value!r}\n" for name, value in EXTRA.items())]
 
     def assert_law(self, values):
         self.assertEqual(list(values), ["controller", *NAMES, *self.EXTRA])
@@ -189,7 +188,7 @@ class ExportOtherLaw(unittest.TestCase):
             self.assertEqual(bits(float.fromhex(text)), bits(value), name)
 
 
-class ExportStructure(unittest.TestCase):
+class ExportStructure(GainsFileExport):
     """A set with a controller structure of its own carries every field of ControllerStructure in
     every format, and reads back to the same values; the seed's structure adds nothing."""
 
@@ -203,18 +202,7 @@ class ExportStructure(unittest.TestCase):
                 "max_thrust_fraction": 0.875, "allocation": "desaturate", "yaw_margin": 0.15,
                 "measured_heading": True}
 
-    def setUp(self):
-        self.dir = tempfile.TemporaryDirectory()
-        self.addCleanup(self.dir.cleanup)
-        self.gains_file = os.path.join(self.dir.name, "structure.ini")
-        with open(self.gains_file, "w") as f:
-            f.writelines(f"{name} = {value}\n" for name, value in AWKWARD.items())
-            f.writelines(f"{key} = {value}\n" for key, value in self.KEYS.items())
-
-    def export(self, fmt, *extra):
-        result = run("export", "--gains", self.gains_file, "--format", fmt, *extra)
-        self.assertEqual(result.returncode, 0, result.stderr)
-        return result.stdout
+    EXTRA_LINES = [f"{key} = {value}\n" for key, value in KEYS.items()]
 
     def assert_structure(self, structure):
         self.assertEqual(list(structure), self.FIELDS)
