@@ -76,6 +76,13 @@ class GainsFileExport(unittest.TestCase):
         self.assertEqual(result.returncode, 0, result.stderr)
         return result.stdout
 
+    def run_on_header(self, name, source, *export_options):
+        """Exports the C++ header (with `export_options`), builds `source` after
+        #include <cstdio> and the header, runs it and returns the words it prints."""
+        self.export("cpp", *export_options, "--out", os.path.join(self.dir.name, "exported_gains.h"))
+        return compile_and_run(self.dir.name, name,
+                               '#include <cstdio>\n#include "exported_gains.h"\n' + source)
+
 
 class ExportRoundTrip(GainsFileExport):
     def setUp(self):
@@ -104,11 +111,8 @@ class ExportRoundTrip(GainsFileExport):
         self.assert_same_bits(json.loads(self.export("json")))
 
     def test_cpp_header_compiles_to_the_same_bits(self):
-        header = os.path.join(self.dir.name, "exported_gains.h")
-        self.export("cpp", "--name", "kAwkward", "--out", header)
-        printed = compile_and_run(
-            self.dir.name, "print_gains",
-            '#include <cstdio>\n#include "exported_gains.h"\n'
+        printed = self.run_on_header(
+            "print_gains",
             "static_assert(kAwkward.kd > 0.0);  // A constant expression.\n"
             "int main() {\n"
             "  const quadtune::Gains& g = kAwkward;\n"
@@ -116,7 +120,7 @@ class ExportRoundTrip(GainsFileExport):
             '  for (double v : g.k) std::printf("%a\\n", v);\n'
             '  for (double v : g.lambda) std::printf("%a\\n", v);\n'
             '  for (double v : g.b) std::printf("%a\\n", v);\n'
-            "}\n")
+            "}\n", "--name", "kAwkward")
         self.assert_same_bits(dict(zip(NAMES, map(float.fromhex, printed))))
 
     def test_cpp_header_says_it_needs_cpp20(self):
@@ -174,11 +178,8 @@ class ExportOtherLaw(GainsFileExport):
         self.assert_law(json.loads(self.export("json")))
 
     def test_cpp_header_holds_the_law(self):
-        header = os.path.join(self.dir.name, "exported_gains.h")
-        self.export("cpp", "--out", header)
-        printed = compile_and_run(
-            self.dir.name, "print_law",
-            '#include <cstdio>\n#include "exported_gains.h"\n'
+        printed = self.run_on_header(
+            "print_law",
             "static_assert(kExportedGains.controller ==\n"
             "              quadtune::ControllerKind::kSuperTwisting);\n"
             "int main() {\n"
@@ -233,11 +234,8 @@ class ExportStructure(GainsFileExport):
         self.assert_structure(document["structure"])
 
     def test_cpp_header_holds_the_structure(self):
-        header = os.path.join(self.dir.name, "exported_gains.h")
-        self.export("cpp", "--out", header)
-        printed = compile_and_run(
-            self.dir.name, "print_structure",
-            '#include <cstdio>\n#include "exported_gains.h"\n'
+        printed = self.run_on_header(
+            "print_structure",
             "static_assert(kExportedGains.structure.allocation ==\n"
             "              quadtune::AllocationMode::kDesaturate);\n"
             "int main() {\n"
