@@ -18,6 +18,7 @@
 #include <omp.h>
 
 #include "cli/usage_error.h"
+#include "core/file_checks.h"
 #include "core/nearest_name.h"
 #include "core/text_fields.h"
 
@@ -229,6 +230,15 @@ void check_command_line(const po::parsed_options& parsed, const po::options_desc
           quote(join(o.original_tokens.empty() ? o.value : o.original_tokens, " "))));
     }
     const po::option_description* option = all.find_nothrow(o.string_key, false);
+    // "--out --gains=x": the word after an option that needs a value is another option, not the
+    // value (Boost takes it as one; `out=True` in Python gave a file of that name).
+    if (option != nullptr && option->semantic()->min_tokens() > 0 &&
+        o.original_tokens.size() == 2 && o.original_tokens[1].rfind("--", 0) == 0) {
+      throw UsageError(fmt::format(
+          "option '{}' needs a value: the word after it, {}, is an option (a value that starts "
+          "with '--' is given as --{}=VALUE)",
+          o.string_key, quote(o.original_tokens[1]), o.string_key));
+    }
     if (option == nullptr || is_list(*option) || option->semantic()->max_tokens() == 0) continue;
     auto [it, first] = seen.emplace(o.string_key, o.value);
     if (!first) {
@@ -447,6 +457,13 @@ void parse_config_text(const std::string& text, const std::string& where,
         throw UsageError(fmt::format("{}: key {}: write the key without '--', as '{} = {}'", at,
                                      quote(key), bare(key), value));
       }
+      // A command's config file has its keys in --help; a gains or plant file's are listed here.
+      if (command_line_only == nullptr && nearest_option(key, description).empty()) {
+        std::vector<std::string> keys;
+        for (const auto& known : description.options()) keys.push_back(known->long_name());
+        throw UsageError(fmt::format("{}: unknown key {}; the keys it may hold: {}", at, quote(key),
+                                     join(keys, ", ")));
+      }
       throw UsageError(unknown_message(at + ": unknown key", key, description));
     }
     // Values from two files would not combine: the first file's would win unseen.
@@ -499,14 +516,11 @@ void parse_config_file(const std::string& path, const po::options_description& d
                        const po::options_description* command_line_only,
                        ConfigKeyPlaces* earlier_files) {
   const std::string where = fmt::format("{} {}", kind, quote(path));
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
   if (path.empty()) throw UsageError(fmt::format("{}: no file name given", where));
-  if (!std::filesystem::exists(status)) {
-    throw UsageError(fmt::format("{} does not exist (a readable text file is needed)", where));
-  }
-  if (std::filesystem::is_directory(status)) {
-    throw UsageError(fmt::format("{} is a folder, not a file", where));
+  if (const std::string reason = unreadable_file_reason(path); !reason.empty()) {
+    throw UsageError(
+        fmt::format("{} {}{}", where, reason,
+                    reason == "does not exist" ? " (a readable text file is needed)" : ""));
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {

@@ -120,6 +120,23 @@ std::vector<std::string> resume_arguments(const po::variables_map& vm,
         "before anything else); start the run without --resume",
         quote(dir), command));
   }
+  // config.ini's first line names the command that wrote it ("# quadtune pareto options"): a
+  // folder of the other command is said to be one, not read key by key as this command's.
+  std::ifstream config(dir + "/config.ini");
+  std::string first;
+  std::getline(config, first);
+  const std::string prefix = "# quadtune ", suffix = " options";
+  if (first.rfind(prefix, 0) == 0 && first.size() > prefix.size() + suffix.size() &&
+      first.compare(first.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    const std::string writer =
+        first.substr(prefix.size(), first.size() - prefix.size() - suffix.size());
+    if (writer != command) {
+      throw UsageError(fmt::format(
+          "option 'resume' = {}: this folder holds a {} run, not a {} run; resume it with "
+          "quadtune {} --resume {}",
+          quote(dir), writer, command, writer, shell_quote(dir)));
+    }
+  }
   std::vector<std::string> args = {"--config", dir + "/config.ini", "--out", dir};
   for (const std::string& name : kept) {
     if (vm.count(name) && !vm[name].defaulted()) {
@@ -137,9 +154,15 @@ std::vector<std::string> resume_arguments(const po::variables_map& vm,
   return args;
 }
 
+std::string start_afresh_advice(const std::string& command, const std::string& out) {
+  return fmt::format(
+      "start it afresh, replacing its files: quadtune {} --config {} --out {} --overwrite", command,
+      shell_quote(out + "/config.ini"), shell_quote(out));
+}
+
 void check_logged_options(const std::vector<std::string>& logged_comments,
                           const std::vector<std::string>& header, const std::string& out,
-                          const std::string& file) {
+                          const std::string& file, const std::string& command) {
   std::vector<std::string> logged, now;
   for (const std::string& line : logged_comments) {
     if (line.rfind("config ", 0) == 0) logged.push_back(line);
@@ -149,9 +172,8 @@ void check_logged_options(const std::vector<std::string>& logged_comments,
   }
   if (logged != now) {
     throw std::runtime_error(fmt::format(
-        "cannot resume {}: {} was written with other options than config.ini now gives ({}); "
-        "start the run again without --resume",
-        quote(out), file, first_difference(logged, now)));
+        "cannot resume {}: {} was written with other options than config.ini now gives ({}); {}",
+        quote(out), file, first_difference(logged, now), start_afresh_advice(command, out)));
   }
 }
 

@@ -237,11 +237,10 @@ int run_tune(const CommandContext& context) {
       try {
         log = read_history(dir + "history.csv", job.flight.gains);
       } catch (const std::runtime_error& e) {
-        throw std::runtime_error(
-            fmt::format("cannot resume {}: {}; start the run again without --resume",
-                        quote(job.out), e.what()));
+        throw std::runtime_error(fmt::format("cannot resume {}: {}; {}", quote(job.out), e.what(),
+                                             start_afresh_advice("tune", job.out)));
       }
-      check_logged_options(log.comments, header, job.out, "history.csv");
+      check_logged_options(log.comments, header, job.out, "history.csv", "tune");
     }
     const long rows = static_cast<long>(log.rows.size());
     if (holds_complete_run(job.out, rows) && fs::exists(dir + "best_gains.ini")) {
@@ -368,7 +367,8 @@ int run_tune(const CommandContext& context) {
     try {
       outcome = run_tune(evaluator, space, job.settings, recorder);
     } catch (const ReplayMismatch& e) {
-      throw std::runtime_error(fmt::format("cannot resume {}: {}", quote(job.out), e.what()));
+      throw std::runtime_error(fmt::format("cannot resume {}: {}; {}", quote(job.out), e.what(),
+                                           start_afresh_advice("tune", job.out)));
     }
     recorder.finish();
   }
@@ -400,13 +400,12 @@ int run_tune(const CommandContext& context) {
   fmt::print(out, "{}\n", published_comparison_line(best, published, static_cast<int>(scenarios)));
   if (complete) {
     const OptimizerResult& search = outcome->search;
-    fmt::print(out, "search stopped: {} ({}) after {} of {} rollouts\n",
-               to_string(search.stop_reason), search.detail, search.evaluations * scenarios,
-               job.settings.budget_rollouts);
+    fmt::print(out, "search stopped: {} after {} of {} rollouts\n", stop_description(search),
+               search.evaluations * scenarios, job.settings.budget_rollouts);
     if (outcome->refine) {
-      fmt::print(out, "refined by {} from the search's best: {} ({}) after {} rollouts\n",
-                 job.settings.refine_algorithm, to_string(outcome->refine->stop_reason),
-                 outcome->refine->detail, outcome->refine->evaluations * scenarios);
+      fmt::print(out, "refined by {} from the search's best: {} after {} rollouts\n",
+                 job.settings.refine_algorithm, stop_description(*outcome->refine),
+                 outcome->refine->evaluations * scenarios);
     }
   }
   if (complete && outcome->polish) fmt::print(out, "{}\n", polish_summary_line(*outcome->polish));

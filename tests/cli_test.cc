@@ -181,7 +181,9 @@ TEST(Cli, TuneSaysWhyTheSearchStoppedAndNamesEveryFileItWrote) {
   const CommandResult r =
       quadtune(short_tune("--algo bobyqa --budget 2000", "quadtune_cli_stop_reason"));
   ASSERT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_NE(r.out.find("search stopped: converged (NLopt "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("search stopped: converged ("), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("ROUNDOFF_LIMITED"), std::string::npos)
+      << r.out;  // NLopt's words, not ours.
   const auto at = r.out.find("search stopped:");
   ASSERT_NE(at, std::string::npos);
   const std::string line = r.out.substr(at, r.out.find('\n', at) - at);

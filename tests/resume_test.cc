@@ -57,8 +57,8 @@ std::string comparable_summary(const fs::path& dir) {
   return out;
 }
 
-const std::vector<std::string> kRunFiles = {"history.csv",    "best_gains.ini", "config.ini",
-                                            "scenario.ini",   "validation.csv", "validation.ini",
+const std::vector<std::string> kRunFiles = {"history.csv",  "best_gains.ini", "config.ini",
+                                            "scenario.ini", "validation.csv", "validation.ini",
                                             "summary.json"};
 
 void expect_same_run(const fs::path& expected, const fs::path& actual) {
@@ -131,8 +131,8 @@ TEST_F(Resume, BobyqaResumesToTheFilesOfTheUninterruptedRun) {
 
 TEST_F(Resume, APolishInterruptedHalfwayResumes) {
   // 70 search evaluations, then the polish: stopped inside it.
-  interrupt_and_resume("--budget 100 --refine none --polish --polish-share 0.3 --free kp,kd,k1",
-                       73, "polish");
+  interrupt_and_resume("--budget 100 --refine none --polish --polish-share 0.3 --free kp,kd,k1", 73,
+                       "polish");
 }
 
 TEST_F(Resume, ARefinementInterruptedHalfwayResumes) {
@@ -333,6 +333,16 @@ TEST_F(Resume, AnEditedHistoryIsARunTimeErrorNamingTheEvaluation) {
     EXPECT_EQ(r.exit_code, 1) << r.out;
     EXPECT_NE(r.out.find("other options"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("budget = 151"), std::string::npos) << r.out;
+    // The advice is a command that works: the run started afresh from its config.ini.
+    const std::string advice = "start it afresh, replacing its files: quadtune ";
+    const auto at = r.out.find(advice);
+    ASSERT_NE(at, std::string::npos) << r.out;
+    const std::string command =
+        r.out.substr(at + advice.size(), r.out.find('\n', at) - at - advice.size());
+    EXPECT_EQ(command, "tune --config '" + (run / "config.ini").string() + "' --out '" +
+                           run.string() + "' --overwrite");
+    EXPECT_EQ(quadtune(command).exit_code, 0);
+    EXPECT_EQ(history_rows(run), 151);
   }
 }
 
@@ -377,13 +387,19 @@ TEST_F(Resume, ANewRunRefusesAFolderThatHoldsARunUnlessTold) {
   EXPECT_EQ(history_rows(unfinished), 40);
 }
 
-// SIGTERM (twice) from outside at a moment the test does not choose: once the first
-// checkpoint is on disk.
-TEST_F(Resume, SigtermFromOutsideAtAnyMoment) {
+// SIGTERM (twice) from outside, sent while the run waits before its fourth batch (the start
+// gains' flights that set the tracking scales and the published set's come first, then one
+// generation, checkpointed): QUADTUNE_TEST_HOLD_BEFORE_BATCH (cli/main.cc) holds it there until the test lets
+// it go, so that the run cannot finish before the signal however loaded the machine.
+TEST_F(Resume, SigtermFromOutside) {
   const fs::path reference = folder("sigterm_reference"), run = folder("sigterm");
+  const fs::path go = run.parent_path() / "sigterm.go", held = go.string() + ".held";
+  fs::remove(go);
+  fs::remove(held);
   const std::string options = "--budget 1500";
   ASSERT_EQ(quadtune(tune(options, reference)).exit_code, 0);
-  const std::string command = "exec " + std::string(QUADTUNE_BINARY) + " " + tune(options, run) +
+  const std::string command = "QUADTUNE_TEST_HOLD_BEFORE_BATCH=4:" + shell_quote(go.string()) +
+                              " exec " + std::string(QUADTUNE_BINARY) + " " + tune(options, run) +
                               " --checkpoint-seconds 0 >/dev/null 2>&1";
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
@@ -391,16 +407,22 @@ TEST_F(Resume, SigtermFromOutsideAtAnyMoment) {
     execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (history_rows(run) < 20 && std::chrono::steady_clock::now() < deadline) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(held) && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
+  ASSERT_TRUE(fs::exists(held)) << "the run never reached its fourth batch";
+  const long checkpointed = history_rows(run);
+  EXPECT_GT(checkpointed, 0);
   kill(pid, SIGTERM);
   kill(pid, SIGTERM);  // A second signal does not cut the writes short.
+  std::ofstream(go) << "go\n";
   int status = 0;
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
   EXPECT_EQ(WEXITSTATUS(status), 143);
+  // The batch that was held, flown and written; the run stopped long before its end.
+  EXPECT_GT(history_rows(run), checkpointed);
   EXPECT_LT(history_rows(run), history_rows(reference));
   EXPECT_NE(read(run / "summary.json").find("\"signal\": \"SIGTERM\""), std::string::npos);
   const CommandResult r = quadtune("tune --resume " + shell_quote(run.string()));

@@ -40,31 +40,54 @@ def run(*args):
     return subprocess.run([BINARY, *args], capture_output=True, text=True, check=False)
 
 
-def compile_and_run(folder, name, source):
-    """Builds `source` against the library's headers and an exported header in `folder`, runs
-    it and returns the words it prints."""
+def compile_command(folder, name, source, standard="c++20"):
     program = os.path.join(folder, f"{name}.cc")
     with open(program, "w") as f:
         f.write(source)
     executable = os.path.join(folder, name)
-    subprocess.run([CXX, "-std=c++20", "-Wall", "-Werror", "-I", SOURCE_DIR, "-I", folder,
-                    program, "-o", executable], check=True)
+    return [CXX, f"-std={standard}", "-Wall", "-Werror", "-I", SOURCE_DIR, "-I", folder, program,
+            "-o", executable], executable
+
+
+def compile_and_run(folder, name, source):
+    """Builds `source` against the library's headers and an exported header in `folder`, runs
+    it and returns the words it prints."""
+    command, executable = compile_command(folder, name, source)
+    subprocess.run(command, check=True)
     return subprocess.run([executable], capture_output=True, text=True, check=True).stdout.split()
 
 
-class ExportRoundTrip(unittest.TestCase):
+class GainsFileExport(unittest.TestCase):
+    """Exports of a gains file of the AWKWARD gains and the class's EXTRA_LINES, in a scratch
+    folder of the test's own."""
+
+    EXTRA_LINES = []
+
     def setUp(self):
         self.dir = tempfile.TemporaryDirectory()
         self.addCleanup(self.dir.cleanup)
-        self.gains_file = os.path.join(self.dir.name, "awkward.ini")
+        self.gains_file = os.path.join(self.dir.name, "gains.ini")
         with open(self.gains_file, "w") as f:
             f.writelines(f"{name} = {value}\n" for name, value in AWKWARD.items())
-        self.expected = {name: float(value) for name, value in AWKWARD.items()}
+            f.writelines(self.EXTRA_LINES)
 
     def export(self, fmt, *extra):
         result = run("export", "--gains", self.gains_file, "--format", fmt, *extra)
         self.assertEqual(result.returncode, 0, result.stderr)
         return result.stdout
+
+    def run_on_header(self, name, source, *export_options):
+        """Exports the C++ header (with `export_options`), builds `source` after
+        #include <cstdio> and the header, runs it and returns the words it prints."""
+        self.export("cpp", *export_options, "--out", os.path.join(self.dir.name, "exported_gains.h"))
+        return compile_and_run(self.dir.name, name,
+                               '#include <cstdio>\n#include "exported_gains.h"\n' + source)
+
+
+class ExportRoundTrip(GainsFileExport):
+    def setUp(self):
+        super().setUp()
+        self.expected = {name: float(value) for name, value in AWKWARD.items()}
 
     def assert_same_bits(self, values):
         self.assertEqual(list(values), NAMES)  # All 14, in index order, nothing else.
@@ -88,11 +111,8 @@ class ExportRoundTrip(unittest.TestCase):
         self.assert_same_bits(json.loads(self.export("json")))
 
     def test_cpp_header_compiles_to_the_same_bits(self):
-        header = os.path.join(self.dir.name, "exported_gains.h")
-        self.export("cpp", "--name", "kAwkward", "--out", header)
-        printed = compile_and_run(
-            self.dir.name, "print_gains",
-            '#include <cstdio>\n#include "exported_gains.h"\n'
+        printed = self.run_on_header(
+            "print_gains",
             "static_assert(kAwkward.kd > 0.0);  // A constant expression.\n"
             "int main() {\n"
             "  const quadtune::Gains& g = kAwkward;\n"
@@ -100,8 +120,25 @@ class ExportRoundTrip(unittest.TestCase):
             '  for (double v : g.k) std::printf("%a\\n", v);\n'
             '  for (double v : g.lambda) std::printf("%a\\n", v);\n'
             '  for (double v : g.b) std::printf("%a\\n", v);\n'
-            "}\n")
+            "}\n", "--name", "kAwkward")
         self.assert_same_bits(dict(zip(NAMES, map(float.fromhex, printed))))
+
+    def test_cpp_header_says_it_needs_cpp20(self):
+        header = os.path.join(self.dir.name, "exported_gains.h")
+        self.export("cpp", "--out", header)
+        with open(header) as f:
+            self.assertIn("C++20", f.read())
+        command, _ = compile_command(self.dir.name, "cpp17", '#include "exported_gains.h"\n'
+                                     "int main() {}\n", standard="c++17")
+        result = subprocess.run(command, capture_output=True, text=True, check=False)
+        self.assertNotEqual(result.returncode, 0)
+        self.assertIn("this header needs C++20 (-std=c++20)", result.stderr)
+
+    def test_ros_node_names_yaml_would_read_as_booleans_or_null_stay_names(self):
+        for name in ["on", "no", "Yes", "y", "OFF", "null", "true"]:
+            document = yaml.safe_load(self.export("ros-yaml", "--name", name))
+            self.assertEqual(list(document), [name], name)
+            self.assert_same_bits(document[name])
 
     def test_out_writes_the_same_text_as_stdout(self):
         path = os.path.join(self.dir.name, "gains.yaml")
@@ -118,25 +155,13 @@ class ExportRoundTrip(unittest.TestCase):
         self.assertTrue(math.isclose(other["b1"], 0.9))
 
 
-class ExportOtherLaw(unittest.TestCase):
+class ExportOtherLaw(GainsFileExport):
     """A gains file of another law comes out with its law and its own gains, in every format."""
 
     EXTRA = {"alpha1": 0.25, "alpha2": 1.5, "alpha3": 1.5, "alpha4": 0.125,
              "beta1": 0.75, "beta2": 0.5, "beta3": 0.5, "beta4": 0.3333333333333333}
-
-    def setUp(self):
-        self.dir = tempfile.TemporaryDirectory()
-        self.addCleanup(self.dir.cleanup)
-        self.gains_file = os.path.join(self.dir.name, "super_twisting.ini")
-        with open(self.gains_file, "w") as f:
-            f.writelines(f"{name} = {value}\n" for name, value in AWKWARD.items())
-            f.write("controller = super-twisting\n")
-            f.writelines(f"{name} = {value!r}\n" for name, value in self.EXTRA.items())
-
-    def export(self, fmt, *extra):
-        result = run("export", "--gains", self.gains_file, "--format", fmt, *extra)
-        self.assertEqual(result.returncode, 0, result.stderr)
-        return result.stdout
+    EXTRA_LINES = ["controller = super-twisting\n",
+                   *(f"{name} = {value!r}\n" for name, value in EXTRA.items())]
 
     def assert_law(self, values):
         self.assertEqual(list(values), ["controller", *NAMES, *self.EXTRA])
@@ -153,11 +178,8 @@ class ExportOtherLaw(unittest.TestCase):
         self.assert_law(json.loads(self.export("json")))
 
     def test_cpp_header_holds_the_law(self):
-        header = os.path.join(self.dir.name, "exported_gains.h")
-        self.export("cpp", "--out", header)
-        printed = compile_and_run(
-            self.dir.name, "print_law",
-            '#include <cstdio>\n#include "exported_gains.h"\n'
+        printed = self.run_on_header(
+            "print_law",
             "static_assert(kExportedGains.controller ==\n"
             "              quadtune::ControllerKind::kSuperTwisting);\n"
             "int main() {\n"
@@ -165,6 +187,84 @@ class ExportOtherLaw(unittest.TestCase):
             "}\n")
         for (name, value), text in zip(self.EXTRA.items(), printed):
             self.assertEqual(bits(float.fromhex(text)), bits(value), name)
+
+
+class ExportStructure(GainsFileExport):
+    """A set with a controller structure of its own carries every field of ControllerStructure in
+    every format, and reads back to the same values; the seed's structure adds nothing."""
+
+    FIELDS = ["max_tilt_deg", "thrust_priority", "max_thrust_fraction", "horizontal_margin",
+              "allocation", "yaw_margin", "yaw_margin_ramp_deg", "measured_heading"]
+    # The gains file's keys and what ControllerStructure holds for them (angles in degrees, as
+    # the file has them).
+    KEYS = {"tilt-limit": "40", "thrust-priority": "true", "thrust-budget": "0.875",
+            "horizontal-margin": "0.125", "allocation": "desaturate", "yaw-margin": "0.15",
+            "yaw-margin-ramp": "45", "heading": "measured"}
+    EXPECTED = {"max_tilt_deg": 40.0, "thrust_priority": True, "max_thrust_fraction": 0.875,
+                "horizontal_margin": 0.125, "allocation": "desaturate", "yaw_margin": 0.15,
+                "yaw_margin_ramp_deg": 45.0, "measured_heading": True}
+
+    EXTRA_LINES = [f"{key} = {value}\n" for key, value in KEYS.items()]
+
+    def assert_structure(self, structure):
+        self.assertEqual(list(structure), self.FIELDS)
+        for name, value in self.EXPECTED.items():
+            self.assertIs(type(structure[name]), type(value), name)
+            if isinstance(value, float):
+                self.assertEqual(bits(structure[name]), bits(value), name)
+            else:
+                self.assertEqual(structure[name], value, name)
+
+    def assert_gains(self, values):
+        for name in NAMES:
+            self.assertEqual(bits(values[name]), bits(float(AWKWARD[name])), name)
+
+    def test_every_text_format_reads_back_to_the_structure(self):
+        node = yaml.safe_load(self.export("ros-yaml"))["smc_controller"]
+        self.assertEqual(list(node), [*NAMES, "structure"])
+        self.assert_gains(node)
+        self.assert_structure(node["structure"])
+        namespace = {}
+        exec(compile(self.export("python"), "gains.py", "exec"), {}, namespace)
+        self.assertEqual(list(namespace), [*NAMES, *self.FIELDS])
+        self.assert_gains(namespace)
+        self.assert_structure({name: namespace[name] for name in self.FIELDS})
+        document = json.loads(self.export("json"))
+        self.assertEqual(list(document), [*NAMES, "structure"])
+        self.assert_gains(document)
+        self.assert_structure(document["structure"])
+
+    def test_cpp_header_holds_the_structure(self):
+        printed = self.run_on_header(
+            "print_structure",
+            "static_assert(kExportedGains.structure.allocation ==\n"
+            "              quadtune::AllocationMode::kDesaturate);\n"
+            "int main() {\n"
+            "  const quadtune::ControllerStructure& s = kExportedGains.structure;\n"
+            '  std::printf("%a %d %a %a %d %a %a %a\\n", s.max_tilt_deg, s.thrust_priority,\n'
+            "              s.max_thrust_fraction, s.yaw_margin, s.measured_heading, kExportedGains.kd,\n"
+            "              s.horizontal_margin, s.yaw_margin_ramp_deg);\n"
+            "}\n")
+        e = self.EXPECTED
+        self.assertEqual([printed[1], printed[4]], ["1", "1"])  # thrust_priority, measured_heading.
+        for text, value in zip(printed[0:1] + printed[2:4] + printed[5:],
+                               [e["max_tilt_deg"], e["max_thrust_fraction"], e["yaw_margin"],
+                                float(AWKWARD["kd"]), e["horizontal_margin"],
+                                e["yaw_margin_ramp_deg"]]):
+            self.assertEqual(bits(float.fromhex(text)), bits(value), text)
+
+    def test_the_seed_structure_adds_nothing(self):
+        seed = os.path.join(self.dir.name, "seed.ini")
+        with open(seed, "w") as f:
+            f.writelines(f"{name} = {value}\n" for name, value in AWKWARD.items())
+        with open(self.gains_file, "w") as f:
+            f.writelines(f"{name} = {value}\n" for name, value in AWKWARD.items())
+            f.write("tilt-limit = 90\nallocation = clamp\n")  # The seed's values, written out.
+        for fmt in ["ros-yaml", "python", "json", "cpp"]:
+            # Past the first line, the comment that names the gains file.
+            self.assertEqual(self.export(fmt).split("\n", 1)[1],
+                             run("export", "--gains", seed, "--format", fmt).stdout.split("\n", 1)[1],
+                             fmt)
 
 
 class ExportErrors(unittest.TestCase):
@@ -194,6 +294,14 @@ class ExportErrors(unittest.TestCase):
                                     "option 'gains'", "lacks kd")
             self.expect_usage_error(["--format", "cpp", "--name", "1st"], "option 'name' = '1st'",
                                     "a letter, then letters, digits or '_'")
+            self.expect_usage_error(["--format", "cpp", "--name", "int"],
+                                    "option 'name' = 'int': a C++ keyword")
+            self.expect_usage_error(["--format", "cpp", "--name", "and"],
+                                    "option 'name' = 'and': a C++ keyword")
+            self.expect_usage_error(["--format", "cpp", "--name", "std"], "option 'name' = 'std'",
+                                    "a namespace the header uses")
+            self.expect_usage_error(["--format", "cpp", "--name", "my__gains"],
+                                    "reserved to the C++ implementation")
             self.expect_usage_error(["--format", "json", "--name", "x"],
                                     "option 'name' with --format json", "ros-yaml", "cpp")
             self.expect_usage_error(["--format", "json", "--out", scratch], "option 'out'",
