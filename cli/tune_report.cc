@@ -58,8 +58,10 @@ std::string tune_report(const Evaluation& best, const Evaluation& published, int
   std::string out;
   if (v != nullptr) {
     for (int k = 0; k < v->scenarios; ++k) {
+      // The nominal plant and it with sensor noise only; the held-out plants, trajectories and
+      // wide plants are the verdict's line.
       const ScenarioKind kind = v->kind(k);
-      if (kind == ScenarioKind::kPerturbed) continue;
+      if (kind != ScenarioKind::kNominal && kind != ScenarioKind::kNominalWithSensorNoise) continue;
       const SweepRow &b = v->best(k), &p = v->published(k);
       out += comparison(
           kind == ScenarioKind::kNominal ? "the nominal plant, as the seed flew it:"

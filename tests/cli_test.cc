@@ -403,6 +403,14 @@ TEST(Cli, PresetsSitBeneathTheCommandLine) {
       "tune --scenarios 3 --validation-trajectories 1 --validation-wide-plants 1" + small +
       (dir / "robust").string());
   ASSERT_EQ(robust.exit_code, 0) << robust.out;
+  // Three tables: the nominal plant, it with sensor noise, the training mean; the held-out
+  // trajectory and wide plant are counted in the verdict, not tabled as the nominal plant.
+  std::size_t tables = 0;
+  for (auto at = robust.out.find("\n  status "); at != std::string::npos;
+       at = robust.out.find("\n  status ", at + 1)) {
+    ++tables;
+  }
+  EXPECT_EQ(tables, 3u) << robust.out;
   const std::string config = file_text(dir / "robust" / "config.ini");
   for (const char* line :
        {"preset = robust\n", "structure = flight-stack\n", "tracking-scales = reference\n",
