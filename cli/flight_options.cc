@@ -246,7 +246,7 @@ po::options_description flight_options() {
 std::string trajectory_specs_help() {
   std::string text =
       "Trajectories (--trajectory SPEC): stop-and-go through waypoints, from the ground below the "
-      "first\n(the README, simulate, says what each flies); every key at its default:\n";
+      "first\n(docs/simulate.md says what each flies); every key at its default:\n";
   for (const std::string& form : trajectory_spec_forms()) text += "  " + form + "\n";
   return text;
 }

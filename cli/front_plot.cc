@@ -17,7 +17,7 @@ namespace quadtune {
 namespace {
 
 std::string python() {
-  // Debian's interpreter first: Debian installs matplotlib for it (README, Python).
+  // Debian's interpreter first: Debian installs matplotlib for it (docs/python.md).
   return std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
 }
 

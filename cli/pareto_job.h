@@ -24,7 +24,7 @@ po::options_description pareto_output_options();
 // scenario-set, cost and flight options.
 po::options_description pareto_configurable_options();
 
-// The default objectives: what a user trades by eye (README, "pareto"). Heading belongs with
+// The default objectives: what a user trades by eye (docs/pareto.md). Heading belongs with
 // tracking: the position error alone lets the yaw wander by half a radian (the outer loop finds
 // the position through the rotated tilt), as the cost's heading term says too.
 inline constexpr const char* kDefaultObjectives = "tracking,heading,chattering,saturation";

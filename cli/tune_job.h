@@ -32,7 +32,7 @@ po::options_description tune_configurable_options();
 
 // The default tune's training plants: the nominal plant, the nominal plant with a Crazyflie's
 // sensor noise, the hardest corner of the perturbation box and five random perturbed plants
-// (README, "The default tune").
+// (docs/tune.md, "The default tune").
 inline constexpr int kDefaultTrainingPlants = 8;
 
 struct TuneJob {

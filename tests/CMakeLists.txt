@@ -162,3 +162,25 @@ add_test(NAME mpi.signals_and_a_dead_rank
                  ${quadtune_build_mpi} "${MPIEXEC_EXECUTABLE}")
 set_tests_properties(mpi.signals_and_a_dead_rank PROPERTIES SKIP_RETURN_CODE 77
                      ENVIRONMENT "TMPDIR=${QUADTUNE_TEST_TMPDIR}")
+
+# Every example of the README and of docs/, run in the order written on small budgets
+# (tests/docs_examples.py), a test per page.
+if(Python3_Interpreter_FOUND)
+  set(docs_without)
+  if(NOT quadtune_build_mpi)
+    list(APPEND docs_without mpi)
+  endif()
+  if(NOT TARGET _quadtune)
+    list(APPEND docs_without python)
+  endif()
+  list(JOIN docs_without "," docs_without)
+  file(GLOB docs_pages CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/docs/*.md)
+  foreach(page README.md ${docs_pages})
+    get_filename_component(name ${page} NAME_WE)
+    add_test(NAME docs.${name}
+             COMMAND ${Python3_EXECUTABLE} -B ${CMAKE_CURRENT_SOURCE_DIR}/docs_examples.py
+                     --repo ${PROJECT_SOURCE_DIR} --build ${PROJECT_BINARY_DIR}
+                     --binary $<TARGET_FILE:quadtune> --without=${docs_without}
+                     --scratch ${CMAKE_CURRENT_BINARY_DIR}/docs_examples/${name} ${page})
+  endforeach()
+endif()

@@ -112,8 +112,8 @@ TEST(SmcController, ReportsTheCommandedTilt) {
   EXPECT_EQ(pinned.update(at_rest({-0.03, 0, 1}), hover_at({0, 0, 1})).commanded_tilt_sin2, 1.0);
 }
 
-// The clamps an optimiser could pin, and why each is or is not a loophole (README, "What the
-// cost cannot be gamed by"). The asin clamp is closed by the commanded-tilt constraint
+// The clamps an optimiser could pin, and why each is or is not a loophole (docs/tune.md,
+// "Constraints and loopholes"). The asin clamp is closed by the commanded-tilt constraint
 // (tests/tune_test.cc) and the u1 guard by the half-weight floor (above). The tilt-cosine guard
 // of the z law cannot bind in a flight that is still flying: it acts beyond 89.9999 deg of tilt,
 // and the rollout has failed at --max-tilt (80 deg by default, at most 90) long before.
