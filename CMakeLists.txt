@@ -1,25 +1,33 @@
 cmake_minimum_required(VERSION 3.22)
 project(quadtune VERSION 0.1.0 LANGUAGES CXX)
 
-# Release unless told otherwise: the simulator is the product and is slow without optimisation.
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# Release unless told otherwise, when quadtune is the project being built (as a subproject the
+# including project's build type stands): the simulator is the product and is slow without
+# optimisation.
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+option(QUADTUNE_BUILD_TESTS "Build the tests (GoogleTest)" ${PROJECT_IS_TOP_LEVEL})
+option(QUADTUNE_BUILD_BENCHMARKS "Build the Google Benchmark target" ${PROJECT_IS_TOP_LEVEL})
 
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# The flags of quadtune's own targets, linked by quadtune_core for the build tree only (a
+# BUILD_INTERFACE), so that every target that links a library of the project compiles with them
+# and no project that uses the installed package or includes this one does (cmake/install.cmake
+# says what the package requires of its users instead).
+add_library(quadtune_build_flags INTERFACE)
 # Determinism: results must not depend on whether the compiler fuses a*b+c into one FMA, which
 # differs between scalar and vector code and between target ISAs. Never -ffast-math.
 # -fno-math-errno only drops errno updates, so that sqrt and floor compile to vector instructions.
-add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
-set(QUADTUNE_DETERMINISM_FLAGS -ffp-contract=off)  # Also for code built on the installed headers.
+target_compile_options(quadtune_build_flags INTERFACE -Wall -Wextra -Wpedantic -ffp-contract=off
+                                                      -fno-math-errno)
+set(QUADTUNE_DETERMINISM_FLAGS -ffp-contract=off)  # quadtune::deterministic, for users' code.
 # Eight-lane values (64-byte vectors) are passed in registers only with AVX-512; GCC notes that
 # the calling convention differs between builds with and without it. Every unit of a build uses
 # the same -march, so the note does not apply.
-add_compile_options(-Wno-psabi)
+target_compile_options(quadtune_build_flags INTERFACE -Wno-psabi)
 
 # Instruction set. "auto" (the default) takes the build machine's best x86-64 level: x86-64-v4
 # (AVX-512) where the CPU has it, for its 32 vector registers, which hold a batch's state that
@@ -41,7 +49,7 @@ if(QUADTUNE_ARCH STREQUAL "auto")
   message(STATUS "quadtune: -march=${QUADTUNE_ARCH} (QUADTUNE_ARCH=auto)")
 endif()
 if(QUADTUNE_ARCH)
-  add_compile_options(-march=${QUADTUNE_ARCH})
+  target_compile_options(quadtune_build_flags INTERFACE -march=${QUADTUNE_ARCH})
 endif()
 # No FMA instructions at all: GCC 12's SLP vectoriser emits vfmaddsub/vfmsubadd for a*b -/+ c*d
 # pairs despite -ffp-contract=off (with AVX-512 even under -mno-fma, whose EVEX forms belong to
@@ -49,7 +57,7 @@ endif()
 # (tests/batch_rollout_test.cc caught it). The lane code is vectorised by hand, so GCC's
 # auto-vectorisers are off; tests/no_fma_check.sh checks the binary.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  add_compile_options(-mno-fma -fno-tree-vectorize)
+  target_compile_options(quadtune_build_flags INTERFACE -mno-fma -fno-tree-vectorize)
   list(APPEND QUADTUNE_DETERMINISM_FLAGS -mno-fma -fno-tree-vectorize)
   # Copies of lane arrays (a state, a trig table) in moves of the lane vector's width, the
   # width they were stored in: a 64-byte load of two fresh 32-byte stores (or a 32-byte load of
@@ -73,10 +81,11 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   check_cxx_compiler_flag("-mmove-max=${lane_bits} -mstore-max=${lane_bits}"
                           QUADTUNE_HAS_MOVE_MAX_${lane_bits})
   if(QUADTUNE_HAS_MOVE_MAX_${lane_bits})
-    add_compile_options(-mmove-max=${lane_bits} -mstore-max=${lane_bits})
+    target_compile_options(quadtune_build_flags INTERFACE -mmove-max=${lane_bits}
+                                                          -mstore-max=${lane_bits})
   endif()
 endif()
-add_compile_definitions(EIGEN_DONT_VECTORIZE)
+target_compile_definitions(quadtune_build_flags INTERFACE EIGEN_DONT_VECTORIZE)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
@@ -134,7 +143,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-fno-semantic-interposition QUADTUNE_HAS_NO_INTERPOSITION)
 if(QUADTUNE_HAS_NO_INTERPOSITION)
-  add_compile_options(-fno-semantic-interposition)
+  target_compile_options(quadtune_build_flags INTERFACE -fno-semantic-interposition)
 endif()
 
 # MPI (cluster/): ON, OFF, or AUTO (the default): built when an MPI is found (Debian's
@@ -175,7 +184,7 @@ endif()
 
 include(cmake/install.cmake)
 
-include(CTest)
-if(BUILD_TESTING)
+if(QUADTUNE_BUILD_TESTS)
+  include(CTest)
   add_subdirectory(tests)
 endif()

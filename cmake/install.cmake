@@ -1,17 +1,25 @@
-# cmake --install build --prefix P: the quadtune binary (bin/), the libraries core, sim and tuner
-# (lib/) with their headers as they are included ("core/gains.h", under include/quadtune/, so
-# that generic folder names stay out of P/include), the Python module (python/CMakeLists.txt) and
-# a CMake package, so that another project's
+# cmake --install build --prefix P: the quadtune binary (bin/), the libraries core, sim, tuner,
+# identify (tuner/identify/) and pareto (lib/) with their headers as they are included
+# ("core/gains.h", under include/quadtune/, so that generic folder names stay out of P/include),
+# the Python module (python/CMakeLists.txt) and a CMake package, so that another project's
 #   find_package(quadtune 0.1 REQUIRED)
 #   target_link_libraries(app PRIVATE quadtune::sim)
-# compiles and links against them, their dependencies found by quadtuneConfig.cmake.
+# compiles and links against them, their dependencies found by quadtuneConfig.cmake, which also
+# checks that the machine runs the instruction level the libraries were built for.
+# quadtune::deterministic carries the floating-point flags under which a user's own code computes
+# the command's bits.
 include(CMakePackageConfigHelpers)
 
-foreach(library core sim tuner)
+set(quadtune_exported core sim tuner identify pareto)
+foreach(library ${quadtune_exported})
   set_target_properties(quadtune_${library} PROPERTIES EXPORT_NAME ${library})
   add_library(quadtune::${library} ALIAS quadtune_${library})
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${library}/
-          DESTINATION ${QUADTUNE_INSTALL_INCLUDEDIR}/${library}
+endforeach()
+set_target_properties(quadtune_deterministic PROPERTIES EXPORT_NAME deterministic)
+add_library(quadtune::deterministic ALIAS quadtune_deterministic)
+foreach(folder core sim tuner pareto)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/
+          DESTINATION ${QUADTUNE_INSTALL_INCLUDEDIR}/${folder}
           FILES_MATCHING PATTERN "*.h"
           PATTERN "build_info.h" EXCLUDE)  # The CLI's revision stamp, not a library's.
 endforeach()
@@ -19,7 +27,8 @@ install(TARGETS quadtune RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The plant presets as files to copy and edit (the binary has them compiled in).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/plants/ DESTINATION ${CMAKE_INSTALL_DATADIR}/quadtune/plants
         FILES_MATCHING PATTERN "*.ini")
-install(TARGETS quadtune_core quadtune_sim quadtune_tuner EXPORT quadtuneTargets
+list(TRANSFORM quadtune_exported PREPEND quadtune_ OUTPUT_VARIABLE quadtune_exported_targets)
+install(TARGETS ${quadtune_exported_targets} quadtune_deterministic EXPORT quadtuneTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT quadtuneTargets NAMESPACE quadtune:: DESTINATION ${QUADTUNE_INSTALL_CMAKEDIR})
 

@@ -16,12 +16,22 @@ add_library(quadtune_core
 # Installed headers keep their folder: #include "core/gains.h" from include/quadtune.
 target_include_directories(quadtune_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                                 $<INSTALL_INTERFACE:${QUADTUNE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(quadtune_core PUBLIC Eigen3::Eigen fmt::fmt)
-# Code built against the installed headers instantiates the simulator's templates itself: with the
-# library's floating-point flags it computes the same bits, and Eigen's settings must match the
-# library's for their types to agree (the build sets these for every target already).
+target_link_libraries(quadtune_core PUBLIC Eigen3::Eigen fmt::fmt
+                                           $<BUILD_INTERFACE:quadtune_build_flags>)
+# The headers use C++20 (std::span, designated initialisers).
+target_compile_features(quadtune_core PUBLIC cxx_std_20)
+# What the installed headers' types are made of, so what a user's code must compile with for its
+# view of them to be the library's (an ABI, not a choice): Eigen's members without static
+# alignment, as the library lays them out, and the instruction level, which fixes a batch's lane
+# count (core/lanes.h, sim/rollout.h). cmake/quadtuneConfig.cmake.in checks the level against the
+# machine. The floating-point flags that give the command's bits are not imposed: a user's code
+# links quadtune::deterministic for them.
 target_compile_definitions(quadtune_core INTERFACE $<INSTALL_INTERFACE:EIGEN_DONT_VECTORIZE>)
-target_compile_options(quadtune_core INTERFACE $<INSTALL_INTERFACE:${QUADTUNE_DETERMINISM_FLAGS}>)
+if(QUADTUNE_ARCH)
+  target_compile_options(quadtune_core INTERFACE $<INSTALL_INTERFACE:-march=${QUADTUNE_ARCH}>)
+endif()
+add_library(quadtune_deterministic INTERFACE)
+target_compile_options(quadtune_deterministic INTERFACE ${QUADTUNE_DETERMINISM_FLAGS})
 
 # The revision the binary was built from, written at every build (cmake/write_build_info.cmake).
 set(build_info_source ${PROJECT_BINARY_DIR}/revision/build_info.cc)
@@ -34,3 +44,4 @@ add_custom_target(quadtune_revision
 add_library(quadtune_build_info STATIC ${build_info_source})
 add_dependencies(quadtune_build_info quadtune_revision)
 target_include_directories(quadtune_build_info PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(quadtune_build_info PRIVATE quadtune_build_flags)

@@ -1,6 +1,6 @@
 # Trade-off fronts on pagmo2: its multi-objective algorithms over our rollouts, its non-dominated
-# sorting and hypervolume. A library of its own, outside the installed quadtune::tuner, so that the
-# installed package's dependencies stay as they were.
+# sorting and hypervolume. A library of its own (quadtune::pareto), so that only what uses fronts
+# links pagmo2.
 add_library(quadtune_pareto
   front.cc
   gain_objectives.cc

@@ -184,3 +184,13 @@ if(Python3_Interpreter_FOUND)
                      --scratch ${CMAKE_CURRENT_BINARY_DIR}/docs_examples/${name} ${page})
   endforeach()
 endif()
+
+
+# quadtune as another project's subproject (tests/subproject): configured, not built.
+add_test(NAME cmake.subproject
+         COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/subproject
+                 -B ${CMAKE_CURRENT_BINARY_DIR}/subproject_build
+                 -DQUADTUNE_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DQUADTUNE_PYTHON=OFF
+                 -DQUADTUNE_MPI=OFF -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER})
+set_tests_properties(cmake.subproject PROPERTIES
+                     PASS_REGULAR_EXPRESSION "quadtune as a subproject: the parent's build type")

@@ -64,3 +64,35 @@ print('\"rms_position_error_m\": ' + repr(r['rms_position_error_m']))")
   endif()
   message(STATUS "installed Python module: rms_position_error_m ${python_rms}")
 endif()
+
+# The package imposes no floating-point flags on its users (quadtune::deterministic holds them),
+# only what its types are made of (Eigen without static alignment, the instruction level).
+file(READ ${prefix}/lib/cmake/quadtune/quadtuneTargets.cmake targets)
+foreach(flag -mno-fma -fno-tree-vectorize -ffp-contract=off)
+  string(REGEX MATCH "set_target_properties\\(quadtune::core[^)]*${flag}" imposed "${targets}")
+  if(imposed)
+    message(FATAL_ERROR "quadtune::core imposes ${flag} on its users")
+  endif()
+endforeach()
+foreach(library core sim tuner identify pareto deterministic)
+  if(NOT targets MATCHES "add_library\\(quadtune::${library} ")
+    message(FATAL_ERROR "the package does not export quadtune::${library}")
+  endif()
+endforeach()
+
+# On a machine without the instruction level the libraries were built for, find_package fails
+# with a message that says so (a CPU without AVX-512 or AVX2 stands in as a cpuinfo file).
+file(STRINGS ${prefix}/lib/cmake/quadtune/quadtuneConfig.cmake arch_line REGEX "^set\\(quadtune_ARCH ")
+if(arch_line MATCHES "x86-64-v[34]")
+  file(WRITE ${WORK_DIR}/old_cpuinfo "processor\t: 0\nflags\t\t: fpu sse sse2 ssse3 sse4_1 sse4_2\n")
+  execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/consumer
+                          -B ${WORK_DIR}/consumer_old_cpu -DCMAKE_PREFIX_PATH=${prefix}
+                          -Dquadtune_CPUINFO=${WORK_DIR}/old_cpuinfo -DCMAKE_CXX_COMPILER=${CXX}
+                  RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  string(REGEX REPLACE "[ \n]+" " " err "${err}")  # CMake wraps the message.
+  if(code EQUAL 0 OR NOT err MATCHES "was built for x86-64-v[34] and this machine's CPU has no avx")
+    message(FATAL_ERROR "find_package on a CPU without the build's level (${code}):\n${out}\n${err}")
+  endif()
+  message(STATUS "find_package refuses a CPU without ${arch_line}")
+endif()
+
