@@ -399,7 +399,7 @@ std::vector<FamilyField> family_fields(const std::string& family) {
     const std::size_t dots = field.find("..");
     if (i == 0 || generator == nullptr || equals == std::string::npos ||
         dots == std::string::npos || dots < equals) {
-      out.push_back({field});
+      out.push_back({field, nullptr, "", ""});
       continue;
     }
     const std::string name = trim(field.substr(0, equals));
@@ -408,7 +408,7 @@ std::vector<FamilyField> family_fields(const std::string& family) {
     const auto key =
         std::find_if(keys.begin(), keys.end(), [&](const Key& k) { return name == k.name; });
     if (key == keys.end()) {
-      out.push_back({field});  // parse() names the unknown key.
+      out.push_back({field, nullptr, "", ""});  // parse() names the unknown key.
       continue;
     }
     FamilyField f{"", nullptr, trim(field.substr(equals + 1, dots - equals - 1)),
