@@ -61,9 +61,8 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   list(APPEND QUADTUNE_DETERMINISM_FLAGS -mno-fma -fno-tree-vectorize)
   # Copies of lane arrays (a state, a trig table) in moves of the lane vector's width, the
   # width they were stored in: a 64-byte load of two fresh 32-byte stores (or a 32-byte load of
-  # half a 64-byte store) cannot be forwarded and waits for the cache (perf showed the design
-  # step stalled there). Batches are eight lanes (64 bytes) with AVX-512, four (32) without
-  # (sim/rollout.h). Speed only; the bits are the same.
+  # half a 64-byte store) cannot be forwarded and waits for the cache. Batches are eight lanes
+  # (64 bytes) with AVX-512, four (32) without (sim/rollout.h). Speed only; the bits are the same.
   include(CheckCXXCompilerFlag)
   include(CheckCXXSourceCompiles)
   if(QUADTUNE_ARCH)

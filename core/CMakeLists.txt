@@ -22,14 +22,11 @@ target_link_libraries(quadtune_core PUBLIC Eigen3::Eigen fmt::fmt
 target_compile_features(quadtune_core PUBLIC cxx_std_20)
 # What the installed headers' types are made of, so what a user's code must compile with for its
 # view of them to be the library's (an ABI, not a choice): Eigen's members without static
-# alignment, as the library lays them out, and the instruction level, which fixes a batch's lane
-# count (core/lanes.h, sim/rollout.h). cmake/quadtuneConfig.cmake.in checks the level against the
-# machine. The floating-point flags that give the command's bits are not imposed: a user's code
-# links quadtune::deterministic for them.
+# alignment, as the library lays them out. The instruction level is not imposed (no type of the
+# interface depends on it: sim/rollout.h), but the machine must run it, which
+# cmake/quadtuneConfig.cmake.in checks. Nor are the floating-point flags that give the command's
+# bits: a user's code links quadtune::deterministic for them.
 target_compile_definitions(quadtune_core INTERFACE $<INSTALL_INTERFACE:EIGEN_DONT_VECTORIZE>)
-if(QUADTUNE_ARCH)
-  target_compile_options(quadtune_core INTERFACE $<INSTALL_INTERFACE:-march=${QUADTUNE_ARCH}>)
-endif()
 add_library(quadtune_deterministic INTERFACE)
 target_compile_options(quadtune_deterministic INTERFACE ${QUADTUNE_DETERMINISM_FLAGS})
 

@@ -113,9 +113,8 @@ RolloutResult fly(const RolloutInputs& inputs, TraceSink* trace = nullptr);
 // Rollouts flown together in lanes (SIMD across rollouts) when neighbours share the controller
 // model, trajectory, options, CrazyS constants and plant kind (equal values); each result is
 // bit-identical to fly() of the same inputs. results[i] belongs to inputs[i].
-// A batch fills one vector register: eight lanes with AVX-512 (x86-64-v4), four with AVX2.
-// Measured, eight lanes on AVX2 are slower (the 64-byte vectors leave the registers), and with
-// AVX-512 they fly a rollout 1.5x faster than four (a CPU with full-width 512-bit units).
+// A batch fills one vector register: eight lanes with AVX-512 (x86-64-v4), four with AVX2 (eight
+// lanes there would not fit the sixteen registers).
 //
 // kBatchWidth is the width for the instruction set this file is compiled for, a size for the
 // caller's arrays; batch_width() is the one the library was built with. No type here depends on
@@ -123,8 +122,7 @@ RolloutResult fly(const RolloutInputs& inputs, TraceSink* trace = nullptr);
 // library (AVX2 against an AVX-512 build, say) gets the same results: only groups of the
 // library's width are flown fastest, so a caller grouping flights should use batch_width().
 // A group of at most kNarrowBatchWidth flights flies in vectors of that width (half a register
-// on AVX-512): measured, four lanes so take 0.80-0.85 the time of eight, where a short group
-// padded to eight lanes takes all of it. This is for a batch cut into narrow groups to keep more
+// on AVX-512), in less time than the same group padded to eight lanes. This is for a batch cut into narrow groups to keep more
 // workers busy (tuner/flight_runner.h); it gives the same bits, as four lanes do on AVX2.
 #if defined(__AVX512F__)
 inline constexpr std::size_t kBatchWidth = 8;

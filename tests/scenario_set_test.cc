@@ -302,9 +302,6 @@ TEST(ScenarioSet, ScenariosFlyTheirTrajectoriesAndTheReferenceSetsTheirScales) {
   p.scenario_trajectories = {trajectory_from_spec("step:dx=0.5:duration=2:takeoff=2:settle=1"),
                              trajectory_from_spec("step:dx=0:duration=1:takeoff=3:settle=0"),
                              trajectory_from_spec("step:dx=1:duration=0.2:takeoff=2:settle=1")};
-  Gains failing = published_gains();
-  failing.kp = 0.0;  // No position loop: the vehicle lags; bounded, but far.
-  failing.kd = 0.0;
   Evaluator evaluator(p, 1);
   const std::vector<RolloutResult> flights = evaluator.fly_batch({published_gains()}, 0);
   for (int k = 0; k < 3; ++k) {

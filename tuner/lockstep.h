@@ -1,22 +1,17 @@
 // Several optimisers side by side, their requests pooled into one objective call per round.
 //
-// A sequential algorithm (Sbplx, Nelder-Mead, BOBYQA) asks for one point per call. A tune's
-// objective flies each point on every training plant, eight flights, which on two threads fill
-// two half-empty four-lane groups: each step takes almost as long as if the two threads had a
-// full group each (README, `bench`: the 2-thread scaling). K optimisers in lockstep ask for K
-// points per round, which fill the lanes again.
+// Contract: K sequential optimisers (NLopt's Sbplx, Nelder-Mead, BOBYQA, ...; each asks for one
+// point per call) run in rounds; in each round every run still going posts its request, the
+// objective is called once from the calling thread with the requests in run order, and each run
+// gets its costs back. So the objective's calls are fixed by the runs' own sequences:
+// bit-identical for every thread count and schedule, and where a cost depends on the point alone
+// every run sees the costs it would see alone. A run that ends (budget, convergence) drops out,
+// its unspent budget with it. Why: one point of a tune's objective is a few flights, too few to
+// fill the lanes of two threads; K points a round fill them.
 //
-// Each optimiser keeps its own state on a thread of its own, since NLopt's algorithms are
-// callback loops that cannot be suspended any other way. Those threads only hold their place:
-// one round at a time, each run that is still going posts its request and waits; the objective is
-// then called once, from the calling thread, with every request in run order, and each run gets
-// its costs back. The sequence of objective calls is fixed by the runs' own sequences:
-// bit-identical for every thread count and schedule. Where a cost depends on the point alone (a
-// tune's common random numbers; not its per-candidate streams, which are seeded by the
-// evaluation's index), every run sees exactly the costs it would see alone. A run that ends
-// (budget, convergence) drops out of the rounds, its unspent budget with it; the others go on.
-// The objective never runs on the runs' threads, so an MPI job that lets only its main thread
-// call MPI (MPI_THREAD_FUNNELED) can fly the rounds.
+// Each optimiser runs on a thread of its own only to hold its place (NLopt's algorithms are
+// callback loops that cannot be suspended otherwise); the objective never runs there, so an MPI
+// job that lets only its main thread call MPI (MPI_THREAD_FUNNELED) can fly the rounds.
 #pragma once
 
 #include <functional>
