@@ -1,8 +1,15 @@
-# front.png's script, compiled into the binary so that an installed quadtune draws it too.
-file(READ ${PROJECT_SOURCE_DIR}/scripts/plot_front.py PLOT_FRONT_PY)
-configure_file(front_plot_script.cc.in ${CMAKE_CURRENT_BINARY_DIR}/front_plot_script.cc @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-             ${PROJECT_SOURCE_DIR}/scripts/plot_front.py)
+# The Python scripts, compiled into the binary so that an installed quadtune runs them too
+# (cli/python_script.h): scripts/FILE as `const char* FUNCTION()`, declared in HEADER.
+function(quadtune_embed_script file function header)
+  file(READ ${PROJECT_SOURCE_DIR}/scripts/${file} SCRIPT_TEXT)
+  set(SCRIPT_FILE ${file})
+  set(SCRIPT_FUNCTION ${function})
+  set(SCRIPT_HEADER ${header})
+  configure_file(embedded_script.cc.in ${CMAKE_CURRENT_BINARY_DIR}/${function}.cc @ONLY)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+               ${PROJECT_SOURCE_DIR}/scripts/${file})
+endfunction()
+quadtune_embed_script(plot_front.py front_plot_script cli/front_plot.h)
 
 # Named INI files compiled in as a C++ table of {name, text} (VARIABLE, for configure_file):
 # FOLDER/NAME.ini for each NAME, in order, each a raw string delimited by TAG.
@@ -50,6 +57,7 @@ add_library(quadtune_cli
   pareto_outputs.cc
   pareto_pick.cc
   plant_file.cc
+  python_script.cc
   scenario_options.cc
   simulate_command.cc
   stop_signal.cc
