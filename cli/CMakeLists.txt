@@ -10,6 +10,7 @@ function(quadtune_embed_script file function header)
                ${PROJECT_SOURCE_DIR}/scripts/${file})
 endfunction()
 quadtune_embed_script(plot_front.py front_plot_script cli/front_plot.h)
+quadtune_embed_script(report.py report_script cli/run_report.h)
 
 # Named INI files compiled in as a C++ table of {name, text} (VARIABLE, for configure_file):
 # FOLDER/NAME.ini for each NAME, in order, each a raw string delimited by TAG.
@@ -34,6 +35,7 @@ configure_file(tune_presets.cc.in ${CMAKE_CURRENT_BINARY_DIR}/tune_presets.cc @O
 
 add_library(quadtune_cli
   ${CMAKE_CURRENT_BINARY_DIR}/front_plot_script.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/report_script.cc
   ${CMAKE_CURRENT_BINARY_DIR}/plant_presets.cc
   ${CMAKE_CURRENT_BINARY_DIR}/tune_presets.cc
   tune_preset.cc
@@ -58,6 +60,8 @@ add_library(quadtune_cli
   pareto_pick.cc
   plant_file.cc
   python_script.cc
+  report_command.cc
+  run_report.cc
   scenario_options.cc
   simulate_command.cc
   stop_signal.cc

@@ -22,11 +22,12 @@ int run_command(const std::string& name, const CommandContext& context) {
   if (name == "bench") return run_bench(context);
   if (name == "export") return run_export(context);
   if (name == "identify") return run_identify(context);
-  const std::string nearest = nearest_name(
-      name, {"tune", "simulate", "optbench", "sweep", "bench", "export", "pareto", "identify"});
+  if (name == "report") return run_report(context);
+  const std::string nearest = nearest_name(name, {"tune", "simulate", "optbench", "sweep", "bench",
+                                                  "export", "pareto", "identify", "report"});
   throw UsageError(fmt::format(
       "unknown command '{}'{}; commands: tune, simulate, optbench, sweep, bench, export, pareto, "
-      "identify",
+      "identify, report",
       name, nearest.empty() ? "" : fmt::format(" (did you mean '{}'?)", nearest)));
 }
 

@@ -40,6 +40,7 @@ int run_sweep(const CommandContext& context);
 int run_bench(const CommandContext& context);
 int run_export(const CommandContext& context);
 int run_identify(const CommandContext& context);
+int run_report(const CommandContext& context);
 
 // The command called `name`; throws UsageError naming the commands for any other name.
 int run_command(const std::string& name, const CommandContext& context);

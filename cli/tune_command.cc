@@ -39,6 +39,7 @@
 #include "cli/json.h"
 #include "cli/run_folder.h"
 #include "cli/run_lock.h"
+#include "cli/run_report.h"
 #include "cli/stop_signal.h"
 #include "cli/tune_job.h"
 #include "cli/tune_outputs.h"
@@ -55,9 +56,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kOutputFiles = {"history.csv",   "best_gains.ini", "summary.json",
-                                               "config.ini",    "scenario.ini",   "validation.csv",
-                                               "validation.ini"};
+const std::vector<std::string> kOutputFiles = {"history.csv",    "best_gains.ini", "summary.json",
+                                               "config.ini",     "scenario.ini",   "validation.csv",
+                                               "validation.ini", "report.html"};
 
 // Writes history rows as they come, checkpoints every few seconds once it is past the replayed
 // part, reports progress (to the context's callback, or on a terminal), and keeps the best
@@ -162,7 +163,8 @@ const char* kHelp =
     "the CrazyS plant, with and without a Crazyflie's sensor noise, the hardest corner of the\n"
     "perturbation box and five random perturbed copies), flies the best and the published gains\n"
     "on held-out plants (16), and writes history.csv, best_gains.ini, summary.json,\n"
-    "config.ini, scenario.ini, validation.csv and validation.ini into the output folder.\n"
+    "config.ini, scenario.ini, validation.csv, validation.ini and report.html (a page with the\n"
+    "figures and tables of the run, unless --plot false) into the output folder.\n"
     "SIGINT or SIGTERM stops it after the batch in flight with every file complete (exit 130\n"
     "or 143); --resume DIR then continues it and ends with the files of the uninterrupted run.\n\n";
 
@@ -209,8 +211,8 @@ int run_tune(const CommandContext& context) {
   // --resume DIR: the options of the run are those of DIR/config.ini.
   const bool resuming = vm.count("resume") != 0;
   if (resuming) {
-    const std::vector<std::string> args =
-        resume_arguments(vm, {"threads", "checkpoint-seconds", "test-interrupt-after"}, "tune");
+    const std::vector<std::string> args = resume_arguments(
+        vm, {"threads", "plot", "checkpoint-seconds", "test-interrupt-after"}, "tune");
     vm = parse_arguments(args, cli_all, configurable);
   }
   apply_tune_preset(vm, configurable);
@@ -257,7 +259,7 @@ int run_tune(const CommandContext& context) {
     // A new run: what an earlier run left in the folder must not pass for this run's results.
     std::error_code ec;
     for (const char* file :
-         {"summary.json", "best_gains.ini", "validation.csv", "validation.ini"}) {
+         {"summary.json", "best_gains.ini", "validation.csv", "validation.ini", "report.html"}) {
       fs::remove(dir + file, ec);
     }
   }
@@ -385,6 +387,22 @@ int run_tune(const CommandContext& context) {
     write_file_atomically(dir + "validation.ini", validation_config(vm, *validation));
   }
   write_or_explain(complete ? State::kComplete : State::kInterrupted);
+  // The page, once the summary vouches for the files it is built from; optional, as front.png is
+  // for pareto: any failure is a note, never the run's.
+  bool report_written = false;
+  std::string report_note;
+  if (complete && std::isfinite(best.cost)) {
+    if (!vm["plot"].as<bool>()) {
+      report_note = "not written (--plot false)";
+    } else {
+      try {
+        write_run_report(job.out);
+        report_written = true;
+      } catch (const std::exception& e) {
+        report_note = fmt::format("not written ({})", e.what());
+      }
+    }
+  }
 
   std::ostream& out = *context.out;
   fmt::print(out, "{} on {} ({} scenario{}): {} evaluations, {} rollouts{}\n",
@@ -419,9 +437,11 @@ int run_tune(const CommandContext& context) {
     // best_gains.ini once something was evaluated, the validation once it was flown.
     if (file == "best_gains.ini" && !std::isfinite(best.cost)) continue;
     if (file.rfind("validation.", 0) == 0 && !validation) continue;
+    if (file == "report.html" && !report_written) continue;
     written.push_back(dir + file);
   }
   fmt::print(out, "wrote {}\n", fmt::join(written, ", "));
+  if (!report_note.empty()) fmt::print(out, "report.html: {}\n", report_note);
   return report_stop_signal(*context.err, "tune", complete, history.rows(), job.out);
 }
 

@@ -109,7 +109,13 @@ po::options_description run_cli_options(const std::string& command,
   return d;
 }
 
-po::options_description tune_cli_options() { return run_cli_options("tune", "runs/tune"); }
+po::options_description tune_cli_options() {
+  po::options_description d = run_cli_options("tune", "runs/tune");
+  d.add_options()("plot", switch_value(true),
+                  "write report.html at the end (with /usr/bin/python3 and matplotlib; skipped "
+                  "without them)");
+  return d;
+}
 
 po::options_description tune_hidden_options() {
   po::options_description d("tests");

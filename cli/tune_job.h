@@ -13,8 +13,8 @@
 
 namespace quadtune {
 
-// --help, --config, --out, --threads, --resume, --overwrite: options that never change the result
-// and so stay out of config.ini.
+// --help, --config, --out, --threads, --resume, --overwrite, --plot: options that never change the
+// result and so stay out of config.ini.
 po::options_description tune_cli_options();
 // The same for `command` (tune, pareto), whose --out defaults to `default_out`.
 po::options_description run_cli_options(const std::string& command, const std::string& default_out);

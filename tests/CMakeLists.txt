@@ -81,6 +81,16 @@ add_test(NAME PlotTrace.DrawsTheSeedsFiguresFromATraceAlone
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_trace_check.sh $<TARGET_FILE:quadtune>
                  ${PROJECT_SOURCE_DIR}/scripts/plot_trace.py)
 set_tests_properties(PlotTrace.DrawsTheSeedsFiguresFromATraceAlone PROPERTIES SKIP_RETURN_CODE 77)
+# A tune folder's report.html (tests/report_check.sh): the page, then the page in headless
+# Chromium, whose screenshot stays in test-artefacts/report/; each skipped without matplotlib, the
+# second without chromium.
+foreach(mode page render)
+  add_test(NAME Report.${mode}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_check.sh $<TARGET_FILE:quadtune> ${mode}
+                   ${CMAKE_BINARY_DIR}/test-artefacts/report)
+  set_tests_properties(Report.${mode} PROPERTIES SKIP_RETURN_CODE 77
+                       ENVIRONMENT "TMPDIR=${QUADTUNE_TEST_TMPDIR}")
+endforeach()
 # Every script a user runs answers --help and runs nothing; the studies rebuild only when asked.
 if(Python3_Interpreter_FOUND)
   add_test(NAME scripts.help_and_no_rebuild

@@ -84,14 +84,16 @@ TEST_P(FlatMemory, TenTimesTheEvaluationsAddNoMemory) {
 // algorithm that uses the whole budget and keeps its own archive).
 INSTANTIATE_TEST_SUITE_P(Algorithms, FlatMemory, ::testing::Values("cmaes", "random", "crs2"));
 
-// Peak resident set (kB) of `quadtune tune` with this budget, from wait4's rusage of the child.
+// Peak resident set (kB) of `quadtune tune` with this budget, from wait4's rusage of the child,
+// which counts the child's own children too: --plot false leaves out report.html's Python process.
 long binary_peak_rss_kb(const std::string& algorithm, long budget) {
   const auto out = std::filesystem::temp_directory_path() / ("quadtune_memory_cli_" + algorithm);
   std::filesystem::remove_all(out);
   const std::string command =
       "exec " + std::string(QUADTUNE_BINARY) + " tune --algo " + algorithm + " --budget " +
       std::to_string(budget) +
-      " --plant design --hold 0 --waypoints '0,0,0,0; 0.05,0,0,0.01' --threads 1 --out " +
+      " --plant design --hold 0 --waypoints '0,0,0,0; 0.05,0,0,0.01' --threads 1 --plot false "
+      "--out " +
       out.string() + " >/dev/null 2>&1";
   const pid_t pid = fork();
   if (pid == 0) {

@@ -25,8 +25,9 @@ same_folder() {
 }
 
 # Three training plants: a batch of 16 candidates is 48 flights, split unevenly over the ranks.
+# --plot false: report.html names its folder, so two folders' pages differ by that name.
 tune=(tune --plant design --hold 2 --waypoints '0,0,0,0; 1,0,0,0.3' --seed 5 --scenarios 3
-      --validation-plants 3 --budget 240)
+      --validation-plants 3 --budget 240 --plot false)
 "$binary" "${tune[@]}" --threads 2 --out "$work/tune1" > /dev/null 2>&1
 "${launcher[@]}" "$binary" "${tune[@]}" --threads 1 --out "$work/tuneN" > /dev/null 2> "$work/err" ||
   fail "tune failed: $(cat "$work/err")"
@@ -44,7 +45,7 @@ if ((ranks > 2)); then
 else
   resume=()
 fi
-"${resume[@]}" "$binary" tune --resume "$work/resumed" > /dev/null 2> "$work/err" ||
+"${resume[@]}" "$binary" tune --resume "$work/resumed" --plot false > /dev/null 2> "$work/err" ||
   fail "resume failed: $(cat "$work/err")"
 same_folder "$work/tune1" "$work/resumed"
 

@@ -31,9 +31,13 @@ std::string shell_quote(const std::string& s) { return "'" + s + "'"; }
 
 using quadtune::testing::CommandResult;
 
-// stderr alone: what a run prints on stdout is not under test here.
+// stderr alone: what a run prints on stdout is not under test here. Every tune runs with
+// --plot false: report.html is tests/report_check.sh's, and the folders compared here are the
+// run's data.
 CommandResult quadtune(const std::string& args) {
-  return quadtune::testing::run_quadtune(args, quadtune::testing::Captured::kStderrOnly);
+  const bool tune = args.rfind("tune ", 0) == 0;
+  return quadtune::testing::run_quadtune(args + (tune ? " --plot false" : ""),
+                                         quadtune::testing::Captured::kStderrOnly);
 }
 
 std::string read(const fs::path& path) { return quadtune::testing::read_file_bytes(path); }

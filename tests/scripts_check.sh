@@ -2,7 +2,8 @@
 # The scripts a user runs, without running them: each answers --help with its header and runs
 # nothing (cmake, mpirun, apt-get, dpkg-query and sudo are stand-ins here that record a call);
 # scripts/plot_front.py answers --help, and a folder that holds no pareto run, with its usage and
-# exit 2, never a traceback; a study uses build/quadtune as it is, building it only with BUILD=1.
+# exit 2, never a traceback (scripts/report.py likewise for a tune run); a study uses
+# build/quadtune as it is, building it only with BUILD=1.
 # usage: tests/scripts_check.sh SOURCE_DIR PYTHON
 set -euo pipefail
 source_dir=$1 python=$2
@@ -45,6 +46,19 @@ for folder in "$work/tune_folder" "$work/no_such_folder"; do
   grep -q "must be the folder of a quadtune pareto run" "$work/err" ||
     fail "plot_front.py $folder: $(cat "$work/err")"
   ! grep -q Traceback "$work/err" || fail "plot_front.py $folder: a traceback"
+done
+
+report=$source_dir/scripts/report.py
+help=$("$python" "$report" --help) || fail "report.py --help failed"
+grep -q "^usage: " <<< "$help" || fail "report.py --help printed no usage"
+for folder in "$work/tune_folder" "$work/no_such_folder"; do
+  status=0
+  "$python" "$report" "$folder" --tuned t.csv --published p.csv --out "$work/r.html" \
+    > /dev/null 2> "$work/err" || status=$?
+  ((status == 2)) || fail "report.py $folder exited $status: $(cat "$work/err")"
+  grep -q "must be the folder of a quadtune tune run" "$work/err" ||
+    fail "report.py $folder: $(cat "$work/err")"
+  ! grep -q Traceback "$work/err" || fail "report.py $folder: a traceback"
 done
 
 # A study in a tree of its own: common.sh and a script that prints the binary it would use.

@@ -1,0 +1,47 @@
+// quadtune report DIR: writes DIR/report.html for the tune run in DIR (cli/run_report.h).
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include "cli/commands.h"
+#include "cli/run_lock.h"
+#include "cli/run_report.h"
+#include "cli/usage_error.h"
+
+namespace quadtune {
+
+namespace {
+
+const char* kHelp =
+    "usage: quadtune report DIR\n\n"
+    "Writes DIR/report.html for the tune run in DIR: one self-contained page with the tuned and\n"
+    "the published set flown on the tune's nominal scenario, the convergence, the gains, the\n"
+    "validation tables (failed flights in red) and the commands that re-fly them. tune writes it\n"
+    "at its end unless --plot false. Needs /usr/bin/python3 with matplotlib.\n";
+
+}  // namespace
+
+int run_report(const CommandContext& context) {
+  const std::vector<std::string>& args = context.args;
+  if (args.size() == 1 && (args[0] == "--help" || args[0] == "-h")) {
+    *context.out << kHelp;
+    return 0;
+  }
+  if (args.size() != 1 || args[0].empty() || args[0][0] == '-') {
+    throw UsageError(fmt::format("takes one tune folder, got {} argument{}: quadtune report DIR",
+                                 args.size(), args.size() == 1 ? "" : "s"));
+  }
+  const std::string& dir = args[0];
+  if (!std::filesystem::is_directory(dir)) {
+    throw UsageError(fmt::format("{} is not a folder: quadtune report DIR", quote(dir)));
+  }
+  check_tune_folder(dir);
+  // A run still writing the folder refuses the report, which would read its files half-way.
+  const RunLock lock(folder_lock_path(dir), dir, "report", *context.err);
+  const std::size_t bytes = write_run_report(dir);
+  fmt::print(*context.out, "wrote {}/report.html ({:.0f} kB)\n", dir, bytes / 1e3);
+  return 0;
+}
+
+}  // namespace quadtune

@@ -1,0 +1,321 @@
+#!/usr/bin/env python3
+"""Writes report.html for a tune folder: one self-contained page (figures as inline PNG, no network).
+
+usage: /usr/bin/python3 report.py DIR --tuned TRACE --published TRACE --out HTML
+                                  [--command LABEL=COMMAND ...]
+
+`quadtune report DIR` (and tune at its end) calls it with the traces of the tuned and the published
+set flown on the tune's nominal scenario (quadtune simulate --trace). It reads DIR's summary.json,
+history.csv and, when the validation was flown, validation.csv. The page shows:
+  the x-y path and the position error against time of both sets, the rotor commands of both,
+  the convergence (each evaluation's cost and the best so far), the gains, the held-out validation
+  and the out-of-distribution cases (a failed flight's cells red, a broken constraint's amber),
+  and the commands that re-fly them (each --command, in order).
+Its closing script sets data-figures="drawn N" on <body> once every figure has decoded (N of them),
+or data-figures="missing K" when K did not, for a headless browser to check.
+Exit status 2 when DIR holds no tune run or a file is not what a tune writes (the message says
+which), 3 when matplotlib or numpy is missing.
+"""
+import argparse
+import base64
+import csv
+import html
+import io
+import json
+import os
+import sys
+
+plt = np = None  # matplotlib.pyplot and numpy, imported once the arguments are checked.
+
+OUT_OF_DISTRIBUTION = ("held_out_trajectory", "wide_plant")
+MAX_POINTS = 4000  # A line of a figure, at most: the page stays small whatever the flight's length.
+
+
+def fail(message):
+    print(f"report.py: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+def import_plotting():
+    global plt, np
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot
+        import numpy
+    except ImportError as e:
+        print(f"{e.name} is not installed for {sys.executable}")
+        sys.exit(3)
+    plt, np = matplotlib.pyplot, numpy
+
+
+def read_table(path):
+    """The comment lines (without '# ') and the rows of a CSV as dicts of text."""
+    if not os.path.isfile(path):
+        fail(f"{path} is not a file")
+    comments, lines = [], []
+    with open(path) as f:
+        for line in f:
+            if not lines and line.startswith("#"):
+                comments.append(line[1:].strip())
+            elif line.strip():
+                lines.append(line)
+    if not lines:
+        fail(f"{path} has no header row")
+    return comments, list(csv.DictReader(lines))
+
+
+def read_costs(path):
+    """The cost column of a history (one row per evaluation), read a row at a time."""
+    if not os.path.isfile(path):
+        fail(f"{path} is not a file")
+    with open(path) as f:
+        rows = csv.reader(line for line in f if not line.startswith("#"))
+        header = next(rows, [])
+        if "cost" not in header:
+            fail(f"{path} has no cost column: not a tune history")
+        column = header.index("cost")
+        return [float(row[column]) for row in rows if len(row) > column]
+
+
+def read_trace(path):
+    comments, rows = read_table(path)
+    needed = ["time_s", "x_m", "y_m", "z_m", "x_ref_m", "y_ref_m", "z_ref_m"] + \
+             [f"w_cmd{i}_rad_s" for i in range(1, 5)]
+    if not rows or any(c not in rows[0] for c in needed):
+        fail(f"{path} is not a quadtune simulate --trace file")
+    k = max(1, len(rows) // MAX_POINTS)
+    columns = {c: np.array([float(r[c]) for r in rows[::k]]) for c in needed}
+    gains = next((c[len("gains flown "):] for c in comments if c.startswith("gains flown ")), "")
+    return columns, gains
+
+
+def gains_of(text):
+    """{name: value} from a trace's "gains flown [controller LAW: ]kp 40, kd 1, ..." line."""
+    text = text.split(": ", 1)[1] if text.startswith("controller ") else text
+    pairs = [item.split(" ") for item in text.split(", ") if " " in item]
+    return {name: value for name, value in pairs}
+
+
+def png(fig):
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=80)
+    plt.close(fig)
+    data = base64.b64encode(buffer.getvalue()).decode("ascii")
+    return f'<img class="figure" alt="" src="data:image/png;base64,{data}">'
+
+
+def xy_figure(tuned, published):
+    fig, ax = plt.subplots(figsize=(7, 5.5))
+    ax.plot(tuned["x_ref_m"], tuned["y_ref_m"], "k--", lw=1.2, label="reference")
+    ax.plot(tuned["x_m"], tuned["y_m"], lw=1.2, label="tuned")
+    ax.plot(published["x_m"], published["y_m"], lw=1.2, label="published")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    return png(fig)
+
+
+def error_figure(tuned, published):
+    fig, ax = plt.subplots(figsize=(10, 3.5))
+    for t, label in ((tuned, "tuned"), (published, "published")):
+        error = np.sqrt(sum((t[f"{a}_m"] - t[f"{a}_ref_m"]) ** 2 for a in "xyz"))
+        ax.plot(t["time_s"], 1000 * error, lw=1.0, label=label)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("3-D position error (mm)")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    return png(fig)
+
+
+def rotor_figure(tuned, published):
+    fig, axes = plt.subplots(2, 1, figsize=(10, 5.5), sharex=True, sharey=True)
+    for ax, t, label in zip(axes, (tuned, published), ("tuned", "published")):
+        for i in range(1, 5):
+            ax.plot(t["time_s"], t[f"w_cmd{i}_rad_s"], lw=0.7, label=f"rotor {i}")
+        ax.set_ylabel(f"{label}: command (rad/s)")
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc="lower right", ncol=4, fontsize=8)
+    axes[1].set_xlabel("time (s)")
+    fig.tight_layout()
+    return png(fig)
+
+
+def convergence_figure(costs, published_cost):
+    cost = np.array(costs)
+    index = np.arange(len(cost))
+    fig, ax = plt.subplots(figsize=(10, 3.5))
+    finite = np.isfinite(cost)
+    ax.plot(index[finite], cost[finite], ".", ms=3, alpha=0.5, label="evaluation")
+    ax.plot(index, np.minimum.accumulate(np.where(finite, cost, np.inf)), lw=1.5,
+            label="best so far")
+    ax.axhline(published_cost, color="k", ls="--", lw=1, label="published set")
+    ax.set_yscale("log")
+    ax.set_xlabel("evaluation")
+    ax.set_ylabel("cost")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    return png(fig)
+
+
+def number(text, scale=1.0, digits=3):
+    try:
+        return f"{float(text) * scale:.{digits}g}"
+    except ValueError:
+        return html.escape(text)
+
+
+def case_cells(row):
+    """A set's cells on one case, and the class that marks them ("fail", "violates" or "")."""
+    if row["status"] != "ok":
+        mark = "fail"
+        status = f'{row["status"]}: {row["failure_reason"]} at {number(row["failure_time_s"])} s'
+    else:
+        mark = "violates" if float(row["cost_constraint"]) > 0 else ""
+        status = "ok" if not mark else "ok, breaks a constraint"
+    values = [html.escape(status), number(row["rms_position_error_m"], 1000),
+              number(row["max_position_error_m"], 1000),
+              number(row["saturation_fraction"], 100), number(row["commanded_tilt_p99_deg"])]
+    attribute = f' class="{mark}"' if mark else ""
+    return "".join(f"<td{attribute}>{v}</td>" for v in values)
+
+
+def case_name(row):
+    if row["scenario_kind"] == "held_out_trajectory" and row.get("scenario_trajectory"):
+        return row["scenario_trajectory"]
+    return (f'mass x{number(row["scenario_mass_scale"])}, inertia '
+            f'x{number(row["scenario_inertia_scale"])}, kF '
+            f'x{number(row["scenario_thrust_coefficient_scale"])}, motor lag '
+            f'x{number(row["scenario_motor_time_constant_scale"])}, delay '
+            f'{row["scenario_control_delay"]}')
+
+
+def case_table(rows):
+    """The cases' table: a row per scenario, the tuned set's cells then the published set's."""
+    tuned = {r["scenario"]: r for r in rows if r["gains"] == "best"}
+    published = {r["scenario"]: r for r in rows if r["gains"] == "published"}
+    metrics = "<th>status</th><th>RMS (mm)</th><th>max (mm)</th><th>saturated (%)</th>" \
+              "<th>tilt p99 (deg)</th>"
+    out = ['<table><tr><th rowspan="2">case</th><th rowspan="2">kind</th>'
+           '<th colspan="5">tuned</th><th colspan="5">published</th></tr>',
+           f"<tr>{metrics}{metrics}</tr>"]
+    for scenario, t in tuned.items():
+        out.append(f'<tr><td>{scenario}: {html.escape(case_name(t))}</td>'
+                   f'<td>{html.escape(t["scenario_kind"])}</td>{case_cells(t)}'
+                   f"{case_cells(published[scenario])}</tr>")
+    return "\n".join(out + ["</table>"])
+
+
+def gains_table(tuned, published):
+    rows = "".join(f"<tr><td>{html.escape(name)}</td><td>{html.escape(value)}</td>"
+                   f"<td>{html.escape(published.get(name, ''))}</td></tr>"
+                   for name, value in tuned.items())
+    return f"<table><tr><th>gain</th><th>tuned</th><th>published</th></tr>{rows}</table>"
+
+
+def summary_list(summary):
+    best, published = summary.get("best_cost"), summary.get("published_cost")
+    items = [
+        ("status", summary.get("status")),
+        ("algorithm", summary.get("algorithm")),
+        ("plant", summary.get("plant")),
+        ("training scenarios", summary.get("scenarios")),
+        ("evaluations", summary.get("evaluations")),
+        ("rollouts", summary.get("rollouts")),
+        ("best cost", f"{best:.5g}" if isinstance(best, float) else best),
+        ("published set's cost", f"{published:.5g}" if isinstance(published, float) else published),
+        ("search stopped", summary.get("stop_reason")),
+        ("validation", summary.get("validation", {}).get("verdict")),
+        ("revision", summary.get("revision")),
+    ]
+    return "<dl>" + "".join(f"<dt>{k}</dt><dd>{html.escape(str(v))}</dd>" for k, v in items
+                            if v is not None) + "</dl>"
+
+
+STYLE = """
+body { font-family: sans-serif; max-width: 1300px; margin: 1em auto; padding: 0 1em; }
+dl { display: grid; grid-template-columns: max-content auto; gap: 0.2em 1em; }
+dt { font-weight: bold; }
+dd { margin: 0; }
+table { border-collapse: collapse; font-size: 0.85em; margin: 0.5em 0 1.5em; }
+th, td { border: 1px solid #bbb; padding: 0.2em 0.4em; text-align: left; }
+td:first-child { max-width: 22em; }
+td.fail { background: #f4c7c3; color: #a50e0e; font-weight: bold; }
+td.violates { background: #fce8b2; }
+img.figure { display: block; max-width: 100%; }
+pre { background: #f3f3f3; padding: 0.5em; overflow-x: auto; }
+"""
+
+# Counts the figures that decoded, once the page has loaded.
+SCRIPT = """
+window.addEventListener("load", function () {
+  var figures = document.querySelectorAll("img.figure");
+  var missing = 0;
+  figures.forEach(function (f) { if (!f.complete || f.naturalWidth === 0) missing++; });
+  document.body.dataset.figures =
+      missing === 0 ? "drawn " + figures.length : "missing " + missing;
+});
+"""
+
+
+def main():
+    parser = argparse.ArgumentParser(description="Writes a tune folder's report.html.")
+    parser.add_argument("dir")
+    parser.add_argument("--tuned", required=True, help="trace of the tuned set")
+    parser.add_argument("--published", required=True, help="trace of the published set")
+    parser.add_argument("--out", required=True, help="the page to write")
+    parser.add_argument("--command", action="append", default=[], help="LABEL=COMMAND")
+    args = parser.parse_args()
+    path = lambda name: os.path.join(args.dir, name)  # noqa: E731
+    for name in ("summary.json", "history.csv"):
+        if not os.path.isfile(path(name)):
+            fail(f"DIR must be the folder of a quadtune tune run: {path(name)} is missing")
+    try:
+        with open(path("summary.json")) as f:
+            summary = json.load(f)
+    except json.JSONDecodeError as e:
+        fail(f"{path('summary.json')} is not JSON: {e}")
+    costs = read_costs(path("history.csv"))
+    import_plotting()
+    tuned, tuned_gains = read_trace(args.tuned)
+    published, published_gains = read_trace(args.published)
+
+    sections = [f"<h1>quadtune tune: {html.escape(os.path.basename(os.path.abspath(args.dir)))}"
+                "</h1>", summary_list(summary),
+                "<h2>The nominal flight, tuned and published</h2>", xy_figure(tuned, published),
+                error_figure(tuned, published), "<h2>Rotor commands</h2>",
+                rotor_figure(tuned, published), "<h2>Convergence</h2>"]
+    sections.append(convergence_figure(costs, float(summary["published_cost"])) if costs
+                    else "<p>No evaluation in history.csv.</p>")
+    sections += ["<h2>Gains</h2>", gains_table(gains_of(tuned_gains), gains_of(published_gains))]
+    if os.path.isfile(path("validation.csv")):
+        _, rows = read_table(path("validation.csv"))
+        if rows and any(c not in rows[0] for c in ("gains", "scenario", "scenario_kind")):
+            fail(f"{path('validation.csv')} is not a tune's validation table")
+        held_out = [r for r in rows if r["scenario_kind"] not in OUT_OF_DISTRIBUTION]
+        outside = [r for r in rows if r["scenario_kind"] in OUT_OF_DISTRIBUTION]
+        sections += ["<h2>Validation on held-out plants</h2>", case_table(held_out)]
+        if outside:
+            sections += ["<h2>Out of distribution</h2>", case_table(outside)]
+    else:
+        sections.append("<h2>Validation</h2><p>Not flown: the run did not complete.</p>")
+    sections.append("<h2>Re-fly</h2>")
+    for entry in args.command:
+        label, _, command = entry.partition("=")
+        sections += [f"<p>{html.escape(label)}</p>", f"<pre>{html.escape(command)}</pre>"]
+
+    page = (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+            f"<title>quadtune report</title><style>{STYLE}</style></head>\n<body>\n"
+            + "\n".join(sections) + f"\n<script>{SCRIPT}</script>\n</body></html>\n")
+    with open(args.out, "w") as f:
+        f.write(page)
+
+
+if __name__ == "__main__":
+    main()
