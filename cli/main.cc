@@ -34,7 +34,7 @@ commands:
   bench      time rollouts and tuning on this machine
   export     write gains as a ROS parameter file, Python constants, JSON or C++
   identify   fit plant parameters to a recorded flight and write the plant file
-  report     write report.html, a page with the figures and tables of a tune folder
+  report     write report.html, a page with the figures and tables of a tune or pareto run
 
 Exit codes: 0 success, 1 failure at run time, 2 usage error.
 )";

@@ -35,6 +35,7 @@
 #include "cli/pareto_pick.h"
 #include "cli/run_folder.h"
 #include "cli/run_lock.h"
+#include "cli/run_report.h"
 #include "cli/stop_signal.h"
 #include "cli/tune_outputs.h"
 #include "cli/tune_report.h"
@@ -49,8 +50,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kOutputFiles = {
-    "all.csv", "front.csv", "summary.json", "config.ini", "scenario.ini", "knee.ini", "front.png"};
+const std::vector<std::string> kOutputFiles = {"all.csv",    "front.csv",    "summary.json",
+                                               "config.ini", "scenario.ini", "knee.ini",
+                                               "front.png",  "report.html"};
 
 const char* kHelp =
     "usage: quadtune pareto [options]\n"
@@ -59,11 +61,12 @@ const char* kHelp =
     "                       [--prefer knee|OBJECTIVE] --out FILE.ini\n\n"
     "Searches the trade-off front of the 14 gains (pagmo2's NSGA-II, MOEA/D or NSPSO) over\n"
     "the objectives on the tune's training plants, and writes all.csv, front.csv, knee.ini,\n"
-    "summary.json, config.ini, scenario.ini and front.png into the output folder. A candidate\n"
-    "that violates the commanded-tilt (or saturation) constraint or fails a flight ranks behind\n"
-    "every feasible one. SIGINT or SIGTERM stops it after the generation in flight with every\n"
-    "file complete; --resume DIR then continues it. --pick writes a point of a front as a gains\n"
-    "file for simulate and tune --gains.\n\n";
+    "summary.json, config.ini, scenario.ini, front.png and report.html (these two unless --plot\n"
+    "false) into the output folder. A candidate that violates the commanded-tilt (or\n"
+    "saturation) constraint or fails a flight ranks behind every feasible one. SIGINT or\n"
+    "SIGTERM stops it after the generation in flight with every file complete; --resume DIR\n"
+    "then continues it. --pick writes a point of a front as a gains file for simulate and tune\n"
+    "--gains.\n\n";
 
 // The objectives of a point by name, in physical units.
 std::string objectives_json(const std::vector<GainObjective>& objectives, const GainPoint& p) {
@@ -193,7 +196,7 @@ int run_pareto(const CommandContext& context) {
                base.out, rows);
   } else {
     std::error_code ec;
-    for (const char* file : {"summary.json", "front.csv", "knee.ini", "front.png"}) {
+    for (const char* file : {"summary.json", "front.csv", "knee.ini", "front.png", "report.html"}) {
       fs::remove(dir + file, ec);
     }
   }
@@ -405,6 +408,19 @@ int run_pareto(const CommandContext& context) {
   write_outputs(complete ? State::kComplete : State::kInterrupted);
   const FrontPlot plot = vm["plot"].as<bool>() ? draw_front_plot(base.out)
                                                : FrontPlot{false, "not drawn (--plot false)"};
+  // The page, with front.png in it; optional as the picture is.
+  std::string report_note;
+  if (!vm["plot"].as<bool>()) {
+    report_note = "not written (--plot false)";
+  } else if (!complete || !fs::exists(dir + "knee.ini")) {
+    report_note = "not written (the run is not complete)";
+  } else {
+    try {
+      write_run_report(base.out);
+    } catch (const std::exception& e) {
+      report_note = fmt::format("not written ({})", e.what());
+    }
+  }
 
   // The report: what ran, the front's extent against the published set, the knee, the files.
   std::ostream& out = *context.out;
@@ -438,6 +454,7 @@ int run_pareto(const CommandContext& context) {
                dir);
   }
   if (!plot.drawn) fmt::print(out, "front.png: {}\n", plot.note);
+  if (!report_note.empty()) fmt::print(out, "report.html: {}\n", report_note);
   std::vector<std::string> written;
   for (const std::string& file : kOutputFiles) {
     if (fs::exists(dir + file)) written.push_back(dir + file);

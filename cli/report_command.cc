@@ -1,4 +1,4 @@
-// quadtune report DIR: writes DIR/report.html for the tune run in DIR (cli/run_report.h).
+// quadtune report DIR: writes DIR/report.html for the tune or pareto run in DIR (cli/run_report.h).
 #include <filesystem>
 
 #include <fmt/format.h>
@@ -15,10 +15,11 @@ namespace {
 
 const char* kHelp =
     "usage: quadtune report DIR\n\n"
-    "Writes DIR/report.html for the tune run in DIR: one self-contained page with the tuned and\n"
-    "the published set flown on the tune's nominal scenario, the convergence, the gains, the\n"
-    "validation tables (failed flights in red) and the commands that re-fly them. tune writes it\n"
-    "at its end unless --plot false. Needs /usr/bin/python3 with matplotlib.\n";
+    "Writes DIR/report.html for the tune or pareto run in DIR: one self-contained page with the\n"
+    "run's gains (best_gains.ini, knee.ini) and the published set flown on its nominal scenario,\n"
+    "the convergence, the gains, the validation tables or the front (failures in red) and the\n"
+    "commands that re-fly them. tune and pareto write it at their end unless --plot false.\n"
+    "Needs /usr/bin/python3 with matplotlib.\n";
 
 }  // namespace
 
@@ -29,14 +30,14 @@ int run_report(const CommandContext& context) {
     return 0;
   }
   if (args.size() != 1 || args[0].empty() || args[0][0] == '-') {
-    throw UsageError(fmt::format("takes one tune folder, got {} argument{}: quadtune report DIR",
+    throw UsageError(fmt::format("takes one run folder, got {} argument{}: quadtune report DIR",
                                  args.size(), args.size() == 1 ? "" : "s"));
   }
   const std::string& dir = args[0];
   if (!std::filesystem::is_directory(dir)) {
     throw UsageError(fmt::format("{} is not a folder: quadtune report DIR", quote(dir)));
   }
-  check_tune_folder(dir);
+  check_run_folder(dir);
   // A run still writing the folder refuses the report, which would read its files half-way.
   const RunLock lock(folder_lock_path(dir), dir, "report", *context.err);
   const std::size_t bytes = write_run_report(dir);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <stdlib.h>
 
 #include "cli/commands.h"
@@ -21,9 +22,21 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The files a tune writes that the page is built from (validation.csv too, once it was flown).
-const std::vector<std::string> kTuneFiles = {"summary.json", "history.csv", "best_gains.ini",
-                                             "scenario.ini", "config.ini"};
+// What the page is built from in each kind of run folder (a tune's validation.csv and a pareto
+// run's front.png too, when there).
+struct RunFiles {
+  const char* command;
+  std::vector<std::string> files;  // front.csv marks a pareto folder.
+  const char* gains;               // The set flown against the published one.
+};
+const RunFiles kTuneRun = {
+    "tune",
+    {"history.csv", "summary.json", "best_gains.ini", "scenario.ini", "config.ini"},
+    "best_gains.ini"};
+const RunFiles kParetoRun = {
+    "pareto",
+    {"front.csv", "all.csv", "summary.json", "knee.ini", "scenario.ini", "config.ini"},
+    "knee.ini"};
 
 // A temporary folder, removed with its contents when it goes.
 class ScratchFolder {
@@ -63,45 +76,50 @@ void fly(const std::vector<std::string>& args, const std::string& what) {
   throw std::runtime_error(fmt::format("flying {} failed: {}", what, one_line(err.str())));
 }
 
-}  // namespace
-
-void check_tune_folder(const std::string& dir) {
-  if (fs::exists(fs::path(dir) / "front.csv")) {
-    throw UsageError(
-        fmt::format("{} holds a pareto run: report builds the page of a tune folder", quote(dir)));
-  }
-  for (const std::string& file : kTuneFiles) {
+const RunFiles& run_files(const std::string& dir) {
+  const RunFiles& run = fs::exists(fs::path(dir) / "front.csv") ? kParetoRun : kTuneRun;
+  for (const std::string& file : run.files) {
     if (!fs::exists(fs::path(dir) / file)) {
-      throw UsageError(fmt::format(
-          "{} holds no tune run: {} is missing (a tune folder has {})", quote(dir), file,
-          "summary.json, history.csv, best_gains.ini, scenario.ini and config.ini"));
+      throw UsageError(
+          fmt::format("{} holds no tune or pareto run: {} is missing (a {} folder has {})",
+                      quote(dir), file, run.command, fmt::join(run.files, ", ")));
     }
   }
+  return run;
 }
 
+}  // namespace
+
+void check_run_folder(const std::string& dir) { run_files(dir); }
+
 std::size_t write_run_report(const std::string& dir) {
-  check_tune_folder(dir);
+  const RunFiles& run = run_files(dir);
   const std::string at = fs::absolute(dir).lexically_normal().string();
   const std::string scenario = at + "/scenario.ini";
   const ScratchFolder scratch;
   const std::string tuned = scratch.path() + "/tuned.csv";
+  const std::string gains = run.gains;
   const std::string published = scratch.path() + "/published.csv";
-  fly({"--config", scenario, "--gains", at + "/best_gains.ini", "--trace", tuned}, "the tuned set");
+  fly({"--config", scenario, "--gains", at + "/" + gains, "--trace", tuned}, gains);
   fly({"--config", scenario, "--trace", published}, "the published set");
 
   // The page's re-fly commands, each a label and a command that runs from anywhere.
   const std::string here = "cd " + shell_quote(at) + " && ";
   std::vector<std::pair<std::string, std::string>> commands = {
-      {"The tuned set on the nominal scenario",
-       here + "quadtune simulate --config scenario.ini --gains best_gains.ini"},
+      {fmt::format("{} on the nominal scenario", gains),
+       here + "quadtune simulate --config scenario.ini --gains " + gains},
       {"The published set on it", here + "quadtune simulate --config scenario.ini"}};
   if (fs::exists(at + "/validation.ini")) {
     commands.push_back({"The validation (validation.csv)",
                         here + "quadtune sweep --config validation.ini --out check.csv"});
   }
-  commands.push_back({"The tune again, into a new folder",
-                      "quadtune tune --config " + shell_quote(at + "/config.ini") + " --out " +
-                          shell_quote(at + "-again")});
+  if (&run == &kParetoRun) {
+    commands.push_back({"A point of the front as a gains file (--prefer knee|OBJECTIVE)",
+                        "quadtune pareto --pick " + shell_quote(at) + " --out picked.ini"});
+  }
+  commands.push_back({fmt::format("The {} again, into a new folder", run.command),
+                      fmt::format("quadtune {} --config {} --out {}", run.command,
+                                  shell_quote(at + "/config.ini"), shell_quote(at + "-again"))});
   commands.push_back({"This page", "quadtune report " + shell_quote(at)});
 
   const std::string page = scratch.path() + "/report.html";
@@ -109,10 +127,8 @@ std::size_t write_run_report(const std::string& dir) {
   for (const auto& [label, command] : commands) {
     args.insert(args.end(), {"--command", label + "=" + command});
   }
-  const ScriptRun run = run_embedded_script("report.py", report_script(), scratch.path(), args);
-  if (run.exit_code != 0) {
-    throw std::runtime_error(run.failure());
-  }
+  const ScriptRun script = run_embedded_script("report.py", report_script(), scratch.path(), args);
+  if (script.exit_code != 0) throw std::runtime_error(script.failure());
   const std::string html = read_text(page);
   if (html.empty()) {
     throw std::runtime_error(fmt::format("{} wrote no page", python_interpreter()));

@@ -1,20 +1,25 @@
 #!/usr/bin/env python3
-"""Writes report.html for a tune folder: one self-contained page (figures as inline PNG, no network).
+"""Writes report.html for a tune or pareto folder: one self-contained page (figures as inline PNG,
+no network).
 
 usage: /usr/bin/python3 report.py DIR --tuned TRACE --published TRACE --out HTML
                                   [--command LABEL=COMMAND ...]
 
-`quadtune report DIR` (and tune at its end) calls it with the traces of the tuned and the published
-set flown on the tune's nominal scenario (quadtune simulate --trace). It reads DIR's summary.json,
-history.csv and, when the validation was flown, validation.csv. The page shows:
+`quadtune report DIR` (and tune and pareto at their end) calls it with the traces of the run's set
+(a tune's best gains, a pareto run's knee) and of the published set flown on the run's nominal
+scenario (quadtune simulate --trace). It reads DIR's summary.json and its history (a tune's
+history.csv, a pareto run's all.csv: a pareto folder is one with front.csv), and a tune's
+validation.csv when the validation was flown, a pareto run's front.csv and front.png. The page
+shows:
   the x-y path and the position error against time of both sets, the rotor commands of both,
-  the convergence (each evaluation's cost and the best so far), the gains, the held-out validation
-  and the out-of-distribution cases (a failed flight's cells red, a broken constraint's amber),
-  and the commands that re-fly them (each --command, in order).
+  the convergence (each evaluation's cost and the best so far), the gains, for a tune the held-out
+  validation and the out-of-distribution cases, for a pareto run front.png and the front's points
+  with their validation (a failed flight's cells red, a broken constraint's amber), and the
+  commands that re-fly them (each --command, in order).
 Its closing script sets data-figures="drawn N" on <body> once every figure has decoded (N of them),
 or data-figures="missing K" when K did not, for a headless browser to check.
-Exit status 2 when DIR holds no tune run or a file is not what a tune writes (the message says
-which), 3 when matplotlib or numpy is missing.
+Exit status 2 when DIR holds no tune or pareto run or a file is not what one writes (the message
+says which), 3 when matplotlib or numpy is missing.
 """
 import argparse
 import base64
@@ -106,10 +111,10 @@ def png(fig):
     return f'<img class="figure" alt="" src="data:image/png;base64,{data}">'
 
 
-def xy_figure(tuned, published):
+def xy_figure(tuned, published, label):
     fig, ax = plt.subplots(figsize=(7, 5.5))
     ax.plot(tuned["x_ref_m"], tuned["y_ref_m"], "k--", lw=1.2, label="reference")
-    ax.plot(tuned["x_m"], tuned["y_m"], lw=1.2, label="tuned")
+    ax.plot(tuned["x_m"], tuned["y_m"], lw=1.2, label=label)
     ax.plot(published["x_m"], published["y_m"], lw=1.2, label="published")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
@@ -120,9 +125,9 @@ def xy_figure(tuned, published):
     return png(fig)
 
 
-def error_figure(tuned, published):
+def error_figure(tuned, published, label):
     fig, ax = plt.subplots(figsize=(10, 3.5))
-    for t, label in ((tuned, "tuned"), (published, "published")):
+    for t, label in ((tuned, label), (published, "published")):
         error = np.sqrt(sum((t[f"{a}_m"] - t[f"{a}_ref_m"]) ** 2 for a in "xyz"))
         ax.plot(t["time_s"], 1000 * error, lw=1.0, label=label)
     ax.set_xlabel("time (s)")
@@ -133,9 +138,9 @@ def error_figure(tuned, published):
     return png(fig)
 
 
-def rotor_figure(tuned, published):
+def rotor_figure(tuned, published, label):
     fig, axes = plt.subplots(2, 1, figsize=(10, 5.5), sharex=True, sharey=True)
-    for ax, t, label in zip(axes, (tuned, published), ("tuned", "published")):
+    for ax, t, label in zip(axes, (tuned, published), (label, "published")):
         for i in range(1, 5):
             ax.plot(t["time_s"], t[f"w_cmd{i}_rad_s"], lw=0.7, label=f"rotor {i}")
         ax.set_ylabel(f"{label}: command (rad/s)")
@@ -154,7 +159,8 @@ def convergence_figure(costs, published_cost):
     ax.plot(index[finite], cost[finite], ".", ms=3, alpha=0.5, label="evaluation")
     ax.plot(index, np.minimum.accumulate(np.where(finite, cost, np.inf)), lw=1.5,
             label="best so far")
-    ax.axhline(published_cost, color="k", ls="--", lw=1, label="published set")
+    if published_cost is not None:
+        ax.axhline(published_cost, color="k", ls="--", lw=1, label="published set")
     ax.set_yscale("log")
     ax.set_xlabel("evaluation")
     ax.set_ylabel("cost")
@@ -212,15 +218,42 @@ def case_table(rows):
     return "\n".join(out + ["</table>"])
 
 
-def gains_table(tuned, published):
+def gains_table(tuned, published, label):
     rows = "".join(f"<tr><td>{html.escape(name)}</td><td>{html.escape(value)}</td>"
                    f"<td>{html.escape(published.get(name, ''))}</td></tr>"
                    for name, value in tuned.items())
-    return f"<table><tr><th>gain</th><th>tuned</th><th>published</th></tr>{rows}</table>"
+    return f"<table><tr><th>gain</th><th>{label}</th><th>published</th></tr>{rows}</table>"
+
+
+def front_table(rows, knee):
+    """A pareto run's front: a row per point (the knee's in bold), its training figures and its
+    validation on the held-out plants; a failed point's cells red, a violating one's amber, and
+    the validation cells red where the point does not fly every held-out plant."""
+    out = ["<table><tr><th>index</th><th>generation</th><th>feasibility</th><th>RMS (mm)</th>"
+           "<th>saturated (%)</th><th>chattering (rad/s^2)</th><th>tilt p99 (deg)</th>"
+           "<th>held-out plants flown</th><th>held-out RMS median (mm)</th><th>verdict</th></tr>"]
+    for r in rows:
+        mark = {"failed": "fail", "violating": "violates"}.get(r["feasibility"], "")
+        cells = [r["index"], r["generation"], r["feasibility"],
+                 number(r["rms_position_error_m"], 1000), number(r["saturation_fraction"], 100),
+                 number(r["chattering_rad_s2"]), number(r["commanded_tilt_p99_deg"])]
+        attribute = f' class="{mark}"' if mark else ""
+        row = "".join(f"<td{attribute}>{html.escape(c)}</td>" for c in cells)
+        plants, flown = r.get("validation_plants", ""), r.get("validation_flown", "")
+        lost = plants != "" and flown != plants
+        attribute = ' class="fail"' if lost else ""
+        validation = [f"{flown} of {plants}" if plants else "",
+                      number(r.get("validation_rms_median_m", ""), 1000) if plants else "",
+                      r.get("validation_verdict", "")]
+        row += "".join(f"<td{attribute}>{html.escape(c)}</td>" for c in validation)
+        style = ' style="font-weight: bold"' if r["index"] == str(knee) else ""
+        out.append(f"<tr{style}>{row}</tr>")
+    return "\n".join(out + ["</table>"])
 
 
 def summary_list(summary):
     best, published = summary.get("best_cost"), summary.get("published_cost")
+    hypervolume = summary.get("hypervolume", {})
     items = [
         ("status", summary.get("status")),
         ("algorithm", summary.get("algorithm")),
@@ -230,6 +263,9 @@ def summary_list(summary):
         ("rollouts", summary.get("rollouts")),
         ("best cost", f"{best:.5g}" if isinstance(best, float) else best),
         ("published set's cost", f"{published:.5g}" if isinstance(published, float) else published),
+        ("front points", summary.get("front_points")),
+        ("hypervolume", hypervolume.get("value") if isinstance(hypervolume, dict) else None),
+        ("knee", summary.get("knee", {}).get("index")),
         ("search stopped", summary.get("stop_reason")),
         ("validation", summary.get("validation", {}).get("verdict")),
         ("revision", summary.get("revision")),
@@ -264,37 +300,59 @@ window.addEventListener("load", function () {
 """
 
 
+def png_file(path):
+    """A PNG another script drew, inline as the page's own figures are."""
+    with open(path, "rb") as f:
+        data = base64.b64encode(f.read()).decode("ascii")
+    return f'<img class="figure" alt="" src="data:image/png;base64,{data}">'
+
+
 def main():
-    parser = argparse.ArgumentParser(description="Writes a tune folder's report.html.")
+    parser = argparse.ArgumentParser(description="Writes a tune or pareto folder's report.html.")
     parser.add_argument("dir")
-    parser.add_argument("--tuned", required=True, help="trace of the tuned set")
+    parser.add_argument("--tuned", required=True, help="trace of the run's set")
     parser.add_argument("--published", required=True, help="trace of the published set")
     parser.add_argument("--out", required=True, help="the page to write")
     parser.add_argument("--command", action="append", default=[], help="LABEL=COMMAND")
     args = parser.parse_args()
     path = lambda name: os.path.join(args.dir, name)  # noqa: E731
-    for name in ("summary.json", "history.csv"):
+    pareto = os.path.isfile(path("front.csv"))
+    kind, history, label = ("pareto", "all.csv", "knee") if pareto else \
+        ("tune", "history.csv", "tuned")
+    for name in ("summary.json", history):
         if not os.path.isfile(path(name)):
-            fail(f"DIR must be the folder of a quadtune tune run: {path(name)} is missing")
+            fail(f"DIR must be the folder of a quadtune tune or pareto run: {path(name)} is "
+                 "missing")
     try:
         with open(path("summary.json")) as f:
             summary = json.load(f)
     except json.JSONDecodeError as e:
         fail(f"{path('summary.json')} is not JSON: {e}")
-    costs = read_costs(path("history.csv"))
+    costs = read_costs(path(history))
     import_plotting()
     tuned, tuned_gains = read_trace(args.tuned)
     published, published_gains = read_trace(args.published)
+    published_cost = summary.get("published_cost")
 
-    sections = [f"<h1>quadtune tune: {html.escape(os.path.basename(os.path.abspath(args.dir)))}"
-                "</h1>", summary_list(summary),
-                "<h2>The nominal flight, tuned and published</h2>", xy_figure(tuned, published),
-                error_figure(tuned, published), "<h2>Rotor commands</h2>",
-                rotor_figure(tuned, published), "<h2>Convergence</h2>"]
-    sections.append(convergence_figure(costs, float(summary["published_cost"])) if costs
-                    else "<p>No evaluation in history.csv.</p>")
-    sections += ["<h2>Gains</h2>", gains_table(gains_of(tuned_gains), gains_of(published_gains))]
-    if os.path.isfile(path("validation.csv")):
+    name = html.escape(os.path.basename(os.path.abspath(args.dir)))
+    sections = [f"<h1>quadtune {kind}: {name}</h1>", summary_list(summary),
+                f"<h2>The nominal flight, {label} and published</h2>",
+                xy_figure(tuned, published, label), error_figure(tuned, published, label),
+                "<h2>Rotor commands</h2>", rotor_figure(tuned, published, label),
+                "<h2>Convergence</h2>"]
+    sections.append(convergence_figure(costs, published_cost) if costs
+                    else f"<p>No evaluation in {history}.</p>")
+    sections += ["<h2>Gains</h2>",
+                 gains_table(gains_of(tuned_gains), gains_of(published_gains), label)]
+    if pareto:
+        if os.path.isfile(path("front.png")):
+            sections += ["<h2>The front</h2>", png_file(path("front.png"))]
+        _, rows = read_table(path("front.csv"))
+        if rows and any(c not in rows[0] for c in ("index", "feasibility", "cost")):
+            fail(f"{path('front.csv')} is not a pareto run's front")
+        sections += ["<h2>The front's points</h2>",
+                     front_table(rows, summary.get("knee", {}).get("index"))]
+    elif os.path.isfile(path("validation.csv")):
         _, rows = read_table(path("validation.csv"))
         if rows and any(c not in rows[0] for c in ("gains", "scenario", "scenario_kind")):
             fail(f"{path('validation.csv')} is not a tune's validation table")

@@ -81,9 +81,9 @@ add_test(NAME PlotTrace.DrawsTheSeedsFiguresFromATraceAlone
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_trace_check.sh $<TARGET_FILE:quadtune>
                  ${PROJECT_SOURCE_DIR}/scripts/plot_trace.py)
 set_tests_properties(PlotTrace.DrawsTheSeedsFiguresFromATraceAlone PROPERTIES SKIP_RETURN_CODE 77)
-# A tune folder's report.html (tests/report_check.sh): the page, then the page in headless
-# Chromium, whose screenshot stays in test-artefacts/report/; each skipped without matplotlib, the
-# second without chromium.
+# The report.html of a tune and of a pareto run (tests/report_check.sh): the pages, then the pages
+# in headless Chromium, whose screenshots stay in test-artefacts/report/; each skipped without
+# matplotlib, the second without chromium.
 foreach(mode page render)
   add_test(NAME Report.${mode}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_check.sh $<TARGET_FILE:quadtune> ${mode}

@@ -1,15 +1,17 @@
 #!/usr/bin/env bash
-# report.html of a tune folder (cli/run_report.h), on a small tune of the design plant.
+# report.html of a tune or pareto folder (cli/run_report.h), on small runs of the design plant.
 #   page:   tune writes the page at its end (not with --plot false, nor when interrupted, but
 #           once resumed to its end); `quadtune report DIR` writes the same bytes again; the page
 #           is under 3 MB and refers to nothing outside itself; it holds the four figures, a table
 #           row per validation case with a failed flight's cells marked "fail" (as many as
 #           validation.csv has failed flights), the gains and the re-fly commands, and each
-#           command runs; bad input to `quadtune report` exits 2 with a message. Skipped (exit 77)
-#           where /usr/bin/python3 lacks matplotlib.
+#           command runs; pareto writes its page too, with front.png as a fifth figure, a row per
+#           front point and its own re-fly commands, and `quadtune report` writes it again; bad
+#           input to `quadtune report` exits 2 with a message. Skipped (exit 77) where
+#           /usr/bin/python3 lacks matplotlib.
 #   render: headless Chromium (Debian's chromium) loads the page with no console message, every
 #           figure decoded (the page's own script sets data-figures="drawn N" on <body>), and takes
-#           a screenshot, kept in ARTEFACTS with the page. A planted page with a console error and
+#           a screenshot, kept in ARTEFACTS with the page; the pareto page likewise. A planted page with a console error and
 #           a broken figure must be caught by both checks first. Skipped (exit 77) without
 #           chromium or matplotlib.
 # usage: tests/report_check.sh QUADTUNE_BINARY page|render ARTEFACTS
@@ -35,6 +37,9 @@ run="$work/my run"
 # validation: seconds, with cases that fail.
 tune=(tune --plant design --hold 2 --waypoints '0,0,0,0; 1,0.3,0.2,0.3' --seed 11 --scenarios 1
       --validation-plants 2 --budget 40)
+# Three front points.
+pareto=(pareto --plant design --hold 2 --waypoints '0,0,0,0; 1,0.3,0.2,0.3' --scenarios 1
+        --population 8 --generations 2 --validation-plants 2)
 
 if [[ $mode == page ]]; then
   out=$("$binary" "${tune[@]}" --out "$run") || fail "tune failed: $out"
@@ -84,6 +89,24 @@ if [[ $mode == page ]]; then
   [[ ! -e $work/quiet/report.html ]] || fail "tune --plot false wrote report.html"
   grep -q "report.html: not written (--plot false)" <<< "$out" || fail "no note: $out"
 
+  # A pareto run's page: its flights, convergence and front.png, and a row per front point.
+  out=$("$binary" "${pareto[@]}" --out "$work/front") || fail "pareto failed: $out"
+  page="$work/front/report.html"
+  [[ -s $page ]] || fail "pareto wrote no report.html: $out"
+  cp "$page" "$work/from_pareto.html"
+  "$binary" report "$work/front" > /dev/null || fail "quadtune report on a pareto folder failed"
+  cmp -s "$page" "$work/from_pareto.html" || fail "report and pareto wrote different pages"
+  figures=$(grep -o '<img class="figure"' "$page" | wc -l)
+  ((figures == 5)) || fail "$figures figures where the pareto page has 5"
+  points=$(awk '/^#/ || !n++ { next } { print }' "$work/front/front.csv" | wc -l)
+  rows=$(grep -c '^<tr[^>]*><td>' "$page")
+  ((rows == points)) || fail "$rows rows for $points front points"
+  for text in "quadtune pareto: front" "--gains knee.ini" "quadtune pareto --pick"; do
+    grep -qF -- "$text" "$page" || fail "the pareto page lacks '$text'"
+  done
+  out=$("$binary" "${pareto[@]}" --out "$work/front_quiet" --plot false) || fail "pareto: $out"
+  [[ ! -e $work/front_quiet/report.html ]] || fail "pareto --plot false wrote report.html"
+
   # Bad input: exit 2 and a message naming the problem.
   mkdir "$work/empty"
   for args in "" "'$work/nowhere'" "'$work/empty'" "'$run' '$run'"; do
@@ -92,8 +115,8 @@ if [[ $mode == page ]]; then
     ((status == 2)) || fail "report $args exited $status: $(cat "$work/err")"
     grep -q "quadtune report: error: " "$work/err" || fail "report $args: $(cat "$work/err")"
   done
-  grep -q "holds no tune run: summary.json is missing" <<< "$("$binary" report "$work/empty" 2>&1)" ||
-    fail "an empty folder's message"
+  grep -q "holds no tune or pareto run: history.csv is missing" \
+    <<< "$("$binary" report "$work/empty" 2>&1)" || fail "an empty folder's message"
   echo "report_check: page of $bytes bytes, $figures figures, $failed failed flights marked"
   exit 0
 fi
@@ -124,18 +147,26 @@ grep -q 'planted' "$work/console.txt" || fail "a console error went unseen: $(ca
 out=$("$binary" "${tune[@]}" --out "$run") || fail "tune failed: $out"
 page="$run/report.html"
 [[ -s $page ]] || fail "tune wrote no report.html: $out"
-figures=$(grep -o '<img class="figure"' "$page" | wc -l)
-render "$page"
-[[ ! -s $work/console.txt ]] || fail "console messages: $(cat "$work/console.txt")"
-grep -q "<body data-figures=\"drawn $figures\"" "$work/dom.html" ||
-  fail "not every figure was drawn: $(grep -o '<body[^>]*>' "$work/dom.html")"
+out=$("$binary" "${pareto[@]}" --out "$work/front") || fail "pareto failed: $out"
+[[ -s $work/front/report.html ]] || fail "pareto wrote no report.html: $out"
 mkdir -p "$artefacts"
-rm -f "$artefacts/report.png"
-"$chromium" --headless --no-sandbox --disable-gpu --user-data-dir="$work/profile" \
-  --hide-scrollbars --window-size=1200,6000 --screenshot="$artefacts/report.png" "file://$page" \
-  > /dev/null 2>&1 || fail "chromium took no screenshot"
-[[ "$(head -c 8 "$artefacts/report.png" | od -An -tx1 | tr -d ' \n')" == 89504e470d0a1a0a ]] ||
-  fail "the screenshot is not a PNG"
-cp "$page" "$artefacts/report.html"
-echo "report_check: rendered with $figures figures drawn, no console message; screenshot" \
-  "$artefacts/report.png"
+# Renders the page of folder $1, checks it, and keeps it and its screenshot as $2.{html,png}.
+check_page() {
+  local page=$1/report.html figures
+  figures=$(grep -o '<img class="figure"' "$page" | wc -l)
+  render "$page"
+  [[ ! -s $work/console.txt ]] || fail "$page: console messages: $(cat "$work/console.txt")"
+  grep -q "<body data-figures=\"drawn $figures\"" "$work/dom.html" ||
+    fail "$page: not every figure was drawn: $(grep -o '<body[^>]*>' "$work/dom.html")"
+  rm -f "$artefacts/$2.png"
+  "$chromium" --headless --no-sandbox --disable-gpu --user-data-dir="$work/profile" \
+    --hide-scrollbars --window-size=1200,6000 --screenshot="$artefacts/$2.png" "file://$page" \
+    > /dev/null 2>&1 || fail "chromium took no screenshot of $page"
+  [[ "$(head -c 8 "$artefacts/$2.png" | od -An -tx1 | tr -d ' \n')" == 89504e470d0a1a0a ]] ||
+    fail "the screenshot of $page is not a PNG"
+  cp "$page" "$artefacts/$2.html"
+  echo "report_check: $2 rendered with $figures figures drawn, no console message;" \
+    "screenshot $artefacts/$2.png"
+}
+check_page "$run" report
+check_page "$work/front" pareto_report

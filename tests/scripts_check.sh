@@ -56,7 +56,7 @@ for folder in "$work/tune_folder" "$work/no_such_folder"; do
   "$python" "$report" "$folder" --tuned t.csv --published p.csv --out "$work/r.html" \
     > /dev/null 2> "$work/err" || status=$?
   ((status == 2)) || fail "report.py $folder exited $status: $(cat "$work/err")"
-  grep -q "must be the folder of a quadtune tune run" "$work/err" ||
+  grep -q "must be the folder of a quadtune tune or pareto run" "$work/err" ||
     fail "report.py $folder: $(cat "$work/err")"
   ! grep -q Traceback "$work/err" || fail "report.py $folder: a traceback"
 done
