@@ -111,18 +111,23 @@ def png(fig):
     return f'<img class="figure" alt="" src="data:image/png;base64,{data}">'
 
 
+def line_figure(fig, ax, xlabel, ylabel):
+    """A one-axes figure finished: its labels, grid and legend, as inline PNG."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    return png(fig)
+
+
 def xy_figure(tuned, published, label):
     fig, ax = plt.subplots(figsize=(7, 5.5))
     ax.plot(tuned["x_ref_m"], tuned["y_ref_m"], "k--", lw=1.2, label="reference")
     ax.plot(tuned["x_m"], tuned["y_m"], lw=1.2, label=label)
     ax.plot(published["x_m"], published["y_m"], lw=1.2, label="published")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
     ax.set_aspect("equal", adjustable="datalim")
-    ax.grid(alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    return png(fig)
+    return line_figure(fig, ax, "x (m)", "y (m)")
 
 
 def error_figure(tuned, published, label):
@@ -130,12 +135,7 @@ def error_figure(tuned, published, label):
     for t, label in ((tuned, label), (published, "published")):
         error = np.sqrt(sum((t[f"{a}_m"] - t[f"{a}_ref_m"]) ** 2 for a in "xyz"))
         ax.plot(t["time_s"], 1000 * error, lw=1.0, label=label)
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("3-D position error (mm)")
-    ax.grid(alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    return png(fig)
+    return line_figure(fig, ax, "time (s)", "3-D position error (mm)")
 
 
 def rotor_figure(tuned, published, label):
@@ -162,19 +162,20 @@ def convergence_figure(costs, published_cost):
     if published_cost is not None:
         ax.axhline(published_cost, color="k", ls="--", lw=1, label="published set")
     ax.set_yscale("log")
-    ax.set_xlabel("evaluation")
-    ax.set_ylabel("cost")
-    ax.grid(alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    return png(fig)
+    return line_figure(fig, ax, "evaluation", "cost")
 
 
 def number(text, scale=1.0, digits=3):
     try:
         return f"{float(text) * scale:.{digits}g}"
     except ValueError:
-        return html.escape(text)
+        return text
+
+
+def cells(values, mark=""):
+    """Table cells of `values` (text, escaped here), each of class `mark` when given."""
+    attribute = f' class="{mark}"' if mark else ""
+    return "".join(f"<td{attribute}>{html.escape(v)}</td>" for v in values)
 
 
 def case_cells(row):
@@ -185,11 +186,10 @@ def case_cells(row):
     else:
         mark = "violates" if float(row["cost_constraint"]) > 0 else ""
         status = "ok" if not mark else "ok, breaks a constraint"
-    values = [html.escape(status), number(row["rms_position_error_m"], 1000),
-              number(row["max_position_error_m"], 1000),
-              number(row["saturation_fraction"], 100), number(row["commanded_tilt_p99_deg"])]
-    attribute = f' class="{mark}"' if mark else ""
-    return "".join(f"<td{attribute}>{v}</td>" for v in values)
+    return cells([status, number(row["rms_position_error_m"], 1000),
+                  number(row["max_position_error_m"], 1000),
+                  number(row["saturation_fraction"], 100), number(row["commanded_tilt_p99_deg"])],
+                 mark)
 
 
 def case_name(row):
@@ -234,18 +234,15 @@ def front_table(rows, knee):
            "<th>held-out plants flown</th><th>held-out RMS median (mm)</th><th>verdict</th></tr>"]
     for r in rows:
         mark = {"failed": "fail", "violating": "violates"}.get(r["feasibility"], "")
-        cells = [r["index"], r["generation"], r["feasibility"],
-                 number(r["rms_position_error_m"], 1000), number(r["saturation_fraction"], 100),
-                 number(r["chattering_rad_s2"]), number(r["commanded_tilt_p99_deg"])]
-        attribute = f' class="{mark}"' if mark else ""
-        row = "".join(f"<td{attribute}>{html.escape(c)}</td>" for c in cells)
+        row = cells([r["index"], r["generation"], r["feasibility"],
+                     number(r["rms_position_error_m"], 1000),
+                     number(r["saturation_fraction"], 100), number(r["chattering_rad_s2"]),
+                     number(r["commanded_tilt_p99_deg"])], mark)
         plants, flown = r.get("validation_plants", ""), r.get("validation_flown", "")
         lost = plants != "" and flown != plants
-        attribute = ' class="fail"' if lost else ""
-        validation = [f"{flown} of {plants}" if plants else "",
+        row += cells([f"{flown} of {plants}" if plants else "",
                       number(r.get("validation_rms_median_m", ""), 1000) if plants else "",
-                      r.get("validation_verdict", "")]
-        row += "".join(f"<td{attribute}>{html.escape(c)}</td>" for c in validation)
+                      r.get("validation_verdict", "")], "fail" if lost else "")
         style = ' style="font-weight: bold"' if r["index"] == str(knee) else ""
         out.append(f"<tr{style}>{row}</tr>")
     return "\n".join(out + ["</table>"])

@@ -11,9 +11,9 @@
 #           /usr/bin/python3 lacks matplotlib.
 #   render: headless Chromium (Debian's chromium) loads the page with no console message, every
 #           figure decoded (the page's own script sets data-figures="drawn N" on <body>), and takes
-#           a screenshot, kept in ARTEFACTS with the page; the pareto page likewise. A planted page with a console error and
-#           a broken figure must be caught by both checks first. Skipped (exit 77) without
-#           chromium or matplotlib.
+#           a screenshot, kept in ARTEFACTS with the page; the pareto page likewise. A planted page
+#           with a console error and a broken figure must be caught by both checks first. Skipped
+#           (exit 77) without chromium or matplotlib.
 # usage: tests/report_check.sh QUADTUNE_BINARY page|render ARTEFACTS
 set -euo pipefail
 binary=$(realpath "$1") mode=$2 artefacts=$3
@@ -57,15 +57,18 @@ if [[ $mode == page ]]; then
   figures=$(grep -o '<img class="figure"' "$page" | wc -l)
   ((figures == 4)) || fail "$figures figures where the page has 4"
   # A failed flight is a case's five cells of one set, each marked.
-  failed=$(awk -F, '/^#/ { next } !header { for (i = 1; i <= NF; i++) if ($i == "status") s = i;
-                    header = 1; next } $s != "ok" { n++ } END { print n + 0 }' "$run/validation.csv")
+  failed=$(awk -F, '/^#/ { next }
+                    !header { for (i = 1; i <= NF; i++) if ($i == "status") s = i
+                              header = 1; next }
+                    $s != "ok" { n++ } END { print n + 0 }' "$run/validation.csv")
   marked=$(grep -o '<td class="fail">' "$page" | wc -l)
   ((marked == 5 * failed)) || fail "$marked cells marked fail for $failed failed flights"
   ((failed > 0)) || fail "no validation case failed: the red cells went untested"
   cases=$(awk '/^#/ || !n++ { next } { print }' "$run/validation.csv" | wc -l)
   rows=$(grep -c '^<tr><td>' "$page")
   ((rows == cases / 2)) || fail "$rows case rows for $cases validation rows (two sets a case)"
-  for text in "Out of distribution" "<th>gain</th>" "kp" "quadtune sweep --config validation.ini"; do
+  for text in "Out of distribution" "<th>gain</th>" "kp" \
+              "quadtune sweep --config validation.ini"; do
     grep -qF "$text" "$page" || fail "report.html lacks '$text'"
   done
   # Each re-fly command as the page prints it (&#x27; is the page's escaped quote).
@@ -73,7 +76,8 @@ if [[ $mode == page ]]; then
     grep -v '^quadtune tune ' | sed "s#\(^\|&& \)quadtune #\1'$binary' #" > "$work/commands"
   (($(wc -l < "$work/commands") == 4)) || fail "re-fly commands: $(cat "$work/commands")"
   while read -r command; do
-    bash -c "$command" > "$work/command.out" 2>&1 || fail "re-fly '$command': $(cat "$work/command.out")"
+    bash -c "$command" > "$work/command.out" 2>&1 ||
+      fail "re-fly '$command': $(cat "$work/command.out")"
   done < "$work/commands"
 
   # An interrupted run writes no page; resumed, it writes the page at its end.
@@ -126,7 +130,8 @@ fi
 render() {
   "$chromium" --headless --no-sandbox --disable-gpu --user-data-dir="$work/profile" \
     --enable-logging=stderr --v=0 --virtual-time-budget=10000 --dump-dom "file://$1" \
-    > "$work/dom.html" 2> "$work/log.txt" || fail "chromium failed on $1: $(tail -3 "$work/log.txt")"
+    > "$work/dom.html" 2> "$work/log.txt" ||
+    fail "chromium failed on $1: $(tail -3 "$work/log.txt")"
   grep ':CONSOLE' "$work/log.txt" > "$work/console.txt" || true
 }
 # The checks must catch a page that is broken.
