@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Study: an out-of-distribution battery. The published set, the default tune and the handout
-# preset's tune (the earlier default), each with the structure its gains name, on cases none of
-# them was tuned on, one kind at a time, on the CrazyS plant, noise-free unless the case is noise:
+# Study: an out-of-distribution battery. The published set, the default tune (seed 0, and seeds
+# 1-5 of studies/default_seeds.sh) and the handout preset's tune (the earlier default), each with
+# the structure its gains name, on cases none of them was tuned on, one kind at a time, on the CrazyS plant, noise-free unless the case is noise:
 #   trajectories: the handout at 0.5-0.8 and 1.5 x its segment times; sideways steps of 0.1-1 m in
 #     0.2-12 s, diagonal and vertical moves; circles and figure-eights at 1-2 s a waypoint;
 #     Lissajous curves; random sequences within 0.2-0.4 m/s;
@@ -24,6 +24,12 @@ ensure_tuned_sets
 out=results/battery
 mkdir -p "$out"
 sets="gains=published,default_tune=$DEFAULT_GAINS,handout_tune=$HANDOUT_GAINS"
+# The default tune on seeds 1-5 beside seed 0, the default tune itself (studies/default_seeds.sh
+# tunes those that are not up to date for this revision).
+bash "$STUDIES/default_seeds.sh"
+for seed in 1 2 3 4 5; do
+  sets+=",default_seed_$seed=$SCRATCH/default_seeds/seed_$seed/best_gains.ini"
+done
 sweep() {
   local name=$1
   shift

@@ -32,10 +32,19 @@ def flew(row):
 
 
 published = "published"
+
+
+def label(s):
+    return f"default tune, seed {s.rsplit('_', 1)[1]}" if s.startswith("default_seed_") else L.set_label(s)
+
+
+# The per-case table shows the named sets; the default tune's other seeds are counted above it.
+shown = [s for s in sets if not s.startswith("default_seed_")]
+seed_sets = ["default_tune"] + [s for s in sets if s.startswith("default_seed_")]
 table, values, lost_lines = [], {"cases": len(cases)}, []
 for s in sets:
     flown = [c for c in cases if flew(cases[c][s])]
-    line = [L.set_label(s), f"{len(flown)} of {len(cases)}"]
+    line = [label(s), f"{len(flown)} of {len(cases)}"]
     if s != published:
         lost = [c for c in cases if flew(cases[c][published]) and not flew(cases[c][s])]
         both = [c for c in cases if flew(cases[c][published]) and flew(cases[c][s])]
@@ -43,14 +52,18 @@ for s in sets:
                   cases[c][published]["rms_position_error_m"]]
         beyond = [c for c in cases if flew(cases[c][s]) and not flew(cases[c][published])]
         share = 100.0 * len(better) / len(both) if both else float("nan")
-        line += [str(len(lost)), f"{len(better)} of {len(both)} ({share:.0f} %)", str(len(beyond))]
+        line += [str(len(lost)), f"{len(better)} of {len(both)} ({share:.1f} %)", str(len(beyond))]
         key = L.SET_KEYS.get(s, s)
         values[f"{key}_lost"] = len(lost)
         values[f"{key}_better"] = f"{len(better)} of {len(both)}"
-        values[f"{key}_better_share"] = f"{share:.0f} %"
+        values[f"{key}_better_share"] = f"{share:.1f} %"
         values[f"{key}_beyond"] = len(beyond)
+        if s in seed_sets:
+            values["seeds_lost_max"] = max(values.get("seeds_lost_max", 0), len(lost))
+            values["seeds_better_share_min"] = min(values.get("seeds_better_share_min", 100.0),
+                                                   share)
         if lost:
-            lost_lines.append(f"- {L.set_label(s)} crashes where the published set flies: "
+            lost_lines.append(f"- {label(s)} crashes where the published set flies: "
                               + "; ".join(f"{c} ({L.status_text(cases[c][s])})" for c in lost))
     else:
         line += ["-", "-", "-"]
@@ -63,10 +76,13 @@ summary = (L.md_table(headers, table) + "\n"
            + ("\n".join(lost_lines) if lost_lines else
               "No set loses a case the published set flies.") + "\n\n"
            + "The cases, each set's RMS 3-D error (mm; the failure where it failed):\n\n"
-           + L.md_table(["case"] + [L.set_label(s) for s in sets],
+           + L.md_table(["case"] + [label(s) for s in shown],
                         [[c] + [L.mm(cases[c][s]["rms_position_error_m"]) if flew(cases[c][s])
-                                else f"**{L.status_text(cases[c][s])}**" for s in sets]
+                                else f"**{L.status_text(cases[c][s])}**" for s in shown]
                          for c in cases]) + "\n")
+if "seeds_better_share_min" in values:
+    values["seeds"] = len(seed_sets)
+    values["seeds_better_share_min"] = f"{values['seeds_better_share_min']:.1f} %"
 L.write_text(f"{out}/summary.md", summary)
 L.write_values(out, values)
 print(summary)
