@@ -184,14 +184,20 @@ if(Python3_Interpreter_FOUND)
     list(APPEND docs_without python)
   endif()
   list(JOIN docs_without "," docs_without)
+  set(docs_run ${Python3_EXECUTABLE} -B ${CMAKE_CURRENT_SOURCE_DIR}/docs_examples.py
+                --repo ${PROJECT_SOURCE_DIR} --build ${PROJECT_BINARY_DIR}
+                --binary $<TARGET_FILE:quadtune> --without=${docs_without})
+  set(docs_quick_start ${CMAKE_CURRENT_BINARY_DIR}/docs_examples/quick_start)
+  # The quick start's tune, once, for every page but the README (which runs its own).
+  add_test(NAME docs.quick_start COMMAND ${docs_run} --scratch ${docs_quick_start} quick-start)
+  set_tests_properties(docs.quick_start PROPERTIES FIXTURES_SETUP docs_quick_start)
   file(GLOB docs_pages CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/docs/*.md)
   foreach(page README.md ${docs_pages})
     get_filename_component(name ${page} NAME_WE)
     add_test(NAME docs.${name}
-             COMMAND ${Python3_EXECUTABLE} -B ${CMAKE_CURRENT_SOURCE_DIR}/docs_examples.py
-                     --repo ${PROJECT_SOURCE_DIR} --build ${PROJECT_BINARY_DIR}
-                     --binary $<TARGET_FILE:quadtune> --without=${docs_without}
+             COMMAND ${docs_run} --quick-start ${docs_quick_start}
                      --scratch ${CMAKE_CURRENT_BINARY_DIR}/docs_examples/${name} ${page})
+    set_tests_properties(docs.${name} PROPERTIES FIXTURES_REQUIRED docs_quick_start)
   endforeach()
 endif()
 

@@ -23,7 +23,7 @@ Where the build has no MPI or no Python module (--without mpi,python), the block
 are skipped, with a line saying so.
 
 usage: docs_examples.py --repo DIR --build DIR --binary QUADTUNE --scratch DIR [--without mpi,python]
-       PAGE.md
+       [--quick-start DIR] PAGE.md|quick-start
 """
 import argparse
 import os
@@ -63,9 +63,13 @@ def given(name):
 
 helping = given("--help") or given("-h")
 if not helping and command == "tune" and not given("--resume"):
-    cap("--budget", 600)
+    cap("--budget", 400)
+    if not given("--plot"):
+        args.extend(["--plot", "false"])  # Report.page checks the report.
 elif not helping and command == "pareto" and not given("--pick") and not given("--resume"):
     cap("--budget", 1200)
+    if not given("--plot"):
+        args.extend(["--plot", "false"])
 elif not helping and command == "bench":
     for option, limit in (("--repetitions", 1), ("--tune-evaluations", 4), ("--tune-scenarios", 2),
                           ("--scaling-pairs", 1), ("--default-tune-fraction", 0.005),
@@ -171,33 +175,44 @@ def main():
     parser.add_argument("--binary", required=True)
     parser.add_argument("--scratch", required=True)
     parser.add_argument("--without", default="", help="mpi,python: what the build lacks")
-    parser.add_argument("page")
+    parser.add_argument("--quick-start", help="a scratch folder of --page quick-start, whose "
+                        "runs/tune the page starts from instead of running the tune again")
+    parser.add_argument("page", help="README.md, docs/NAME.md, or quick-start: the quick "
+                        "start's tune alone, for the pages to start from")
     options = parser.parse_args()
     repo, build = os.path.abspath(options.repo), os.path.abspath(options.build)
     scratch = os.path.abspath(options.scratch)
-    page = os.path.join(repo, options.page)
-    with open(page) as f:
-        text = f.read()
-    page_blocks = blocks(text, options.page)
-    check_copies(text, options.page, repo)
     make_scratch(repo, build, os.path.abspath(options.binary), scratch)
-    without = {w for w in options.without.split(",") if w}
     env = dict(os.environ, HOME=scratch, PYTHONPATH=os.path.join(scratch, "build", "python"),
                PATH=os.path.join(scratch, "build") + os.pathsep + os.environ.get("PATH", ""),
                OMPI_MCA_btl_vader_single_copy_mechanism="none")
-    is_readme = options.page == "README.md"
+    if options.page == "quick-start":
+        run("sh", "build/quadtune tune\n", "the quick start's tune", scratch, env)
+        return
+    with open(os.path.join(repo, options.page)) as f:
+        text = f.read()
+    page_blocks = blocks(text, options.page)
+    check_copies(text, options.page, repo)
+    without = {w for w in options.without.split(",") if w}
     if not any(language in RUN_LANGUAGES for language, _, _ in page_blocks):
         print(f"{options.page}: no examples")
         return
+    is_readme = options.page == "README.md"
     if not is_readme:
-        run("sh", "build/quadtune tune\n", f"{options.page}: the quick start's tune", scratch, env)
+        if options.quick_start:
+            shutil.copytree(os.path.join(os.path.abspath(options.quick_start), "runs", "tune"),
+                            os.path.join(scratch, "runs", "tune"))
+        else:
+            run("sh", "build/quadtune tune\n", f"{options.page}: the quick start's tune", scratch,
+                env)
     ran = 0
-    for index, (language, body, line) in enumerate(page_blocks):
+    for language, body, line in page_blocks:
         if language not in RUN_LANGUAGES:
             continue
         needs = needs_of(language, body)
         if needs & without:
-            print(f"--- {options.page}:{line}: skipped, the build has no {', '.join(sorted(needs & without))}")
+            print(f"--- {options.page}:{line}: skipped, the build has no "
+                  f"{', '.join(sorted(needs & without))}")
             continue
         if is_readme and ran == 0:
             body = quick_start_lines(body)
