@@ -38,8 +38,9 @@ po::options_description simulate_cli_options() {
   return d;
 }
 
-std::string metrics_json(const FlightSetup& setup, const RolloutResult& r, const CostTerms& cost) {
+std::string metrics_json(const FlightSetup& setup, const RolloutResult& r, const Evaluation& e) {
   const Metrics& m = r.metrics;
+  const CostTerms& cost = e.terms;
   JsonObject json;
   json.add("status", to_string(r.status))
       .add("failure_reason", to_string(r.reason))
@@ -74,13 +75,14 @@ std::string metrics_json(const FlightSetup& setup, const RolloutResult& r, const
       .add("max_commanded_tilt_deg", setup.options.max_commanded_tilt_rad * 57.29577951308232)
       .add("max_commanded_tilt_peak_deg",
            setup.options.max_commanded_tilt_peak_rad * 57.29577951308232)
-      .add("cost", cost.total())
+      .add("cost", e.cost)
       .add("cost_tracking", cost.tracking)
       .add("cost_heading", cost.heading)
       .add("cost_saturation", cost.saturation)
       .add("cost_chattering", cost.chattering)
       .add("cost_constraint", cost.constraint)
       .add("cost_failure", cost.failure)
+      .add("cost_nominal_saturation_excess", e.nominal_excess)
       .add("revision", kGitRevision);
   return json.str();
 }
@@ -101,8 +103,9 @@ std::string gains_text(const Gains& gains) {
 }
 
 void print_table(std::ostream& out, const FlightSetup& setup, const RolloutResult& r,
-                 const CostTerms& cost) {
+                 const Evaluation& e) {
   const Metrics& m = r.metrics;
+  const CostTerms& cost = e.terms;
   fmt::print(out, "plant {}, gains {}, seed {}\n", setup.plant_name, setup.gains_source,
              setup.scenario.seed);
   fmt::print(out, "gains flown       {}\n", gains_text(setup.gains));
@@ -138,10 +141,11 @@ void print_table(std::ostream& out, const FlightSetup& setup, const RolloutResul
              m.max_yaw_error_rad * 57.29577951308232, 100.0 * m.yaw_error_over_limit_fraction,
              setup.options.max_heading_error_rad * 57.29577951308232);
   fmt::print(out,
-             "cost              {:.4g} (tracking {:.3g}, heading {:.3g}, saturation {:.3g}, "
-             "chattering {:.3g}, constraint {:.3g}, failure {:.3g})\n",
-             cost.total(), cost.tracking, cost.heading, cost.saturation, cost.chattering,
-             cost.constraint, cost.failure);
+             "cost              {:.5g} (tracking {:.4g}, heading {:.4g}, saturation {:.4g}, "
+             "chattering {:.4g}, nominal saturation budget {:.4g}, constraint {:.4g}, failure "
+             "{:.4g})\n",
+             e.cost, cost.tracking, cost.heading, cost.saturation, cost.chattering,
+             e.nominal_excess, cost.constraint, cost.failure);
 }
 
 // Passes rows on until SIGINT or SIGTERM, then ends the flight by throwing: the trace, not yet
@@ -213,7 +217,9 @@ int run_simulate(const CommandContext& context) {
     result = fly(inputs);
   }
 
-  const CostTerms cost = judge(setup.gains, {&result, 1}, weights, Aggregate::kMean, 1.0).terms;
+  // The flight is the nominal plant as configured, tune's scenario 0: priced as tune prices it,
+  // its saturation budget (--nominal-saturation-limit) included.
+  const Evaluation cost = judge(setup.gains, {&result, 1}, weights, Aggregate::kMean, 1.0);
   if (vm.count("json")) {
     *context.out << metrics_json(setup, result, cost) << '\n';
   } else {

@@ -251,7 +251,7 @@ int run_sweep(const CommandContext& context) {
 
   std::size_t best = 0, failed = 0;
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    if (rows[i].cost.total() < rows[best].cost.total()) best = i;
+    if (rows[i].total_cost() < rows[best].total_cost()) best = i;
     failed += rows[i].failed_flights;
   }
   fmt::print(*context.out, "swept {} points x {} scenario{} = {} flights; {} failed\n", points,
@@ -265,7 +265,7 @@ int run_sweep(const CommandContext& context) {
   }
   if (settings.per_scenario) best_values += fmt::format(", scenario {}", rows[best].scenario_index);
   fmt::print(*context.out, "lowest cost {:.5g} at point {} ({})\nwrote {}\n",
-             rows[best].cost.total(), best_point, best_values, out);
+             rows[best].total_cost(), best_point, best_values, out);
   return 0;
 }
 

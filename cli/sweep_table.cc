@@ -119,11 +119,13 @@ void validate_sweep(const SweepSettings& s) {
 }
 
 SweepRow combine_point(const Gains& gains, const std::vector<RolloutResult>& flights,
-                       const CostWeights& weights, Aggregate how, double cvar_alpha) {
-  const Evaluation e = judge(gains, flights, weights, how, cvar_alpha);
+                       const CostWeights& weights, Aggregate how, double cvar_alpha,
+                       NominalFlight nominal) {
+  const Evaluation e = judge(gains, flights, weights, how, cvar_alpha, {}, nominal);
   SweepRow row;
   row.gains = gains;
   row.cost = e.terms;
+  row.nominal_excess = e.nominal_excess;
   row.metrics = e.metrics;
   row.failed_flights = e.failed_flights;
   for (const RolloutResult& f : flights) {
@@ -181,8 +183,10 @@ std::vector<SweepRow> fly_sweep(const SweepSettings& s, int threads,
       }
       const ScenarioSet set = s.scenarios.make(s.grid.point(i, s.base).scenario, s.seed, s.stream);
       for (std::size_t k = 0; k < per_point; ++k) {
-        SweepRow row = combine_point(flights[at + k].gains, {results[at + k]}, s.weights,
-                                     Aggregate::kMean, 1.0);
+        // The nominal plant's row pays its budget; a perturbed or held-out plant's does not.
+        SweepRow row = combine_point(
+            flights[at + k].gains, {results[at + k]}, s.weights, Aggregate::kMean, 1.0,
+            set.kinds[k] == ScenarioKind::kNominal ? NominalFlight::kFirst : NominalFlight::kNone);
         row.scenario_index = static_cast<int>(k);
         row.scenario = flights[at + k].scenario;
         row.scenario_kind = set.kinds[k];
@@ -249,7 +253,8 @@ std::vector<std::string> sweep_columns(const SweepSettings& s) {
                            "cost_saturation",
                            "cost_chattering",
                            "cost_constraint",
-                           "cost_failure"}) {
+                           "cost_failure",
+                           "cost_nominal_saturation_excess"}) {
     columns.emplace_back(name);
   }
   for (const std::string_view g : gain_names()) columns.push_back(fmt::format("gain_{}", g));
@@ -303,8 +308,9 @@ std::string sweep_csv(const SweepSettings& s, const std::vector<SweepRow>& rows,
                        m.commanded_tilt_max_deg, m.commanded_tilt_over_limit_fraction,
                        m.commanded_tilt_over_peak_fraction);
     out += fmt::format(",{},{}", m.max_yaw_error_rad, m.yaw_error_over_limit_fraction);
-    out += fmt::format(",{},{},{},{},{},{},{}", r.cost.total(), r.cost.tracking, r.cost.heading,
-                       r.cost.saturation, r.cost.chattering, r.cost.constraint, r.cost.failure);
+    out += fmt::format(",{},{},{},{},{},{},{},{}", r.total_cost(), r.cost.tracking, r.cost.heading,
+                       r.cost.saturation, r.cost.chattering, r.cost.constraint, r.cost.failure,
+                       r.nominal_excess);
     for (const double g : r.gains.to_array()) out += fmt::format(",{}", g);
     for (std::size_t k = 0; k < extra; ++k) out += fmt::format(",{}", r.gains.extra[k]);
     out += "\n";

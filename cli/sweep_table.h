@@ -12,6 +12,7 @@
 //                                           ceil(alpha N) costliest for cvar (each metric over
 //                                           the part of its flight that was flown)
 //   cost columns                            the terms combined by --aggregate over the N flights,
+//                                           and the nominal saturation budget of scenario 0,
 //                                           exactly as tune prices a candidate
 // With N = 1 the row is the point's one flight, as `simulate` would report it. With
 // per_scenario set there is a row per point and scenario instead, each that flight alone, with the
@@ -29,6 +30,7 @@
 #include "cli/sweep_grid.h"
 #include "tuner/batch_flights.h"
 #include "tuner/cost.h"
+#include "tuner/evaluator.h"
 
 namespace quadtune {
 
@@ -56,7 +58,13 @@ struct SweepRow {
   int failed_flights = 0;
   Metrics metrics;
   CostTerms cost;
+  // The nominal plant's saturation above its budget (Evaluation::nominal_excess): paid by a row
+  // whose flights start with the nominal plant, as tune prices a candidate.
+  double nominal_excess = 0.0;
   Gains gains{};  // What the point flew.
+
+  // The cost tune gives these flights (Evaluation::cost): the terms and the nominal budget.
+  double total_cost() const { return cost.total() + nominal_excess; }
   // Per-scenario rows: which scenario, and what it flew.
   int scenario_index = -1;
   Scenario scenario;
@@ -71,9 +79,10 @@ std::vector<FlightCase> point_flights(const SweepSettings& settings, std::size_t
 // flight, naming the point's values and what is wrong.
 void validate_sweep(const SweepSettings& settings);
 
-// One point's row from its flights in scenario order.
+// One point's row from its flights in scenario order, priced by judge() (tuner/evaluator.h).
 SweepRow combine_point(const Gains& gains, const std::vector<RolloutResult>& flights,
-                       const CostWeights& weights, Aggregate how, double cvar_alpha);
+                       const CostWeights& weights, Aggregate how, double cvar_alpha,
+                       NominalFlight nominal = NominalFlight::kFirst);
 
 // Flies every point (in parallel over all flights, `threads` >= 1) and returns the rows in point
 // order (and scenario order within a point, with per_scenario); bit-identical for every thread

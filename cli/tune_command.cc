@@ -48,6 +48,7 @@
 #include "cli/usage_error.h"
 #include "core/atomic_file.h"
 #include "core/build_info.h"
+#include "core/controller_structure.h"
 
 namespace quadtune {
 
@@ -153,6 +154,28 @@ std::string published_comparison_line(const Evaluation& best, const Evaluation& 
     line += fmt::format(": {:.1f} % {}", std::abs(change), change >= 0 ? "lower" : "higher");
   }
   return line;
+}
+
+// scenario.ini: the flight options and cost weights alone, so that simulate --config
+// scenario.ini re-flies the nominal scenario (scenario 0) and prices it as the tune did, its
+// tracking scale the one the tune gave it (with --tracking-scales reference, its reference
+// flight's, in place of --tracking-scale).
+std::string scenario_config(const po::variables_map& vm, const TuneJob& job) {
+  po::options_description refly;
+  refly.add(flight_options()).add(cost_options());
+  std::string text = "# flight options of this tune: quadtune simulate --config scenario.ini\n";
+  if (!(job.flight.gains.structure == seed_structure())) {
+    // --gains published here flies the published gains in this structure; the tune's published
+    // set is the seed's design, its structure included.
+    text +=
+        "# the tune's published set: quadtune simulate --config scenario.ini --gains published "
+        "--structure seed\n";
+  }
+  if (job.problem.tracking_scales_m.empty()) return text + format_config(vm, refly, {"gains"});
+  return text + format_config(vm, refly, {"gains", "tracking-scale"}) +
+         "# scenario 0's tracking scale, its reference flight's RMS (tracking-scales = "
+         "reference)\n" +
+         fmt::format("tracking-scale = {}\n", job.problem.tracking_scales_m.front());
 }
 
 const char* kHelp =
@@ -262,13 +285,6 @@ int run_tune(const CommandContext& context) {
     }
   }
   write_file_atomically(dir + "config.ini", "# quadtune tune options\n" + config);
-  // The flight options and cost weights alone: simulate --config scenario.ini re-flies the
-  // nominal scenario and prices it as the tune did.
-  po::options_description refly;
-  refly.add(flight_options()).add(cost_options());
-  write_file_atomically(dir + "scenario.ini",
-                        "# flight options of this tune: quadtune simulate --config scenario.ini\n" +
-                            format_config(vm, refly, {"gains"}));
   HistoryWriter history =
       log.rows.empty()
           ? HistoryWriter(dir + "history.csv", header,
@@ -280,6 +296,7 @@ int run_tune(const CommandContext& context) {
     job.problem.tracking_scales_m =
         reference_tracking_scales(job.problem, job.flight.gains, job.threads);
   }
+  write_file_atomically(dir + "scenario.ini", scenario_config(vm, job));
   Evaluator evaluator(job.problem, job.threads);
   const auto start_time = std::chrono::steady_clock::now();
   const Evaluation published = evaluator.evaluate({published_gains()}, -1).front();

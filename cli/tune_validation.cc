@@ -131,7 +131,7 @@ std::string flight_json(const SweepRow& r) {
       .add("chattering", m.chattering_rad_s2)
       .add("commanded_tilt_p99_deg", m.commanded_tilt_p99_deg)
       .add("commanded_tilt_max_deg", m.commanded_tilt_max_deg)
-      .add("cost", r.cost.total());
+      .add("cost", r.total_cost());
   return o.str(false);
 }
 

@@ -36,11 +36,14 @@ def main():
 
     summary = quadtune.tune(budget=args.budget, seed=args.seed, threads=args.threads, out=args.out,
                             progress=progress)
+    # The tune's costs are over its training plants; the table below is its nominal plant alone.
     print(f"\n{summary['algorithm']}: {summary['evaluations']} evaluations, best cost "
-          f"{summary['best_cost']:.4g} against the published set's {summary['published_cost']:.4g}")
+          f"{summary['best_cost']:.4g} against the published set's {summary['published_cost']:.4g} "
+          f"on the {summary['scenarios']} training plant(s)")
 
-    # Both sets on the tune's own scenario (its flight options and cost weights), as
-    # `quadtune simulate --config scenario.ini` flies it.
+    # Both sets on the tune's nominal plant (scenario 0: its flight options and cost weights), as
+    # `quadtune simulate --config scenario.ini` flies and prices it; with one training plant its
+    # cost is the tune's.
     scenario = os.path.join(args.out, "scenario.ini")
     flights = {
         "published": quadtune.simulate(config=scenario, gains="published", trace=True),
@@ -48,7 +51,7 @@ def main():
     }
     traces = {name: flight.pop("trace") for name, flight in flights.items()}
 
-    print(f"{'':24}{'published':>14}{'tuned':>14}")
+    print(f"the nominal plant (scenario.ini):\n{'':24}{'published':>14}{'tuned':>14}")
     for key in SHOWN:
         row = [flights[name][key] for name in flights]
         cells = "".join(f"{v:>14.4g}" if isinstance(v, (int, float)) else f"{v:>14}"

@@ -1,8 +1,10 @@
 // The quadtune binary end to end: options, config and gains files, JSON output, exit codes.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -424,6 +426,88 @@ TEST(Cli, PresetsSitBeneathTheCommandLine) {
       quadtune::testing::run_quadtune("tune --preset fast" + small + (dir / "unknown").string());
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_NE(unknown.out.find("robust"), std::string::npos) << unknown.out;
+  std::filesystem::remove_all(dir);
+}
+
+// The number after "key": in a JSON text (the first occurrence after `from`), or NaN.
+double json_number(const std::string& json, const std::string& key, std::size_t from = 0) {
+  const std::size_t at = json.find("\"" + key + "\":", from);
+  if (at == std::string::npos) return std::nan("");
+  return std::stod(json.substr(at + key.size() + 3));  // stod skips the space after the colon.
+}
+
+// The field of `column` in the first data row of a CSV with comment lines.
+std::string first_row_field(const std::string& csv, const std::string& column) {
+  std::stringstream in(csv);
+  std::string header, row;
+  while (std::getline(in, header) && header.rfind('#', 0) == 0) {
+  }
+  std::getline(in, row);
+  std::stringstream names(header), values(row);
+  for (std::string name, value;
+       std::getline(names, name, ',') && std::getline(values, value, ',');) {
+    if (name == column) return value;
+  }
+  return "";
+}
+
+// One flight, one cost: a tune on its nominal plant alone prices a set as simulate --config
+// scenario.ini and a sweep of it do, the nominal saturation budget included: the published set
+// (as the handout preset flies it, the seed's structure) and, with the robust preset's reference
+// tracking scales, the best set.
+TEST(Cli, TuneSimulateAndSweepGiveOneFlightOneCost) {
+  const auto dir = std::filesystem::temp_directory_path() / "quadtune_cli_one_cost";
+  std::filesystem::remove_all(dir);
+  const std::string flight =
+      "--plant design --hold 1 --waypoints '0,0,0,0; 1,0,0,0.6; 2,0.5,0,0.6' --free kp,kd "
+      "--algo bobyqa --budget 40 --scenarios 1 --validation-plants 0 --refine none "
+      "--nominal-saturation-limit 0 ";
+  const std::string handout = (dir / "handout").string();
+  const CommandResult tune = quadtune("tune --preset handout " + flight + "--out " + handout);
+  ASSERT_EQ(tune.exit_code, 0) << tune.out;
+  const std::string summary = file_text(handout + "/summary.json");
+  const std::size_t published = summary.find("\"published\":");
+  ASSERT_NE(published, std::string::npos) << summary;
+  // The budget binds: without it simulate's cost would be the terms alone.
+  EXPECT_GT(json_number(summary, "nominal_saturation_excess", published), 0.0) << summary;
+  const std::string scenario = " --config " + handout + "/scenario.ini";
+  const CommandResult refly = quadtune("simulate" + scenario + " --gains published --json");
+  ASSERT_EQ(refly.exit_code, 0) << refly.out;
+  EXPECT_EQ(json_number(refly.out, "cost"), json_number(summary, "published_cost")) << refly.out;
+  EXPECT_EQ(json_number(refly.out, "cost_nominal_saturation_excess"),
+            json_number(summary, "nominal_saturation_excess", published));
+  const std::string table = (dir / "sweep.csv").string();
+  const CommandResult sweep =
+      quadtune("sweep" + scenario + " --vary gains=published --out " + table);
+  ASSERT_EQ(sweep.exit_code, 0) << sweep.out;
+  EXPECT_EQ(std::stod(first_row_field(file_text(table), "cost")),
+            json_number(summary, "published_cost"));
+  // The table prints the cost of the tune's report, the budget among its terms.
+  const CommandResult text = quadtune("simulate" + scenario);
+  const std::size_t at = tune.out.find("published set cost ");
+  ASSERT_NE(at, std::string::npos) << tune.out;
+  const std::string cost = tune.out.substr(at + 19, tune.out.find_first_of(":\n", at) - at - 19);
+  EXPECT_NE(text.out.find("cost              " + cost + " ("), std::string::npos) << cost << "\n"
+                                                                                  << text.out;
+  EXPECT_NE(text.out.find("nominal saturation budget "), std::string::npos) << text.out;
+
+  const std::string robust = (dir / "robust").string();
+  const CommandResult reference = quadtune("tune " + flight + "--out " + robust);
+  ASSERT_EQ(reference.exit_code, 0) << reference.out;
+  const std::string tuned = file_text(robust + "/summary.json");
+  const CommandResult best = quadtune("simulate --config " + robust +
+                                      "/scenario.ini --json --gains " + robust + "/best_gains.ini");
+  ASSERT_EQ(best.exit_code, 0) << best.out;
+  EXPECT_EQ(json_number(best.out, "cost"), json_number(tuned, "best_cost")) << best.out;
+  // The robust preset's structure is not the seed's: its published set flies the seed's, as
+  // scenario.ini says.
+  const std::string command =
+      "simulate --config " + robust + "/scenario.ini --gains published " + "--structure seed";
+  EXPECT_NE(file_text(robust + "/scenario.ini").find(command.substr(command.find("--gains"))),
+            std::string::npos);
+  const CommandResult seed = quadtune(command + " --json");
+  ASSERT_EQ(seed.exit_code, 0) << seed.out;
+  EXPECT_EQ(json_number(seed.out, "cost"), json_number(tuned, "published_cost")) << seed.out;
   std::filesystem::remove_all(dir);
 }
 

@@ -599,7 +599,7 @@ TEST(SweepCli, WritesTheSameCsvOnOneAndTwoThreads) {
   EXPECT_NE(first.find("\n# regenerate: by hand\n"), std::string::npos);
   EXPECT_NE(first.find("\npoint,kd,b2+b3,status,failure_reason,"), std::string::npos);
   EXPECT_NE(first.find(",cost,cost_tracking,cost_heading,cost_saturation,cost_chattering,"
-                       "cost_constraint,cost_failure,gain_kp,"),
+                       "cost_constraint,cost_failure,cost_nominal_saturation_excess,gain_kp,"),
             std::string::npos);
   EXPECT_NE(first.find("\n3,4,1,ok,none,"), std::string::npos) << first;
 }

@@ -149,7 +149,7 @@ double nominal_saturation_excess(std::span<const RolloutResult> flights,
 
 Evaluation judge(const Gains& gains, std::span<const RolloutResult> flights,
                  const CostWeights& weights, Aggregate how, double cvar_alpha,
-                 std::span<const double> tracking_scales_m) {
+                 std::span<const double> tracking_scales_m, NominalFlight nominal) {
   std::vector<CostTerms> per_scenario(flights.size());
   Evaluation e;
   e.gains = gains;
@@ -167,7 +167,9 @@ Evaluation judge(const Gains& gains, std::span<const RolloutResult> flights,
   // heavy plant of a set may saturate more than a light one (a failure outranks it).
   const double saturation =
       saturation_violation(e.metrics.saturation_fraction, weights.max_saturation_fraction);
-  if (e.terms.failure == 0.0) e.nominal_excess = nominal_saturation_excess(flights, weights);
+  if (e.terms.failure == 0.0 && nominal == NominalFlight::kFirst) {
+    e.nominal_excess = nominal_saturation_excess(flights, weights);
+  }
   if (saturation > 0.0 && e.terms.failure == 0.0) {
     e.terms.constraint = (e.terms.constraint > 0.0 ? e.terms.constraint : weights.constraint_base) +
                          weights.constraint_per_violation * saturation;

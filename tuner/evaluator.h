@@ -68,14 +68,23 @@ struct Evaluation {
   int violating_flights = 0;  // Scenarios on which a flown flight violated a constraint.
 };
 
+// Whether flights[0] of a candidate is the nominal plant as configured (scenario 0 of every
+// scenario set, and the one flight of `simulate`), which pays the nominal saturation budget
+// (CostWeights::nominal_saturation_limit), or a flight of another plant, priced on its terms alone
+// (a held-out plant of a per-scenario sweep row).
+enum class NominalFlight { kFirst, kNone };
+
 // Combines one candidate's flights (in scenario order) into its evaluation: the per-flight costs
-// aggregated as aggregate() does, the mean metrics of the flights it combined, and the saturation
-// constraint on their mean saturation (tuner/cost.h).
+// aggregated as aggregate() does, the mean metrics of the flights it combined, the saturation
+// constraint on their mean saturation (tuner/cost.h) and, with NominalFlight::kFirst, the nominal
+// saturation budget of flights[0]. Every cost quadtune reports (tune, sweep, simulate) is this
+// one's, so one flight has one cost whichever command prices it.
 // `tracking_scales_m`, when not empty, holds each flight's tracking scale in place of the
 // weights' (TuningProblem::tracking_scales_m).
 Evaluation judge(const Gains& gains, std::span<const RolloutResult> flights,
                  const CostWeights& weights, Aggregate how, double cvar_alpha,
-                 std::span<const double> tracking_scales_m = {});
+                 std::span<const double> tracking_scales_m = {},
+                 NominalFlight nominal = NominalFlight::kFirst);
 
 // What the nominal plant's saturation above its limit costs (CostWeights::
 // nominal_saturation_limit): flights[0] is the nominal plant.

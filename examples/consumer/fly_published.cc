@@ -18,9 +18,10 @@ int main() {
   const Scenario scenario;  // CrazyS, no mismatch, wind or noise, seed 0.
   const SimulationOptions options;
   const RolloutResult result = fly({model, gains, trajectory, scenario, options});
-  // Priced as tune prices one flight, with its default weights and constraints.
-  const CostTerms cost = judge(gains, {&result, 1}, CostWeights{}, Aggregate::kMean, 1.0).terms;
+  // Priced as tune prices the nominal flight, with its default weights and constraints (the
+  // nominal saturation budget included).
+  const Evaluation cost = judge(gains, {&result, 1}, CostWeights{}, Aggregate::kMean, 1.0);
   fmt::print("\"status\": \"{}\"\n\"rms_position_error_m\": {}\n\"cost\": {}\n",
-             to_string(result.status), result.metrics.rms_position_error_m, cost.total());
+             to_string(result.status), result.metrics.rms_position_error_m, cost.cost);
   return result.status == RolloutStatus::kOk ? 0 : 1;
 }

@@ -21,6 +21,9 @@ class Example(unittest.TestCase):
                 capture_output=True, text=True, check=False)
             self.assertEqual(result.returncode, 0, result.stderr)
             self.assertIn("best cost", result.stdout)
+            # The tune's costs are over its training plants, the table the nominal plant's.
+            self.assertIn("on the 12 training plant(s)", result.stdout)
+            self.assertIn("the nominal plant (scenario.ini):", result.stdout)
             self.assertIn("rms_position_error_m", result.stdout)
             with open(os.path.join(out, "tracking.png"), "rb") as f:
                 self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
