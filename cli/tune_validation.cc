@@ -41,15 +41,37 @@ void count(CaseGroupSummary& g, const SweepRow& b, const SweepRow& p) {
   }
 }
 
+// "12 tilt, 4 ground_impact": how the failed rows of `rows` (one set's held-out cases) ended,
+// each reason with its count in FailureReason order.
+std::string failure_counts(const std::vector<const SweepRow*>& rows) {
+  std::vector<int> counts;
+  for (const SweepRow* r : rows) {
+    if (flew(*r)) continue;
+    const auto reason = static_cast<std::size_t>(r->reason);
+    if (counts.size() <= reason) counts.resize(reason + 1, 0);
+    ++counts[reason];
+  }
+  std::string text;
+  for (std::size_t reason = 0; reason < counts.size(); ++reason) {
+    if (counts[reason] == 0) continue;
+    text += fmt::format("{}{} {}", text.empty() ? "" : ", ", counts[reason],
+                        to_string(static_cast<FailureReason>(reason)));
+  }
+  return text;
+}
+
 // `best` and `published`: a set's rows on the validation scenarios, in scenario order.
 ValidationSummary summarise(const SweepRow* best, const SweepRow* published, int scenarios) {
   ValidationSummary s;
   std::vector<double> rms_best, rms_published, ratio, sat_best, sat_published, chat_best,
       chat_published;
+  std::vector<const SweepRow*> held_out_best, held_out_published;
   for (int k = 0; k < scenarios; ++k) {
     const SweepRow &b = best[k], &p = published[k];
     const ScenarioKind kind = b.scenario_kind;
     if (kind == ScenarioKind::kNominal || kind == ScenarioKind::kNominalWithSensorNoise) continue;
+    held_out_best.push_back(&b);
+    held_out_published.push_back(&p);
     if (flew(p) && !flew(b)) s.lost.push_back(validation_case_name(b));
     if (kind == ScenarioKind::kHeldOutTrajectory) count(s.trajectories, b, p);
     if (kind == ScenarioKind::kWidePlant) count(s.wide_plants, b, p);
@@ -100,7 +122,11 @@ ValidationSummary summarise(const SweepRow* best, const SweepRow* published, int
   // Better needs every case the published set flies flown too (survival first), some case
   // flown, and no more plants flown outside the constraints, so a tune cannot buy held-out
   // tracking with commands it was kept from on its training plants.
-  if (all.flown_best < all.flown_published || share < kWorseShare) {
+  s.failures_best = failure_counts(held_out_best);
+  s.failures_published = failure_counts(held_out_published);
+  if (!held_out_best.empty() && all.flown_best == 0 && all.flown_published == 0) {
+    s.verdict = ValidationSummary::Verdict::kNoneFlown;
+  } else if (all.flown_best < all.flown_published || share < kWorseShare) {
     s.verdict = ValidationSummary::Verdict::kWorse;
   } else if (s.lost.empty() && all.flown_best > 0 && share >= kBetterShare &&
              s.violating_best <= s.violating_published) {
@@ -254,6 +280,8 @@ std::string validation_json(const Validation& v) {
       .add_raw("trajectories", group_json(s.trajectories))
       .add_raw("wide_plants", group_json(s.wide_plants))
       .add_raw("lost", json_string_array(s.lost))
+      .add("failures_best", s.failures_best)
+      .add("failures_published", s.failures_published)
       .add("verdict", to_string(s.verdict))
       .add("verdict_text", validation_verdict(s));
   for (int k = 0; k < v.scenarios; ++k) {
@@ -268,12 +296,28 @@ std::string validation_json(const Validation& v) {
 }
 
 const char* to_string(ValidationSummary::Verdict verdict) {
-  return verdict == ValidationSummary::Verdict::kBetter  ? "better"
-         : verdict == ValidationSummary::Verdict::kWorse ? "worse"
-                                                         : "mixed";
+  switch (verdict) {
+    case ValidationSummary::Verdict::kBetter:
+      return "better";
+    case ValidationSummary::Verdict::kWorse:
+      return "worse";
+    case ValidationSummary::Verdict::kNoneFlown:
+      return "none_flown";
+    case ValidationSummary::Verdict::kMixed:
+      break;
+  }
+  return "mixed";
 }
 
 std::string validation_verdict(const ValidationSummary& s) {
+  if (s.verdict == ValidationSummary::Verdict::kNoneFlown) {
+    const int cases = s.plants + s.trajectories.cases + s.wide_plants.cases;
+    return fmt::format(
+        "no verdict: neither the tuned nor the published gains fly any of the {} held-out "
+        "case(s); how the flights ended: tuned {}, published {} (a plant or model these gains "
+        "cannot fly: check --plant-file and --model-file)",
+        cases, s.failures_best, s.failures_published);
+  }
   if (s.plants == 0) return "no held-out plants (--validation-plants 0)";
   const char* word = s.verdict == ValidationSummary::Verdict::kBetter  ? "better than"
                      : s.verdict == ValidationSummary::Verdict::kWorse ? "WORSE than"

@@ -56,10 +56,15 @@ struct ValidationSummary {
   CaseGroupSummary trajectories;  // ScenarioKind::kHeldOutTrajectory.
   CaseGroupSummary wide_plants;   // ScenarioKind::kWidePlant.
   std::vector<std::string> lost;  // Case names (validation_case_name), in scenario order.
+  // How each set's held-out flights that failed ended, every group together: the count of each
+  // failure reason, in FailureReason order ("12 tilt, 4 ground_impact"); "" when none failed.
+  std::string failures_best;
+  std::string failures_published;
   // Better: no case lost, as many of every group flown, tracking better on at least 80 % of the
   // cases both fly (every group together) and no more plants outside the constraints. Worse:
-  // fewer flown in all, or tracking better on under half. Else mixed.
-  enum class Verdict { kBetter, kMixed, kWorse } verdict = Verdict::kMixed;
+  // fewer flown in all, or tracking better on under half. None flown: neither set flies a single
+  // held-out case, so there is nothing to compare. Else mixed.
+  enum class Verdict { kBetter, kMixed, kWorse, kNoneFlown } verdict = Verdict::kMixed;
 };
 
 // A held-out case for people: its kind and index, and what makes it that case, e.g.
@@ -93,7 +98,7 @@ std::string validation_csv(const Validation& validation,
 std::string validation_config(const po::variables_map& vm, const Validation& validation);
 // The summary.json object.
 std::string validation_json(const Validation& validation);
-// "better", "mixed", "worse".
+// "better", "mixed", "worse", "none_flown".
 const char* to_string(ValidationSummary::Verdict verdict);
 // One line for people: the verdict in words, with the figures behind it.
 std::string validation_verdict(const ValidationSummary& summary);

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -160,6 +161,36 @@ TEST(ValidationVerdict, NamesEveryCaseTheBestCrashesOnAndThePublishedSetFlies) {
   const std::string summary = read_file_bytes(dir / "run" / "summary.json");
   EXPECT_NE(summary.find("\"lost\":[\"perturbed 3: mass x"), std::string::npos) << summary;
   EXPECT_NE(summary.find("\"verdict\":\"worse\""), std::string::npos) << summary;
+  fs::remove_all(dir);
+}
+
+// No verdict without a flight: on a vehicle that cannot lift itself (rotors limited to 1200 rad/s,
+// thrust 0.13 N against a weight of 0.29 N) neither set flies a held-out case, and the verdict
+// says so and how the flights ended instead of calling either set better.
+TEST(ValidationVerdict, NoVerdictWhenNeitherSetFliesAHeldOutCase) {
+  const fs::path dir = fresh_folder("tune_grounded_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "weak.ini")
+      << "dynamics = rigid-body\nmass = 0.03\ninertia-xx = 1.43e-05\ninertia-yy = 1.43e-05\n"
+         "inertia-zz = 2.89e-05\narm-length = 0.043\nrotor-inertia = 1.265625e-07\n"
+         "thrust-coefficient = 2.3e-08\nmoment-coefficient = 0.0339\nmin-rotor-speed = 0\n"
+         "max-rotor-speed = 1200\ngravity = 9.81\nmotor-time-constant-up = 0.072\n"
+         "motor-time-constant-down = 0.072\nrotor-drag-coefficient = 1.02506e-06\n"
+         "rolling-moment-coefficient = 0\nrotor-height = 0\n";
+  const CommandResult r = run_quadtune(
+      "tune --plant-file " + (dir / "weak.ini").string() +
+      " --hold 1 --waypoints '0,0,0,0; 1,0,0,0.3' --free kp --budget 24 --scenarios 3 "
+      "--validation-plants 2 --validation-trajectories 1 --validation-wide-plants 1 --out " +
+      (dir / "run").string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(r.out.find("better than the published set"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("validation: no verdict: neither the tuned nor the published gains fly "
+                       "any of the 4 held-out case(s); how the flights ended: tuned "),
+            std::string::npos)
+      << r.out;
+  const std::string summary = read_file_bytes(dir / "run" / "summary.json");
+  EXPECT_NE(summary.find("\"verdict\":\"none_flown\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"flown_best\":0,\"flown_published\":0"), std::string::npos) << summary;
   fs::remove_all(dir);
 }
 
