@@ -12,6 +12,7 @@
 #include "cli/plant_file.h"
 #include "cli/structure_options.h"
 #include "cli/usage_error.h"
+#include "core/text_fields.h"
 #include "core/trajectory_spec.h"
 #include "core/waypoint_text.h"
 
@@ -291,6 +292,10 @@ std::string format_gains_ini(const Gains& gains, const std::vector<std::string>&
   return out + format_extra_gains_ini(gains) + format_structure_ini(gains.structure);
 }
 
+std::string flight_description(const FlightSetup& setup) {
+  return fmt::format("{} flying {}", setup.plant_name, setup.trajectory_name);
+}
+
 FlightSetup read_flight_setup(const po::variables_map& vm) {
   FlightSetup s{.model = crazyflie2(),
                 .gains = published_gains(),
@@ -302,7 +307,8 @@ FlightSetup read_flight_setup(const po::variables_map& vm) {
                 .options = {},
                 .crazys = {},
                 .plant_vehicle = std::nullopt,
-                .plant_name = "crazys"};
+                .plant_name = "crazys",
+                .trajectory_name = "handout"};
 
   // The values were checked as they were parsed (option_parsing.h); what is left are the checks
   // that involve more than one option, and those of callers that filled `vm` themselves.
@@ -414,6 +420,9 @@ FlightSetup read_flight_setup(const po::variables_map& vm) {
 
   s.unscaled_trajectory.emplace(read_trajectory(vm));
   if (vm.count("time-scale")) s.time_scale = vm["time-scale"].as<double>();
+  if (vm.count("trajectory")) s.trajectory_name = trim(vm["trajectory"].as<std::string>());
+  if (vm.count("waypoints")) s.trajectory_name = "the --waypoints";
+  if (s.time_scale != 1.0) s.trajectory_name += fmt::format(" at time scale {}", s.time_scale);
   try {
     s.trajectory.emplace(s.time_scale == 1.0 ? *s.unscaled_trajectory
                                              : time_scaled(*s.unscaled_trajectory, s.time_scale));

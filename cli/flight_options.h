@@ -32,6 +32,9 @@ struct FlightSetup {
   // the file's; its dynamics are scenario.plant.
   std::optional<VehicleParams> plant_vehicle;
   std::string plant_name = "crazys";
+  // The reference for people: the --trajectory spec, "the --waypoints" or "handout" (the
+  // default), with " at time scale X" when --time-scale is not 1.
+  std::string trajectory_name = "handout";
 };
 
 // The longest flight (last waypoint plus hold), the farthest waypoint and the largest yaw: beyond
@@ -57,6 +60,10 @@ std::string trajectory_specs_help();
 
 // Reads and validates every flight option; throws UsageError naming the offending option.
 FlightSetup read_flight_setup(const po::variables_map& vm);
+
+// The plant and the reference for a report: "crazyflie flying circle:radius=1", "plant.ini
+// flying the --waypoints", "crazys flying handout".
+std::string flight_description(const FlightSetup& setup);
 
 // Reads a gains file (the 14 keys kp ... b4, each once); throws UsageError naming the file.
 Gains read_gains_file(const std::string& path);

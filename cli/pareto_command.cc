@@ -409,7 +409,7 @@ int run_pareto(const CommandContext& context) {
   // The report: what ran, the front's extent against the published set, the knee, the files.
   std::ostream& out = *context.out;
   fmt::print(out, "{} on {} ({} training plant{}): {} evaluations, {} rollouts{}\n",
-             job.search.algorithm, to_string(base.flight.scenario.plant), scenarios,
+             job.search.algorithm, flight_description(base.flight), scenarios,
              scenarios > 1 ? "s" : "", all.rows(), all.rows() * scenarios,
              complete ? "" : " (interrupted)");
   fmt::print(out, "evaluations: {} feasible, {} violating a constraint, {} failing a flight\n",

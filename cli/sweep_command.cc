@@ -231,8 +231,8 @@ int run_sweep(const CommandContext& context) {
   std::vector<std::string> comments = {
       fmt::format("command: {}", recorded_command("sweep", context.args, {"--threads", "--out"})),
       fmt::format("revision {}", kGitRevision),
-      fmt::format("seed {}, plant {}, gains {}", settings.seed, to_string(flight.scenario.plant),
-                  flight.gains_source),
+      fmt::format("seed {}, plant {}, trajectory {}, gains {}", settings.seed, flight.plant_name,
+                  flight.trajectory_name, flight.gains_source),
       fmt::format("grid {}: {} points x {} scenario{}, aggregate {}", axes, points, scenarios,
                   scenarios > 1 ? "s" : "", to_string(settings.scenarios.aggregate)),
       settings.per_scenario ? "a row per point and scenario: metrics and cost of that flight"

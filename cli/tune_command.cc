@@ -405,7 +405,7 @@ int run_tune(const CommandContext& context) {
 
   std::ostream& out = *context.out;
   fmt::print(out, "{} on {} ({} scenario{}): {} evaluations, {} rollouts{}\n",
-             job.settings.algorithm, to_string(job.flight.scenario.plant), scenarios,
+             job.settings.algorithm, flight_description(job.flight), scenarios,
              scenarios > 1 ? "s" : "", history.rows(), history.rows() * scenarios,
              complete ? "" : " (interrupted)");
   fmt::print(out,
@@ -429,7 +429,7 @@ int run_tune(const CommandContext& context) {
   if (std::isfinite(best.cost)) {
     fmt::print(out, "{}",
                tune_report(best, published, static_cast<int>(scenarios),
-                           validation ? &*validation : nullptr));
+                           validation ? &*validation : nullptr, flight_description(job.flight)));
   }
   std::vector<std::string> written;
   for (const std::string& file : kOutputFiles) {

@@ -54,17 +54,11 @@ std::string flights_of(const Evaluation& e, int scenarios) {
 }  // namespace
 
 std::string tune_report(const Evaluation& best, const Evaluation& published, int training_scenarios,
-                        const Validation* v) {
+                        const Validation* v, const std::string& nominal) {
   std::string out;
   if (v != nullptr) {
     for (int k = 0; k < v->scenarios; ++k) {
-      const ScenarioKind kind = v->kind(k);
-      if (kind == ScenarioKind::kPerturbed) continue;
-      const SweepRow &b = v->best(k), &p = v->published(k);
-      out += comparison(
-          kind == ScenarioKind::kNominal ? "the nominal plant, as the seed flew it:"
-                                         : "the nominal plant with a Crazyflie's sensor noise:",
-          b.metrics, p.metrics, std::string(to_string(b.status)), std::string(to_string(p.status)));
+
     }
   }
   out +=

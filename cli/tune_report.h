@@ -11,9 +11,10 @@
 
 namespace quadtune {
 
-// `validation` may be null (an interrupted run is not validated).
+// `validation` may be null (an interrupted run is not validated); `nominal` names the nominal
+// plant and what it flies, e.g. "crazyflie flying circle:radius=1" (flight_description).
 std::string tune_report(const Evaluation& best, const Evaluation& published, int training_scenarios,
-                        const Validation* validation);
+                        const Validation* validation, const std::string& nominal);
 
 // The summary.json object of an evaluation: cost, terms, failed and violating flights, and the
 // mean metrics behind them.
