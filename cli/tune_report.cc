@@ -1,5 +1,8 @@
 #include "cli/tune_report.h"
 
+#include <algorithm>
+#include <vector>
+
 #include <fmt/format.h>
 
 #include "cli/json.h"
@@ -8,12 +11,20 @@ namespace quadtune {
 
 namespace {
 
-// One table: a row per physical figure, the tuned and the published set side by side.
+// One table: a row per physical figure, the tuned and the published set side by side. Each value
+// column is as wide as its widest cell and at least kValueWidth, and two spaces at least part the
+// columns, so that no figure runs into the next however large it is.
 std::string comparison(const std::string& title, const Metrics& best, const Metrics& published,
                        const std::string& best_status, const std::string& published_status) {
-  std::string t = fmt::format("{}\n  {:<26}{:>16}{:>16}\n", title, "", "tuned", "published");
-  auto row = [&t](const char* name, const std::string& a, const std::string& b) {
-    t += fmt::format("  {:<26}{:>16}{:>16}\n", name, a, b);
+  constexpr std::size_t kNameWidth = 26;
+  constexpr std::size_t kValueWidth = 16;
+  constexpr std::size_t kGap = 2;
+  struct Row {
+    std::string name, a, b;
+  };
+  std::vector<Row> rows = {{"", "tuned", "published"}};
+  auto row = [&rows](const char* name, const std::string& a, const std::string& b) {
+    rows.push_back({name, a, b});
   };
   auto mm = [](double m) { return fmt::format("{:.1f} mm", 1e3 * m); };
   auto percent = [](double f) { return fmt::format("{:.1f} %", 100.0 * f); };
@@ -40,6 +51,15 @@ std::string comparison(const std::string& title, const Metrics& best, const Metr
                   100 * best.commanded_tilt_over_peak_fraction),
       fmt::format("{:.2f}/{:.2f} %", 100 * published.commanded_tilt_over_limit_fraction,
                   100 * published.commanded_tilt_over_peak_fraction));
+  std::size_t width_a = kValueWidth, width_b = kValueWidth;
+  for (const Row& r : rows) {
+    width_a = std::max(width_a, r.a.size() + kGap);
+    width_b = std::max(width_b, r.b.size() + kGap);
+  }
+  std::string t = title + "\n";
+  for (const Row& r : rows) {
+    t += fmt::format("  {:<{}}{:>{}}{:>{}}\n", r.name, kNameWidth, r.a, width_a, r.b, width_b);
+  }
   return t;
 }
 
@@ -58,7 +78,14 @@ std::string tune_report(const Evaluation& best, const Evaluation& published, int
   std::string out;
   if (v != nullptr) {
     for (int k = 0; k < v->scenarios; ++k) {
-
+      const ScenarioKind kind = v->kind(k);
+      const bool noisy = kind == ScenarioKind::kNominalWithSensorNoise;
+      if (kind != ScenarioKind::kNominal && !noisy) continue;  // The held-out cases: the verdict.
+      const SweepRow &b = v->best(k), &p = v->published(k);
+      out += comparison(fmt::format("the nominal plant, {}{}:", nominal,
+                                    noisy ? ", with a Crazyflie's sensor noise" : ""),
+                        b.metrics, p.metrics, std::string(to_string(b.status)),
+                        std::string(to_string(p.status)));
     }
   }
   out +=

@@ -1,8 +1,10 @@
 // The report a tune ends with (cli/tune_report.h): its tables name the plant and the reference
-// flown.
+// flown, and keep their columns apart whatever the figures.
 #include "cli/tune_report.h"
 
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -18,6 +20,13 @@ Validation nominal_only(const Metrics& best, const Metrics& published) {
   v.rows[0].metrics = best;
   v.rows[1].metrics = published;
   return v;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::stringstream in(text);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
 }
 
 TEST(TuneReport, TheNominalTableNamesThePlantAndTheReferenceFlown) {
@@ -44,6 +53,43 @@ TEST(TuneReport, OnlyTheNominalFlightsHaveTablesOfTheirOwn) {
   const std::string report = tune_report(best, published, 1, &v, "crazys flying handout");
   EXPECT_NE(report.find("the nominal plant, crazys flying handout:\n"), std::string::npos);
   EXPECT_EQ(report.find("the nominal plant", report.find("the nominal plant") + 1),
+            std::string::npos)
+      << report;
+}
+
+// Tracking errors of hundreds of millimetres on every axis (a fast waypoint course): each
+// figure stays a column of its own, two spaces at least from the one before.
+TEST(TuneReport, WideFiguresKeepTheirColumnsApart) {
+  Evaluation best, published;
+  best.metrics.rms_axis_error_m = {0.4544, 0.4286, 0.6539};
+  published.metrics.rms_axis_error_m = {0.5396, 0.2780, 0.0518};
+  best.metrics.chattering_rad_s2 = 1.234567e7;
+  const Validation v = nominal_only(best.metrics, published.metrics);
+  const std::string report = tune_report(best, published, 3, &v, "crazys flying handout");
+  int tables = 0;
+  for (const std::string& line : lines_of(report)) {
+    if (line.rfind("    x / y / z", 0) != 0) continue;
+    ++tables;
+    EXPECT_NE(line.find("  454.4/428.6/653.9  539.6/278.0/51.8"), std::string::npos) << line;
+  }
+  EXPECT_EQ(tables, 2) << report;  // The nominal plant's table and the training plants'.
+  // Every row of a table has the same length: the columns line up.
+  std::size_t width = 0;
+  for (const std::string& line : lines_of(report)) {
+    if (line.rfind("  ", 0) != 0) {
+      width = 0;  // A table's title.
+      continue;
+    }
+    if (width == 0) width = line.size();
+    EXPECT_EQ(line.size(), width) << line << "\n" << report;
+  }
+}
+
+TEST(TuneReport, FiguresThatFitKeepTheSixteenCharacterColumns) {
+  Evaluation best, published;
+  best.metrics.rms_axis_error_m = {0.0213, 0.0192, 0.0104};
+  const std::string report = tune_report(best, published, 1, nullptr, "crazys flying handout");
+  EXPECT_NE(report.find("    x / y / z                 21.3/19.2/10.4     0.0/0.0/0.0\n"),
             std::string::npos)
       << report;
 }
