@@ -3,6 +3,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 
@@ -12,6 +13,7 @@
 #include "cli/plant_file.h"
 #include "cli/structure_options.h"
 #include "cli/usage_error.h"
+#include "core/file_checks.h"
 #include "core/text_fields.h"
 #include "core/trajectory_spec.h"
 #include "core/waypoint_text.h"
@@ -145,9 +147,24 @@ po::options_description flight_options() {
   const Range scale = Range::closed(0.01, 100.0);  // A hundredth to a hundred times the model.
   const Range speed = Range::closed(-100.0, 100.0);
   const Range sigma = Range::closed(0.0, 1000.0);
-  const auto gains_check = [](const std::string& token, std::string&) {
-    return token.empty() ? std::string("must be 'published' or a gains file (INI with kp ... b4)")
-                         : std::string();
+  // A file is named by its absolute path, as it is read, and must be readable then: config.ini
+  // and scenario.ini name the same file from any folder, and a file that has gone is reported
+  // where its name was read (the option, or the config file and line).
+  const auto file_check = [](const char* kind) {
+    return [kind](const std::string& token, std::string& value) {
+      if (std::string reason = unreadable_file_reason(token); !reason.empty()) {
+        return fmt::format("{} {} {}", kind, quote(token), reason);
+      }
+      value = std::filesystem::absolute(token).lexically_normal().string();
+      return std::string();
+    };
+  };
+  const auto gains_check = [gains_file = file_check("gains file")](const std::string& token,
+                                                                   std::string& value) {
+    if (token.empty()) {
+      return std::string("must be 'published' or a gains file (INI with kp ... b4)");
+    }
+    return token == "published" ? std::string() : gains_file(token, value);
   };
   const auto tilt_limit_check = [](const std::string& token, std::string&) {
     double v = 0.0;
@@ -175,8 +192,9 @@ po::options_description flight_options() {
      "plant preset (default crazys): crazys (the Gazebo plant the seed was tuned on), design "
      "(eqs 1-6), crazyflie (a real Crazyflie, published identification), crazys-multibody "
      "(crazys with Gazebo's multibody corrections); plants/*.ini hold them")
-    ("plant-file", text(), "plant file: every plant parameter as key = value (plants/*.ini)")
-    ("model-file", text(),
+    ("plant-file", text(file_check("plant file")),
+     "plant file: every plant parameter as key = value (plants/*.ini)")
+    ("model-file", text(file_check("model file")),
      "the controller's model of the vehicle: a plant file or its model keys (default: the "
      "handout's Crazyflie, the design preset's values)")
     ("gains", text(gains_check)->default_value("published"),

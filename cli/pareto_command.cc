@@ -162,10 +162,11 @@ int run_pareto(const CommandContext& context) {
   if (!resuming)
     refuse_to_replace_a_run(base.out, vm["overwrite"].as<bool>(), kOutputFiles, "pareto");
   const std::string dir = base.out + "/";
-  const std::string config = format_config(vm, configurable);
+  const std::string config = format_config(vm, configurable) + input_file_digests(vm);
   std::vector<std::string> header = {"quadtune pareto all evaluations",
                                      fmt::format("revision {}", kGitRevision)};
-  for (const std::string& line : lines_of(format_config(vm, configurable, {"plot"}))) {
+  for (const std::string& line :
+       lines_of(format_config(vm, configurable, {"plot"}) + input_file_digests(vm))) {
     header.push_back("config " + line);
   }
 

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -175,6 +176,20 @@ void check_logged_options(const std::vector<std::string>& logged_comments,
         "cannot resume {}: {} was written with other options than config.ini now gives ({}); {}",
         quote(out), file, first_difference(logged, now), start_afresh_advice(command, out)));
   }
+}
+
+std::string input_file_digests(const po::variables_map& vm) {
+  std::string out;
+  for (const char* option : {"plant-file", "model-file", "gains"}) {
+    if (vm.count(option) == 0) continue;
+    const std::string path = vm[option].as<std::string>();
+    if (path == "published") continue;
+    // FNV-1a over the bytes: a change of the file shows, which is all a resume needs to know.
+    std::uint64_t hash = 14695981039346656037ull;
+    for (const unsigned char c : read_text(path)) hash = (hash ^ c) * 1099511628211ull;
+    out += fmt::format("# {} {} holds fnv1a-64 {:016x}\n", option, path, hash);
+  }
+  return out;
 }
 
 bool holds_complete_run(const std::string& dir, long evaluations) {

@@ -53,6 +53,13 @@ void check_logged_options(const std::vector<std::string>& logged_comments,
                           const std::vector<std::string>& header, const std::string& out,
                           const std::string& file, const std::string& command);
 
+// "# plant-file /abs/plant.ini holds fnv1a-64 0123456789abcdef\n" for each input file the
+// options of `vm` name (--plant-file, --model-file, --gains other than 'published'; by then
+// absolute paths, flight_options()): config.ini's record of what the run read. As comment lines
+// they leave the options as they were, and in a log's header they make a resume refuse a file
+// that changed since the run began (check_logged_options) instead of flying other data.
+std::string input_file_digests(const po::variables_map& vm);
+
 // Whether DIR/summary.json says "complete" with `evaluations` evaluations.
 bool holds_complete_run(const std::string& dir, long evaluations);
 

@@ -247,7 +247,7 @@ int run_tune(const CommandContext& context) {
   const std::string dir = job.out + "/";
   // Options that do not change the result (--out, --threads) stay out of the files, so that runs
   // on any thread count, in any folder, resumed or not, write identical files.
-  const std::string config = format_config(vm, configurable);
+  const std::string config = format_config(vm, configurable) + input_file_digests(vm);
   std::vector<std::string> header = {"quadtune tune history",
                                      fmt::format("revision {}", kGitRevision)};
   for (const std::string& line : lines_of(config)) header.push_back("config " + line);

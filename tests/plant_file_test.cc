@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -220,6 +221,65 @@ TEST(PlantCommandLine, PresetsAndFilesFlyFromTheCommandLine) {
   // The controller's model set apart: the crazyflie's model on the crazys plant differs.
   const std::string model = temp_file("cli_model.ini", plant_preset_text("crazyflie"));
   EXPECT_NE(json("--model-file " + model), base);
+}
+
+// A run folder stands on its own: the plant, model and gains files given by relative paths are
+// stored by their absolute ones with their contents' digests, so the folder resumes and its
+// validation re-flies from any folder; a file that has gone is reported as config.ini's, and one
+// that changed is refused.
+TEST(PlantCommandLine, ARunFolderNamesItsInputFilesFromAnyFolder) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "plant_run_folder";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "elsewhere");
+  std::ofstream(dir / "plant.ini") << plant_preset_text("crazyflie");
+  std::ofstream(dir / "model.ini") << plant_preset_text("design");
+  std::ofstream(dir / "start.ini") << "kp = 40\nkd = 1\nk1 = 15\nk2 = 100\nk3 = 100\nk4 = 10\n"
+                                      "lambda1 = 7\nlambda2 = 15\nlambda3 = 15\nlambda4 = 5\n"
+                                      "b1 = 1\nb2 = 1\nb3 = 1\nb4 = 1\n";
+  const auto tune = run_quadtune(
+      "tune --preset handout --plant-file plant.ini --model-file ./model.ini --gains start.ini "
+      "--hold 1 --waypoints '0,0,0,0; 1,0,0,0.3' --free kp --budget 8 --scenarios 1 "
+      "--validation-plants 1 --out run",
+      testing::Captured::kStdoutAndStderr, dir);
+  ASSERT_EQ(tune.exit_code, 0) << tune.out;
+  std::ifstream in(dir / "run" / "config.ini");
+  const std::string config((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* name : {"plant", "model", "start"}) {
+    const std::string path = (dir / (std::string(name) + ".ini")).string();
+    EXPECT_NE(config.find(" = " + path + "\n"), std::string::npos) << name << "\n" << config;
+    EXPECT_NE(config.find(" " + path + " holds fnv1a-64 "), std::string::npos) << config;
+  }
+  // The report names the plant file, not the dynamics it selects.
+  EXPECT_NE(
+      tune.out.find("on plant file '" + (dir / "plant.ini").string() + "' flying the --waypoints"),
+      std::string::npos)
+      << tune.out;
+  const std::string run = (dir / "run").string();
+  const auto resume =
+      run_quadtune("tune --resume " + run, testing::Captured::kStdoutAndStderr, dir / "elsewhere");
+  EXPECT_EQ(resume.exit_code, 0) << resume.out;
+  EXPECT_NE(resume.out.find("holds a complete run"), std::string::npos) << resume.out;
+  const auto sweep = run_quadtune("sweep --config validation.ini --out check.csv",
+                                  testing::Captured::kStdoutAndStderr, dir / "run");
+  EXPECT_EQ(sweep.exit_code, 0) << sweep.out;
+  // The plant file changed: the run would fly another plant.
+  std::ofstream(dir / "plant.ini", std::ios::app) << "# edited\n";
+  const auto changed =
+      run_quadtune("tune --resume " + run, testing::Captured::kStdoutAndStderr, dir / "elsewhere");
+  EXPECT_EQ(changed.exit_code, 1) << changed.out;
+  EXPECT_NE(changed.out.find("plant.ini holds fnv1a-64 "), std::string::npos) << changed.out;
+  // The plant file gone: the message names config.ini, its line and the key.
+  fs::remove(dir / "plant.ini");
+  const auto gone =
+      run_quadtune("tune --resume " + run, testing::Captured::kStdoutAndStderr, dir / "elsewhere");
+  EXPECT_EQ(gone.exit_code, 2) << gone.out;
+  EXPECT_NE(gone.out.find("config.ini' line "), std::string::npos) << gone.out;
+  EXPECT_NE(gone.out.find("key 'plant-file' = '" + (dir / "plant.ini").string() +
+                          "': plant file '" + (dir / "plant.ini").string() + "' does not exist"),
+            std::string::npos)
+      << gone.out;
+  fs::remove_all(dir);
 }
 
 }  // namespace
