@@ -1,6 +1,7 @@
 // How a batch is cut into lane groups and blocks for workers, and that the cut changes no bit.
 #include "tuner/flight_runner.h"
 
+#include <filesystem>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -98,6 +99,39 @@ TEST(FlyHere, ASplitBatchGivesTheBitsOfLoneFlights) {
     EXPECT_NE(results[5].status, RolloutStatus::kOk);
     EXPECT_EQ(results[0].status, RolloutStatus::kOk);
   }
+}
+
+// The threads of this process now (its entries in /proc/self/task).
+long process_threads() {
+  long n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/task")) {
+    (void)entry;
+    ++n;
+  }
+  return n;
+}
+
+// A batch that cannot fill the threads does not pay for them: one lane group flies on the calling
+// thread, and OpenMP starts no thread to wait beside it (a sequential optimiser's one candidate on
+// one plant). Two groups on two threads do start the second, so the count sees threads.
+TEST(FlyHere, ABatchOfOneGroupStartsNoThread) {
+  if (process_threads() != 1) GTEST_SKIP() << "this process runs threads already";
+  const VehicleParams model = crazyflie2();
+  const QuinticTrajectory trajectory({{0, {0, 0, 0}}, {1, {0, 0, 0.5}}});
+  SimulationOptions options;
+  options.hold_s = 0.5;
+  Scenario scenario;
+  scenario.plant = PlantKind::kDesign;
+  const RolloutInputs in{model, published_gains(), trajectory, scenario, options};
+  std::vector<const RolloutInputs*> two = {&in, &in};
+  std::vector<RolloutResult> results(2);
+  fly_here(two.data(), 1, results.data(), 2);
+  EXPECT_EQ(process_threads(), 1);
+  EXPECT_EQ(results[0].metrics.rms_position_error_m, fly(in).metrics.rms_position_error_m);
+  ASSERT_EQ(lane_group_width(2, 2), 1u);  // Two flights on two threads: two groups.
+  fly_here(two.data(), 2, results.data(), 2);
+  EXPECT_EQ(process_threads(), 2);
+  EXPECT_EQ(results[1].metrics.rms_position_error_m, results[0].metrics.rms_position_error_m);
 }
 
 }  // namespace

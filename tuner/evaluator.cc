@@ -71,8 +71,10 @@ std::vector<RolloutResult> Evaluator::fly_batch(const std::vector<Gains>& candid
   std::vector<const RolloutInputs*> pointers(n_flights);
   for (long k = 0; k < n_flights; ++k) pointers[k] = &inputs[order[k]];
   if (traces != nullptr) {
-    // Traced flights stay in this process, where their sinks are, one by one.
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
+    // Traced flights stay in this process, where their sinks are, one by one, on no more
+    // threads than flights (fly_here's rule).
+    const int team = static_cast<int>(std::min<long>(threads_, n_flights));
+#pragma omp parallel for schedule(dynamic, 1) num_threads(team) if (team > 1)
     for (long k = 0; k < n_flights; ++k) {
       try {
         results[order[k]] = fly(*pointers[k], traces[order[k]]);

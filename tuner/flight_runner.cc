@@ -45,8 +45,12 @@ void fly_here(const RolloutInputs* const* inputs, std::size_t count, RolloutResu
   const long width = static_cast<long>(lane_group_width(count, threads));
   const long groups = (n + width - 1) / width;
   std::vector<std::exception_ptr> errors(groups);
-  // Every group writes only its own slots.
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  // No more threads than groups: a thread with nothing to fly would only spin at the region's
+  // end, on a core the flying thread or another process could use; one group flies on the
+  // calling thread alone. Every group writes only its own slots, so the team's size changes no
+  // result.
+  const int team = static_cast<int>(std::min<long>(threads, groups));
+#pragma omp parallel for schedule(dynamic, 1) num_threads(team) if (team > 1)
   for (long g = 0; g < groups; ++g) {
     const long begin = g * width;
     try {

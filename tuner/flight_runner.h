@@ -42,7 +42,8 @@ std::vector<std::size_t> block_bounds(std::size_t count, int parts, int threads)
 
 // Flies in this process: groups of lane_group_width(count, threads) neighbours in lanes on
 // `threads` OpenMP threads, the calling thread included, scheduled dynamically (flights that fail
-// end early, so groups are uneven). Rethrows the first exception a group threw, in input order.
+// end early, so groups are uneven); never more threads than groups (a batch of one group flies on
+// the calling thread alone). Rethrows the first exception a group threw, in input order.
 void fly_here(const RolloutInputs* const* inputs, std::size_t count, RolloutResult* results,
               int threads);
 
