@@ -94,6 +94,10 @@ TuneTime time_tune(long evaluations, int scenarios, int threads, const Refinemen
   return {wall, cpu_seconds() - cpu_start};
 }
 
+void report_progress(const BenchSettings& s, const std::string& part, int done, int steps) {
+  if (s.progress) s.progress({part, done, steps});
+}
+
 struct TuneScaling {
   double evals_per_second_1t, evals_per_second_2t;
   double median, min;  // Of t(1 thread) / t(2 threads) over the pairs.
@@ -108,9 +112,11 @@ struct TuneScaling {
 // the share of two cores the 2-thread runs got says whether that happened, and the CPU-time
 // ratio what the scaling is on cores of its own (the same work on 2 threads, the spinning of a
 // thread that waits included, against 1).
-TuneScaling measure_scaling(const BenchSettings& s, const Refinement& refine) {
+TuneScaling measure_scaling(const BenchSettings& s, const Refinement& refine,
+                            const std::string& part) {
   std::vector<double> one_thread, two_threads, ratios, cpu_ratios, shares;
   for (int p = 0; p < s.scaling_pairs; ++p) {
+    report_progress(s, part, p, s.scaling_pairs);
     TuneTime t1, t2;
     if (p % 2 == 0) {
       t1 = time_tune(s.tune_evaluations, s.tune_scenarios, 1, refine);
@@ -125,6 +131,7 @@ TuneScaling measure_scaling(const BenchSettings& s, const Refinement& refine) {
     cpu_ratios.push_back(2.0 * t1.cpu_s / t2.cpu_s);
     shares.push_back(t2.cpu_s / (2.0 * t2.wall_s));
   }
+  report_progress(s, part, s.scaling_pairs, s.scaling_pairs);
   const double evaluations = static_cast<double>(s.tune_evaluations);
   return {evaluations / median(one_thread), evaluations / median(two_threads), median(ratios),
           *std::min_element(ratios.begin(), ratios.end()), median(cpu_ratios), median(shares)};
@@ -159,9 +166,12 @@ BenchReport run_benchmarks(const BenchSettings& s) {
       [&] { fly_batch(own_seeds.batch.data(), own_seeds.batch.size(), results.data()); }};
   constexpr int kWork = sizeof(work) / sizeof(work[0]);
   std::vector<double> times[kWork];
+  const std::string flights_part = "rollouts and their phases";
   for (int r = 0; r < s.repetitions; ++r) {
+    report_progress(s, flights_part, r, s.repetitions);
     for (int w = 0; w < kWork; ++w) times[w].push_back(thread_seconds(work[w]));
   }
+  report_progress(s, flights_part, s.repetitions, s.repetitions);
   const double flights = static_cast<double>(s.batch_flights);
   report.plant_steps_per_rollout = crazys.plant_steps();
   const double steps = static_cast<double>(report.plant_steps_per_rollout);
@@ -191,18 +201,19 @@ BenchReport run_benchmarks(const BenchSettings& s) {
   report.phases.metrics_ms = median_of(&PhaseTimes::metrics_ms);
   report.phases.flown = phases.front().flown;
 
-  const TuneScaling default_tune = measure_scaling(s, {});
+  const TuneScaling default_tune = measure_scaling(s, {}, "tune scaling, 1 and 2 threads");
   report.tune_evals_per_second_1t = default_tune.evals_per_second_1t;
   report.tune_evals_per_second_2t = default_tune.evals_per_second_2t;
   report.tune_scaling_2t = default_tune.median;
   report.tune_scaling_2t_min = default_tune.min;
   report.tune_scaling_2t_cpu = default_tune.cpu;
   report.tune_cpu_share_2t = default_tune.share;
-  const TuneScaling one_run = measure_scaling(s, {.runs = 1});
+  const TuneScaling one_run = measure_scaling(s, {.runs = 1}, "tune scaling, one refinement run");
   report.tune_evals_per_second_2t_one_refine_run = one_run.evals_per_second_2t;
   report.tune_scaling_2t_one_refine_run = one_run.median;
   report.tune_scaling_2t_one_refine_run_min = one_run.min;
-  const TuneScaling cmaes = measure_scaling(s, {.algorithm = "cmaes"});
+  const TuneScaling cmaes =
+      measure_scaling(s, {.algorithm = "cmaes"}, "tune scaling, CMA-ES refinement");
   report.tune_evals_per_second_2t_cmaes_refine = cmaes.evals_per_second_2t;
   report.tune_scaling_2t_cmaes_refine = cmaes.median;
   report.tune_scaling_2t_cmaes_refine_min = cmaes.min;
@@ -211,8 +222,10 @@ BenchReport run_benchmarks(const BenchSettings& s) {
       1L, std::lround(s.robust_tune_fraction * static_cast<double>(kRobustTuneCandidates)));
   std::vector<double> robust;
   for (int r = 0; r < s.repetitions; ++r) {
+    report_progress(s, "robust tune", r, s.repetitions);
     robust.push_back(time_tune(robust_candidates, kRobustTuneScenarios, 2).wall_s);
   }
+  report_progress(s, "robust tune", s.repetitions, s.repetitions);
   report.robust_tune_s = median(robust) * static_cast<double>(kRobustTuneCandidates) /
                          static_cast<double>(robust_candidates);
 

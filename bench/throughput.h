@@ -7,11 +7,26 @@
 // back, so that a drift in the machine's speed touches all of them alike.
 #pragma once
 
+#include <functional>
+#include <string>
+
 #include "bench/phase_split.h"
 
 namespace quadtune {
 
+// Where run_benchmarks is, for a progress line: the part being timed (kBenchmarkParts of them,
+// in order) and how many of its `steps` (repetitions or 1- and 2-thread pairs) are done.
+struct BenchProgress {
+  std::string part;
+  int done = 0;
+  int steps = 0;
+};
+inline constexpr int kBenchmarkParts = 5;
+
 struct BenchSettings {
+  // Called on the calling thread as each part starts (done 0) and after each of its steps; it
+  // changes no figure. Empty: nothing is called.
+  std::function<void(const BenchProgress&)> progress;
   int repetitions = 5;
   int batch_flights = 16;       // Flights per batch timing (a multiple of the batch width).
   // The timed tune: the default tune's algorithm (CMA-ES, then the Sbplx refinement's two runs

@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <optional>
+#include <string>
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -49,6 +51,46 @@ void print_controllers(std::ostream& out, const std::vector<ControllerRolloutTim
                t.rollout_ms_design, t.over_seed_design);
   }
 }
+
+// The parts of a bench run: the laws of --controller, run_benchmarks' parts, the default tune.
+constexpr int kBenchParts = kBenchmarkParts + 2;
+
+// The progress line of a bench run on a terminal, as tune's: the part being timed (of
+// kBenchParts), its steps done, the time spent in it and, once a step is done, the time left in
+// it at the pace of its steps so far (the parts differ too much for one ETA of the whole run).
+class BenchProgressLine {
+ public:
+  explicit BenchProgressLine(std::ostream& err) : err_(err) {}
+  ~BenchProgressLine() {
+    if (part_ > 0) fmt::print(err_, "\n");
+  }
+  BenchProgressLine(const BenchProgressLine&) = delete;
+  BenchProgressLine& operator=(const BenchProgressLine&) = delete;
+
+  void show(const BenchProgress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    if (p.part != name_) {
+      name_ = p.part;
+      ++part_;
+      start_ = now;
+    }
+    const double spent = std::chrono::duration<double>(now - start_).count();
+    std::string steps, left;
+    if (p.steps > 0) steps = fmt::format(", {} of {} done", p.done, p.steps);
+    if (p.done > 0 && p.done < p.steps) {
+      left = fmt::format(", ETA {:.0f} s for this part", spent / p.done * (p.steps - p.done));
+    }
+    fmt::print(err_, "\r  bench part {} of {}, {}{}, {:.0f} s in it{}{:20}", part_, kBenchParts,
+               name_, steps, spent, left, "");
+    err_.flush();
+  }
+
+ private:
+  std::ostream& err_;
+  std::string name_;
+  int part_ = 0;
+  std::chrono::steady_clock::time_point start_;
+};
 
 // The default tune, `quadtune tune` with no options (the robust preset), on `fraction` of its
 // budget and `threads` threads: its reference flights, search and refinement timed (not the
@@ -126,10 +168,17 @@ int run_bench(const CommandContext& context) {
   s.tune_scenarios = vm["tune-scenarios"].as<int>();
   s.scaling_pairs = vm["scaling-pairs"].as<int>();
   s.robust_tune_fraction = vm["robust-tune-fraction"].as<double>();
+  const bool controllers_only = vm["controllers-only"].as<bool>();
+  std::optional<BenchProgressLine> line;
+  if (context.shows_progress_line() && !controllers_only) {
+    line.emplace(*context.err);
+    s.progress = [&line](const BenchProgress& p) { line->show(p); };
+  }
+  if (line) line->show({"laws of --controller", 0, 0});
 
   const std::vector<ControllerRolloutTimes> laws =
       time_controller_rollouts(s.repetitions, s.batch_flights);
-  if (vm["controllers-only"].as<bool>()) {
+  if (controllers_only) {
     if (vm["json"].as<bool>()) {
       JsonObject json;
       json.add_raw("controllers", controllers_json(laws))
@@ -144,7 +193,10 @@ int run_bench(const CommandContext& context) {
   }
   const BenchReport r = run_benchmarks(s);
   const double default_fraction = vm["default-tune-fraction"].as<double>();
+  if (line) line->show({"the default tune", 0, 1});
   const double default_tune_s = time_default_tune(default_fraction, 2);
+  line.reset();  // Ends the progress line before the report.
+
   const double gazebo_ms = 65000.0;  // Gazebo flies the 65 s trajectory in real time.
   const PhaseTimes& p = r.phases;
   if (vm["json"].as<bool>()) {

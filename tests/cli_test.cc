@@ -1,6 +1,7 @@
 // The quadtune binary end to end: options, config and gains files, JSON output, exit codes.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -509,6 +510,29 @@ TEST(Cli, TuneSimulateAndSweepGiveOneFlightOneCost) {
   ASSERT_EQ(seed.exit_code, 0) << seed.out;
   EXPECT_EQ(json_number(seed.out, "cost"), json_number(tuned, "published_cost")) << seed.out;
   std::filesystem::remove_all(dir);
+}
+
+// On a terminal (script(1) gives the command one) bench shows which part it times, how far it is
+// and the time left in the part, on stderr; in a pipe it does not.
+TEST(Cli, BenchShowsItsProgressOnATerminal) {
+  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "no script(1)";
+  const std::string bench =
+      "bench --repetitions 2 --scaling-pairs 1 --tune-evaluations 2 --tune-scenarios 1 "
+      "--robust-tune-fraction 0.001 --default-tune-fraction 0.001";
+  const std::string out =
+      quadtune::testing::run_shell("script -qec '" + std::string(QUADTUNE_BINARY) + " " + bench +
+                                   "' /dev/null")
+          .out;
+  for (const char* part :
+       {"\r  bench part 1 of 7, laws of --controller",
+        "\r  bench part 2 of 7, rollouts and their phases, 1 of 2 done", "ETA ",
+        "bench part 6 of 7, robust tune", "bench part 7 of 7, the default tune"}) {
+    EXPECT_NE(out.find(part), std::string::npos) << part << "\n" << out;
+  }
+  EXPECT_NE(out.find("peak memory"), std::string::npos) << out;  // The report, after the line.
+  const CommandResult piped = quadtune(bench);
+  ASSERT_EQ(piped.exit_code, 0) << piped.out;
+  EXPECT_EQ(piped.out.find("bench part"), std::string::npos) << piped.out;
 }
 
 }  // namespace
