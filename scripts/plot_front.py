@@ -26,6 +26,35 @@ UNITS = {
 }
 
 
+# How a reference set that is not feasible is drawn and named: its objectives do not compete
+# with the front's (a failed flight's metrics cover the part it flew), so it must not look as if
+# it beat the front.
+NOT_FEASIBLE = {"failed": "fails a flight", "violating": "violates a constraint"}
+
+
+def reference_label(name, point):
+    """The legend entry of a reference set (the published set, a --mark set) and whether it is
+    drawn filled: a set that fails a flight or violates a constraint is drawn hollow and says so."""
+    why = NOT_FEASIBLE.get(point.get("feasibility", "feasible"))
+    return (name, True) if why is None else ("{} ({}: not comparable)".format(name, why), False)
+
+
+def log_ticks(axis, values):
+    """Labelled ticks on a log axis over `values`: the decades where it spans more than one,
+    else five values spaced evenly on the log scale, rounded to two significant digits, so that
+    a narrow axis never shows a single label."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    lo, hi = min(values), max(values)
+    if hi / lo >= 10:
+        axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    else:
+        ticks = sorted({float("{:.2g}".format(lo * (hi / lo) ** (k / 4))) for k in range(5)})
+        axis.set_ticks(ticks)
+    axis.set_major_formatter(FuncFormatter(lambda v, _: "{:g}".format(v)))
+    axis.set_minor_formatter(NullFormatter())
+
+
 def read_rows(path):
     with open(path, newline="") as f:
         return list(csv.DictReader(line for line in f if not line.startswith("#")))
@@ -90,13 +119,15 @@ def main():
                    color="0.8", label="feasible evaluations")
         ax.scatter(values(front, a, scale_a), values(front, b, scale_b), s=12,
                    color="tab:blue", label="front")
-        published = summary["published"]["objectives"]
-        ax.scatter([published[a] * scale_a], [published[b] * scale_b], marker="*", s=160,
-                   color="tab:red", label="published set")
+        references = [("published set", summary["published"], "*", 160, "tab:red")]
         for k, (label, mark) in enumerate(summary.get("marks", {}).items()):
-            m = mark["objectives"]
-            ax.scatter([m[a] * scale_a], [m[b] * scale_b], marker="^sPXv"[k % 5], s=80,
-                       color="C{}".format(2 + k % 7), label=label)
+            references.append((label, mark, "^sPXv"[k % 5], 80, "C{}".format(2 + k % 7)))
+        for name, point, marker, size, colour in references:
+            label, filled = reference_label(name, point)
+            m = point["objectives"]
+            ax.scatter([m[a] * scale_a], [m[b] * scale_b], marker=marker, s=size,
+                       facecolors=colour if filled else "none", edgecolors=colour,
+                       linewidths=1.0 if filled else 1.6, label=label)
         if "knee" in summary:
             knee = summary["knee"]["objectives"]
             ax.scatter([knee[a] * scale_a], [knee[b] * scale_b], marker="D", s=60,
@@ -105,15 +136,21 @@ def main():
         ax.set_ylabel(label_b)
         # Log axes where every value is positive (a saturation of 0 would vanish on one).
         everything = feasible + front
-        if all(float(p[objectives[a]]) > 0 for p in everything):
-            ax.set_xscale("log")
-        if all(float(p[objectives[b]]) > 0 for p in everything):
-            ax.set_yscale("log")
+        for name, scale, set_scale, axis in ((a, scale_a, ax.set_xscale, ax.xaxis),
+                                             (b, scale_b, ax.set_yscale, ax.yaxis)):
+            shown = values(everything, name, scale)
+            if shown and all(v > 0 for v in shown):
+                set_scale("log")
+                marked = [p["objectives"][name] * scale for _, p, _, _, _ in references]
+                log_ticks(axis, shown + [v for v in marked if v > 0])
         ax.grid(True, which="both", alpha=0.3)
-    axes.flat[0].legend(fontsize=8)
+    # One legend for every panel, below them, where it covers no point.
+    handles, labels = axes.flat[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 4), fontsize=8)
     fig.suptitle("quadtune pareto: {} ({} evaluations, {} front points)".format(
         summary["algorithm"], summary["evaluations"], summary["front_points"]))
-    fig.tight_layout()
+    legend_inches = 0.3 * ((len(labels) + 3) // 4) + 0.15  # Its rows of labels, and a margin.
+    fig.tight_layout(rect=(0, legend_inches / fig.get_figheight(), 1, 1))
     target = os.path.join(folder, "front.png")
     temporary = "{}.tmp-{}.png".format(target, os.getpid())
     fig.savefig(temporary, dpi=110)

@@ -63,6 +63,11 @@ def stride(t):
     return max(1, len(t["time_s"]) // 20000)
 
 
+def outside_legend(ax):
+    """The legend of `ax` right of its plot, where it covers none of the data."""
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8)
+
+
 def over_desired(t, quantities, desired, labels, scale, title, path):
     k = stride(t)
     time = t["time_s"][::k]
@@ -73,7 +78,7 @@ def over_desired(t, quantities, desired, labels, scale, title, path):
         ax.plot(time, scale * t[q][::k], lw=1.0, label="actual")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-    axes[0, 0].legend(loc="upper right")
+    outside_legend(axes[0, 0])
     axes[-1, 0].set_xlabel("time (s)")
     fig.suptitle(title)
     fig.tight_layout()
@@ -92,7 +97,7 @@ def rotors(t, title, path):
         ax.axhline(ROTOR_LIMIT_RAD_S, color="k", ls="--", lw=1, label="limit 2618 rad/s")
         ax.set_ylabel(f"{what} rotor speed (rad/s)")
         ax.grid(alpha=0.3)
-    axes[0].legend(loc="lower right", ncol=5, fontsize=8)
+    outside_legend(axes[0])
     axes[1].set_xlabel("time (s)")
     fig.suptitle(title)
     fig.tight_layout()
@@ -117,7 +122,7 @@ def errors(t, title, path):
     axes[1].set_xlabel("time (s)")
     for ax in axes:
         ax.grid(alpha=0.3)
-        ax.legend(loc="upper right", fontsize=8)
+        outside_legend(ax)
     fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path)

@@ -82,6 +82,12 @@ add_test(NAME PlotTrace.DrawsTheSeedsFiguresFromATraceAlone
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_trace_check.sh $<TARGET_FILE:quadtune>
                  ${PROJECT_SOURCE_DIR}/scripts/plot_trace.py)
 set_tests_properties(PlotTrace.DrawsTheSeedsFiguresFromATraceAlone PROPERTIES SKIP_RETURN_CODE 77)
+# The figures' layout: legends clear of the data, failing reference sets named as such in
+# front.png, labelled log ticks; skipped without matplotlib.
+add_test(NAME Plots.LegendsCoverNoDataAndFailingSetsSaySo
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_layout_check.py
+                 $<TARGET_FILE:quadtune> ${PROJECT_SOURCE_DIR}/scripts)
+set_tests_properties(Plots.LegendsCoverNoDataAndFailingSetsSaySo PROPERTIES SKIP_RETURN_CODE 77)
 # Every script a user runs answers --help and runs nothing; the studies rebuild only when asked.
 if(Python3_Interpreter_FOUND)
   add_test(NAME scripts.help_and_no_rebuild

@@ -51,7 +51,8 @@ for col, (rows, column, title, xscale, xshift, xlabel) in enumerate(panels):
     if col == 0:
         ax.set_ylabel("RMS 3-D position error (mm, log;\nover the flown part)")
         ax2.set_ylabel("steps with a clamped\nrotor command (%)")
-axes[0][2].legend(loc="lower right")
+# Right of the last panel, where it covers none of the curves.
+axes[0][2].legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=8)
 fig.suptitle("Robustness on the CrazyS plant, noise-free (x along the top edge: the flight failed at that value)")
 L.footer(fig, "regenerate: studies/robustness.sh")
 fig.tight_layout(rect=(0, 0.025, 1, 1))
