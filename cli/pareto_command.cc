@@ -165,10 +165,11 @@ int run_pareto(const CommandContext& context) {
   if (!resuming)
     refuse_to_replace_a_run(base.out, vm["overwrite"].as<bool>(), kOutputFiles, "pareto");
   const std::string dir = base.out + "/";
-  const std::string config = format_config(vm, configurable);
+  const std::string config = format_config(vm, configurable) + input_file_digests(vm);
   std::vector<std::string> header = {"quadtune pareto all evaluations",
                                      fmt::format("revision {}", kGitRevision)};
-  for (const std::string& line : lines_of(format_config(vm, configurable, {"plot"}))) {
+  for (const std::string& line :
+       lines_of(format_config(vm, configurable, {"plot"}) + input_file_digests(vm))) {
     header.push_back("config " + line);
   }
 
@@ -425,7 +426,7 @@ int run_pareto(const CommandContext& context) {
   // The report: what ran, the front's extent against the published set, the knee, the files.
   std::ostream& out = *context.out;
   fmt::print(out, "{} on {} ({} training plant{}): {} evaluations, {} rollouts{}\n",
-             job.search.algorithm, to_string(base.flight.scenario.plant), scenarios,
+             job.search.algorithm, flight_description(base.flight), scenarios,
              scenarios > 1 ? "s" : "", all.rows(), all.rows() * scenarios,
              complete ? "" : " (interrupted)");
   fmt::print(out, "evaluations: {} feasible, {} violating a constraint, {} failing a flight\n",

@@ -48,6 +48,7 @@ quadtune_test(search_space_test quadtune_tuner)
 quadtune_test(tune_test quadtune_tuner quadtune_cli)
 quadtune_test(lane_math_test quadtune_core)
 quadtune_test(sweep_test quadtune_cli)
+quadtune_test(tune_report_test quadtune_cli)
 target_compile_definitions(sweep_test PRIVATE QUADTUNE_BINARY="$<TARGET_FILE:quadtune>")
 add_dependencies(sweep_test quadtune)
 quadtune_test(batch_rollout_test quadtune_sim)
@@ -91,6 +92,12 @@ foreach(mode page render)
   set_tests_properties(Report.${mode} PROPERTIES SKIP_RETURN_CODE 77
                        ENVIRONMENT "TMPDIR=${QUADTUNE_TEST_TMPDIR}")
 endforeach()
+# The figures' layout: legends clear of the data, failing reference sets named as such in
+# front.png, labelled log ticks; skipped without matplotlib.
+add_test(NAME Plots.LegendsCoverNoDataAndFailingSetsSaySo
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot_layout_check.py
+                 $<TARGET_FILE:quadtune> ${PROJECT_SOURCE_DIR}/scripts)
+set_tests_properties(Plots.LegendsCoverNoDataAndFailingSetsSaySo PROPERTIES SKIP_RETURN_CODE 77)
 # Every script a user runs answers --help and runs nothing; the studies rebuild only when asked.
 if(Python3_Interpreter_FOUND)
   add_test(NAME scripts.help_and_no_rebuild
