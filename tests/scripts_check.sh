@@ -22,6 +22,7 @@ export PATH="$work/bin:$PATH"
 unset QUADTUNE BUILD
 
 for script in "$source_dir"/studies/*.sh "$source_dir"/scripts/setup.sh \
+              "$source_dir"/scripts/sanitize.sh "$source_dir"/scripts/bench_record.sh \
               "$source_dir"/bench/mpi_scaling.sh "$source_dir"/tests/interrupt_stress.sh \
               "$source_dir"/tests/measure_tune_memory.sh; do
   [[ $script == */common.sh ]] && continue
@@ -32,6 +33,10 @@ for script in "$source_dir"/studies/*.sh "$source_dir"/scripts/setup.sh \
   [[ -n $out ]] || fail "$name --help printed nothing"
   ran=$(ls "$work" | grep '^ran_' || true)
   [[ -z $ran ]] || fail "$name --help ran ${ran//ran_/}"
+done
+
+for script in bench_report.py; do
+  "$python" "$source_dir/scripts/$script" --help | grep -q "^usage: " || fail "$script --help printed no usage"
 done
 
 plot_front=$source_dir/scripts/plot_front.py
