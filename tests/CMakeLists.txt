@@ -208,6 +208,12 @@ if(Python3_Interpreter_FOUND)
   endforeach()
 endif()
 
+# bench/records/report.md is what scripts/bench_report.py renders from the records.
+if(Python3_Interpreter_FOUND)
+  add_test(NAME scripts.bench_report_is_current
+           COMMAND ${Python3_EXECUTABLE} -B
+                   ${PROJECT_SOURCE_DIR}/tests/bench_report_check.py ${PROJECT_SOURCE_DIR})
+endif()
 
 # quadtune as another project's subproject (tests/subproject): configured, not built.
 add_test(NAME cmake.subproject
