@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The sanitizer job: an AddressSanitizer + UndefinedBehaviorSanitizer build (build-asan/) that runs
 # the fast unit tests and the command-line error tests, and a ThreadSanitizer build (build-tsan/)
-# that runs the threaded tests: the refinement's lockstep runs, the evaluator's batches on two
-# threads, batch rollouts, the flight runner, and an interrupted tune resumed. Each builds only
+# that runs the tests of the std::thread code: the refinement's lockstep runs, in tunes that are
+# checkpointed, interrupted and resumed (OpenMP's regions fly on one thread there: below). Each
+# builds only
 # the targets it runs, without MPI and the Python module, so that it fits in a few minutes on 2
 # cores; a finding fails the test that made it, with the sanitizer's report in ctest's output.
 # usage: scripts/sanitize.sh [asan|tsan|all]   (default all; JOBS=N builds on N cores)
@@ -52,17 +53,20 @@ if [[ $what == asan || $what == all ]]; then
 fi
 
 if [[ $what == tsan || $what == all ]]; then
-  # The threaded code: std::thread in the lockstep runs, OpenMP in the evaluator and fly_here, and
-  # the checkpoints of a tune interrupted on two threads.
+  # The std::thread code: the lockstep runs of the refinement, and the tunes around them that are
+  # checkpointed, interrupted and resumed.
   tsan_tests=(lockstep_test batch_rollout_test flight_runner_test tune_test resume_test)
   # Of tune_test and resume_test, the runs on two threads and the refinement's two runs.
   tsan_selection='^(Lockstep|BatchRollout|FlyHere|LaneGroupWidth|BlockBounds)\.|^Tune\.(OneAndTwoThreads|PerCandidateStreams|TwoRefinementRuns)|^Resume\.(ResumingTwiceAndOnOtherThreadCounts|CmaesResumes)'
   configure build-tsan "-fsanitize=thread"
   cmake --build build-tsan -j"$jobs" --target quadtune "${tsan_tests[@]}"
-  # GCC's libgomp is not built with TSan: its barriers are invisible to it, so the races it would
-  # report between an OpenMP region's threads are suppressed by scripts/tsan.supp's rules, and the
-  # rest (the lockstep runs' std::thread code, the command's own state) checked.
-  TSAN_OPTIONS="suppressions=$PWD/scripts/tsan.supp halt_on_error=1 second_deadlock_stack=1" \
-    ctest --test-dir build-tsan -j"$jobs" -LE slow -E "$not_built_or_scripts" --output-on-failure \
-    -R "$tsan_selection"
+  # GCC's libgomp is not built with TSan: its barriers are invisible to it, so every access after
+  # an OpenMP region to what the region's threads wrote is reported as a race, wherever it is (no
+  # suppression can tell those from real ones). So OMP_THREAD_LIMIT=1 flies every region on the
+  # calling thread here; the regions' own thread safety is what the 1- and 2-thread bit-identity
+  # tests check in the ordinary build.
+  # (The test that counts a region's threads counts one here, so it is left to that build too.)
+  OMP_THREAD_LIMIT=1 TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
+    ctest --test-dir build-tsan -j"$jobs" -LE slow --output-on-failure -R "$tsan_selection" \
+    -E "$not_built_or_scripts|^FlyHere\.ABatchOfOneGroupStartsNoThread\$"
 fi
