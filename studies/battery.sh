@@ -14,10 +14,6 @@
 # trajectories.csv, plants_<axis>.csv, noise.csv, summary.md, values.json.
 # Usage: studies/battery.sh [--help]
 set -euo pipefail
-if [[ "${1:-}" == "--help" || "${1:-}" == "-h" ]]; then
-  sed -n '2,/^set -euo/p' "$0" | sed '$d' | sed 's/^# \{0,1\}//'
-  exit 0
-fi
 source "$(dirname "$0")/common.sh"
 ensure_tuned_sets
 
@@ -30,12 +26,8 @@ bash "$STUDIES/default_seeds.sh"
 for seed in 1 2 3 4 5; do
   sets+=",default_seed_$seed=$SCRATCH/default_seeds/seed_$seed/best_gains.ini"
 done
-sweep() {
-  local name=$1
-  shift
-  run "$QUADTUNE" sweep --overwrite --vary "$sets" "$@" --threads "$THREADS" "${REGENERATE[@]}" \
-    --out "$out/$name.csv"
-}
+# sweep NAME ARGS...: the gain sets flown over ARGS' axes into $out/NAME.csv.
+sweep() { sweep_sets "$out/$1.csv" "$sets" "${@:2}"; }
 
 # The trajectories, each its own spec (LABEL=SPEC items of a trajectory axis).
 t=""

@@ -56,6 +56,14 @@ fi
 
 # For every sweep: a header line saying which script writes the file.
 REGENERATE=(--comment "regenerate: studies/$(basename "$0")")
+# sweep_sets FILE GAINS_AXIS ARGS...: a sweep of the gain sets GAINS_AXIS (gains=...) over the
+# axes and options ARGS into FILE, replacing it, marked with how to regenerate it.
+sweep_sets() {
+  local file=$1 sets=$2
+  shift 2
+  run "$QUADTUNE" sweep --overwrite --vary "$sets" "$@" --threads "$THREADS" "${REGENERATE[@]}" \
+    --out "$file"
+}
 
 # Prints a command, then runs it.
 run() {

@@ -14,10 +14,6 @@
 # mass.csv, thrust.csv, wind.csv, envelope.png (RMS error against each axis), summary.md,
 # values.json. Usage: studies/envelope.sh [--help]
 set -euo pipefail
-if [[ "${1:-}" == "--help" || "${1:-}" == "-h" ]]; then
-  sed -n '2,/^set -euo/p' "$0" | sed '$d' | sed 's/^# \{0,1\}//'
-  exit 0
-fi
 source "$(dirname "$0")/common.sh"
 ensure_tuned_sets
 
@@ -33,12 +29,8 @@ steps="trajectory="
 for d in $(seq 0.1 0.1 2.0); do steps+="step_${d}m=step:dx=$d:duration=1,"; done
 steps=${steps%,}
 
-sweep() {
-  local name=$1
-  shift
-  run "$QUADTUNE" sweep --overwrite --vary "$sets" "$@" --threads "$THREADS" "${REGENERATE[@]}" \
-    --out "$out/$name.csv"
-}
+# sweep NAME ARGS...: the gain sets flown over ARGS' axes into $out/NAME.csv.
+sweep() { sweep_sets "$out/$1.csv" "$sets" "${@:2}"; }
 sweep speed --vary time-scale=0.3:2:35
 sweep step --vary "$steps"
 sweep mass --vary mass-scale=1:1.5:26
