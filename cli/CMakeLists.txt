@@ -11,6 +11,8 @@ function(quadtune_embed_script file function header)
 endfunction()
 quadtune_embed_script(plot_front.py front_plot_script cli/front_plot.h)
 quadtune_embed_script(report.py report_script cli/run_report.h)
+quadtune_embed_script(report_page.py report_page_script cli/run_report.h)
+quadtune_embed_script(identify_report.py identify_report_script cli/identify_report.h)
 
 # Named INI files compiled in as a C++ table of {name, text} (VARIABLE, for configure_file):
 # FOLDER/NAME.ini for each NAME, in order, each a raw string delimited by TAG.
@@ -36,6 +38,8 @@ configure_file(tune_presets.cc.in ${CMAKE_CURRENT_BINARY_DIR}/tune_presets.cc @O
 add_library(quadtune_cli
   ${CMAKE_CURRENT_BINARY_DIR}/front_plot_script.cc
   ${CMAKE_CURRENT_BINARY_DIR}/report_script.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/report_page_script.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/identify_report_script.cc
   ${CMAKE_CURRENT_BINARY_DIR}/plant_presets.cc
   ${CMAKE_CURRENT_BINARY_DIR}/tune_presets.cc
   tune_preset.cc
@@ -48,6 +52,7 @@ add_library(quadtune_cli
   front_plot.cc
   gains_export.cc
   identify_command.cc
+  identify_report.cc
   json.cc
   option_parsing.cc
   run_folder.cc

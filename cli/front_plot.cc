@@ -10,7 +10,7 @@ FrontPlot draw_front_plot(const std::string& dir) {
   FrontPlot plot;
   ScriptRun run;
   try {
-    run = run_embedded_script("plot_front.py", front_plot_script(), dir, {dir});
+    run = run_embedded_script({"plot_front.py", front_plot_script()}, dir, {dir});
   } catch (const std::exception& e) {
     plot.note = fmt::format("not drawn ({})", e.what());
     return plot;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <optional>
 #include <stdexcept>
 
@@ -10,6 +11,7 @@
 #include <fmt/ostream.h>
 
 #include "cli/commands.h"
+#include "cli/identify_report.h"
 #include "cli/json.h"
 #include "cli/option_parsing.h"
 #include "cli/plant_file.h"
@@ -69,6 +71,10 @@ po::options_description identify_options() {
      "refuse, before it starts, a fit estimated to need more memory than this (MB): about 10 kB "
      "per sample in the windows at the default horizon and stride, 0.7 GB for a 70 s record at "
      "1 kHz")
+    ("report", text(), "write the fit's page here (HTML: the record, each window's prediction "
+     "error with the start and the fitted plant, the parameters, the residuals against the "
+     "record's noise); default: --out's name with .html in place of .ini (replaced with it), "
+     "none without --out; 'none': no page")
     ("json", switch_value(), "print the report as one JSON object")
     ("force", switch_value(false), "write --out although the fit does not match the record "
      "(residuals far above the record's noise, a value outside its physical range)");
@@ -148,7 +154,8 @@ std::string report_json(const IdentifyReport& r, const std::string& source,
       .add("converged", r.converged)
       .add("initial_cost", r.initial_cost)
       .add("final_cost", r.final_cost)
-      .add("covariance_ok", r.covariance_ok);
+      .add("covariance_ok", r.covariance_ok)
+      .add("revision", kGitRevision);
   JsonObject parameters;
   for (const FittedParameter& p : r.parameters) {
     JsonObject one;
@@ -244,6 +251,56 @@ class FitProgressLine {
   bool shown_ = false;
 };
 
+// Writes the identified plant file: the start plant with the fitted values, and comments that
+// say where they came from.
+void write_identified_plant(AtomicFile& file, const std::string& out, const IdentifyReport& report,
+                            const PlantDescription& start, const FlightRecord& record,
+                            const po::variables_map& vm) {
+  PlantDescription identified = start;
+  identified.vehicle = report.plant.vehicle;
+  identified.crazys = report.plant.crazys;
+  std::vector<std::string> comments = {
+      fmt::format("quadtune identify: {} from {} (start plant {})", vm["fit"].as<std::string>(),
+                  record.source, start.name),
+      fmt::format("revision {}", kGitRevision)};
+  for (const FittedParameter& p : report.parameters) {
+    comments.push_back(fmt::format("{} = {} +- {} (start {}){}", p.key, p.value, p.std_dev, p.start,
+                                   p.identifiable ? "" : ", not identifiable"));
+  }
+  for (const std::string& m : report.mismatch) {
+    comments.push_back("written with --force despite a model mismatch: " + m);
+  }
+  refuse_a_folder_in_use(out);  // A run that took the folder during the fit.
+  file.stream() << format_plant_ini(identified, comments);
+  file.commit();
+}
+
+// The page's --report path: the option's, --out's with .html, or none.
+std::string report_path(const po::variables_map& vm) {
+  if (vm.count("report")) {
+    const std::string path = vm["report"].as<std::string>();
+    return path == "none" ? "" : path;
+  }
+  if (!vm.count("out")) return "";
+  return std::filesystem::path(vm["out"].as<std::string>()).replace_extension(".html").string();
+}
+
+// The commands that go on from the fit, each from anywhere: with the plant file written, the
+// published set flown on it and a tune for it.
+std::vector<std::pair<std::string, std::string>> next_commands(const std::string& out,
+                                                               bool plant_written) {
+  namespace fs = std::filesystem;
+  std::vector<std::pair<std::string, std::string>> commands;
+  if (plant_written) {
+    const std::string plant = shell_quote(fs::absolute(out).lexically_normal().string());
+    commands.push_back({"The published set flown on the identified plant",
+                        "quadtune simulate --plant-file " + plant});
+    commands.push_back({"A tune for the identified plant",
+                        "quadtune tune --plant-file " + plant + " --out runs/identified"});
+  }
+  return commands;
+}
+
 }  // namespace
 
 int run_identify(const CommandContext& context) {
@@ -264,6 +321,12 @@ int run_identify(const CommandContext& context) {
   }
   if (vm.count("out")) {
     check_output_file("out", vm["out"].as<std::string>(), vm["overwrite"].as<bool>());
+  }
+  // A page named by --report is an output as --out is; the default one belongs to --out's file
+  // and is replaced with it (a refused fit's page must not refuse the fit again with --force).
+  const std::string report_page = report_path(vm);
+  if (vm.count("report") && !report_page.empty()) {
+    check_output_file("report", report_page, vm["overwrite"].as<bool>());
   }
   if (vm.count("plant") && vm.count("plant-file")) {
     throw UsageError("options 'plant' and 'plant-file' are both given: give a preset or a file");
@@ -344,38 +407,39 @@ int run_identify(const CommandContext& context) {
 
   // The report first: whatever happens to the plant file, the fit is on stdout.
   const bool json = vm["json"].as<bool>();
-  *context.out << (json ? report_json(report, record.source, start.name)
-                        : report_text(report, record.source, start.name));
+  const std::string fit_json = report_json(report, record.source, start.name);
+  *context.out << (json ? fit_json : report_text(report, record.source, start.name));
   context.out->flush();
-  if (!plant_file) return 0;
   // A plant that does not explain the record, or could not be a vehicle, would pass for the
   // vehicle's in every tune that flies it.
-  if (!report.mismatch.empty() && !vm["force"].as<bool>()) {
-    throw std::runtime_error(fmt::format(
-        "{} not written: the fitted plant does not match the record ({}{}); the fit is printed "
-        "above, and --force writes it anyway",
-        out, report.mismatch.front(),
-        report.mismatch.size() > 1 ? fmt::format(", and {} more", report.mismatch.size() - 1)
-                                   : ""));
+  const bool refused = plant_file && !report.mismatch.empty() && !vm["force"].as<bool>();
+  const std::string refusal =
+      refused ? fmt::format(
+                    "{} not written: the fitted plant does not match the record ({}{}); the fit "
+                    "is printed above, and --force writes it anyway",
+                    out, report.mismatch.front(),
+                    report.mismatch.size() > 1
+                        ? fmt::format(", and {} more", report.mismatch.size() - 1)
+                        : "")
+              : "";
+  if (plant_file && !refused) write_identified_plant(*plant_file, out, report, start, record, vm);
+  if (!report_page.empty()) {
+    IdentifyPage page;
+    page.fit_json = fit_json;
+    page.plant_file_note = !plant_file ? "" : refused ? refusal : "written: " + out;
+    page.made_by = "cd " + shell_quote(std::filesystem::current_path().string()) + " && " +
+                   context.command_line;
+    page.commands = next_commands(out, plant_file && !refused);
+    try {
+      write_identify_report(report_page, report, record, page);
+      if (!json) fmt::print(*context.out, "report: {}\n", report_page);
+    } catch (const std::exception& e) {
+      // Optional, as tune's report.html is: the fit and the plant file stand without it.
+      fmt::print(*context.err, "report {}: not written ({})\n", report_page, e.what());
+    }
   }
-  PlantDescription identified = start;
-  identified.vehicle = report.plant.vehicle;
-  identified.crazys = report.plant.crazys;
-  std::vector<std::string> comments = {
-      fmt::format("quadtune identify: {} from {} (start plant {})", vm["fit"].as<std::string>(),
-                  record.source, start.name),
-      fmt::format("revision {}", kGitRevision)};
-  for (const FittedParameter& p : report.parameters) {
-    comments.push_back(fmt::format("{} = {} +- {} (start {}){}", p.key, p.value, p.std_dev, p.start,
-                                   p.identifiable ? "" : ", not identifiable"));
-  }
-  for (const std::string& m : report.mismatch) {
-    comments.push_back("written with --force despite a model mismatch: " + m);
-  }
-  refuse_a_folder_in_use(out);  // A run that took the folder during the fit.
-  plant_file->stream() << format_plant_ini(identified, comments);
-  plant_file->commit();
-  if (!json) fmt::print(*context.out, "plant file: {}\n", out);
+  if (refused) throw std::runtime_error(refusal);
+  if (plant_file && !json) fmt::print(*context.out, "plant file: {}\n", out);
   return 0;
 }
 

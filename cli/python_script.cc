@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <stdexcept>
 
 #include <fmt/format.h>
+#include <stdlib.h>
 
 #include "cli/usage_error.h"
 #include "core/atomic_file.h"
@@ -22,25 +24,48 @@ std::string ScriptRun::failure() const {
                      last == std::string::npos ? output : output.substr(last + 1));
 }
 
+ScratchFolder::ScratchFolder() {
+  std::string pattern =
+      (std::filesystem::temp_directory_path() / "quadtune-report-XXXXXX").string();
+  if (::mkdtemp(pattern.data()) == nullptr) {
+    throw std::runtime_error(fmt::format("cannot create a temporary folder {}", pattern));
+  }
+  path_ = pattern;
+}
+
+ScratchFolder::~ScratchFolder() {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+}
+
 std::string python_interpreter() {
   return std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
 }
 
-ScriptRun run_embedded_script(const std::string& name, const char* text, const std::string& folder,
-                              const std::vector<std::string>& args) {
-  const std::string script = fmt::format("{}/.{}.tmp-{}", folder, name, ::getpid());
-  const std::string log = fmt::format("{}/.{}.log.tmp-{}", folder, name, ::getpid());
-  write_file_atomically(script, text);
-  std::string command = fmt::format("{} -B {}", python_interpreter(), shell_quote(script));
+ScriptRun run_embedded_script(const EmbeddedScript& script, const std::string& folder,
+                              const std::vector<std::string>& args,
+                              const std::vector<EmbeddedScript>& modules) {
+  namespace fs = std::filesystem;
+  std::string own = fmt::format("{}/.quadtune-script-XXXXXX", folder);
+  if (::mkdtemp(own.data()) == nullptr) {
+    throw std::runtime_error(fmt::format("cannot create a temporary folder {}", own));
+  }
+  const std::string path = own + "/" + script.name, log = own + "/output.log";
+  write_file_atomically(path, script.text);
+  for (const EmbeddedScript& module : modules) {
+    write_file_atomically(own + "/" + module.name, module.text);
+  }
+  std::string command = fmt::format("{} -B {}", python_interpreter(), shell_quote(path));
   for (const std::string& arg : args) command.append(" ").append(shell_quote(arg));
   const int status = std::system(fmt::format("{} >{} 2>&1", command, shell_quote(log)).c_str());
   ScriptRun run;
-  std::ifstream in(log);
-  run.output.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  {
+    std::ifstream in(log);
+    run.output.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   while (!run.output.empty() && run.output.back() == '\n') run.output.pop_back();
   std::error_code ec;
-  std::filesystem::remove(script, ec);
-  std::filesystem::remove(log, ec);
+  fs::remove_all(own, ec);
   run.exit_code = status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return run;
 }

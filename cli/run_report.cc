@@ -8,7 +8,6 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <stdlib.h>
 
 #include "cli/commands.h"
 #include "cli/python_script.h"
@@ -37,28 +36,6 @@ const RunFiles kParetoRun = {
     "pareto",
     {"front.csv", "all.csv", "summary.json", "knee.ini", "scenario.ini", "config.ini"},
     "knee.ini"};
-
-// A temporary folder, removed with its contents when it goes.
-class ScratchFolder {
- public:
-  ScratchFolder() {
-    std::string pattern = (fs::temp_directory_path() / "quadtune-report-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) {
-      throw std::runtime_error(fmt::format("cannot create a temporary folder {}", pattern));
-    }
-    path_ = pattern;
-  }
-  ~ScratchFolder() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  ScratchFolder(const ScratchFolder&) = delete;
-  ScratchFolder& operator=(const ScratchFolder&) = delete;
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
 
 // `quadtune simulate` with `args`, its table kept from the terminal; throws naming `what`.
 void fly(const std::vector<std::string>& args, const std::string& what) {
@@ -127,7 +104,8 @@ std::size_t write_run_report(const std::string& dir) {
   for (const auto& [label, command] : commands) {
     args.insert(args.end(), {"--command", label + "=" + command});
   }
-  const ScriptRun script = run_embedded_script("report.py", report_script(), scratch.path(), args);
+  const ScriptRun script = run_embedded_script({"report.py", report_script()}, scratch.path(), args,
+                                               {{"report_page.py", report_page_script()}});
   if (script.exit_code != 0) throw std::runtime_error(script.failure());
   const std::string html = read_text(page);
   if (html.empty()) {

@@ -15,8 +15,9 @@
 
 namespace quadtune {
 
-// The script's text.
+// The script's text, and that of the page module it imports (scripts/report_page.py).
 const char* report_script();
+const char* report_page_script();
 
 // Throws UsageError unless DIR holds a tune run's files or a pareto run's (one with front.csv),
 // naming the first that is missing.

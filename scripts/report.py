@@ -22,53 +22,18 @@ Exit status 2 when DIR holds no tune or pareto run or a file is not what one wri
 says which), 3 when matplotlib or numpy is missing.
 """
 import argparse
-import base64
 import csv
 import html
-import io
 import json
 import os
-import sys
+
+from report_page import cells, command_sections, definition_list, fail, import_plotting, \
+    line_figure, number, png, png_file, read_table, write_page
 
 plt = np = None  # matplotlib.pyplot and numpy, imported once the arguments are checked.
 
 OUT_OF_DISTRIBUTION = ("held_out_trajectory", "wide_plant")
 MAX_POINTS = 4000  # A line of a figure, at most: the page stays small whatever the flight's length.
-
-
-def fail(message):
-    print(f"report.py: {message}", file=sys.stderr)
-    sys.exit(2)
-
-
-def import_plotting():
-    global plt, np
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot
-        import numpy
-    except ImportError as e:
-        print(f"{e.name} is not installed for {sys.executable}")
-        sys.exit(3)
-    plt, np = matplotlib.pyplot, numpy
-
-
-def read_table(path):
-    """The comment lines (without '# ') and the rows of a CSV as dicts of text."""
-    if not os.path.isfile(path):
-        fail(f"{path} is not a file")
-    comments, lines = [], []
-    with open(path) as f:
-        for line in f:
-            if not lines and line.startswith("#"):
-                comments.append(line[1:].strip())
-            elif line.strip():
-                lines.append(line)
-    if not lines:
-        fail(f"{path} has no header row")
-    return comments, list(csv.DictReader(lines))
 
 
 def read_costs(path):
@@ -101,24 +66,6 @@ def gains_of(text):
     text = text.split(": ", 1)[1] if text.startswith("controller ") else text
     pairs = [item.split(" ") for item in text.split(", ") if " " in item]
     return {name: value for name, value in pairs}
-
-
-def png(fig):
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=80)
-    plt.close(fig)
-    data = base64.b64encode(buffer.getvalue()).decode("ascii")
-    return f'<img class="figure" alt="" src="data:image/png;base64,{data}">'
-
-
-def line_figure(fig, ax, xlabel, ylabel):
-    """A one-axes figure finished: its labels, grid and legend, as inline PNG."""
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    ax.grid(alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    return png(fig)
 
 
 def xy_figure(tuned, published, label):
@@ -163,19 +110,6 @@ def convergence_figure(costs, published_cost):
         ax.axhline(published_cost, color="k", ls="--", lw=1, label="published set")
     ax.set_yscale("log")
     return line_figure(fig, ax, "evaluation", "cost")
-
-
-def number(text, scale=1.0, digits=3):
-    try:
-        return f"{float(text) * scale:.{digits}g}"
-    except ValueError:
-        return text
-
-
-def cells(values, mark=""):
-    """Table cells of `values` (text, escaped here), each of class `mark` when given."""
-    attribute = f' class="{mark}"' if mark else ""
-    return "".join(f"<td{attribute}>{html.escape(v)}</td>" for v in values)
 
 
 def case_cells(row):
@@ -267,41 +201,7 @@ def summary_list(summary):
         ("validation", summary.get("validation", {}).get("verdict")),
         ("revision", summary.get("revision")),
     ]
-    return "<dl>" + "".join(f"<dt>{k}</dt><dd>{html.escape(str(v))}</dd>" for k, v in items
-                            if v is not None) + "</dl>"
-
-
-STYLE = """
-body { font-family: sans-serif; max-width: 1300px; margin: 1em auto; padding: 0 1em; }
-dl { display: grid; grid-template-columns: max-content auto; gap: 0.2em 1em; }
-dt { font-weight: bold; }
-dd { margin: 0; }
-table { border-collapse: collapse; font-size: 0.85em; margin: 0.5em 0 1.5em; }
-th, td { border: 1px solid #bbb; padding: 0.2em 0.4em; text-align: left; }
-td:first-child { max-width: 22em; }
-td.fail { background: #f4c7c3; color: #a50e0e; font-weight: bold; }
-td.violates { background: #fce8b2; }
-img.figure { display: block; max-width: 100%; }
-pre { background: #f3f3f3; padding: 0.5em; overflow-x: auto; }
-"""
-
-# Counts the figures that decoded, once the page has loaded.
-SCRIPT = """
-window.addEventListener("load", function () {
-  var figures = document.querySelectorAll("img.figure");
-  var missing = 0;
-  figures.forEach(function (f) { if (!f.complete || f.naturalWidth === 0) missing++; });
-  document.body.dataset.figures =
-      missing === 0 ? "drawn " + figures.length : "missing " + missing;
-});
-"""
-
-
-def png_file(path):
-    """A PNG another script drew, inline as the page's own figures are."""
-    with open(path, "rb") as f:
-        data = base64.b64encode(f.read()).decode("ascii")
-    return f'<img class="figure" alt="" src="data:image/png;base64,{data}">'
+    return definition_list(items)
 
 
 def main():
@@ -326,7 +226,8 @@ def main():
     except json.JSONDecodeError as e:
         fail(f"{path('summary.json')} is not JSON: {e}")
     costs = read_costs(path(history))
-    import_plotting()
+    global plt, np
+    plt, np = import_plotting()
     tuned, tuned_gains = read_trace(args.tuned)
     published, published_gains = read_trace(args.published)
     published_cost = summary.get("published_cost")
@@ -361,16 +262,8 @@ def main():
     else:
         sections.append("<h2>Validation</h2><p>Not flown: the run did not complete.</p>")
     sections.append("<h2>Re-fly</h2>")
-    for entry in args.command:
-        label, _, command = entry.partition("=")
-        sections += [f"<p>{html.escape(label)}</p>", f"<pre>{html.escape(command)}</pre>"]
-
-    page = (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
-            f"<title>quadtune report</title><style>{STYLE}</style></head>\n<body>\n"
-            + "\n".join(sections) + f"\n<script>{SCRIPT}</script>\n</body></html>\n")
-    with open(args.out, "w") as f:
-        f.write(page)
-
+    sections += command_sections(args.command)
+    write_page(args.out, sections)
 
 if __name__ == "__main__":
     main()

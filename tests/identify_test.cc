@@ -116,6 +116,37 @@ TEST(Identify, RecoversKnownParametersWithinOnePercentWithoutNoise) {
   EXPECT_LT(r.residual_rms[0], 1e-6);  // m: the plant's own model predicts it exactly.
 }
 
+// Each window's prediction error, before and after the fit: a start plant 10-30 % off predicts
+// the record worse than the fitted plant, window by window, and the fitted plant (the true one)
+// predicts a noise-free record to its rounding; the windows are the fit's own, in time order.
+TEST(Identify, ReportsEachWindowsPredictionErrorWithTheStartAndTheFittedPlant) {
+  const FlightRecord record = read_flight_record(perturbed_trace(), default_flight_columns());
+  IdentifyOptions o = fit("mass,inertia,motor-time-constant,drag");
+  o.stride = kCoverageStride;
+  const IdentifyReport r = identify_plant(record, nominal(), o);
+  ASSERT_EQ(static_cast<int>(r.window_errors.size()), r.windows);
+  int worse_at_start = 0;
+  for (std::size_t k = 0; k < r.window_errors.size(); ++k) {
+    const auto& w = r.window_errors[k];
+    if (k > 0) {
+      EXPECT_GT(w.time_s, r.window_errors[k - 1].time_s);
+    }
+    for (int g = 0; g < 4; ++g) {
+      ASSERT_TRUE(std::isfinite(w.start[g]) && std::isfinite(w.fitted[g])) << k << " group " << g;
+    }
+    // Rotor speeds recorded and commanded: their group is fitted too.
+    EXPECT_TRUE(std::isfinite(w.fitted[4]));
+    EXPECT_LT(w.fitted[0], 1e-6) << "window at " << w.time_s << " s";
+    if (w.start[3] > 10.0 * w.fitted[3]) ++worse_at_start;
+  }
+  // The body rates show a wrong inertia and motor lag within the window wherever the vehicle
+  // manoeuvres; a window in steady hover may not.
+  EXPECT_GT(worse_at_start, r.windows / 2) << worse_at_start << " of " << r.windows;
+  // The same plant as the record's: the start's predictions are already the fitted ones'.
+  const IdentifyReport same = identify_plant(record, perturbed(), o);
+  for (const auto& w : same.window_errors) EXPECT_LT(w.start[0], 1e-6) << w.time_s;
+}
+
 // `clean` with the default sensor noise (crazyflie_sensor_noise(): position, velocity,
 // attitude and Euler rates) drawn from `seed`; rotor speeds and commands as recorded.
 FlightRecord with_sensor_noise(const FlightRecord& clean, std::uint64_t seed) {

@@ -7,11 +7,15 @@
 #           validation.csv has failed flights), the gains and the re-fly commands, and each
 #           command runs; pareto writes its page too, with front.png as a fifth figure, a row per
 #           front point and its own re-fly commands, and `quadtune report` writes it again; bad
-#           input to `quadtune report` exits 2 with a message. Skipped (exit 77) where
-#           /usr/bin/python3 lacks matplotlib.
+#           input to `quadtune report` exits 2 with a message; identify writes its fit's page
+#           beside --out (three figures, a row per fitted parameter, the plant file's fate and
+#           commands that run), a page that names the mismatch where the plant file is refused,
+#           and none with --report none. Skipped (exit 77) where /usr/bin/python3 lacks
+#           matplotlib.
 #   render: headless Chromium (Debian's chromium) loads the page with no console message, every
 #           figure decoded (the page's own script sets data-figures="drawn N" on <body>), and takes
-#           a screenshot, kept in ARTEFACTS with the page; the pareto page likewise. A planted page
+#           a screenshot, kept in ARTEFACTS with the page; the pareto and identify pages
+#           likewise. A planted page
 #           with a console error and a broken figure must be caught by both checks first. Skipped
 #           (exit 77) without chromium or matplotlib.
 # usage: tests/report_check.sh QUADTUNE_BINARY page|render ARTEFACTS
@@ -40,6 +44,13 @@ tune=(tune --plant design --hold 2 --waypoints '0,0,0,0; 1,0.3,0.2,0.3' --seed 1
 # Three front points.
 pareto=(pareto --plant design --hold 2 --waypoints '0,0,0,0; 1,0.3,0.2,0.3' --scenarios 1
         --population 8 --generations 2 --validation-plants 2)
+# A record of a vehicle 10 % heavier than the CrazyS model, and one 30 % lighter in inertia, each
+# 3 s long; mass and inertia fitted from the first (seconds), mass alone from the second (a
+# mismatch: the inertia is wrong).
+record() {
+  "$binary" simulate --hold 2 --waypoints '0,0,0,0; 1,0.3,0.2,0.3' "$@" > /dev/null ||
+    fail "simulate $* failed"
+}
 
 if [[ $mode == page ]]; then
   out=$("$binary" "${tune[@]}" --out "$run") || fail "tune failed: $out"
@@ -121,6 +132,35 @@ if [[ $mode == page ]]; then
   done
   grep -q "holds no tune or pareto run: history.csv is missing" \
     <<< "$("$binary" report "$work/empty" 2>&1)" || fail "an empty folder's message"
+
+  # An identify fit's page, beside the plant file.
+  record --mass-scale 1.1 --trace "$work/heavy.csv"
+  out=$("$binary" identify --trace "$work/heavy.csv" --fit mass,inertia --out "$work/heavy.ini") ||
+    fail "identify failed: $out"
+  page="$work/heavy.html"
+  grep -qx "report: $page" <<< "$out" || fail "identify did not name its page: $out"
+  ((figures = $(grep -o '<img class="figure"' "$page" | wc -l), figures == 3)) ||
+    fail "$figures figures where the identify page has 3"
+  for text in "<td>mass</td>" "<td>inertia-xx</td>" "<td>inertia-zz</td>" "written: $work/heavy.ini" \
+              "Each window's prediction" "quadtune identify --trace"; do
+    grep -qF -- "$text" "$page" || fail "the identify page lacks '$text'"
+  done
+  sed -n 's/^<pre>\(.*\)<\/pre>$/\1/p' "$page" | sed "s/&#x27;/'/g; s/&amp;/\&/g" |
+    grep -v '^quadtune tune ' | sed "s#^quadtune #'$binary' #" > "$work/commands"
+  (($(wc -l < "$work/commands") == 1)) || fail "identify's commands: $(cat "$work/commands")"
+  bash "$work/commands" > "$work/command.out" 2>&1 ||
+    fail "identify's command '$(cat "$work/commands")': $(cat "$work/command.out")"
+  # A fit that does not explain its record: no plant file, a page that says why.
+  record --inertia-scale 0.7 --trace "$work/light.csv"
+  ! "$binary" identify --trace "$work/light.csv" --fit mass --out "$work/light.ini" \
+    > /dev/null 2>&1 || fail "identify wrote a plant that does not match its record"
+  [[ ! -e $work/light.ini ]] || fail "a mismatched fit's plant file was written"
+  for text in "Model mismatch" "not written: the fitted plant does not match the record"; do
+    grep -qF "$text" "$work/light.html" || fail "the mismatched fit's page lacks '$text'"
+  done
+  "$binary" identify --trace "$work/heavy.csv" --fit mass --out "$work/quiet.ini" --report none \
+    > /dev/null || fail "identify --report none failed"
+  [[ ! -e $work/quiet.html ]] || fail "identify --report none wrote a page"
   echo "report_check: page of $bytes bytes, $figures figures, $failed failed flights marked"
   exit 0
 fi
@@ -173,5 +213,10 @@ check_page() {
   echo "report_check: $2 rendered with $figures figures drawn, no console message;" \
     "screenshot $artefacts/$2.png"
 }
+record --mass-scale 1.1 --trace "$work/heavy.csv"
+mkdir "$work/fit"
+"$binary" identify --trace "$work/heavy.csv" --fit mass,inertia --out "$work/fit/plant.ini" \
+  --report "$work/fit/report.html" > /dev/null || fail "identify failed"
 check_page "$run" report
 check_page "$work/front" pareto_report
+check_page "$work/fit" identify_report

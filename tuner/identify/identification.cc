@@ -388,6 +388,41 @@ ChannelSums channel_sums(const std::vector<double>& residuals, int node_size) {
   return out;
 }
 
+// Per window, the RMS of its prediction's residuals by channel group in physical units (each
+// residual times its group's noise level; NaN for a group without residuals). `residuals` as
+// evaluate() returns them: the blocks in the order add_windows added them, per window its
+// prior (node_size residuals) and then its prediction.
+std::vector<std::array<double, 5>> window_group_rms(const std::vector<double>& residuals,
+                                                    const std::vector<WindowSpan>& spans,
+                                                    int node_size, const NoiseLevels& noise) {
+  std::vector<std::array<double, 5>> out;
+  out.reserve(spans.size());
+  std::size_t at = 0;
+  for (const WindowSpan& w : spans) {
+    at += static_cast<std::size_t>(node_size);  // The prior.
+    const std::size_t n = static_cast<std::size_t>(w.last - w.first) * node_size;
+    std::array<double, 5> sum{}, count{};
+    for (std::size_t r = 0; r < n; ++r) {
+      const int g = group_of_channel(static_cast<int>(r % node_size));
+      const double e = residuals[at + r] * noise[g];
+      sum[g] += e * e;
+      ++count[g];
+    }
+    at += n;
+    std::array<double, 5> rms;
+    for (int g = 0; g < 5; ++g) {
+      rms[g] =
+          count[g] > 0 ? std::sqrt(sum[g] / count[g]) : std::numeric_limits<double>::quiet_NaN();
+    }
+    out.push_back(rms);
+  }
+  if (at != residuals.size()) {
+    throw std::logic_error(
+        fmt::format("window_group_rms: {} residuals for windows of {}", residuals.size(), at));
+  }
+  return out;
+}
+
 }  // namespace
 
 const char* parameter_key(PlantParameter p) { return parameter_table()[p].key; }
@@ -577,6 +612,9 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
   // the weights, and the covariance, hold for the record's noise rather than the assumed one.
   // The measured level is corrected for the unknowns' share of the residuals and kept above
   // 1 % of the assumed one (a noise-free channel would otherwise weigh without limit).
+  // The start plant's predictions, from the record's own states, for the report.
+  const std::vector<std::array<double, 5>> start_errors = window_group_rms(
+      evaluate(problem, theta.data(), nodes, node_size, nullptr), plan.spans, node_size, noise);
   const ceres::Solver::Summary first = solve(problem, theta.data(), nodes, node_size, options, 1);
   {
     const std::vector<double> residuals =
@@ -623,6 +661,13 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
                                          noise[group_of_channel(i)]
                                    : std::numeric_limits<double>::quiet_NaN();
     }
+  }
+
+  const std::vector<std::array<double, 5>> fitted_errors =
+      window_group_rms(residuals, plan.spans, node_size, noise);
+  for (std::size_t k = 0; k < plan.spans.size(); ++k) {
+    report.window_errors.push_back(
+        {samples[plan.spans[k].first].time_s, start_errors[k], fitted_errors[k]});
   }
 
   // Model mismatch: residuals far above the noise the record shows on its own, values outside

@@ -133,6 +133,16 @@ struct IdentifyReport {
   // record filtered before it was logged shows less scatter than its errors have, and its fits
   // read as mismatched.
   std::vector<std::string> mismatch;
+  // How each window's prediction fares: the RMS of its errors per channel group (as
+  // noise_levels: position m, velocity m/s, attitude rad, body rate rad/s, rotor speed rad/s; NaN
+  // for a group not fitted), with the start plant flown from the record's state at the window's
+  // first sample (before the fit) and with the fitted plant from the fitted start state (its
+  // node). The prediction's own samples only, not the node's prior.
+  struct WindowError {
+    double time_s = 0.0;  // The window's first sample.
+    std::array<double, 5> start{}, fitted{};
+  };
+  std::vector<WindowError> window_errors;
   // Far above the ratio of a plant that explains a record with white noise (about 1).
   static constexpr double kMismatchRatio = 2.0;
   int windows = 0;
