@@ -13,6 +13,7 @@ quadtune_embed_script(plot_front.py front_plot_script cli/front_plot.h)
 quadtune_embed_script(report.py report_script cli/run_report.h)
 quadtune_embed_script(report_page.py report_page_script cli/run_report.h)
 quadtune_embed_script(identify_report.py identify_report_script cli/identify_report.h)
+quadtune_embed_script(bench_python_evaluate.py bench_python_script cli/bench_python.h)
 
 # Named INI files compiled in as a C++ table of {name, text} (VARIABLE, for configure_file):
 # FOLDER/NAME.ini for each NAME, in order, each a raw string delimited by TAG.
@@ -40,10 +41,12 @@ add_library(quadtune_cli
   ${CMAKE_CURRENT_BINARY_DIR}/report_script.cc
   ${CMAKE_CURRENT_BINARY_DIR}/report_page_script.cc
   ${CMAKE_CURRENT_BINARY_DIR}/identify_report_script.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/bench_python_script.cc
   ${CMAKE_CURRENT_BINARY_DIR}/plant_presets.cc
   ${CMAKE_CURRENT_BINARY_DIR}/tune_presets.cc
   tune_preset.cc
   bench_command.cc
+  bench_python.cc
   commands.cc
   controller_options.cc
   cost_options.cc
@@ -79,6 +82,9 @@ add_library(quadtune_cli
   tune_report.cc
   tune_validation.cc
 )
+# The bench times the Python package of this build tree (python/CMakeLists.txt puts it there).
+set_source_files_properties(bench_python.cc PROPERTIES COMPILE_DEFINITIONS
+  "QUADTUNE_PYTHON_PACKAGE_PARENT=\"${PROJECT_BINARY_DIR}/python\"")
 target_link_libraries(quadtune_cli PUBLIC quadtune_build_info quadtune_bench quadtune_pareto quadtune_tuner quadtune_identify quadtune_sim
                       Boost::program_options
                       OpenMP::OpenMP_CXX)

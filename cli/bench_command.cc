@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -12,6 +13,7 @@
 #include "bench/controller_rollouts.h"
 #include "bench/phase_split.h"
 #include "bench/throughput.h"
+#include "cli/bench_python.h"
 #include "cli/commands.h"
 #include "cli/json.h"
 #include "cli/option_parsing.h"
@@ -24,6 +26,9 @@
 namespace quadtune {
 
 namespace {
+
+// A figure not measured: null in the JSON (a NaN, which JSON cannot hold).
+constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
 
 // {"seed": {"rollout_ms_crazys": ..., "over_seed_crazys": 1, ...}, "sigmoid": {...}, ...}
 std::string controllers_json(const std::vector<ControllerRolloutTimes>& laws) {
@@ -53,7 +58,7 @@ void print_controllers(std::ostream& out, const std::vector<ControllerRolloutTim
 }
 
 // The parts of a bench run: the laws of --controller, run_benchmarks' parts, the default tune.
-constexpr int kBenchParts = kBenchmarkParts + 2;
+constexpr int kBenchParts = kBenchmarkParts + 3;
 
 // The progress line of a bench run on a terminal, as tune's: the part being timed (of
 // kBenchParts), its steps done, the time spent in it and, once a step is done, the time left in
@@ -195,6 +200,8 @@ int run_bench(const CommandContext& context) {
   const double default_fraction = vm["default-tune-fraction"].as<double>();
   if (line) line->show({"the default tune", 0, 1});
   const double default_tune_s = time_default_tune(default_fraction, 2);
+  if (line) line->show({"Python's Problem.evaluate", 0, 1});
+  const PythonEvaluateTiming python = time_python_evaluate(64, s.repetitions, 2);
   line.reset();  // Ends the progress line before the report.
 
   const double gazebo_ms = 65000.0;  // Gazebo flies the 65 s trajectory in real time.
@@ -247,6 +254,10 @@ int run_bench(const CommandContext& context) {
         .add("robust_tune_fraction", s.robust_tune_fraction)
         .add("default_tune_s", default_tune_s)
         .add("default_tune_fraction", default_fraction)
+        .add("native_evaluate_ms", python.native_ms)
+        .add("python_evaluate_ms", python.measured ? python.python_ms : kNotMeasured)
+        .add("python_evaluate_over_native",
+             python.measured ? python.python_over_native() : kNotMeasured)
         .add("peak_memory_mb", r.peak_memory_mb)
         .add_raw("controllers", controllers_json(laws))
         .add("batch_width", static_cast<std::int64_t>(batch_width()))
@@ -313,6 +324,15 @@ int run_bench(const CommandContext& context) {
              "default tune (quadtune tune, the robust preset) on 2 threads: {:.0f} s, its search "
              "and refinement scaled from {:g} of the budget (the validation's flights besides)\n",
              default_tune_s, default_fraction);
+  if (python.measured) {
+    fmt::print(
+        *context.out,
+        "Python: quadtune.Problem.evaluate on 64 candidates x 8 plants, 2 threads, {:.1f} ms "
+        "against {:.1f} ms by tune's Evaluator ({:.3f}x)\n",
+        python.python_ms, python.native_ms, python.python_over_native());
+  } else {
+    fmt::print(*context.out, "Python: Problem.evaluate not measured ({})\n", python.note);
+  }
   print_controllers(*context.out, laws, s.repetitions);
   fmt::print(*context.out, "peak memory {:.1f} MB\n", r.peak_memory_mb);
   return 0;

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "cli/commands.h"
 #include "cli/stop_signal.h"
 #include "cli/usage_error.h"
@@ -42,11 +44,21 @@ struct Abandoned {};
 
 // One command at a time: the stop flag and the signal handlers belong to the process.
 std::mutex g_command_mutex;
+// Whether this thread is inside a command (its progress callable runs on it): a command called
+// from there would wait for the mutex its own caller holds.
+thread_local bool t_in_command = false;
 
 }  // namespace
 
 CommandCall call_command(const std::string& command, const std::vector<std::string>& args,
                          const py::object& progress) {
+  if (t_in_command) {
+    throw std::runtime_error(fmt::format(
+        "quadtune {} was called from inside a running command's progress callable: commands run "
+        "one at a time, and this one would wait for the command that called it; call it once "
+        "that command has returned (Problem.evaluate may be called from there)",
+        command));
+  }
   CommandCall call;
   std::ostringstream out, err;
   CommandContext context;
@@ -79,6 +91,10 @@ CommandCall call_command(const std::string& command, const std::vector<std::stri
   {
     py::gil_scoped_release release;
     const std::lock_guard<std::mutex> lock(g_command_mutex);
+    t_in_command = true;
+    struct Leave {
+      ~Leave() { t_in_command = false; }
+    } leave;
     const SavedSignalHandlers saved;
     try {
       call.exit_code = run_command(command, context);

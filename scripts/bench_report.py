@@ -33,6 +33,9 @@ FIGURES = [
      "{:.0%}"),
     ("default_tune_s", "the default tune (`quadtune tune`), 2 threads (s)", "{:.0f}"),
     ("robust_tune_s", "a tune of 16 plants x 3000 candidates, 2 threads (s)", "{:.1f}"),
+    ("python_evaluate_over_native",
+     "`quadtune.Problem.evaluate` / tune's evaluator, 64 candidates x 8 plants, 2 threads",
+     "{:.3f}x"),
     ("peak_memory_mb", "peak resident memory (MB)", "{:.0f}"),
 ]
 

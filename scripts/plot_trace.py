@@ -10,7 +10,7 @@ Writes into DIR (default: beside the trace, named after it without .csv):
   errors.png     the position error per axis and in 3-D, and the attitude errors
   path3d.png     the 3-D path over the reference
 The trace is all it reads: its header lines (plant, gains, seed) title the figures. Debian's
-matplotlib and numpy (scripts/setup.sh --studies) draw them, with the Agg backend, so it runs
+matplotlib and numpy (scripts/setup.sh) draw them, with the Agg backend, so it runs
 without a display.
 """
 import argparse

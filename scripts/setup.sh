@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Installs quadtune's dependencies from Debian's packages, then configures and builds it (Release)
 # into build/. Works as root (CI) and through sudo for an ordinary user; installs nothing that is
-# already there. Usage: scripts/setup.sh [--studies]   (--studies adds the cmaes library of
-# studies/optbench_reference.py; numpy and matplotlib, which the tests use, are always installed,
-# and chromium, in which a test renders a tune's report.html)
+# already there. Usage: scripts/setup.sh   (numpy, matplotlib and cmaes, which the tests and
+# studies/optbench_reference.py use, are installed with the rest, and chromium, in which a test
+# renders the report pages)
 set -euo pipefail
 if [[ "${1:-}" == "--help" || "${1:-}" == "-h" ]]; then sed -n '2,/^[^#]/s/^# \{0,1\}//p' "$0"; exit 0; fi
 cd "$(dirname "$0")/.."
@@ -11,10 +11,7 @@ cd "$(dirname "$0")/.."
 packages=(build-essential cmake git pkg-config libeigen3-dev libnlopt-dev libnlopt-cxx-dev
           libceres-dev libpagmo-dev libboost-program-options-dev libfmt-dev libgtest-dev libbenchmark-dev
           python3 python3-yaml python3-dev pybind11-dev python3-numpy python3-matplotlib
-          libopenmpi-dev openmpi-bin chromium)
-if [[ "${1:-}" == "--studies" ]]; then
-  packages+=(python3-cmaes)
-fi
+          python3-cmaes libopenmpi-dev openmpi-bin chromium)
 
 missing=()
 for package in "${packages[@]}"; do

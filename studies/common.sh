@@ -4,7 +4,7 @@
 #   BUILD=1   configure build/ if it is missing and bring it up to date (cmake --build build)
 #             before the study, when QUADTUNE is not set
 #   PYTHON    an interpreter with Debian's matplotlib and numpy (default /usr/bin/python3;
-#             scripts/setup.sh --studies installs them)
+#             scripts/setup.sh installs them)
 #   THREADS   threads for the rollouts (default: all cores; the results do not depend on it)
 # Raw outputs that are not results (traces, tune folders, logs with wall times) go to
 # runs/studies/, which git ignores. --help prints the study's header and these variables, and
@@ -50,7 +50,7 @@ fi
 export QUADTUNE PYTHON THREADS
 
 if ! "$PYTHON" -c 'import matplotlib, numpy' 2>/dev/null; then
-  echo "$(basename "$0"): $PYTHON lacks matplotlib or numpy; run scripts/setup.sh --studies" >&2
+  echo "$(basename "$0"): $PYTHON lacks matplotlib or numpy; run scripts/setup.sh" >&2
   exit 1
 fi
 

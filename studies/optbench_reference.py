@@ -2,7 +2,7 @@
 """Evaluations-to-target of an independent CMA-ES on quadtune optbench's problems.
 
 The reference is CyberAgent's `cmaes` library (Debian's python3-cmaes, installed by
-scripts/setup.sh --studies), run in optbench's setup (tuner/optbench.h): the box [-5, 5]^n, a start
+scripts/setup.sh), run in optbench's setup (tuner/optbench.h): the box [-5, 5]^n, a start
 uniform in [-4, 4]^n, sigma0 = 2, target 1e-10, a budget of 10^4 n evaluations, and IPOP restarts
 (population doubled, mean uniform in the box) whenever the library's own termination test ends a
 run. A run's figure is the 1-based index of its first evaluation at or below the target; the

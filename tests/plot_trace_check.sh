@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # scripts/plot_trace.py on a short trace that quadtune simulate writes: it must draw its five
 # figures from the trace alone. Skipped (exit 77) where Debian's python3 lacks matplotlib or numpy
-# (scripts/setup.sh --studies installs them).
+# (scripts/setup.sh installs them).
 # usage: tests/plot_trace_check.sh QUADTUNE_BINARY PLOT_SCRIPT
 set -euo pipefail
 binary=$1 script=$2
 python=/usr/bin/python3
 if ! "$python" -c 'import matplotlib, numpy' 2>/dev/null; then
-  echo "plot_trace_check: skipped: $python lacks matplotlib or numpy (scripts/setup.sh --studies)"
+  echo "plot_trace_check: skipped: $python lacks matplotlib or numpy (scripts/setup.sh)"
   exit 77
 fi
 work=$(mktemp -d)

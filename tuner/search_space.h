@@ -62,10 +62,12 @@ class SearchSpace {
   const Gains& start() const { return start_; }
   Eigen::VectorXd start_coordinates() const { return to_coordinates(start_); }
 
- private:
+  // Gain i of gain_names(start.controller): its bounds, and whether it is searched in log space.
   double lower(int i) const;
   double upper(int i) const;
   bool log_scaled(int i) const;
+
+ private:
   int tied_to(int i) const;
 
   GainBounds bounds_;

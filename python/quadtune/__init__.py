@@ -30,7 +30,7 @@ from . import _quadtune
 __version__ = _quadtune.version
 revision = _quadtune.revision
 
-__all__ = ["simulate", "sweep", "tune", "run", "gain_sets", "gain_names", "controllers",
+__all__ = ["simulate", "sweep", "tune", "Problem", "run", "gain_sets", "gain_names", "controllers",
            "default_gains", "read_gains", "write_gains", "read_trace", "read_sweep", "arguments"]
 
 
@@ -201,6 +201,35 @@ def tune(*, progress=None, gains=None, **options):
     _run("tune", arguments(**_gain_options(gains, options)), progress)
     with open(os.path.join(os.fspath(folder), "summary.json")) as f:
         return json.load(f)
+
+
+class Problem:
+    """tune's training problem, for an optimiser of your own (Optuna, pycma, Nevergrad, ...).
+
+    Problem(**options) takes tune's options (the defaults: the default tune's twelve training
+    scenarios, its cost and its tracking scales, taken from the start gains' flights) and builds
+    the problem `quadtune tune` would search; gains= is the start (as for simulate: its law and
+    structure are every row's). evaluate(X) flies each row of X (n x len(names), or one row) on
+    every training scenario with the GIL released, on `threads` threads, and returns the costs
+    tune's search would record for those gains, bit for bit; evaluate(X, details=True) returns a
+    dict of arrays: the cost, its terms, and the flights' mean metrics. A Problem evaluates one
+    batch at a time (a second thread's call raises RuntimeError; give each thread its own).
+    names, start, lower, upper, log_scaled: the gains in file order, the start, tune's bounds and
+    which of them tune searches in log space. Options that choose how a tune runs (out, resume,
+    plot) are refused; those of the search (budget, algo) are read and do nothing here.
+    """
+
+    def __init__(self, *, gains=None, **options):
+        self._problem = _quadtune.Problem(arguments(**_gain_options(gains, options)))
+
+    def evaluate(self, x, details=False):
+        return self._problem.evaluate(x, details)
+
+    def __getattr__(self, name):
+        if name in ("names", "start", "lower", "upper", "log_scaled", "scenarios",
+                    "tracking_scales", "threads", "evaluations"):
+            return getattr(self._problem, name)
+        raise AttributeError(name)
 
 
 def gain_names(controller="seed"):

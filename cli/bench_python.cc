@@ -1,0 +1,89 @@
+#include "cli/bench_python.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "cli/option_parsing.h"
+#include "cli/python_script.h"
+#include "cli/tune_job.h"
+#include "cli/tune_preset.h"
+#include "core/gains.h"
+#include "tuner/evaluator.h"
+
+namespace quadtune {
+
+namespace {
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+}  // namespace
+
+PythonEvaluateTiming time_python_evaluate(int candidates, int repetitions, int threads) {
+  PythonEvaluateTiming t;
+  // The problem quadtune.Problem(scenarios=8, threads=...) builds: tune's own reading of it.
+  po::options_description cli_all;
+  cli_all.add(tune_cli_options()).add(tune_hidden_options());
+  const po::options_description configurable = tune_configurable_options();
+  po::variables_map vm = parse_arguments({"--scenarios", "8", "--threads", std::to_string(threads)},
+                                         cli_all, configurable);
+  apply_tune_preset(vm, configurable);
+  TuneJob job = read_job(vm);
+  if (job.reference_scales) {
+    job.problem.tracking_scales_m =
+        reference_tracking_scales(job.problem, job.flight.gains, threads);
+  }
+  // Row i: the start gains times 1 + 0.01 i, as the script builds them.
+  std::vector<Gains> batch(candidates, job.flight.gains);
+  const std::vector<double> start = gain_values(job.flight.gains);
+  for (int i = 0; i < candidates; ++i) {
+    std::vector<double> row = start;
+    for (double& g : row) g *= 1.0 + 0.01 * i;
+    set_gain_values(batch[i], row);
+  }
+  Evaluator evaluator(job.problem, threads);
+  double cost_sum = 0.0;
+  for (const Evaluation& e : evaluator.evaluate(batch, 0)) cost_sum += e.cost;
+  std::vector<double> times;
+  for (int r = 0; r < repetitions; ++r) {
+    const auto begin = std::chrono::steady_clock::now();
+    evaluator.evaluate(batch, 0);
+    times.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin)
+            .count());
+  }
+  t.native_ms = median(times);
+
+  const ScratchFolder scratch;
+  const ScriptRun run =
+      run_embedded_script({"bench_python_evaluate.py", bench_python_script()}, scratch.path(),
+                          {QUADTUNE_PYTHON_PACKAGE_PARENT, std::to_string(candidates),
+                           std::to_string(repetitions), std::to_string(threads)});
+  if (run.exit_code != 0) {
+    t.note = run.failure();
+    return t;
+  }
+  double python_sum = 0.0;
+  std::istringstream words(run.output.substr(run.output.rfind('\n') + 1));
+  if (!(words >> t.python_ms >> python_sum)) {
+    t.note = fmt::format("the script printed {}", run.output);
+    return t;
+  }
+  if (python_sum != cost_sum) {
+    t.note = fmt::format("Problem.evaluate's batch cost {} in all, the Evaluator's {}", python_sum,
+                         cost_sum);
+    return t;
+  }
+  t.measured = true;
+  return t;
+}
+
+}  // namespace quadtune

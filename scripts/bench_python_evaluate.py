@@ -1,0 +1,39 @@
+#!/usr/bin/env python3
+"""Times quadtune.Problem.evaluate on one batch, for `quadtune bench` (cli/bench_python.h).
+
+usage: /usr/bin/python3 bench_python_evaluate.py MODULE_DIR CANDIDATES REPETITIONS THREADS
+
+Imports the package quadtune from MODULE_DIR, builds Problem(scenarios=8, threads=THREADS) (the
+default tune's problem on eight training scenarios), and evaluates CANDIDATES rows (row i: the
+start gains times 1 + 0.01 i) REPETITIONS times; prints the median time of one batch in ms and
+the batch's cost sum (so the caller can check it flew what the native timing flew). Exit status
+3 when the package cannot be imported (its one line says why).
+"""
+import statistics
+import sys
+import time
+
+if len(sys.argv) != 5 or sys.argv[1] in ("-h", "--help"):
+    print(__doc__)
+    sys.exit(0 if len(sys.argv) == 2 else 2)
+module_dir, candidates, repetitions, threads = sys.argv[1], *map(int, sys.argv[2:])
+sys.path.insert(0, module_dir)
+try:
+    import numpy as np
+    import quadtune
+except ImportError as e:
+    print(f"{e.name} cannot be imported from {module_dir}")
+    sys.exit(3)
+
+problem = quadtune.Problem(scenarios=8, threads=threads)
+rows = np.array([[g * (1.0 + 0.01 * i) for g in problem.start] for i in range(candidates)])
+costs = problem.evaluate(rows)  # Once untimed: the first call warms the caches.
+times = []
+for _ in range(repetitions):
+    start = time.perf_counter()
+    problem.evaluate(rows)
+    times.append(1000.0 * (time.perf_counter() - start))
+total = 0.0
+for cost in costs:  # In order, as the caller adds them.
+    total += float(cost)
+print(f"{statistics.median(times)!r} {total!r}")
