@@ -51,6 +51,7 @@ add_library(quadtune_cli
   controller_options.cc
   cost_options.cc
   export_command.cc
+  flight_json.cc
   flight_options.cc
   front_plot.cc
   gains_export.cc

@@ -25,6 +25,7 @@
 #include "core/build_info.h"
 #include "core/gains.h"
 #include "python/command_call.h"
+#include "python/fly.h"
 #include "python/problem.h"
 
 namespace py = pybind11;
@@ -283,5 +284,6 @@ PYBIND11_MODULE(_quadtune, m) {
   m.def("read_trace", &read_trace, py::arg("path"),
         "A trace CSV as a dict of column -> float64 array.");
   m.def("tune_default_out", &tune_default_out, "tune's default output folder.");
+  bind_fly(m);
   bind_problem(m);
 }

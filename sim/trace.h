@@ -1,6 +1,8 @@
 // The per-control-step record of a flight, for plots and debugging.
 #pragma once
 
+#include <array>
+
 #include <Eigen/Core>
 
 namespace quadtune {
@@ -20,6 +22,12 @@ struct TraceRow {
   Eigen::Vector4d surface;            // s1..s4.
   bool saturated;
 };
+
+// The columns of a trace, in order, each named with its unit (the CSV's header, Python's
+// arrays), and a row's values in that order (saturated as 1 or 0).
+inline constexpr int kTraceColumns = 39;
+const std::array<const char*, kTraceColumns>& trace_column_names();
+std::array<double, kTraceColumns> trace_values(const TraceRow& row);
 
 // Receives one row per control step. A virtual call per control step, and only when a trace
 // was asked for.

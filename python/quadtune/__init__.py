@@ -30,7 +30,7 @@ from . import _quadtune
 __version__ = _quadtune.version
 revision = _quadtune.revision
 
-__all__ = ["simulate", "sweep", "tune", "Problem", "run", "gain_sets", "gain_names", "controllers",
+__all__ = ["fly", "simulate", "sweep", "tune", "Problem", "run", "gain_sets", "gain_names", "controllers",
            "default_gains", "read_gains", "write_gains", "read_trace", "read_sweep", "arguments"]
 
 
@@ -138,6 +138,20 @@ def simulate(plant=None, gains=None, *, trace=False, **options):
         result = json.loads(_run("simulate", words + ["--json"]))
         if trace_path is not None:
             result["trace"] = read_trace(trace_path)
+    return result
+
+
+def fly(plant=None, gains=None, *, trace=False, **options):
+    """Flies once through the library (no command line, no files); returns what simulate returns:
+    the dict of `quadtune simulate --json`, with "trace": {column: float64 array} when trace is
+    True. The same options as simulate, the same values bit for bit; the trace's columns are
+    those of a trace file. (simulate(trace="file.csv") writes the file; fly keeps the trace in
+    memory.)"""
+    text, columns = _quadtune.fly(arguments(plant=plant, **_gain_options(gains, options)),
+                                  bool(trace))
+    result = json.loads(text)
+    if columns is not None:
+        result["trace"] = columns
     return result
 
 

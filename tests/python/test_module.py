@@ -125,6 +125,33 @@ class Simulate(Scratch):
         self.assertNotIn("trace", quadtune.simulate(seed=3, noise_rate=0.01, **SHORT))
 
 
+class Fly(Scratch):
+    """fly() flies through the library, not the command line: the same dict as simulate, the same
+    trace columns, bit for bit."""
+
+    def test_the_same_object_as_simulate(self):
+        for options in ({}, dict(plant="design"), dict(seed=3, noise_rate=0.01, kd=5, **SHORT),
+                        dict(trajectory="circle:segment=1.5", hold=0.5, mass_scale=1.1)):
+            expected = quadtune.simulate(**options)
+            got = quadtune.fly(**options)
+            self.assertTrue(same_bits(got, expected), f"{options}: {got}\n!=\n{expected}")
+
+    def test_the_same_trace_as_simulate(self):
+        expected = quadtune.simulate(seed=3, noise_rate=0.01, trace=True, **SHORT)["trace"]
+        got = quadtune.fly(seed=3, noise_rate=0.01, trace=True, **SHORT)["trace"]
+        self.assertEqual(list(got), list(expected))
+        for name in expected:
+            self.assertTrue(np.array_equal(got[name].view(np.uint64),
+                                           expected[name].view(np.uint64)), name)
+
+    def test_bad_options_are_value_errors(self):
+        with self.assertRaises(ValueError) as caught:
+            quadtune.fly(hold=-1)
+        self.assertIn("option 'hold' = '-1'", str(caught.exception))
+        with self.assertRaises(ValueError):
+            quadtune.fly(trace_file="x")
+
+
 class Errors(Scratch):
     def assert_cli_message(self, exception, cli_args):
         result = cli(*cli_args, check=False)
