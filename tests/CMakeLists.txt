@@ -215,6 +215,15 @@ if(Python3_Interpreter_FOUND)
                    ${PROJECT_SOURCE_DIR}/tests/bench_report_check.py ${PROJECT_SOURCE_DIR})
 endif()
 
+# docs/options/*.md, which each command's page carries as its Options section, are what the
+# commands' --help renders (scripts/options_reference.py); the pages' copies are checked by
+# docs.* (tests/docs_examples.py).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME scripts.options_reference_is_current
+           COMMAND ${Python3_EXECUTABLE} -B ${PROJECT_SOURCE_DIR}/scripts/options_reference.py
+                   $<TARGET_FILE:quadtune> --check)
+endif()
+
 # quadtune as another project's subproject (tests/subproject): configured, not built.
 add_test(NAME cmake.subproject
          COMMAND ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/subproject

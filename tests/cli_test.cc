@@ -532,9 +532,10 @@ TEST(Cli, BenchShowsItsProgressOnATerminal) {
                                    "' /dev/null")
           .out;
   for (const char* part :
-       {"\r  bench part 1 of 7, laws of --controller",
-        "\r  bench part 2 of 7, rollouts and their phases, 1 of 2 done", "ETA ",
-        "bench part 6 of 7, robust tune", "bench part 7 of 7, the default tune"}) {
+       {"\r  bench part 1 of 8, laws of --controller",
+        "\r  bench part 2 of 8, rollouts and their phases, 1 of 2 done", "ETA ",
+        "bench part 6 of 8, robust tune", "bench part 7 of 8, the default tune",
+        "bench part 8 of 8, Python's Problem.evaluate"}) {
     EXPECT_NE(out.find(part), std::string::npos) << part << "\n" << out;
   }
   EXPECT_NE(out.find("peak memory"), std::string::npos) << out;  // The report, after the line.
