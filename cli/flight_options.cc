@@ -24,13 +24,6 @@ namespace {
 
 constexpr double kRadPerDeg = 0.017453292519943295;
 
-// The whole of `text` as a finite number.
-bool parse_number(const std::string& text, double& value) {
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  return !text.empty() && ec == std::errc() && ptr == end && std::isfinite(value);
-}
-
 po::options_description gain_options() {
   po::options_description d("Gains (each overrides --gains)");
   for (const std::string_view name : gain_names()) {

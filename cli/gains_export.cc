@@ -43,9 +43,9 @@ using StructureValue = std::variant<double, bool, AllocationMode>;
 std::vector<std::pair<std::string_view, StructureValue>> structure_fields(const Gains& gains) {
   const ControllerStructure& s = gains.structure;
   if (s == seed_structure()) return {};
-  // Eight fields: a field added to ControllerStructure stops this from compiling until it is
+  // Nine fields: a field added to ControllerStructure stops this from compiling until it is
   // exported too.
-  [[maybe_unused]] const auto& [f1, f2, f3, f4, f5, f6, f7, f8] = s;
+  [[maybe_unused]] const auto& [f1, f2, f3, f4, f5, f6, f7, f8, f9] = s;
   return {{"max_tilt_deg", s.max_tilt_deg},
           {"thrust_priority", s.thrust_priority},
           {"max_thrust_fraction", s.max_thrust_fraction},
@@ -53,6 +53,7 @@ std::vector<std::pair<std::string_view, StructureValue>> structure_fields(const 
           {"allocation", s.allocation},
           {"yaw_margin", s.yaw_margin},
           {"yaw_margin_ramp_deg", s.yaw_margin_ramp_deg},
+          {"drag_feedforward_per_s", s.drag_feedforward_per_s},
           {"measured_heading", s.measured_heading}};
 }
 

@@ -24,6 +24,12 @@
 
 namespace quadtune {
 
+bool parse_number(const std::string& text, double& value) {
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  return !text.empty() && ec == std::errc() && ptr == end && std::isfinite(value);
+}
+
 namespace {
 
 std::string bare(std::string name) {

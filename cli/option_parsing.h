@@ -54,6 +54,9 @@ struct Range {
 template <typename T>
 using ValueCheck = std::function<std::string(const std::string& token, T& value)>;
 
+// Whether the whole of `text` is a finite number (std::from_chars), then in `value`.
+bool parse_number(const std::string& text, double& value);
+
 // A double that must be finite and in `range`.
 po::typed_value<double>* number(Range range = Range::any());
 // An integer in [lower, upper] (decimal, no exponent).

@@ -36,15 +36,16 @@ std::vector<std::string> split(const std::string& line) {
   return fields;
 }
 
-// Whether `text` is a number as from_chars reads one ("nan" and "inf" are).
-bool parse_number(const std::string& text, double& value) {
+// Whether `text` is a number as from_chars reads one ("nan" and "inf" are, unlike
+// parse_number).
+bool parse_any_number(const std::string& text, double& value) {
   const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
   return !text.empty() && ec == std::errc() && ptr == text.data() + text.size();
 }
 
 double number_or_nan(const std::string& text) {
   double v = 0.0;
-  return parse_number(text, v) ? v : std::numeric_limits<double>::quiet_NaN();
+  return parse_any_number(text, v) ? v : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace
@@ -113,7 +114,7 @@ FrontTable read_front_table(const std::string& path, const PickRules& rules) {
     for (std::size_t r = 0; r < t.rows.size(); ++r) {
       const std::string& text = texts[r][c];
       double v = 0.0;
-      const std::string why = parse_number(text, v) ? problem(v) : "not a number";
+      const std::string why = parse_any_number(text, v) ? problem(v) : "not a number";
       if (!why.empty()) {
         throw std::runtime_error(fmt::format("{} line {}, column '{}': {}: {}", path, lines[r],
                                              t.columns[c], quote(text), why));

@@ -1,10 +1,12 @@
 #include "cli/structure_options.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "cli/usage_error.h"
+#include "sim/plant_params.h"
 
 namespace quadtune {
 
@@ -12,9 +14,30 @@ namespace {
 
 constexpr double kRadPerDeg = 0.017453292519943295;
 
-// Applies the field keys of `vm` (command line or file) to `s`; whether any was there.
-bool apply_fields(const po::variables_map& vm, ControllerStructure& s) {
+// The drag feedforward `crazys` names: 4 c_d w_hover / m, CrazyS's rotor drag coefficient
+// (RotorS's model of the Crazyflie's, CrazySExtras) at the hover speed of the controller's model.
+double crazys_drag_feedforward(const VehicleParams& model) {
+  const double hover_speed =
+      std::sqrt(model.mass_kg * model.gravity_m_s2 / (4.0 * model.thrust_coefficient));
+  return 4.0 * CrazySExtras{}.rotor_drag_coefficient * hover_speed / model.mass_kg;
+}
+
+// Applies the field keys of `vm` (command line or file) to `s`; whether any was there. `model`
+// resolves --drag-feedforward crazys; null (a gains file, which holds the number) refuses it.
+bool apply_fields(const po::variables_map& vm, ControllerStructure& s, const VehicleParams* model) {
   bool given = false;
+  if (vm.count("drag-feedforward")) {
+    const std::string value = vm["drag-feedforward"].as<std::string>();
+    if (value == "crazys") {
+      if (model == nullptr) {
+        throw UsageError("drag-feedforward = crazys: a gains file holds the number (1/s)");
+      }
+      s.drag_feedforward_per_s = crazys_drag_feedforward(*model);
+    } else {
+      s.drag_feedforward_per_s = std::stod(value);  // Checked a number by the option.
+    }
+    given = true;
+  }
   if (vm.count("tilt-limit")) {
     s.max_tilt_deg = vm["tilt-limit"].as<double>();
     given = true;
@@ -53,6 +76,13 @@ bool apply_fields(const po::variables_map& vm, ControllerStructure& s) {
 }  // namespace
 
 po::options_description structure_options() {
+  const auto drag_feedforward_check = [](const std::string& token, std::string&) {
+    double v = 0.0;
+    return token == "crazys" || (parse_number(token, v) && v >= 0.0 && v <= kMaxDragFeedforwardPerS)
+               ? std::string()
+               : fmt::format("must be 'crazys' or a number in [0, {:g}] (1/s)",
+                             kMaxDragFeedforwardPerS);
+  };
   po::options_description d("Controller structure (each overrides --gains' and --structure's)");
   // clang-format off
   d.add_options()
@@ -83,6 +113,11 @@ po::options_description structure_options() {
      "heading protection (deg): yaw gets the share |yaw error| / ramp of --yaw-margin, all of it "
      "beyond the ramp, so that it is given up first near its reference and held as it strays "
      "(default 0: the whole margin always)")
+    ("drag-feedforward", text(drag_feedforward_check),
+     "rotor-drag feedforward (1/s): the outer loop adds this times the reference velocity to "
+     "the acceleration it asks for, the drag per unit mass the rotors meet there; crazys: "
+     "CrazyS's rotor drag at the model's hover speed, 4 c_d w_hover / m (27.1 for the handout's "
+     "Crazyflie); default 0: none, the seed's")
     ("heading", one_of({"reference", "measured"}),
      "the frame the outer loop turns its force into: the reference yaw's (the seed's) or the "
      "measured yaw's");
@@ -106,7 +141,7 @@ bool apply_structure_options(const po::variables_map& vm, const VehicleParams& m
     s = seed ? seed_structure() : flight_stack_structure(tilt / kRadPerDeg);
     given = true;
   }
-  if (apply_fields(vm, s)) given = true;
+  if (apply_fields(vm, s, &model)) given = true;
   try {
     validate(s);
   } catch (const std::invalid_argument& e) {
@@ -120,11 +155,11 @@ ControllerStructure read_structure_from_file(const po::variables_map& vm, const 
     throw UsageError(fmt::format(
         "gains file {}: 'structure' is a command-line shorthand; a gains file gives the fields "
         "(tilt-limit, thrust-priority, thrust-budget, horizontal-margin, allocation, yaw-margin, "
-        "yaw-margin-ramp, heading)",
+        "yaw-margin-ramp, drag-feedforward, heading)",
         quote(path)));
   }
   ControllerStructure s = seed_structure();
-  apply_fields(vm, s);
+  apply_fields(vm, s, nullptr);
   try {
     validate(s);
   } catch (const std::invalid_argument& e) {
@@ -155,6 +190,9 @@ std::vector<std::pair<std::string, std::string>> structure_keys(const Controller
   if (s.yaw_margin != seed.yaw_margin) number("yaw-margin", s.yaw_margin);
   if (s.yaw_margin_ramp_deg != seed.yaw_margin_ramp_deg) {
     number("yaw-margin-ramp", s.yaw_margin_ramp_deg);
+  }
+  if (s.drag_feedforward_per_s != seed.drag_feedforward_per_s) {
+    number("drag-feedforward", s.drag_feedforward_per_s);
   }
   if (s.measured_heading != seed.measured_heading) {
     keys.emplace_back("heading", s.measured_heading ? "measured" : "reference");

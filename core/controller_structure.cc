@@ -55,6 +55,10 @@ void validate(const ControllerStructure& s) {
     throw std::invalid_argument(
         fmt::format("yaw-margin-ramp = {} deg: must be in [0, 180] deg", s.yaw_margin_ramp_deg));
   }
+  if (!(s.drag_feedforward_per_s >= 0.0 && s.drag_feedforward_per_s <= kMaxDragFeedforwardPerS)) {
+    throw std::invalid_argument(fmt::format("drag-feedforward = {} /s: must be in [0, {:g}] /s",
+                                            s.drag_feedforward_per_s, kMaxDragFeedforwardPerS));
+  }
 }
 
 std::string describe(const ControllerStructure& s) {
@@ -78,6 +82,9 @@ std::string describe(const ControllerStructure& s) {
                                            : fmt::format(" (yaw margin {:g})", s.yaw_margin);
     }
     add(std::string(to_string(s.allocation)) + margin);
+  }
+  if (s.drag_feedforward_per_s > 0.0) {
+    add(fmt::format("drag feedforward {:g} /s", s.drag_feedforward_per_s));
   }
   if (s.measured_heading) add("measured heading");
   return out;

@@ -56,6 +56,13 @@ struct ControllerStructure {
   // heading is near its reference and held, at thrust's expense, as it strays. 0: the whole
   // margin always.
   double yaw_margin_ramp_deg = 0.0;
+  // Rotor-drag feedforward (1/s, >= 0): the outer loop adds D x the reference velocity to the
+  // horizontal acceleration it asks for, the drag per unit mass a vehicle whose rotors drag meets
+  // at that velocity (RotorS/CrazyS: each rotor -|w| c_d v_perp, so D = 4 c_d w_hover / m near
+  // hover, as in Faessler et al., "Differential flatness of quadrotor dynamics subject to rotor
+  // drag", 2018); without it the PD outer loop asks for the tilt that holds a speed against the
+  // drag only once the error has grown to ask for it. 0: none (the seed's).
+  double drag_feedforward_per_s = 0.0;
   // The frame the outer loop turns its horizontal force into before the tilt: the measured yaw's
   // (the thrust then points where the force asks whatever the heading) or, as the seed does,
   // the reference yaw's (0 on the seed's flights), right only once the yaw is tracked.
@@ -71,6 +78,10 @@ struct ControllerStructure {
 // heading.
 ControllerStructure seed_structure();
 ControllerStructure flight_stack_structure(double max_tilt_deg);
+
+// The most drag feedforward a structure takes (1/s): a velocity time constant of 1 ms, far
+// past any rotorcraft's (CrazyS's Crazyflie: 27 /s).
+inline constexpr double kMaxDragFeedforwardPerS = 1000.0;
 
 // Throws std::invalid_argument naming the field and what is allowed.
 void validate(const ControllerStructure& structure);

@@ -58,7 +58,7 @@ struct ControlOutput {
   // sin^2 of the tilt the desired roll and pitch command (what an optimiser can pin at the
   // asin clamp, 90 deg); the metrics grade it against the commanded-tilt limit.
   T commanded_tilt_sin2;
-  Vec4<T> surface;      // s1 (z), s2 (roll), s3 (pitch), s4 (yaw).
+  Vec4<T> surface;  // s1 (z), s2 (roll), s3 (pitch), s4 (yaw).
   // The wrench asked for needs some rotor at or beyond a limit: its command was clamped, or,
   // with the structure's desaturation, the wrench was cut back to fit.
   MaskOf<T> saturated;
@@ -191,8 +191,16 @@ class SmcController {
     const T e_y = y.position_m[1] - ref.position_m[1];
     const T e_x_dot = y.velocity_m_s[0] - ref.velocity_m_s[0];
     const T e_y_dot = y.velocity_m_s[1] - ref.velocity_m_s[1];
-    T force_x = m.mass_kg * ((-g.kp * e_x - g.kd * e_x_dot) + ref.acceleration_m_s2[0]);
-    T force_y = m.mass_kg * ((-g.kp * e_y - g.kd * e_y_dot) + ref.acceleration_m_s2[1]);
+    T accel_x = (-g.kp * e_x - g.kd * e_x_dot) + ref.acceleration_m_s2[0];
+    T accel_y = (-g.kp * e_y - g.kd * e_y_dot) + ref.acceleration_m_s2[1];
+    // The drag the reference velocity meets, asked for before an error asks for it (a branch on
+    // the structure, which every lane shares: the seed's bits without it).
+    if (structure_.drag_feedforward_per_s != 0.0) {
+      accel_x = accel_x + structure_.drag_feedforward_per_s * ref.velocity_m_s[0];
+      accel_y = accel_y + structure_.drag_feedforward_per_s * ref.velocity_m_s[1];
+    }
+    T force_x = m.mass_kg * accel_x;
+    T force_y = m.mass_kg * accel_y;
     // From here on along and across the heading: the measured one's (the structure's), or the
     // reference's (the world frame at psi_d = 0).
     if (structure_.measured_heading) {

@@ -63,6 +63,61 @@ TEST(ControllerStructure, BadFieldsAreNamed) {
   EXPECT_EQ(parse_allocation_mode("desaturate"), AllocationMode::kDesaturate);
 }
 
+// Drag feedforward against its definition: on the reference, moving at v with no error, the
+// outer loop asks for the acceleration D v, so the pitch is asin(m D v_x / u1) and the roll
+// -asin(m D v_y / u1); without it (the seed's structure) it asks for nothing.
+TEST(ControllerStructure, DragFeedforwardAsksForTheDragOfTheReferenceVelocity) {
+  const VehicleParams model = crazyflie2();
+  ControllerStructure s;
+  s.drag_feedforward_per_s = 27.0;
+  SmcController<double> forward(model, with(s));
+  SmcController<double> seed(model, published_gains());
+  const Eigen::Vector3d velocity(0.12, -0.05, 0.0);
+  const ReferencePoint ref{{0, 0, 1}, velocity, Eigen::Vector3d::Zero()};
+  const Measurement<double> on_it{
+      {0, 0, 1}, velocity, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  const ControlOutput<double> out = forward.update(on_it, ref);
+  const double u1 = out.wrench[0];
+  EXPECT_NEAR(u1, model.mass_kg * model.gravity_m_s2, 1e-12);  // Level, on its altitude.
+  EXPECT_NEAR(out.pitch_desired_rad, std::asin(model.mass_kg * 27.0 * 0.12 / u1), 1e-12);
+  EXPECT_NEAR(out.roll_desired_rad, -std::asin(model.mass_kg * 27.0 * -0.05 / u1), 1e-12);
+  const ControlOutput<double> none = seed.update(on_it, ref);
+  EXPECT_EQ(none.pitch_desired_rad, 0.0);
+  EXPECT_EQ(none.roll_desired_rad, 0.0);
+  EXPECT_NE(describe(s).find("drag feedforward 27 /s"), std::string::npos) << describe(s);
+  s.drag_feedforward_per_s = -1.0;
+  EXPECT_THROW(validate(s), std::invalid_argument);
+}
+
+// On the CrazyS plant, whose rotors drag, the feedforward of the plant's own drag (4 c_d w_hover
+// / m) takes most of the tracking error a steady speed costs: a slow sideways move (0.3 m in
+// 8 s, within the published set's authority) flown with it lags its reference by less than half
+// as much as without.
+TEST(ControllerStructure, DragFeedforwardOfThePlantsDragCutsTheLagOfASteadyMove) {
+  const VehicleParams model = crazyflie2();
+  const CrazySExtras plant;
+  const double hover =
+      std::sqrt(model.mass_kg * model.gravity_m_s2 / (4.0 * model.thrust_coefficient));
+  const double drag = 4.0 * plant.rotor_drag_coefficient * hover / model.mass_kg;
+  EXPECT_NEAR(drag, 27.15, 0.01);  // 4 x 8.06428e-5 /rad x 2273 rad/s / 0.027 kg.
+  const QuinticTrajectory move(
+      std::vector<Waypoint>{{0.0, {0, 0, 0}}, {3.0, {0, 0, 1}}, {11.0, {0.3, 0, 1}}});
+  Scenario scenario;
+  scenario.plant = PlantKind::kCrazyS;
+  SimulationOptions options;
+  options.hold_s = 1.0;
+  ControllerStructure s;
+  s.drag_feedforward_per_s = drag;
+  const RolloutResult with_ff = fly({model, with(s), move, scenario, options, plant, std::nullopt});
+  const RolloutResult without =
+      fly({model, published_gains(), move, scenario, options, plant, std::nullopt});
+  ASSERT_EQ(with_ff.status, RolloutStatus::kOk);
+  ASSERT_EQ(without.status, RolloutStatus::kOk);
+  EXPECT_LT(with_ff.metrics.rms_axis_error_m.x(), 0.5 * without.metrics.rms_axis_error_m.x())
+      << with_ff.metrics.rms_axis_error_m.x() << " against "
+      << without.metrics.rms_axis_error_m.x();
+}
+
 // A command far beyond the limit along x is scaled back onto it exactly: one axis, so the
 // commanded tilt is the pitch, asin(F / u1) of the scaled force.
 TEST(ControllerStructure, TheTiltLimitCapsTheCommandAlongOneAxis) {

@@ -194,15 +194,17 @@ class ExportStructure(GainsFileExport):
     every format, and reads back to the same values; the seed's structure adds nothing."""
 
     FIELDS = ["max_tilt_deg", "thrust_priority", "max_thrust_fraction", "horizontal_margin",
-              "allocation", "yaw_margin", "yaw_margin_ramp_deg", "measured_heading"]
+              "allocation", "yaw_margin", "yaw_margin_ramp_deg", "drag_feedforward_per_s",
+              "measured_heading"]
     # The gains file's keys and what ControllerStructure holds for them (angles in degrees, as
     # the file has them).
     KEYS = {"tilt-limit": "40", "thrust-priority": "true", "thrust-budget": "0.875",
             "horizontal-margin": "0.125", "allocation": "desaturate", "yaw-margin": "0.15",
-            "yaw-margin-ramp": "45", "heading": "measured"}
+            "yaw-margin-ramp": "45", "drag-feedforward": "27.125", "heading": "measured"}
     EXPECTED = {"max_tilt_deg": 40.0, "thrust_priority": True, "max_thrust_fraction": 0.875,
                 "horizontal_margin": 0.125, "allocation": "desaturate", "yaw_margin": 0.15,
-                "yaw_margin_ramp_deg": 45.0, "measured_heading": True}
+                "yaw_margin_ramp_deg": 45.0, "drag_feedforward_per_s": 27.125,
+                "measured_heading": True}
 
     EXTRA_LINES = [f"{key} = {value}\n" for key, value in KEYS.items()]
 
@@ -241,16 +243,16 @@ class ExportStructure(GainsFileExport):
             "              quadtune::AllocationMode::kDesaturate);\n"
             "int main() {\n"
             "  const quadtune::ControllerStructure& s = kExportedGains.structure;\n"
-            '  std::printf("%a %d %a %a %d %a %a %a\\n", s.max_tilt_deg, s.thrust_priority,\n'
+            '  std::printf("%a %d %a %a %d %a %a %a %a\\n", s.max_tilt_deg, s.thrust_priority,\n'
             "              s.max_thrust_fraction, s.yaw_margin, s.measured_heading, kExportedGains.kd,\n"
-            "              s.horizontal_margin, s.yaw_margin_ramp_deg);\n"
+            "              s.horizontal_margin, s.yaw_margin_ramp_deg, s.drag_feedforward_per_s);\n"
             "}\n")
         e = self.EXPECTED
         self.assertEqual([printed[1], printed[4]], ["1", "1"])  # thrust_priority, measured_heading.
         for text, value in zip(printed[0:1] + printed[2:4] + printed[5:],
                                [e["max_tilt_deg"], e["max_thrust_fraction"], e["yaw_margin"],
                                 float(AWKWARD["kd"]), e["horizontal_margin"],
-                                e["yaw_margin_ramp_deg"]]):
+                                e["yaw_margin_ramp_deg"], e["drag_feedforward_per_s"]]):
             self.assertEqual(bits(float.fromhex(text)), bits(value), text)
 
     def test_the_seed_structure_adds_nothing(self):
