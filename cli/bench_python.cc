@@ -68,7 +68,8 @@ PythonEvaluateTiming time_python_evaluate(int candidates, int repetitions, int t
                           {QUADTUNE_PYTHON_PACKAGE_PARENT, std::to_string(candidates),
                            std::to_string(repetitions), std::to_string(threads)});
   if (run.exit_code != 0) {
-    t.note = run.failure();
+    // Exit 3: the package is not there (its line says so), which is no matter of matplotlib.
+    t.note = run.exit_code == 3 ? run.output : run.failure();
     return t;
   }
   double python_sum = 0.0;

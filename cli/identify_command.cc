@@ -282,7 +282,9 @@ std::string report_path(const po::variables_map& vm) {
     return path == "none" ? "" : path;
   }
   if (!vm.count("out")) return "";
-  return std::filesystem::path(vm["out"].as<std::string>()).replace_extension(".html").string();
+  const std::string out = vm["out"].as<std::string>();
+  const std::string page = std::filesystem::path(out).replace_extension(".html").string();
+  return page == out ? out + ".html" : page;  // An --out named *.html keeps its own name.
 }
 
 // The commands that go on from the fit, each from anywhere: with the plant file written, the

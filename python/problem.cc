@@ -115,7 +115,6 @@ class Problem {
       py::gil_scoped_release release;
       const std::unique_lock<std::mutex> lock(busy_, std::try_to_lock);
       if (!lock.owns_lock()) {
-        py::gil_scoped_acquire gil;
         throw std::runtime_error(
             "Problem.evaluate is already running on this Problem (from another thread): it "
             "evaluates one batch at a time; give each thread a Problem of its own, or pass all "
