@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <stdexcept>
 
@@ -73,8 +74,8 @@ po::options_description identify_options() {
      "1 kHz")
     ("report", text(), "write the fit's page here (HTML: the record, each window's prediction "
      "error with the start and the fitted plant, the parameters, the residuals against the "
-     "record's noise); default: --out's name with .html in place of .ini (replaced with it), "
-     "none without --out; 'none': no page")
+     "record's noise); default: --out's name with .html in place of .ini (an identify page there "
+     "is replaced), none without --out; 'none': no page")
     ("json", switch_value(), "print the report as one JSON object")
     ("force", switch_value(false), "write --out although the fit does not match the record "
      "(residuals far above the record's noise, a value outside its physical range)");
@@ -275,6 +276,16 @@ void write_identified_plant(AtomicFile& file, const std::string& out, const Iden
   file.commit();
 }
 
+// Whether `path` is a page identify wrote (its heading near the start), so that the default page
+// may replace it.
+bool is_identify_page(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(8192, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return head.find("<h1>quadtune identify: ") != std::string::npos;
+}
+
 // The page's --report path: the option's, --out's with .html, or none.
 std::string report_path(const po::variables_map& vm) {
   if (vm.count("report")) {
@@ -325,9 +336,10 @@ int run_identify(const CommandContext& context) {
     check_output_file("out", vm["out"].as<std::string>(), vm["overwrite"].as<bool>());
   }
   // A page named by --report is an output as --out is; the default one belongs to --out's file
-  // and is replaced with it (a refused fit's page must not refuse the fit again with --force).
+  // and an identify page there is replaced with it (a refused fit's page must not refuse the fit
+  // again with --force), any other file only with --overwrite.
   const std::string report_page = report_path(vm);
-  if (vm.count("report") && !report_page.empty()) {
+  if (!report_page.empty() && (vm.count("report") || !is_identify_page(report_page))) {
     check_output_file("report", report_page, vm["overwrite"].as<bool>());
   }
   if (vm.count("plant") && vm.count("plant-file")) {

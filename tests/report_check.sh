@@ -160,6 +160,11 @@ if [[ $mode == page ]]; then
   done
   "$binary" identify --trace "$work/heavy.csv" --fit mass --out "$work/quiet.ini" --report none \
     > /dev/null || fail "identify --report none failed"
+  # A file of the user's own where the default page would go is refused, not replaced.
+  echo "mine" > "$work/mine.html"
+  ! "$binary" identify --trace "$work/heavy.csv" --fit mass --out "$work/mine.ini" \
+    > /dev/null 2>&1 || fail "identify replaced a file that is not its page"
+  [[ $(cat "$work/mine.html") == mine && ! -e $work/mine.ini ]] || fail "mine.html was touched"
   [[ ! -e $work/quiet.html ]] || fail "identify --report none wrote a page"
   echo "report_check: page of $bytes bytes, $figures figures, $failed failed flights marked"
   exit 0
