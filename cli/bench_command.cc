@@ -327,8 +327,8 @@ int run_bench(const CommandContext& context) {
   if (python.measured) {
     fmt::print(
         *context.out,
-        "Python: quadtune.Problem.evaluate on 64 candidates x 8 plants, 2 threads, {:.1f} ms "
-        "against {:.1f} ms by tune's Evaluator ({:.3f}x)\n",
+        "Python: quadtune.Problem.evaluate on 64 candidates x 8 plants, 2 threads, {:.1f} ms a "
+        "call, {:.1f} ms of it tune's Evaluator ({:.3f}x, the median of the calls' ratios)\n",
         python.python_ms, python.native_ms, python.python_over_native());
   } else {
     fmt::print(*context.out, "Python: Problem.evaluate not measured ({})\n", python.note);

@@ -1,8 +1,5 @@
 #include "cli/bench_python.h"
 
-#include <algorithm>
-#include <chrono>
-#include <cstdio>
 #include <sstream>
 #include <vector>
 
@@ -16,16 +13,6 @@
 #include "tuner/evaluator.h"
 
 namespace quadtune {
-
-namespace {
-
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
-}  // namespace
 
 PythonEvaluateTiming time_python_evaluate(int candidates, int repetitions, int threads) {
   PythonEvaluateTiming t;
@@ -49,18 +36,10 @@ PythonEvaluateTiming time_python_evaluate(int candidates, int repetitions, int t
     for (double& g : row) g *= 1.0 + 0.01 * i;
     set_gain_values(batch[i], row);
   }
+  // The batch's costs, for the check that Python flew what tune's Evaluator flies.
   Evaluator evaluator(job.problem, threads);
   double cost_sum = 0.0;
   for (const Evaluation& e : evaluator.evaluate(batch, 0)) cost_sum += e.cost;
-  std::vector<double> times;
-  for (int r = 0; r < repetitions; ++r) {
-    const auto begin = std::chrono::steady_clock::now();
-    evaluator.evaluate(batch, 0);
-    times.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin)
-            .count());
-  }
-  t.native_ms = median(times);
 
   const ScratchFolder scratch;
   const ScriptRun run =
@@ -74,7 +53,7 @@ PythonEvaluateTiming time_python_evaluate(int candidates, int repetitions, int t
   }
   double python_sum = 0.0;
   std::istringstream words(run.output.substr(run.output.rfind('\n') + 1));
-  if (!(words >> t.python_ms >> python_sum)) {
+  if (!(words >> t.python_ms >> t.native_ms >> t.ratio >> python_sum)) {
     t.note = fmt::format("the script printed {}", run.output);
     return t;
   }

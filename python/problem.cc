@@ -1,6 +1,7 @@
 #include "python/problem.h"
 
 #include <atomic>
+#include <chrono>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -84,6 +85,9 @@ class Problem {
                : job_.problem.tracking_scales_m;
   }
   int threads() const { return job_.threads; }
+  // How long tune's Evaluator took inside the last evaluate() (s): the call's own time less the
+  // binding's (quadtune bench's python_evaluate_over_native pairs the two, call by call).
+  double last_evaluator_seconds() const { return last_evaluator_seconds_; }
   long evaluations() const { return next_index_; }
 
   // Each row of `x` (n x width, or one row of width) as a gain set of the start gains' law and
@@ -120,7 +124,10 @@ class Problem {
             "evaluates one batch at a time; give each thread a Problem of its own, or pass all "
             "the rows in one call");
       }
+      const auto begin = std::chrono::steady_clock::now();
       results = evaluator_->evaluate(candidates, next_index_);
+      last_evaluator_seconds_ =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
       next_index_ += static_cast<long>(rows);
     }
     auto column = [&](auto value) {
@@ -170,7 +177,8 @@ class Problem {
   std::unique_ptr<SearchSpace> space_;
   std::unique_ptr<Evaluator> evaluator_;  // Holds a reference to job_.problem.
   std::mutex busy_;
-  std::atomic<long> next_index_ = 0;  // Read by `evaluations` from any thread.
+  std::atomic<long> next_index_ = 0;
+  std::atomic<double> last_evaluator_seconds_ = 0.0;  // Read by `evaluations` from any thread.
 };
 
 }  // namespace
@@ -187,7 +195,8 @@ void bind_problem(py::module_& m) {
       .def_property_readonly("scenarios", &Problem::scenarios)
       .def_property_readonly("tracking_scales", &Problem::tracking_scales)
       .def_property_readonly("threads", &Problem::threads)
-      .def_property_readonly("evaluations", &Problem::evaluations);
+      .def_property_readonly("evaluations", &Problem::evaluations)
+      .def_property_readonly("last_evaluator_seconds", &Problem::last_evaluator_seconds);
 }
 
 }  // namespace quadtune::python

@@ -5,9 +5,12 @@ usage: /usr/bin/python3 bench_python_evaluate.py MODULE_DIR CANDIDATES REPETITIO
 
 Imports the package quadtune from MODULE_DIR, builds Problem(scenarios=8, threads=THREADS) (the
 default tune's problem on eight training scenarios), and evaluates CANDIDATES rows (row i: the
-start gains times 1 + 0.01 i) REPETITIONS times; prints the median time of one batch in ms and
-the batch's cost sum (so the caller can check it flew what the native timing flew). Exit status
-3 when the package cannot be imported (its one line says why).
+start gains times 1 + 0.01 i) REPETITIONS times. Each call is timed twice: from Python, and
+inside it the time tune's Evaluator took (Problem.last_evaluator_seconds), so that the ratio of
+the two is the binding's overhead on that very call, whatever else the machine does meanwhile.
+Prints the median call (ms), the median Evaluator time (ms), the median ratio and the batch's
+cost sum (so the caller can check it flew what its own Evaluator flies). Exit status 3 when the
+package cannot be imported (its one line says why).
 """
 import statistics
 import sys
@@ -28,12 +31,15 @@ except ImportError as e:
 problem = quadtune.Problem(scenarios=8, threads=threads)
 rows = np.array([[g * (1.0 + 0.01 * i) for g in problem.start] for i in range(candidates)])
 costs = problem.evaluate(rows)  # Once untimed: the first call warms the caches.
-times = []
+calls, inner = [], []
 for _ in range(repetitions):
     start = time.perf_counter()
     problem.evaluate(rows)
-    times.append(1000.0 * (time.perf_counter() - start))
+    calls.append(time.perf_counter() - start)
+    inner.append(problem.last_evaluator_seconds)
+ratios = [c / i for c, i in zip(calls, inner)]
 total = 0.0
 for cost in costs:  # In order, as the caller adds them.
     total += float(cost)
-print(f"{statistics.median(times)!r} {total!r}")
+print(f"{1000 * statistics.median(calls)!r} {1000 * statistics.median(inner)!r} "
+      f"{statistics.median(ratios)!r} {total!r}")

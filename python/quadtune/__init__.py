@@ -241,7 +241,7 @@ class Problem:
 
     def __getattr__(self, name):
         if name in ("names", "start", "lower", "upper", "log_scaled", "scenarios",
-                    "tracking_scales", "threads", "evaluations"):
+                    "tracking_scales", "threads", "evaluations", "last_evaluator_seconds"):
             return getattr(self._problem, name)
         raise AttributeError(name)
 

@@ -8,6 +8,7 @@ import os
 import struct
 import tempfile
 import threading
+import time
 import unittest
 
 import numpy as np
@@ -69,6 +70,11 @@ class ProblemTest(unittest.TestCase):
         self.assertTrue(all(lo < s < hi for lo, s, hi in
                             zip(problem.lower, problem.start, problem.upper)))
         self.assertEqual(problem.evaluations, 3)
+        # The Evaluator's own time of that call: some of the call's, never more.
+        start = time.perf_counter()
+        problem.evaluate(self.gains[:3])
+        call = time.perf_counter() - start
+        self.assertTrue(0.0 < problem.last_evaluator_seconds <= call)
 
     def test_bad_input_is_a_value_error_naming_it(self):
         problem = quadtune.Problem(**OPTIONS)
