@@ -18,7 +18,6 @@
 #include "cli/json.h"
 #include "cli/option_parsing.h"
 #include "cli/tune_job.h"
-#include "cli/tune_preset.h"
 #include "core/build_info.h"
 #include "sim/rollout.h"
 #include "tuner/tune.h"
@@ -102,22 +101,13 @@ class BenchProgressLine {
 // validation, whose flights do not depend on the budget), in seconds, scaled to the whole
 // budget (CMA-ES and Sbplx take time in proportion to their evaluations).
 double time_default_tune(double fraction, int threads) {
-  po::options_description cli_all;
-  cli_all.add(tune_cli_options()).add(tune_hidden_options());
-  const po::options_description configurable = tune_configurable_options();
-  po::variables_map vm =
-      parse_arguments({"--threads", std::to_string(threads)}, cli_all, configurable);
-  apply_tune_preset(vm, configurable);
-  TuneJob job = read_job(vm);
+  TuneJob job = read_job(read_tune_arguments({"--threads", std::to_string(threads)}));
   const long scenarios = static_cast<long>(job.problem.scenarios.size());
   const long whole = job.settings.budget_rollouts;
   job.settings.budget_rollouts = std::max(
       2 * scenarios, static_cast<long>(std::lround(fraction * static_cast<double>(whole))));
   const auto start = std::chrono::steady_clock::now();
-  if (job.reference_scales) {
-    job.problem.tracking_scales_m =
-        reference_tracking_scales(job.problem, job.flight.gains, threads);
-  }
+  set_reference_scales(job);
   const SearchSpace space = make_search_space(job);
   Evaluator evaluator(job.problem, threads);
   struct Silent : TuneObserver {

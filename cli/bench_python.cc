@@ -5,10 +5,8 @@
 
 #include <fmt/format.h>
 
-#include "cli/option_parsing.h"
 #include "cli/python_script.h"
 #include "cli/tune_job.h"
-#include "cli/tune_preset.h"
 #include "core/gains.h"
 #include "tuner/evaluator.h"
 
@@ -17,17 +15,9 @@ namespace quadtune {
 PythonEvaluateTiming time_python_evaluate(int candidates, int repetitions, int threads) {
   PythonEvaluateTiming t;
   // The problem quadtune.Problem(scenarios=8, threads=...) builds: tune's own reading of it.
-  po::options_description cli_all;
-  cli_all.add(tune_cli_options()).add(tune_hidden_options());
-  const po::options_description configurable = tune_configurable_options();
-  po::variables_map vm = parse_arguments({"--scenarios", "8", "--threads", std::to_string(threads)},
-                                         cli_all, configurable);
-  apply_tune_preset(vm, configurable);
-  TuneJob job = read_job(vm);
-  if (job.reference_scales) {
-    job.problem.tracking_scales_m =
-        reference_tracking_scales(job.problem, job.flight.gains, threads);
-  }
+  TuneJob job =
+      read_job(read_tune_arguments({"--scenarios", "8", "--threads", std::to_string(threads)}));
+  set_reference_scales(job);
   // Row i: the start gains times 1 + 0.01 i, as the script builds them.
   std::vector<Gains> batch(candidates, job.flight.gains);
   const std::vector<double> start = gain_values(job.flight.gains);

@@ -186,7 +186,8 @@ const char* kHelp =
     "robust preset's twelve: the CrazyS plant, with and without a Crazyflie's sensor noise, the\n"
     "hardest corner of a wide perturbation box and perturbed plants flying trajectory\n"
     "families), flies the best and the published gains on held-out plants, held-out\n"
-    "trajectories and a wider box (16 each), and writes history.csv, best_gains.ini, summary.json,\n"
+    "trajectories and a wider box (16 each), and writes history.csv, best_gains.ini, "
+    "summary.json,\n"
     "config.ini, scenario.ini, validation.csv, validation.ini and report.html (a page with the\n"
     "figures and tables of the run, unless --plot false) into the output folder.\n"
     "SIGINT or SIGTERM stops it after the batch in flight with every file complete (exit 130\n"
@@ -295,10 +296,7 @@ int run_tune(const CommandContext& context) {
           : HistoryWriter::continuing(dir + "history.csv", static_cast<long>(log.rows.size()));
   history.checkpoint();  // A new history exists from the start, rows or not.
 
-  if (job.reference_scales) {
-    job.problem.tracking_scales_m =
-        reference_tracking_scales(job.problem, job.flight.gains, job.threads);
-  }
+  set_reference_scales(job);
   write_file_atomically(dir + "scenario.ini", scenario_config(vm, job));
   Evaluator evaluator(job.problem, job.threads);
   const auto start_time = std::chrono::steady_clock::now();

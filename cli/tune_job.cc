@@ -316,6 +316,22 @@ TuneJob read_gain_job(const po::variables_map& vm) {
   return job;
 }
 
+po::variables_map read_tune_arguments(const std::vector<std::string>& args) {
+  po::options_description cli_all;
+  cli_all.add(tune_cli_options()).add(tune_hidden_options());
+  const po::options_description configurable = tune_configurable_options();
+  po::variables_map vm = parse_arguments(args, cli_all, configurable);
+  apply_tune_preset(vm, configurable);
+  return vm;
+}
+
+void set_reference_scales(TuneJob& job) {
+  if (job.reference_scales) {
+    job.problem.tracking_scales_m =
+        reference_tracking_scales(job.problem, job.flight.gains, job.threads);
+  }
+}
+
 TuneJob read_job(const po::variables_map& vm) {
   auto require = [](bool ok, const std::string& message) {
     if (!ok) throw UsageError(message);

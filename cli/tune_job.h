@@ -64,6 +64,15 @@ TuneJob read_job(const po::variables_map& vm);
 // validation, --out, --threads and the hidden test options; `settings` holds only the seed.
 TuneJob read_gain_job(const po::variables_map& vm);
 
+// `args` (tune's words, without --resume) parsed against tune's options, its preset applied: what
+// tune reads its job from (read_job). Throws UsageError.
+po::variables_map read_tune_arguments(const std::vector<std::string>& args);
+
+// With --tracking-scales reference, sets the job's per-scenario tracking scales from the start
+// gains' flights (reference_tracking_scales) on job.threads threads, as tune does before its
+// search; otherwise nothing.
+void set_reference_scales(TuneJob& job);
+
 // The search space of a job; throws UsageError.
 SearchSpace make_search_space(const TuneJob& job);
 

@@ -11,9 +11,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
-#include "cli/option_parsing.h"
 #include "cli/tune_job.h"
-#include "cli/tune_preset.h"
 #include "cli/usage_error.h"
 #include "core/gains.h"
 #include "tuner/evaluator.h"
@@ -33,12 +31,8 @@ class Problem {
   // `args`: tune's options as words (--budget, --algo and the like are read and ignored: they
   // choose how tune searches, not what a row costs). Throws ValueError for a usage error.
   explicit Problem(const std::vector<std::string>& args) {
-    const po::options_description cli = tune_cli_options();
-    po::options_description cli_all;
-    cli_all.add(cli).add(tune_hidden_options());
-    const po::options_description configurable = tune_configurable_options();
     try {
-      po::variables_map vm = parse_arguments(args, cli_all, configurable);
+      const po::variables_map vm = read_tune_arguments(args);
       for (const char* option : kRunOnly) {
         if (vm.count(option) && !vm[option].defaulted()) {
           throw UsageError(fmt::format(
@@ -47,17 +41,13 @@ class Problem {
               option));
         }
       }
-      apply_tune_preset(vm, configurable);
       job_ = read_job(vm);
       space_ = std::make_unique<SearchSpace>(make_search_space(job_));
     } catch (const UsageError& e) {
       throw py::value_error(one_line(e.what()));
     }
     py::gil_scoped_release release;
-    if (job_.reference_scales) {
-      job_.problem.tracking_scales_m =
-          reference_tracking_scales(job_.problem, job_.flight.gains, job_.threads);
-    }
+    set_reference_scales(job_);
     evaluator_ = std::make_unique<Evaluator>(job_.problem, job_.threads);
   }
 

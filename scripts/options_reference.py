@@ -68,7 +68,8 @@ def main():
     parser.add_argument("--out", default=os.path.join(os.path.dirname(os.path.abspath(__file__)),
                                                       "..", "docs", "options"))
     args = parser.parse_args()
-    os.makedirs(args.out, exist_ok=True) if not args.check else None
+    if not args.check:
+        os.makedirs(args.out, exist_ok=True)
     for command in COMMANDS:
         result = subprocess.run([args.quadtune, command, "--help"], capture_output=True,
                                 text=True, check=False)
