@@ -61,12 +61,16 @@ add_library(quadtune_cli
   option_parsing.cc
   run_folder.cc
   run_lock.cc
+  run_session.cc
+  tune_recorder.cc
+  tune_summary.cc
   structure_options.cc
   optbench_command.cc
   pareto_command.cc
   pareto_job.cc
   pareto_outputs.cc
   pareto_pick.cc
+  pareto_run.cc
   plant_file.cc
   python_script.cc
   report_command.cc
