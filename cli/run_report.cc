@@ -65,6 +65,25 @@ const RunFiles& run_files(const std::string& dir) {
   return run;
 }
 
+// The options after "--gains published" on scenario.ini's line that flies the published set as
+// the tune flew it (on the seed's structure, cli/tune_command.cc); none when there is no such line
+// (a pareto run's, or a tune on the seed's structure).
+std::vector<std::string> published_set_arguments(const std::string& scenario_text) {
+  const std::string marker = "# the tune's published set: ";
+  const std::size_t at = scenario_text.find(marker);
+  if (at == std::string::npos) return {};
+  std::istringstream line(scenario_text.substr(at, scenario_text.find('\n', at) - at));
+  std::vector<std::string> words;
+  bool after_gains = false;
+  std::string word, previous;
+  while (line >> word) {
+    if (after_gains) words.push_back(word);
+    after_gains = after_gains || (previous == "--gains" && word == "published");
+    previous = word;
+  }
+  return words;
+}
+
 }  // namespace
 
 void check_run_folder(const std::string& dir) { run_files(dir); }
@@ -78,14 +97,19 @@ std::size_t write_run_report(const std::string& dir) {
   const std::string gains = run.gains;
   const std::string published = scratch.path() + "/published.csv";
   fly({"--config", scenario, "--gains", at + "/" + gains, "--trace", tuned}, gains);
-  fly({"--config", scenario, "--trace", published}, "the published set");
+  std::vector<std::string> published_args = {"--config", scenario, "--trace", published};
+  const std::vector<std::string> as_tuned = published_set_arguments(read_text(scenario));
+  published_args.insert(published_args.end(), as_tuned.begin(), as_tuned.end());
+  fly(published_args, "the published set");
 
   // The page's re-fly commands, each a label and a command that runs from anywhere.
   const std::string here = "cd " + shell_quote(at) + " && ";
   std::vector<std::pair<std::string, std::string>> commands = {
       {fmt::format("{} on the nominal scenario", gains),
        here + "quadtune simulate --config scenario.ini --gains " + gains},
-      {"The published set on it", here + "quadtune simulate --config scenario.ini"}};
+      {"The published set on it, as the tune flew it",
+       here + "quadtune simulate --config scenario.ini" +
+           (as_tuned.empty() ? "" : fmt::format(" {}", fmt::join(as_tuned, " ")))}};
   if (fs::exists(at + "/validation.ini")) {
     commands.push_back({"The validation (validation.csv)",
                         here + "quadtune sweep --config validation.ini --out check.csv"});

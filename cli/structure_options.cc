@@ -168,6 +168,19 @@ ControllerStructure read_structure_from_file(const po::variables_map& vm, const 
   return s;
 }
 
+std::string seed_structure_arguments(const po::variables_map& vm) {
+  // Every field key at the seed's value, in the order of structure_keys.
+  const std::vector<std::pair<const char*, const char*>> seed_values = {
+      {"tilt-limit", "90"},       {"thrust-priority", "false"}, {"thrust-budget", "1"},
+      {"horizontal-margin", "0"}, {"allocation", "clamp"},      {"yaw-margin", "0"},
+      {"yaw-margin-ramp", "0"},   {"drag-feedforward", "0"},    {"heading", "reference"}};
+  std::string out = "--structure seed";
+  for (const auto& [key, value] : seed_values) {
+    if (vm.count(key)) out += fmt::format(" --{} {}", key, value);
+  }
+  return out;
+}
+
 std::vector<std::pair<std::string, std::string>> structure_keys(const ControllerStructure& s) {
   const ControllerStructure seed = seed_structure();
   std::vector<std::pair<std::string, std::string>> keys;

@@ -32,6 +32,11 @@ ControllerStructure read_structure_from_file(const po::variables_map& vm, const 
 // The keys and values (as a gains file writes them) of the fields that differ from the seed's.
 std::vector<std::pair<std::string, std::string>> structure_keys(const ControllerStructure& s);
 
+// The options that fly the seed's structure on top of `vm`'s: "--structure seed", and for each
+// field key `vm` gives (a --config file's among them, which a name does not undo) that key at the
+// seed's value, e.g. " --drag-feedforward 0".
+std::string seed_structure_arguments(const po::variables_map& vm);
+
 // "key = value" lines of structure_keys ("" for the seed's), for a gains file.
 std::string format_structure_ini(const ControllerStructure& structure);
 

@@ -33,6 +33,7 @@
 #include "cli/run_report.h"
 #include "cli/run_session.h"
 #include "cli/stop_signal.h"
+#include "cli/structure_options.h"
 #include "cli/tune_job.h"
 #include "cli/tune_outputs.h"
 #include "cli/tune_preset.h"
@@ -64,8 +65,8 @@ std::string scenario_config(const po::variables_map& vm, const TuneJob& job) {
     // --gains published here flies the published gains in this structure; the tune's published
     // set is the seed's design, its structure included.
     text +=
-        "# the tune's published set: quadtune simulate --config scenario.ini --gains published "
-        "--structure seed\n";
+        "# the tune's published set: quadtune simulate --config scenario.ini --gains published " +
+        seed_structure_arguments(vm) + "\n";
   }
   if (job.problem.tracking_scales_m.empty()) return text + format_config(vm, refly, {"gains"});
   return text + format_config(vm, refly, {"gains", "tracking-scale"}) +

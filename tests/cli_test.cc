@@ -508,12 +508,17 @@ TEST(Cli, TuneSimulateAndSweepGiveOneFlightOneCost) {
                                       "/scenario.ini --json --gains " + robust + "/best_gains.ini");
   ASSERT_EQ(best.exit_code, 0) << best.out;
   EXPECT_EQ(json_number(best.out, "cost"), json_number(tuned, "best_cost")) << best.out;
-  // The robust preset's structure is not the seed's: its published set flies the seed's, as
-  // scenario.ini says.
-  const std::string command =
-      "simulate --config " + robust + "/scenario.ini --gains published " + "--structure seed";
-  EXPECT_NE(file_text(robust + "/scenario.ini").find(command.substr(command.find("--gains"))),
-            std::string::npos);
+  // The robust preset's structure is not the seed's: its published set flies the seed's, every
+  // field the preset sets undone, as scenario.ini says.
+  const std::string ini = file_text(robust + "/scenario.ini");
+  const std::string marker = "# the tune's published set: quadtune ";
+  const std::size_t line = ini.find(marker);
+  ASSERT_NE(line, std::string::npos) << ini;
+  std::string command =
+      ini.substr(line + marker.size(), ini.find('\n', line) - line - marker.size());
+  EXPECT_NE(command.find("--structure seed"), std::string::npos) << command;
+  EXPECT_NE(command.find("--drag-feedforward 0"), std::string::npos) << command;
+  command.replace(command.find("scenario.ini"), 12, robust + "/scenario.ini");
   const CommandResult seed = quadtune(command + " --json");
   ASSERT_EQ(seed.exit_code, 0) << seed.out;
   EXPECT_EQ(json_number(seed.out, "cost"), json_number(tuned, "published_cost")) << seed.out;
@@ -531,11 +536,10 @@ TEST(Cli, BenchShowsItsProgressOnATerminal) {
       quadtune::testing::run_shell("script -qec '" + std::string(QUADTUNE_BINARY) + " " + bench +
                                    "' /dev/null")
           .out;
-  for (const char* part :
-       {"\r  bench part 1 of 8, laws of --controller",
-        "\r  bench part 2 of 8, rollouts and their phases, 1 of 2 done", "ETA ",
-        "bench part 6 of 8, robust tune", "bench part 7 of 8, the default tune",
-        "bench part 8 of 8, Python's Problem.evaluate"}) {
+  for (const char* part : {"\r  bench part 1 of 8, laws of --controller",
+                           "\r  bench part 2 of 8, rollouts and their phases, 1 of 2 done", "ETA ",
+                           "bench part 6 of 8, robust tune", "bench part 7 of 8, the default tune",
+                           "bench part 8 of 8, Python's Problem.evaluate"}) {
     EXPECT_NE(out.find(part), std::string::npos) << part << "\n" << out;
   }
   EXPECT_NE(out.find("peak memory"), std::string::npos) << out;  // The report, after the line.
