@@ -121,7 +121,7 @@ double time_default_tune(double fraction, int threads) {
 
 }  // namespace
 
-int run_bench(const CommandContext& context) {
+int bench_command(const CommandContext& context) {
   po::options_description cli("bench");
   po::options_description options("Benchmark");
   const BenchSettings defaults;

@@ -14,15 +14,15 @@ bool CommandContext::shows_progress_line() const {
 }
 
 int run_command(const std::string& name, const CommandContext& context) {
-  if (name == "simulate") return run_simulate(context);
-  if (name == "tune") return run_tune(context);
-  if (name == "pareto") return run_pareto(context);
-  if (name == "optbench") return run_optbench(context);
-  if (name == "sweep") return run_sweep(context);
-  if (name == "bench") return run_bench(context);
-  if (name == "export") return run_export(context);
-  if (name == "identify") return run_identify(context);
-  if (name == "report") return run_report(context);
+  if (name == "simulate") return simulate_command(context);
+  if (name == "tune") return tune_command(context);
+  if (name == "pareto") return pareto_command(context);
+  if (name == "optbench") return optbench_command(context);
+  if (name == "sweep") return sweep_command(context);
+  if (name == "bench") return bench_command(context);
+  if (name == "export") return export_command(context);
+  if (name == "identify") return identify_command(context);
+  if (name == "report") return report_command(context);
   const std::string nearest = nearest_name(name, {"tune", "simulate", "optbench", "sweep", "bench",
                                                   "export", "pareto", "identify", "report"});
   throw UsageError(fmt::format(

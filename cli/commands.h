@@ -32,15 +32,17 @@ struct CommandContext {
   bool shows_progress_line() const;
 };
 
-int run_simulate(const CommandContext& context);
-int run_tune(const CommandContext& context);
-int run_pareto(const CommandContext& context);
-int run_optbench(const CommandContext& context);
-int run_sweep(const CommandContext& context);
-int run_bench(const CommandContext& context);
-int run_export(const CommandContext& context);
-int run_identify(const CommandContext& context);
-int run_report(const CommandContext& context);
+// `quadtune NAME ...`, one function per command (NAME_command; the library's own entries, such as
+// tuner/tune.h's run_tune, keep their names).
+int simulate_command(const CommandContext& context);
+int tune_command(const CommandContext& context);
+int pareto_command(const CommandContext& context);
+int optbench_command(const CommandContext& context);
+int sweep_command(const CommandContext& context);
+int bench_command(const CommandContext& context);
+int export_command(const CommandContext& context);
+int identify_command(const CommandContext& context);
+int report_command(const CommandContext& context);
 
 // The command called `name`; throws UsageError naming the commands for any other name.
 int run_command(const std::string& name, const CommandContext& context);

@@ -80,7 +80,7 @@ constexpr const char* kHelp =
 
 }  // namespace
 
-int run_export(const CommandContext& context) {
+int export_command(const CommandContext& context) {
   const po::options_description options = export_options();
   const po::variables_map vm = parse_arguments(context.args, options, po::options_description());
   if (vm.count("help")) {

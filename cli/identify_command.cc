@@ -316,7 +316,7 @@ std::vector<std::pair<std::string, std::string>> next_commands(const std::string
 
 }  // namespace
 
-int run_identify(const CommandContext& context) {
+int identify_command(const CommandContext& context) {
   po::options_description cli("Options");
   cli.add_options()("help", "this help");
   const po::options_description options = identify_options();

@@ -24,7 +24,7 @@ constexpr long kMaxEvaluations = 1000000000;
 
 }  // namespace
 
-int run_optbench(const CommandContext& context) {
+int optbench_command(const CommandContext& context) {
   po::options_description cli("optbench");
   po::options_description options("Benchmark");
   const std::vector<std::string> functions = {"sphere", "ellipsoid", "rosenbrock", "rastrigin"};

@@ -166,10 +166,10 @@ std::string write_report_page(const po::variables_map& vm, const RunSession& ses
 
 }  // namespace
 
-int run_pareto(const CommandContext& context) {
+int pareto_command(const CommandContext& context) {
   install_stop_handlers();
   for (const std::string& a : context.args) {
-    if (a == "--pick" || a.rfind("--pick=", 0) == 0) return run_pareto_pick(context);
+    if (a == "--pick" || a.rfind("--pick=", 0) == 0) return pareto_pick_command(context);
   }
   std::optional<ParetoCommandLine> command_line = read_command_line(context);
   if (!command_line) return 0;  // --help.

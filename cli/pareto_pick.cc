@@ -213,7 +213,7 @@ int pick_row(const FrontTable& front, const PickRules& rules) {
   return best;
 }
 
-int run_pareto_pick(const CommandContext& context) {
+int pareto_pick_command(const CommandContext& context) {
   const po::options_description options = pareto_pick_options();
   const po::variables_map vm = parse_arguments(context.args, options, po::options_description());
   if (vm.count("help")) {

@@ -41,6 +41,6 @@ FrontTable read_front_table(const std::string& path, const PickRules& rules);
 // The row the rules choose, or -1 when no row is within the bounds.
 int pick_row(const FrontTable& front, const PickRules& rules);
 
-int run_pareto_pick(const CommandContext& context);
+int pareto_pick_command(const CommandContext& context);
 
 }  // namespace quadtune

@@ -23,7 +23,7 @@ const char* kHelp =
 
 }  // namespace
 
-int run_report(const CommandContext& context) {
+int report_command(const CommandContext& context) {
   const std::vector<std::string>& args = context.args;
   if (args.size() == 1 && (args[0] == "--help" || args[0] == "-h")) {
     *context.out << kHelp;

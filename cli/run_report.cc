@@ -46,7 +46,7 @@ void fly(const std::vector<std::string>& args, const std::string& what) {
   context.out = &out;
   context.err = &err;
   try {
-    if (run_simulate(context) == 0) return;
+    if (simulate_command(context) == 0) return;
   } catch (const std::exception& e) {
     throw std::runtime_error(fmt::format("flying {} failed: {}", what, e.what()));
   }

@@ -117,7 +117,7 @@ class InterruptibleTrace : public TraceSink {
 
 }  // namespace
 
-int run_simulate(const CommandContext& context) {
+int simulate_command(const CommandContext& context) {
   const po::options_description cli = simulate_cli_options();
   po::options_description flight;
   flight.add(flight_options()).add(cost_options());

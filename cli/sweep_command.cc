@@ -117,7 +117,7 @@ std::vector<std::string> split_names(const std::vector<std::string>& items) {
 
 }  // namespace
 
-int run_sweep(const CommandContext& context) {
+int sweep_command(const CommandContext& context) {
   const po::options_description cli = sweep_cli_options();
   po::options_description configurable;
   configurable.add(grid_options())

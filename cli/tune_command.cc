@@ -191,7 +191,7 @@ std::vector<std::string> written_files(const RunSession& session, bool evaluated
 
 }  // namespace
 
-int run_tune(const CommandContext& context) {
+int tune_command(const CommandContext& context) {
   // First of all, so that no signal can cut a write short from here on.
   install_stop_handlers();
   std::optional<TuneCommandLine> command_line = read_command_line(context);

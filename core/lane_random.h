@@ -5,12 +5,11 @@
 // vector instruction each; seeded from a 64-bit seed by SplitMix64 as its authors advise. Normal
 // deviates by the Box-Muller transform with the branch-free log, sqrt and sine and cosine
 // kernels of core/lane_math.h: exact, no table and no rejection, so every lane takes the same
-// path. A vectorised ziggurat (lanes outside their box redrawn under a mask) was measured
-// slower on the development CPU: its two table lookups per deviate are gathers at about two
-// cycles a lane, and with eight lanes one draw in nine (256 layers) has a lane off the fast
-// path; 2.8 ns a deviate per lane (1.65 with 2048 layers) against 1.1 for this. Why not <random>
-// and Boost's ziggurat (which the tuner uses): those are scalar and branchy, and at 12 normals a
-// control step their draws cost more than the flight.
+// path. Not a vectorised ziggurat (lanes outside their box redrawn under a mask): its two table
+// lookups per deviate are gathers, and with eight lanes one draw in nine (256 layers) has a lane
+// off the fast path, so that it is the slower of the two. Not <random> or Boost's ziggurat (which
+// the tuner uses): those are scalar and branchy, and at 12 normals a control step their draws
+// would cost more than the flight.
 // A lane's stream depends only on its seed, so a rollout draws the same numbers alone or in a
 // batch.
 #pragma once
@@ -193,10 +192,9 @@ class LaneNormals {
     using Wide = LaneRandom<Lanes<kSubstreams>>;
     if (!shared_) {
       // Two substreams at a time, their draws transformed three rounds (six pairs) at a time as
-      // they come. Eight states at once do not fit in registers (a first version that advanced
-      // them together spilled: 14 % more instructions); fewer pairs at a time overlap the
-      // transform's long chains less (two pairs: 1.6x slower). Six came within a few per cent
-      // of the one-stream refill's time (bench/micro_benchmarks.cc, OdometryNormals).
+      // they come. Eight states at once do not fit in registers (they spill); fewer pairs at a
+      // time overlap the transform's long chains less (bench/micro_benchmarks.cc,
+      // OdometryNormals, times the refill against the one-stream refill).
       using Bits = typename LaneRandom<T>::Bits;
       constexpr int kChunkRounds = 3;
       static_assert(kRounds % kChunkRounds == 0);

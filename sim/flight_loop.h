@@ -106,8 +106,8 @@ class OdometryNoiseSource {
 
   // Perturbs position, velocity, attitude and rates, x before y before z; `trig` is of the true
   // roll and pitch that y's angles were measured as. Inline in the noisy rollout loop (and the
-  // block's refill out of it): a call here sat between the odometry and the controller, its
-  // measurement through memory (the noisy batch 4-5 % slower, bench/micro_benchmarks.cc).
+  // block's refill out of it): a call here would sit between the odometry and the controller and
+  // pass the measurement through memory (bench/micro_benchmarks.cc times the noisy batch).
   [[gnu::always_inline]] void apply(Measurement<T>& y, const TiltTrig<T>& trig) {
     if (period_ == kPeriods) refill();
     const int p = period_++;
@@ -195,7 +195,7 @@ inline double largest_square_within(double limit) {
 // kind and controller (Law, which inputs[l]->gains.controller names); inputs[l] and results[l]
 // belong to lane l. `trace` is only for a single rollout. kNoisy: some lane has odometry noise.
 // A loop of its own for noisy batches, so that the noise inlined there leaves the bare loop's
-// code as it was (inlined into the one loop, it slowed bare batches by 3 %).
+// code as it is (inlined into one loop for both, it would slow the bare batches).
 template <typename T, template <typename> class Flight, template <typename> class Law, bool kNoisy>
 void fly_lanes(const RolloutInputs* const* inputs, RolloutResult* results, TraceSink* trace) {
   constexpr int kW = kLaneCount<T>;

@@ -26,11 +26,10 @@ class FlightRunner {
 
 // How many neighbours of a batch of `count` flights on `workers` (threads, or ranks x threads)
 // fly together in lanes: kBatchWidth, unless that leaves workers idle. A narrower group flies in
-// less time but at fewer flights per second (measured on the 8-lane build, one CPU thread per
-// group: four lanes in 0.80-0.85 the time of eight, one flight alone in 0.55-0.65), so a batch
-// with fewer full groups than workers (a sequential optimiser's one candidate on the training
-// plants) is cut into the narrowest groups that still give no worker more than one: one flight
-// each when there are workers enough, else kNarrowBatchWidth. That cuts the batch's wall time
+// less time but at fewer flights per second, so a batch with fewer full groups than workers (a
+// sequential optimiser's one candidate on the training plants) is cut into the narrowest groups
+// that still give no worker more than one: one flight each when there are workers enough, else
+// kNarrowBatchWidth. That cuts the batch's wall time
 // and never lengthens it. Results do not depend on it (lanes are bit-identical to lone flights).
 std::size_t lane_group_width(std::size_t count, long workers);
 

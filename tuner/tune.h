@@ -60,10 +60,9 @@ struct TuneSettings {
   // step halved once more for each further run, so that no two runs fly alike; the best of them
   // is the refinement's. One run asks for one candidate a step,
   // whose eight flights fill only half of two threads' lanes; two runs ask for two, which fill
-  // them, so the refinement scales with the threads as the search does. On twelve seeds the
-  // default tune with two runs costs what it costs with one within 0.1 % on average, and one run
-  // takes 1.15x its wall time on two threads (results/refinements; README, "The default
-  // tune"). Ignored by a cmaes refinement, whose generations are batches already.
+  // them, so the refinement scales with the threads as the search does (results/refinements
+  // compares one run with two). Ignored by a cmaes refinement, whose generations are batches
+  // already.
   int refine_runs = 2;
   bool polish = false;
   double polish_share = 0.2;             // Of the budget, kept for the polish.
