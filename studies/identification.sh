@@ -63,7 +63,7 @@ fly() {  # fly GAINS PLANT_OPTIONS...: one JSON line of the flight's metrics.
 run "$QUADTUNE" simulate --overwrite --plant-file "$work/true_plant.ini" --trace "$work/true_flight.csv" \
   > /dev/null
 run "$QUADTUNE" identify --overwrite --trace "$work/true_flight.csv" --fit mass,inertia,motor-time-constant,drag \
-  --out "$OUT/identified.ini" --json > "$OUT/identification.json"
+  --out "$OUT/identified.ini" --report "$work/identified.html" --json > "$OUT/identification.json"
 tune identified --plant-file "$OUT/identified.ini"
 # The default's rotor-limit budget (16.5 % of steps on the nominal plant) was set for crazys; a
 # heavier vehicle cannot track as tightly within it. The same tune without the budget shows what

@@ -18,10 +18,16 @@ mkdir -p "$out" "$scratch"
 
 run "$QUADTUNE" sweep --overwrite --config "$scenario" --vary "gains=published,default_tune=$DEFAULT_GAINS" \
   --threads "$THREADS" "${REGENERATE[@]}" --out "$out/metrics.csv"
+# The published set as the tune flew it, on the seed's structure: the options scenario.ini's
+# second line gives after --gains published (the sweep's gains axis flies it so by itself).
+read -r -a as_tuned <<< "$(sed -n 's/^# the tune.s published set: .*--gains published //p' "$scenario")"
 for set in published default_tune; do
-  gains=published
-  [[ $set == default_tune ]] && gains=$DEFAULT_GAINS
-  run "$QUADTUNE" simulate --overwrite --config "$scenario" --gains "$gains" --trace "$scratch/$set.csv" \
+  if [[ $set == default_tune ]]; then
+    args=(--gains "$DEFAULT_GAINS")
+  else
+    args=(--gains published "${as_tuned[@]}")
+  fi
+  run "$QUADTUNE" simulate --overwrite --config "$scenario" "${args[@]}" --trace "$scratch/$set.csv" \
     > /dev/null
 done
 run "$PYTHON" "$STUDIES/plot/seed_figures.py" "$out" "$scratch" published default_tune

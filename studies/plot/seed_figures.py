@@ -2,6 +2,7 @@
 
 usage: seed_figures.py RESULTS_DIR TRACE_DIR SET_A SET_B   (traces TRACE_DIR/<set>.csv)
 """
+import os
 import sys
 
 import numpy as np
@@ -51,7 +52,8 @@ for s in sets:
                 columns + ["w_min_bin_rad_s", "w_max_bin_rad_s", "saturated_share_bin"], rows,
                 [f"downsampled to one row per {BIN} control steps by studies/plot/seed_figures.py "
                  f"(w_*_bin and saturated_share_bin over each bin) from a trace whose header read:"]
-                + ["  " + c for c in comments if not c.startswith("quadtune trace: ")]
+                + ["  " + c.replace(os.getcwd() + "/", "")  # The repository's paths, relative.
+                   for c in comments if not c.startswith("quadtune trace: ")]
                 + ["  " + c.replace(trace_dir, "runs/studies/seed_figures")
                    for c in comments if c.startswith("quadtune trace: ")]
                 + ["values to 7 significant digits; regenerate: studies/seed_figures.sh"], digits=7)
