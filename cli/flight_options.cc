@@ -307,6 +307,22 @@ std::string flight_description(const FlightSetup& setup) {
   return fmt::format("{} flying {}", setup.plant_name, setup.trajectory_name);
 }
 
+std::string published_set_arguments(const po::variables_map& vm) {
+  std::string undo;
+  if (vm.count("controller")) undo += " --controller seed";
+  const auto values = published_gains().to_array();
+  for (int i = 0; i < kGainCount; ++i) {
+    const std::string name(gain_names()[i]);
+    if (vm.count(name)) undo += fmt::format(" --{} {}", name, values[i]);
+  }
+  bool structure_given = vm.count("structure") != 0;
+  for (const auto& [key, value] : structure_field_values(seed_structure())) {
+    structure_given = structure_given || vm.count(key) != 0;
+  }
+  if (structure_given) undo += " " + seed_structure_arguments(vm);
+  return undo.empty() ? "" : "--gains published" + undo;
+}
+
 FlightSetup read_flight_setup(const po::variables_map& vm) {
   FlightSetup s{.model = crazyflie2(),
                 .gains = published_gains(),

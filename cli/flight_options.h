@@ -65,6 +65,14 @@ FlightSetup read_flight_setup(const po::variables_map& vm);
 // flying the --waypoints", "crazys flying handout".
 std::string flight_description(const FlightSetup& setup);
 
+// The options that fly the published set as tune and pareto fly it (the published gains of the
+// seed's law on the seed's structure) on top of `vm`'s, a config file's among them: "--gains
+// published", then --controller seed, each of the 14 gains `vm` gives at its published value and
+// the structure fields it gives at the seed's (seed_structure_arguments). "" when `vm` changes
+// none of them. A law's own gains in `vm` are not undone: flying them with the seed's law is then
+// a usage error that names them.
+std::string published_set_arguments(const po::variables_map& vm);
+
 // Reads a gains file (the 14 keys kp ... b4, each once); throws UsageError naming the file.
 Gains read_gains_file(const std::string& path);
 

@@ -2,8 +2,8 @@
 // `pareto --pick DIR` choosing a point of it.
 //
 // The run mirrors tune's (cli/tune_command.cc) and opens its folder as tune does
-// (cli/run_session.h): config.ini and scenario.ini first, all.csv growing by whole rows, and
-// front.csv, knee.ini and summary.json rewritten at every checkpoint (cli/pareto_run.h: every
+// (cli/run_session.h): config.ini, all.csv and scenario.ini first, all.csv growing by whole rows,
+// and front.csv, knee.ini and summary.json rewritten at every checkpoint (cli/pareto_run.h: every
 // --checkpoint-seconds, between generations), the summary last so that one saying "complete"
 // vouches for the others. SIGINT and SIGTERM stop the run after the generation in flight with
 // every file complete (exit 128 + signal).
@@ -188,9 +188,15 @@ int pareto_command(const CommandContext& context) {
       replayed, pareto_header_row(job.objectives, false, base.flight.gains.controller));
   po::options_description refly;
   refly.add(flight_options()).add(cost_options());
-  write_file_atomically(session.path("scenario.ini"),
-                        "# flight options of this run: quadtune simulate --config scenario.ini\n" +
-                            format_config(vm, refly, {"gains"}));
+  const std::string published = published_set_arguments(vm);
+  write_file_atomically(
+      session.path("scenario.ini"),
+      "# flight options of this run: quadtune simulate --config scenario.ini\n" +
+          (published.empty() ? ""
+                             : "# the run's published set: quadtune simulate --config "
+                               "scenario.ini " +
+                                   published + "\n") +
+          format_config(vm, refly, {"gains"}));
 
   Evaluator evaluator(base.problem, base.threads);
   const auto start_time = std::chrono::steady_clock::now();

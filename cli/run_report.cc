@@ -66,22 +66,24 @@ const RunFiles& run_files(const std::string& dir) {
 }
 
 // The options after "--gains published" on scenario.ini's line that flies the published set as
-// the tune flew it (on the seed's structure, cli/tune_command.cc); none when there is no such line
-// (a pareto run's, or a tune on the seed's structure).
-std::vector<std::string> published_set_arguments(const std::string& scenario_text) {
-  const std::string marker = "# the tune's published set: ";
-  const std::size_t at = scenario_text.find(marker);
-  if (at == std::string::npos) return {};
-  std::istringstream line(scenario_text.substr(at, scenario_text.find('\n', at) - at));
-  std::vector<std::string> words;
-  bool after_gains = false;
-  std::string word, previous;
-  while (line >> word) {
-    if (after_gains) words.push_back(word);
-    after_gains = after_gains || (previous == "--gains" && word == "published");
-    previous = word;
+// the run flew it (the seed's law and structure, flight_options.h's published_set_arguments); none
+// when there is no such line (a run on the seed's design).
+std::vector<std::string> published_set_options_in(const std::string& scenario_text) {
+  std::istringstream text(scenario_text);
+  for (std::string line; std::getline(text, line);) {
+    const std::string gains = "--gains published";
+    const std::size_t at = line.find(gains);
+    if (line.rfind("# the ", 0) != 0 ||
+        line.find(" published set: quadtune simulate ") == std::string::npos ||
+        at == std::string::npos) {
+      continue;
+    }
+    std::istringstream words(line.substr(at + gains.size()));
+    std::vector<std::string> out;
+    for (std::string word; words >> word;) out.push_back(word);
+    return out;
   }
-  return words;
+  return {};
 }
 
 }  // namespace
@@ -98,8 +100,8 @@ std::size_t write_run_report(const std::string& dir) {
   const std::string published = scratch.path() + "/published.csv";
   fly({"--config", scenario, "--gains", at + "/" + gains, "--trace", tuned}, gains);
   std::vector<std::string> published_args = {"--config", scenario, "--trace", published};
-  const std::vector<std::string> as_tuned = published_set_arguments(read_text(scenario));
-  published_args.insert(published_args.end(), as_tuned.begin(), as_tuned.end());
+  const std::vector<std::string> as_flown = published_set_options_in(read_text(scenario));
+  published_args.insert(published_args.end(), as_flown.begin(), as_flown.end());
   fly(published_args, "the published set");
 
   // The page's re-fly commands, each a label and a command that runs from anywhere.
@@ -107,9 +109,9 @@ std::size_t write_run_report(const std::string& dir) {
   std::vector<std::pair<std::string, std::string>> commands = {
       {fmt::format("{} on the nominal scenario", gains),
        here + "quadtune simulate --config scenario.ini --gains " + gains},
-      {"The published set on it, as the tune flew it",
+      {fmt::format("The published set on it, as the {} flew it", run.command),
        here + "quadtune simulate --config scenario.ini" +
-           (as_tuned.empty() ? "" : fmt::format(" {}", fmt::join(as_tuned, " ")))}};
+           (as_flown.empty() ? "" : fmt::format(" {}", fmt::join(as_flown, " ")))}};
   if (fs::exists(at + "/validation.ini")) {
     commands.push_back({"The validation (validation.csv)",
                         here + "quadtune sweep --config validation.ini --out check.csv"});

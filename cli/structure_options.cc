@@ -116,7 +116,7 @@ po::options_description structure_options() {
     ("drag-feedforward", text(drag_feedforward_check),
      "rotor-drag feedforward (1/s): the outer loop adds this times the reference velocity to "
      "the acceleration it asks for, the drag per unit mass the rotors meet there; crazys: "
-     "CrazyS's rotor drag at the model's hover speed, 4 c_d w_hover / m (27.1 for the handout's "
+     "CrazyS's rotor drag at the model's hover speed, 4 c_d w_hover / m (27.2 for the handout's "
      "Crazyflie); default 0: none, the seed's")
     ("heading", one_of({"reference", "measured"}),
      "the frame the outer loop turns its force into: the reference yaw's (the seed's) or the "
@@ -169,46 +169,34 @@ ControllerStructure read_structure_from_file(const po::variables_map& vm, const 
 }
 
 std::string seed_structure_arguments(const po::variables_map& vm) {
-  // Every field key at the seed's value, in the order of structure_keys.
-  const std::vector<std::pair<const char*, const char*>> seed_values = {
-      {"tilt-limit", "90"},       {"thrust-priority", "false"}, {"thrust-budget", "1"},
-      {"horizontal-margin", "0"}, {"allocation", "clamp"},      {"yaw-margin", "0"},
-      {"yaw-margin-ramp", "0"},   {"drag-feedforward", "0"},    {"heading", "reference"}};
   std::string out = "--structure seed";
-  for (const auto& [key, value] : seed_values) {
+  for (const auto& [key, value] : structure_field_values(seed_structure())) {
     if (vm.count(key)) out += fmt::format(" --{} {}", key, value);
   }
   return out;
 }
 
+std::vector<std::pair<std::string, std::string>> structure_field_values(
+    const ControllerStructure& s) {
+  const auto number = [](double value) { return fmt::format("{}", value); };
+  return {{"tilt-limit", number(s.max_tilt_deg)},
+          {"thrust-priority", s.thrust_priority ? "true" : "false"},
+          {"thrust-budget", number(s.max_thrust_fraction)},
+          {"horizontal-margin", number(s.horizontal_margin)},
+          {"allocation", std::string(to_string(s.allocation))},
+          {"yaw-margin", number(s.yaw_margin)},
+          {"yaw-margin-ramp", number(s.yaw_margin_ramp_deg)},
+          {"drag-feedforward", number(s.drag_feedforward_per_s)},
+          {"heading", s.measured_heading ? "measured" : "reference"}};
+}
+
 std::vector<std::pair<std::string, std::string>> structure_keys(const ControllerStructure& s) {
-  const ControllerStructure seed = seed_structure();
+  // Shortest round-trip text: two values are equal exactly when their texts are.
+  const auto seed = structure_field_values(seed_structure());
+  const auto fields = structure_field_values(s);
   std::vector<std::pair<std::string, std::string>> keys;
-  const auto number = [&keys](const char* key, double value) {
-    keys.emplace_back(key, fmt::format("{}", value));
-  };
-  if (s.max_tilt_deg != seed.max_tilt_deg) number("tilt-limit", s.max_tilt_deg);
-  if (s.thrust_priority != seed.thrust_priority) {
-    keys.emplace_back("thrust-priority", s.thrust_priority ? "true" : "false");
-  }
-  if (s.max_thrust_fraction != seed.max_thrust_fraction) {
-    number("thrust-budget", s.max_thrust_fraction);
-  }
-  if (s.horizontal_margin != seed.horizontal_margin) {
-    number("horizontal-margin", s.horizontal_margin);
-  }
-  if (s.allocation != seed.allocation) {
-    keys.emplace_back("allocation", std::string(to_string(s.allocation)));
-  }
-  if (s.yaw_margin != seed.yaw_margin) number("yaw-margin", s.yaw_margin);
-  if (s.yaw_margin_ramp_deg != seed.yaw_margin_ramp_deg) {
-    number("yaw-margin-ramp", s.yaw_margin_ramp_deg);
-  }
-  if (s.drag_feedforward_per_s != seed.drag_feedforward_per_s) {
-    number("drag-feedforward", s.drag_feedforward_per_s);
-  }
-  if (s.measured_heading != seed.measured_heading) {
-    keys.emplace_back("heading", s.measured_heading ? "measured" : "reference");
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (fields[i].second != seed[i].second) keys.push_back(fields[i]);
   }
   return keys;
 }

@@ -29,6 +29,10 @@ bool apply_structure_options(const po::variables_map& vm, const VehicleParams& m
 // the file.
 ControllerStructure read_structure_from_file(const po::variables_map& vm, const std::string& path);
 
+// Every field's key and value, as a gains file writes them, in the order the file does.
+std::vector<std::pair<std::string, std::string>> structure_field_values(
+    const ControllerStructure& s);
+
 // The keys and values (as a gains file writes them) of the fields that differ from the seed's.
 std::vector<std::pair<std::string, std::string>> structure_keys(const ControllerStructure& s);
 

@@ -61,12 +61,12 @@ std::string scenario_config(const po::variables_map& vm, const TuneJob& job) {
   po::options_description refly;
   refly.add(flight_options()).add(cost_options());
   std::string text = "# flight options of this tune: quadtune simulate --config scenario.ini\n";
-  if (!(job.flight.gains.structure == seed_structure())) {
-    // --gains published here flies the published gains in this structure; the tune's published
-    // set is the seed's design, its structure included.
+  const std::string published = published_set_arguments(vm);
+  if (!published.empty()) {
+    // --gains published alone would fly the published gains in this run's law and structure; the
+    // tune's published set is the seed's design, its law and structure included.
     text +=
-        "# the tune's published set: quadtune simulate --config scenario.ini --gains published " +
-        seed_structure_arguments(vm) + "\n";
+        "# the tune's published set: quadtune simulate --config scenario.ini " + published + "\n";
   }
   if (job.problem.tracking_scales_m.empty()) return text + format_config(vm, refly, {"gains"});
   return text + format_config(vm, refly, {"gains", "tracking-scale"}) +

@@ -525,6 +525,36 @@ TEST(Cli, TuneSimulateAndSweepGiveOneFlightOneCost) {
   std::filesystem::remove_all(dir);
 }
 
+// The published set a run flies beside its own is the seed's design whatever law, gains and
+// structure the run's options give; scenario.ini's line that flies it undoes each of them.
+TEST(Cli, ScenarioIniFliesThePublishedSetAsTheRunDid) {
+  const auto dir = std::filesystem::temp_directory_path() / "quadtune_cli_published_line";
+  std::filesystem::remove_all(dir);
+  const std::string out = (dir / "tune").string();
+  const CommandResult tune = quadtune(
+      "tune --preset handout --plant design --hold 1 --waypoints '0,0,0,0; 1,0,0,0.6; 2,0.5,0,0.6' "
+      "--controller sigmoid --kp 30 --drag-feedforward 5 --free kp,kd --algo bobyqa --budget 40 "
+      "--scenarios 1 --validation-plants 0 --refine none --plot false --out " +
+      out);
+  ASSERT_EQ(tune.exit_code, 0) << tune.out;
+  const std::string ini = file_text(out + "/scenario.ini");
+  const std::string marker = "# the tune's published set: quadtune ";
+  const std::size_t line = ini.find(marker);
+  ASSERT_NE(line, std::string::npos) << ini;
+  std::string command =
+      ini.substr(line + marker.size(), ini.find('\n', line) - line - marker.size());
+  for (const char* undone : {"--controller seed", "--kp 40", "--drag-feedforward 0"}) {
+    EXPECT_NE(command.find(undone), std::string::npos) << undone << " in " << command;
+  }
+  command.replace(command.find("scenario.ini"), 12, out + "/scenario.ini");
+  const CommandResult published = quadtune(command + " --json");
+  ASSERT_EQ(published.exit_code, 0) << published.out;
+  EXPECT_EQ(json_number(published.out, "cost"),
+            json_number(file_text(out + "/summary.json"), "published_cost"))
+      << published.out;
+  std::filesystem::remove_all(dir);
+}
+
 // On a terminal (script(1) gives the command one) bench shows which part it times, how far it is
 // and the time left in the part, on stderr; in a pipe it does not.
 TEST(Cli, BenchShowsItsProgressOnATerminal) {
