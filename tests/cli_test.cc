@@ -460,6 +460,18 @@ std::string first_row_field(const std::string& csv, const std::string& column) {
   return "";
 }
 
+// The command of scenario.ini's line that flies a tune's published set (its "quadtune " dropped,
+// the file named by its path in `run`); "" when the file has no such line.
+std::string published_set_command(const std::string& run) {
+  const std::string ini = file_text(run + "/scenario.ini");
+  const std::string marker = "# the tune's published set: quadtune ";
+  const std::size_t line = ini.find(marker);
+  if (line == std::string::npos) return "";
+  std::string command =
+      ini.substr(line + marker.size(), ini.find('\n', line) - line - marker.size());
+  return command.replace(command.find("scenario.ini"), 12, run + "/scenario.ini");
+}
+
 // One flight, one cost: a tune on its nominal plant alone prices a set as simulate --config
 // scenario.ini and a sweep of it do, the nominal saturation budget included: the published set
 // (as the handout preset flies it, the seed's structure) and, with the robust preset's reference
@@ -510,15 +522,10 @@ TEST(Cli, TuneSimulateAndSweepGiveOneFlightOneCost) {
   EXPECT_EQ(json_number(best.out, "cost"), json_number(tuned, "best_cost")) << best.out;
   // The robust preset's structure is not the seed's: its published set flies the seed's, every
   // field the preset sets undone, as scenario.ini says.
-  const std::string ini = file_text(robust + "/scenario.ini");
-  const std::string marker = "# the tune's published set: quadtune ";
-  const std::size_t line = ini.find(marker);
-  ASSERT_NE(line, std::string::npos) << ini;
-  std::string command =
-      ini.substr(line + marker.size(), ini.find('\n', line) - line - marker.size());
+  const std::string command = published_set_command(robust);
+  ASSERT_FALSE(command.empty()) << file_text(robust + "/scenario.ini");
   EXPECT_NE(command.find("--structure seed"), std::string::npos) << command;
   EXPECT_NE(command.find("--drag-feedforward 0"), std::string::npos) << command;
-  command.replace(command.find("scenario.ini"), 12, robust + "/scenario.ini");
   const CommandResult seed = quadtune(command + " --json");
   ASSERT_EQ(seed.exit_code, 0) << seed.out;
   EXPECT_EQ(json_number(seed.out, "cost"), json_number(tuned, "published_cost")) << seed.out;
@@ -537,16 +544,11 @@ TEST(Cli, ScenarioIniFliesThePublishedSetAsTheRunDid) {
       "--scenarios 1 --validation-plants 0 --refine none --plot false --out " +
       out);
   ASSERT_EQ(tune.exit_code, 0) << tune.out;
-  const std::string ini = file_text(out + "/scenario.ini");
-  const std::string marker = "# the tune's published set: quadtune ";
-  const std::size_t line = ini.find(marker);
-  ASSERT_NE(line, std::string::npos) << ini;
-  std::string command =
-      ini.substr(line + marker.size(), ini.find('\n', line) - line - marker.size());
+  const std::string command = published_set_command(out);
+  ASSERT_FALSE(command.empty()) << file_text(out + "/scenario.ini");
   for (const char* undone : {"--controller seed", "--kp 40", "--drag-feedforward 0"}) {
     EXPECT_NE(command.find(undone), std::string::npos) << undone << " in " << command;
   }
-  command.replace(command.find("scenario.ini"), 12, out + "/scenario.ini");
   const CommandResult published = quadtune(command + " --json");
   ASSERT_EQ(published.exit_code, 0) << published.out;
   EXPECT_EQ(json_number(published.out, "cost"),
