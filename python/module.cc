@@ -26,31 +26,15 @@
 #include "core/gains.h"
 #include "python/command_call.h"
 #include "python/fly.h"
+#include "python/gains_dict.h"
 #include "python/problem.h"
+#include "python/tuner.h"
 
 namespace py = pybind11;
 
 namespace quadtune::python {
 
 namespace {
-
-// The gains as simulate --json writes them: the 14, and for a law other than the seed's its
-// name under "controller" and its own gains after them.
-py::dict gains_dict(const Gains& gains) {
-  py::dict d;
-  if (gains.controller != ControllerKind::kSeed) {
-    d["controller"] = py::str(std::string(to_string(gains.controller)));
-  }
-  const auto names = gain_names(gains.controller);
-  const auto values = gain_values(gains);
-  for (std::size_t i = 0; i < names.size(); ++i) d[py::str(std::string(names[i]))] = values[i];
-  // The structure as gains_json writes it (cli/json.h): the same keys, the same types.
-  const py::dict parsed =
-      py::module_::import("json").attr("loads")(gains_json(gains)).cast<py::dict>();
-  for (const auto& [key, text] : structure_keys(gains.structure))
-    d[py::str(key)] = parsed[py::str(key)];
-  return d;
-}
 
 // The law called `name`; ValueError naming the choices.
 ControllerKind controller_named(const std::string& name) {
@@ -286,4 +270,5 @@ PYBIND11_MODULE(_quadtune, m) {
   m.def("tune_default_out", &tune_default_out, "tune's default output folder.");
   bind_fly(m);
   bind_problem(m);
+  bind_tuner(m);
 }

@@ -12,8 +12,8 @@
 #include <pybind11/stl.h>
 
 #include "cli/tune_job.h"
-#include "cli/usage_error.h"
 #include "core/gains.h"
+#include "python/tune_arguments.h"
 #include "tuner/evaluator.h"
 
 namespace py = pybind11;
@@ -22,30 +22,14 @@ namespace quadtune::python {
 
 namespace {
 
-// Options that choose where and how a tune runs, not what it evaluates: refused here.
-constexpr const char* kRunOnly[] = {
-    "out", "resume", "overwrite", "plot", "checkpoint-seconds", "test-interrupt-after"};
-
 class Problem {
  public:
   // `args`: tune's options as words (--budget, --algo and the like are read and ignored: they
   // choose how tune searches, not what a row costs). Throws ValueError for a usage error.
-  explicit Problem(const std::vector<std::string>& args) {
-    try {
-      const po::variables_map vm = read_tune_arguments(args);
-      for (const char* option : kRunOnly) {
-        if (vm.count(option) && !vm[option].defaulted()) {
-          throw UsageError(fmt::format(
-              "option '{}' chooses how a tune runs, not what it evaluates: a Problem takes the "
-              "options of the flights and the cost (and --threads)",
-              option));
-        }
-      }
-      job_ = read_job(vm);
-      space_ = std::make_unique<SearchSpace>(make_search_space(job_));
-    } catch (const UsageError& e) {
-      throw py::value_error(one_line(e.what()));
-    }
+  explicit Problem(const std::vector<std::string>& args)
+      : job_(tune_job_from_arguments(
+            args, "a Problem takes the options of the flights and the cost (and --threads)")),
+        space_(std::make_unique<SearchSpace>(search_space_of(job_))) {
     py::gil_scoped_release release;
     set_reference_scales(job_);
     evaluator_ = std::make_unique<Evaluator>(job_.problem, job_.threads);

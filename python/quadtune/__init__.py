@@ -30,7 +30,7 @@ from . import _quadtune
 __version__ = _quadtune.version
 revision = _quadtune.revision
 
-__all__ = ["fly", "simulate", "sweep", "tune", "Problem", "run", "gain_sets", "gain_names", "controllers",
+__all__ = ["fly", "simulate", "sweep", "tune", "Problem", "Tuner", "run", "gain_sets", "gain_names", "controllers",
            "default_gains", "read_gains", "write_gains", "read_trace", "read_sweep", "arguments"]
 
 
@@ -243,6 +243,35 @@ class Problem:
         if name in ("names", "start", "lower", "upper", "log_scaled", "scenarios",
                     "tracking_scales", "threads", "evaluations", "last_evaluator_seconds"):
             return getattr(self._problem, name)
+        raise AttributeError(name)
+
+
+class Tuner:
+    """tune's search as an object, through the library: no command line, no files.
+
+    Tuner(**options) takes tune's options (gains= is the start, as for simulate; those that keep
+    a run on disk, out, resume and plot, are refused) and builds the search `quadtune tune` would
+    run. run(observer=None) searches with the GIL released and returns a dict: best_gains,
+    best_cost, best_terms, evaluations, rollouts, stopped_early, search and refine (how each
+    stopped) and history ({"cost": n, "gains": n x len(names)} arrays, in evaluation order). The
+    best gains are those `quadtune tune` writes for the same options, bit for bit, on any thread
+    count (tune then also flies the validation and writes the run's files).
+
+    observer(evaluations, planned, best_cost) is called after each batch. Returning False stops
+    the search between batches (stopped_early); an exception it raises, or Ctrl-C, stops it and
+    is raised from run(). The observer may call the package (fly, Problem.evaluate, a command);
+    a Tuner runs one search at a time, and a second run() while one runs raises RuntimeError.
+    """
+
+    def __init__(self, *, gains=None, **options):
+        self._tuner = _quadtune.Tuner(arguments(**_gain_options(gains, options)))
+
+    def run(self, observer=None):
+        return self._tuner.run(observer)
+
+    def __getattr__(self, name):
+        if name in ("names", "planned", "threads"):
+            return getattr(self._tuner, name)
         raise AttributeError(name)
 
 
