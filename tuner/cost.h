@@ -74,11 +74,11 @@ struct CostWeights {
   // exact penalty rather than a constraint: with a price above what the other terms pay for the
   // last points of saturation the optimum lies within the limit, while the landscape stays
   // continuous, so a search is not pushed out of the tight basin as a hard rank would push it
-  // (README, "The default tune"). The default budget, 16.5 %, is half a point below the
-  // published set's 17.0 % on the seed's flight, so that tuned gains hold the rotors at their
-  // limits no longer than the seed's own design; its price, 40 per saturation scale (2.7 cost
-  // units per point), is several times what the heading term pays for the last points (about
-  // 0.4 per point along k4), so the limit holds at the optimum. A limit of 1 never binds.
+  // (README, "The default tune"). The built-in budget (the handout preset's) sits just below the
+  // published set's saturation on the seed's flight, so that tuned gains hold the rotors at their
+  // limits no longer than the seed's own design; its price is set well above what the other
+  // terms pay per point of saturation, so that the limit holds at the optimum. A limit of 1 (the
+  // robust preset's) never binds.
   double nominal_saturation_limit = 0.165;
   double nominal_saturation_excess = 40.0;
   // The penalties: far above any performance cost (see validate()), each class of the ranking

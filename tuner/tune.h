@@ -19,15 +19,13 @@
 
 namespace quadtune {
 
-// The initial step of a CMA-ES refinement unless one is given: of the steps tried once on the
-// default tune (0.005 to 0.05, seeds 0-2; that comparison is not kept), the one whose refined cost
-// was lowest on average. studies/refinements.sh compares it with Sbplx on six seeds.
+// The initial step of a CMA-ES refinement unless one is given, as a share of each coordinate's
+// [0, 1] range: small, since the refinement starts inside the basin the search found.
 inline constexpr double kCmaesRefineStep = 0.01;
 
 struct TuneSettings {
   std::string algorithm = "cmaes";
-  // Flights in all, search plus polish: 2000 evaluations of the default tune's eight training
-  // plants (README, "The default tune").
+  // Flights in all, search plus polish (the evaluations are this over the training scenarios).
   long budget_rollouts = 16000;
   // CMA-ES population. 16 rather than CMA-ES's own 4 + floor(3 ln 11) = 11: a larger population
   // is the standard remedy for a rugged landscape (the rotor clamp and the failure cliff make
