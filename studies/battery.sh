@@ -8,7 +8,11 @@
 #   plants: mass 0.7-1.2 x, kF 0.88-1.1 x, inertia 0.7-1.3 x, motor lag 0.5-3 x, control delay
 #     1-5 periods, the multibody preset;
 #   disturbances: sensor noise 1-10 x a Crazyflie's, steady wind up to 0.05 m/s along x and y,
-#     gusts of 0.05 m/s.
+#     gusts of 0.05 m/s;
+#   more directions and combinations: sideways steps along y and backwards, a descent, a 3-D
+#     diagonal, other circle and figure-eight sizes, other random sequences; a heavy vehicle
+#     flying faster, in wind or on circles; a weak and light one; motor lag with delay; inertia
+#     with motor lag; wind with gusts; noise or the multibody plant on a faster handout.
 # For each set: the cases it flies, those the published set flies that it does not (lost, by
 # name) and the share of the cases both fly on which it tracks better. Writes results/battery/:
 # trajectories.csv, plants_<axis>.csv, noise.csv, summary.md, values.json.
@@ -66,4 +70,28 @@ noise-rate = $(awk "BEGIN {print 5e-3 * $k}")
 EOF
   sweep "noise_x$k" --config "$SCRATCH/noise_x$k.ini"
 done
+
+# More directions and combinations of the kinds above.
+t=""
+for case in 1:3 1:5 0.5:1.5 0.25:1; do
+  d=${case%:*} T=${case#*:}
+  t+="step_y_${d}m_${T}s=step:dx=0:dy=$d:duration=$T:takeoff=5:settle=5,"
+  t+="step_back_${d}m_${T}s=step:dx=-$d:duration=$T:takeoff=5:settle=5,"
+done
+t+="descent_0.5m_1s=step:dx=0:dz=-0.5:duration=1,diagonal_3d_3s=step:dx=0.6:dy=0.6:dz=0.5:duration=3,"
+t+="circle_r0.3_1s=circle:radius=0.3:segment=1:laps=2,circle_r0.7_1.25s=circle:radius=0.7:segment=1.25:laps=2,"
+t+="figure8_0.7_1.25s=figure8:size=0.7:segment=1.25:laps=2,"
+for seed in 11 12 13 14; do t+="random_$seed=random:seed=$seed:max-speed=0.35,"; done
+t+="handout_x0.65=handout:time-scale=0.65"
+sweep more_trajectories --vary "trajectory=$t"
+sweep heavy_x1.1_faster --mass-scale 1.1 --vary time-scale=0.6,0.8
+sweep heavy_x1.1_wind_x --mass-scale 1.1 --vary wind-x=0.03,0.05
+sweep heavy_x1.1_on --mass-scale 1.1 \
+  --vary trajectory=circle_1.5s=circle:segment=1.5:laps=2,figure8_1.5s=figure8:segment=1.5:laps=2
+sweep weak_kF_x0.9_mass --thrust-coefficient-scale 0.9 --vary mass-scale=0.8,0.9
+sweep lag_x3_delay --motor-time-constant-scale 3 --vary control-delay=3,5
+sweep inertia_x1.3_lag --inertia-scale 1.3 --vary motor-time-constant-scale=2,3
+sweep wind_y_0.03_gusts --wind-y 0.03 --vary gust-intensity=0.03,0.05
+sweep noise_x3_faster --config "$SCRATCH/noise_x3.ini" --vary time-scale=0.6,0.8
+sweep multibody_faster --plant crazys-multibody --vary time-scale=0.6,0.8
 run "$PYTHON" "$STUDIES/plot/battery.py" "$out"
