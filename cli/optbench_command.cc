@@ -22,19 +22,18 @@ constexpr int kMaxDimension = 1000;
 constexpr int kMaxSeeds = 10000;
 constexpr long kMaxEvaluations = 1000000000;
 
-}  // namespace
+// The names --function takes.
+const std::vector<std::string>& function_names() {
+  static const std::vector<std::string> names = {"sphere", "ellipsoid", "rosenbrock", "rastrigin"};
+  return names;
+}
 
-int optbench_command(const CommandContext& context) {
-  po::options_description cli("optbench");
+// The benchmark's options, which a config file may give too.
+po::options_description optbench_options() {
   po::options_description options("Benchmark");
-  const std::vector<std::string> functions = {"sphere", "ellipsoid", "rosenbrock", "rastrigin"};
   // clang-format off
-  cli.add_options()
-    ("help,h", "show this help")
-    ("config", text_list(), "INI file with any benchmark option")
-    ("json", "print one JSON object instead of a table");
   options.add_options()
-    ("function", one_of(functions)->default_value("sphere"),
+    ("function", one_of(function_names())->default_value("sphere"),
      "sphere, ellipsoid, rosenbrock or rastrigin")
     ("dim", integer(1, kMaxDimension)->default_value(10), "dimension")
     ("seeds", integer(1, kMaxSeeds)->default_value(11), "independent runs")
@@ -44,22 +43,18 @@ int optbench_command(const CommandContext& context) {
      "budget per run (0: 10^4 dim)")
     ("seed", unsigned_text()->default_value("0"), "seed of the first run");
   // clang-format on
-  const po::variables_map vm = parse_arguments(context.args, cli, options);
-  if (vm.count("help")) {
-    *context.out << "usage: quadtune optbench [options]\n\n"
-                    "Runs an optimiser from --seeds starts on a benchmark function in [-5, 5]^dim\n"
-                    "and reports the evaluations it needed to reach the target.\n\n"
-                 << cli << '\n'
-                 << options << '\n';
-    return 0;
-  }
+  return options;
+}
+
+// The benchmark `vm` describes, checked; throws UsageError naming the option at fault.
+OptbenchConfig read_optbench_config(const po::variables_map& vm) {
   OptbenchConfig config;
   const std::string function = vm["function"].as<std::string>();
   try {
     config.function = test_function_from_name(function);
   } catch (const std::invalid_argument&) {
     throw UsageError(fmt::format("option 'function' = {}: must be one of {}", quote(function),
-                                 fmt::join(functions, ", ")));
+                                 fmt::join(function_names(), ", ")));
   }
   config.dimension = vm["dim"].as<int>();
   config.seeds = vm["seeds"].as<int>();
@@ -81,34 +76,66 @@ int optbench_command(const CommandContext& context) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(fmt::format("option {}", e.what()));
   }
+  return config;
+}
 
-  const OptbenchResult r = run_optbench(config);
-  if (vm.count("json")) {
-    JsonObject json;
-    json.add("function", to_string(config.function))
-        .add("dimension", config.dimension)
-        .add("algorithm", config.algorithm)
-        .add("target", config.target)
-        .add("seeds", config.seeds)
-        .add("budget", config.budget())
-        .add("median_evaluations", r.median_evaluations)
-        .add("min_evaluations", r.min_evaluations)
-        .add("max_evaluations", r.max_evaluations)
-        .add("success_rate", r.success_rate);
-    *context.out << json.str() << '\n';
-    return 0;
-  }
-  fmt::print(*context.out, "{} on {}-D {}, target {:g}, {} seeds, budget {} evaluations per run\n",
+// The benchmark and its summary as one JSON object (--json).
+std::string optbench_json(const OptbenchConfig& config, const OptbenchResult& r) {
+  JsonObject json;
+  json.add("function", to_string(config.function))
+      .add("dimension", config.dimension)
+      .add("algorithm", config.algorithm)
+      .add("target", config.target)
+      .add("seeds", config.seeds)
+      .add("budget", config.budget())
+      .add("median_evaluations", r.median_evaluations)
+      .add("min_evaluations", r.min_evaluations)
+      .add("max_evaluations", r.max_evaluations)
+      .add("success_rate", r.success_rate);
+  return json.str();
+}
+
+// The benchmark, a line per run and the summary, as a table.
+void print_optbench_table(std::ostream& out, const OptbenchConfig& config,
+                          const OptbenchResult& r) {
+  fmt::print(out, "{} on {}-D {}, target {:g}, {} seeds, budget {} evaluations per run\n",
              config.algorithm, config.dimension, to_string(config.function), config.target,
              config.seeds, config.budget());
   for (const OptbenchRun& run : r.runs) {
-    fmt::print(*context.out, "  seed {:>4}  {:<7}  {:>8} evaluations  best {:.3e}  ({})\n",
-               run.seed, run.success ? "reached" : "missed", run.evaluations, run.best_cost,
-               run.stop);
+    fmt::print(out, "  seed {:>4}  {:<7}  {:>8} evaluations  best {:.3e}  ({})\n", run.seed,
+               run.success ? "reached" : "missed", run.evaluations, run.best_cost, run.stop);
   }
-  fmt::print(*context.out,
-             "evaluations to target: median {}, min {}, max {}; success rate {:.0f} %\n",
+  fmt::print(out, "evaluations to target: median {}, min {}, max {}; success rate {:.0f} %\n",
              r.median_evaluations, r.min_evaluations, r.max_evaluations, 100.0 * r.success_rate);
+}
+
+}  // namespace
+
+int optbench_command(const CommandContext& context) {
+  po::options_description cli("optbench");
+  // clang-format off
+  cli.add_options()
+    ("help,h", "show this help")
+    ("config", text_list(), "INI file with any benchmark option")
+    ("json", "print one JSON object instead of a table");
+  // clang-format on
+  const po::options_description options = optbench_options();
+  const po::variables_map vm = parse_arguments(context.args, cli, options);
+  if (vm.count("help")) {
+    *context.out << "usage: quadtune optbench [options]\n\n"
+                    "Runs an optimiser from --seeds starts on a benchmark function in [-5, 5]^dim\n"
+                    "and reports the evaluations it needed to reach the target.\n\n"
+                 << cli << '\n'
+                 << options << '\n';
+    return 0;
+  }
+  const OptbenchConfig config = read_optbench_config(vm);
+  const OptbenchResult r = run_optbench(config);
+  if (vm.count("json")) {
+    *context.out << optbench_json(config, r) << '\n';
+  } else {
+    print_optbench_table(*context.out, config, r);
+  }
   return 0;
 }
 
