@@ -79,6 +79,7 @@ add_library(quadtune_cli
   simulate_command.cc
   stop_signal.cc
   sweep_command.cc
+  sweep_job.cc
   sweep_grid.cc
   sweep_table.cc
   tune_command.cc

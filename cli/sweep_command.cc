@@ -11,12 +11,11 @@
 #include <fmt/ostream.h>
 
 #include "cli/commands.h"
-#include "cli/cost_options.h"
 #include "cli/flight_options.h"
 #include "cli/run_folder.h"
 #include "cli/run_lock.h"
-#include "cli/scenario_options.h"
 #include "cli/sweep_grid.h"
+#include "cli/sweep_job.h"
 #include "cli/sweep_table.h"
 #include "cli/usage_error.h"
 #include "core/atomic_file.h"
@@ -67,131 +66,23 @@ writes a row per flight instead, with the scenario's index, kind, mismatch, dela
 and seed.
 )";
 
-po::options_description sweep_cli_options() {
-  po::options_description d("sweep");
-  // clang-format off
-  d.add_options()
-    ("help,h", "show this help")
-    ("config", text_list(), "INI file with any sweep option (repeatable; a key in one file only)")
-    ("out", text(), "the CSV file to write (required)")
-    ("overwrite", switch_value(false), "replace the --out file if it exists (else refused)")
-    ("comment", text_list(),
-     "a line for the CSV's comment header, e.g. how to regenerate it (repeatable)")
-    ("threads", integer(1, kMaxThreads)->default_value(default_thread_count()),
-     "threads flying rollouts (results do not depend on it)");
-  // clang-format on
-  return d;
-}
-
-po::options_description grid_options() {
-  po::options_description d("Grid");
-  // clang-format off
-  d.add_options()
-    ("vary", text_list(),
-     "an axis: NAME=lo:hi:n, NAME=v1,v2,..., NAME=v, A+B=..., gains=SET,..., plant=..., "
-     "trajectory=SPEC,... (repeatable)")
-    ("log", text_list(),
-     "space this axis geometrically (repeatable, or comma-separated names)")
-    ("per-scenario", switch_value(false),
-     "a row per point and scenario (each flight alone, with its plant and wind) instead of per "
-     "point")
-    ("scenario-stream", one_of({"training", "validation"})->default_value("training"),
-     "draw the perturbed plants as tune draws its training plants, or its held-out validation "
-     "plants (tune's validation.csv is such a sweep: validation.ini in its folder)");
-  // clang-format on
-  return d;
-}
-
-std::vector<std::string> split_names(const std::vector<std::string>& items) {
-  std::vector<std::string> names;
-  for (const std::string& item : items) {
-    std::size_t start = 0;
-    while (start <= item.size()) {
-      const std::size_t end = std::min(item.find(',', start), item.size());
-      if (end > start) names.push_back(item.substr(start, end - start));
-      start = end + 1;
-    }
-  }
-  return names;
-}
-
-}  // namespace
-
-int sweep_command(const CommandContext& context) {
-  const po::options_description cli = sweep_cli_options();
-  po::options_description configurable;
-  configurable.add(grid_options())
-      .add(scenario_set_options())
-      .add(cost_options())
-      .add(flight_options());
-  const po::variables_map vm = parse_arguments(context.args, cli, configurable);
-  if (vm.count("help")) {
-    *context.out << kDescription << '\n'
-                 << cli << '\n'
-                 << configurable << '\n'
-                 << trajectory_specs_help();
-    return 0;
-  }
-  if (vm.count("out") == 0) throw UsageError("option 'out' is required: --out FILE.csv");
-  const std::string out = vm["out"].as<std::string>();
-  const int threads = vm["threads"].as<int>();
-  if (threads < 1) {
-    throw UsageError(fmt::format("option 'threads' = {}: must be at least 1", threads));
-  }
-  // Lines for the header from the caller, e.g. the script that regenerates the file.
-  const std::vector<std::string> extra_comments = vm.count("comment")
-                                                      ? vm["comment"].as<std::vector<std::string>>()
-                                                      : std::vector<std::string>{};
-  for (const std::string& line : extra_comments) {
-    if (line.find_first_of("\n\r") != std::string::npos) {
-      throw UsageError("option 'comment': must be one line");
-    }
-  }
-
-  const FlightSetup flight = read_flight_setup(vm);
-  SweepSettings settings;
-  settings.grid = SweepGrid(
-      vm.count("vary") ? vm["vary"].as<std::vector<std::string>>() : std::vector<std::string>{},
-      split_names(vm.count("log") ? vm["log"].as<std::vector<std::string>>()
-                                  : std::vector<std::string>{}));
-  if (settings.grid.varies_gains()) {
-    std::vector<std::string_view> names(gain_names().begin(), gain_names().end());
-    for (const ControllerKind kind : all_controller_kinds()) {
-      for (const ExtraGainSpec& spec : extra_gain_specs(kind)) names.push_back(spec.name);
-    }
-    for (const std::string_view name : names) {
-      if (vm.count(std::string(name))) {
-        throw UsageError(fmt::format(
-            "option '{}' with a gains axis: the axis replaces all 14 gains and the law with its "
-            "own gains; vary {} on an axis of its own instead",
-            name, name));
-      }
-    }
-  }
-  settings.base = {flight.gains, flight.scenario, flight.options};
-  settings.base.time_scale = flight.time_scale;
-  settings.common = {flight.model, *flight.unscaled_trajectory, flight.crazys,
-                     flight.plant_vehicle};
-  settings.scenarios = read_scenario_set_options(vm);
-  settings.seed = flight.scenario.seed;
-  settings.weights = read_cost_weights(vm);
-  settings.per_scenario = vm["per-scenario"].as<bool>();
-  settings.stream = vm["scenario-stream"].as<std::string>() == "validation"
-                        ? ScenarioStream::kValidation
-                        : ScenarioStream::kTraining;
-  validate_sweep(settings);
-
+// A note on `err` for each varied variable that only the rigid-body plant reads, when every
+// point flies the design plant.
+void note_variables_without_effect(std::ostream& err, const FlightSetup& flight,
+                                   const SweepSettings& settings) {
   const bool design_only =
       flight.scenario.plant == PlantKind::kDesign && !settings.grid.varies("plant");
   for (const SweepAxis& axis : settings.grid.axes()) {
     for (const SweepVariable* v : axis.variables) {
       if (design_only && v->crazys_only) {
-        fmt::print(*context.err, "quadtune sweep: note: {} has no effect on the design plant\n",
-                   v->name);
+        fmt::print(err, "quadtune sweep: note: {} has no effect on the design plant\n", v->name);
       }
     }
   }
+}
 
+// Creates the folder `out` goes in; throws UsageError when it cannot be made.
+void create_output_folder(const std::string& out) {
   const std::filesystem::path parent = std::filesystem::path(out).parent_path();
   if (!parent.empty()) {
     std::error_code ec;
@@ -201,18 +92,20 @@ int sweep_command(const CommandContext& context) {
                                    parent.string(), ec.message()));
     }
   }
+}
 
-  // A second sweep into the same table is refused while this one flies. A device or a FIFO
-  // (/dev/null) is written in place and holds no table to protect, and its folder no lock file.
-  check_output_file("out", out, vm["overwrite"].as<bool>());
+// Whether `out` is a device or a FIFO (/dev/null): written in place, it holds no table to
+// protect, and its folder no lock file.
+bool is_device(const std::string& out) {
   std::error_code ec;
-  const bool device =
-      std::filesystem::exists(out, ec) && !std::filesystem::is_regular_file(out, ec);
-  std::optional<RunLock> lock;
-  if (!device) lock.emplace(file_lock_path(out), out, "sweep", *context.err);
+  return std::filesystem::exists(out, ec) && !std::filesystem::is_regular_file(out, ec);
+}
 
+// Flies the grid, reporting the points done to `context`'s progress callback or its progress
+// line.
+std::vector<SweepRow> fly_with_progress(const CommandContext& context,
+                                        const SweepSettings& settings, int threads) {
   const std::size_t points = settings.grid.size();
-  const int scenarios = settings.scenarios.total(settings.stream);
   const bool interactive = context.shows_progress_line();
   const std::vector<SweepRow> rows = fly_sweep(settings, threads, [&](std::size_t done) {
     if (context.progress) {
@@ -222,8 +115,17 @@ int sweep_command(const CommandContext& context) {
     if (interactive) fmt::print(*context.err, "\r  {:>6}/{} points", done, points);
   });
   if (interactive) fmt::print(*context.err, "\n");
+  return rows;
+}
 
-  // Everything the rows depend on, and nothing else (no thread count, no time).
+// The table's comment header: everything the rows depend on, and nothing else (no thread count,
+// no time), then the caller's lines and the options as config lines.
+std::vector<std::string> sweep_comments(const CommandContext& context, const po::variables_map& vm,
+                                        const po::options_description& configurable,
+                                        const FlightSetup& flight, const SweepSettings& settings,
+                                        const std::vector<std::string>& extra_comments) {
+  const std::size_t points = settings.grid.size();
+  const int scenarios = settings.scenarios.total(settings.stream);
   std::string axes;
   for (const SweepAxis& a : settings.grid.axes()) {
     axes += fmt::format("{}{}{}", axes.empty() ? "" : " x ", a.spec, a.log ? " (log)" : "");
@@ -246,16 +148,21 @@ int sweep_command(const CommandContext& context) {
     end = config.find('\n', start);
     comments.push_back("config " + config.substr(start, end - start));
   }
-  refuse_a_folder_in_use(out);  // A run that took the folder while the sweep flew.
-  write_file_atomically(out, sweep_csv(settings, rows, comments));
+  return comments;
+}
 
+// The end-of-run report on `out`: the flights and failures, the lowest-cost row and the file.
+void print_sweep_summary(std::ostream& out, const SweepSettings& settings,
+                         const std::vector<SweepRow>& rows, const std::string& path) {
+  const std::size_t points = settings.grid.size();
+  const int scenarios = settings.scenarios.total(settings.stream);
   std::size_t best = 0, failed = 0;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     if (rows[i].total_cost() < rows[best].total_cost()) best = i;
     failed += rows[i].failed_flights;
   }
-  fmt::print(*context.out, "swept {} points x {} scenario{} = {} flights; {} failed\n", points,
-             scenarios, scenarios > 1 ? "s" : "", points * scenarios, failed);
+  fmt::print(out, "swept {} points x {} scenario{} = {} flights; {} failed\n", points, scenarios,
+             scenarios > 1 ? "s" : "", points * scenarios, failed);
   const std::size_t best_point = settings.per_scenario ? best / scenarios : best;
   std::string best_values;
   const std::vector<std::size_t> c = settings.grid.coordinates(best_point);
@@ -264,8 +171,38 @@ int sweep_command(const CommandContext& context) {
                                settings.grid.axes()[a].labels[c[a]]);
   }
   if (settings.per_scenario) best_values += fmt::format(", scenario {}", rows[best].scenario_index);
-  fmt::print(*context.out, "lowest cost {:.5g} at point {} ({})\nwrote {}\n",
-             rows[best].total_cost(), best_point, best_values, out);
+  fmt::print(out, "lowest cost {:.5g} at point {} ({})\nwrote {}\n", rows[best].total_cost(),
+             best_point, best_values, path);
+}
+
+}  // namespace
+
+int sweep_command(const CommandContext& context) {
+  const po::options_description cli = sweep_cli_options();
+  const po::options_description configurable = sweep_configurable_options();
+  const po::variables_map vm = parse_arguments(context.args, cli, configurable);
+  if (vm.count("help")) {
+    *context.out << kDescription << '\n'
+                 << cli << '\n'
+                 << configurable << '\n'
+                 << trajectory_specs_help();
+    return 0;
+  }
+  const SweepJob job = read_sweep_job(vm);
+  note_variables_without_effect(*context.err, job.flight, job.settings);
+  create_output_folder(job.out);
+
+  // A second sweep into the same table is refused while this one flies.
+  check_output_file("out", job.out, vm["overwrite"].as<bool>());
+  std::optional<RunLock> lock;
+  if (!is_device(job.out)) lock.emplace(file_lock_path(job.out), job.out, "sweep", *context.err);
+
+  const std::vector<SweepRow> rows = fly_with_progress(context, job.settings, job.threads);
+  const std::vector<std::string> comments =
+      sweep_comments(context, vm, configurable, job.flight, job.settings, job.extra_comments);
+  refuse_a_folder_in_use(job.out);  // A run that took the folder while the sweep flew.
+  write_file_atomically(job.out, sweep_csv(job.settings, rows, comments));
+  print_sweep_summary(*context.out, job.settings, rows, job.out);
   return 0;
 }
 
