@@ -46,6 +46,7 @@ add_library(quadtune_cli
   ${CMAKE_CURRENT_BINARY_DIR}/tune_presets.cc
   tune_preset.cc
   bench_command.cc
+  bench_report.cc
   bench_python.cc
   commands.cc
   controller_options.cc

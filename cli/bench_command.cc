@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
-#include <limits>
 #include <optional>
 #include <string>
 
@@ -11,50 +10,18 @@
 #include <fmt/ostream.h>
 
 #include "bench/controller_rollouts.h"
-#include "bench/phase_split.h"
 #include "bench/throughput.h"
 #include "cli/bench_python.h"
+#include "cli/bench_report.h"
 #include "cli/commands.h"
-#include "cli/json.h"
 #include "cli/option_parsing.h"
 #include "cli/tune_job.h"
-#include "core/build_info.h"
 #include "sim/rollout.h"
 #include "tuner/tune.h"
 
 namespace quadtune {
 
 namespace {
-
-// A figure not measured: null in the JSON (a NaN, which JSON cannot hold).
-constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
-
-// {"seed": {"rollout_ms_crazys": ..., "over_seed_crazys": 1, ...}, "sigmoid": {...}, ...}
-std::string controllers_json(const std::vector<ControllerRolloutTimes>& laws) {
-  JsonObject json;
-  for (const ControllerRolloutTimes& t : laws) {
-    JsonObject law;
-    law.add("rollout_ms_crazys", t.rollout_ms_crazys)
-        .add("rollout_ms_design", t.rollout_ms_design)
-        .add("over_seed_crazys", t.over_seed_crazys)
-        .add("over_seed_design", t.over_seed_design);
-    json.add_raw(to_string(t.controller), law.str(false));
-  }
-  return json.str(false);
-}
-
-void print_controllers(std::ostream& out, const std::vector<ControllerRolloutTimes>& laws,
-                       int repetitions) {
-  fmt::print(out,
-             "laws of --controller, batch rollout with their default gains (ms, and the median "
-             "over {} repetitions of the ratio to the seed's law in the same repetition):\n",
-             repetitions);
-  for (const ControllerRolloutTimes& t : laws) {
-    fmt::print(out, "  {:<15} crazys {:6.2f} ms ({:.3f}x)   design {:6.2f} ms ({:.3f}x)\n",
-               to_string(t.controller), t.rollout_ms_crazys, t.over_seed_crazys,
-               t.rollout_ms_design, t.over_seed_design);
-  }
-}
 
 // The parts of a bench run: the laws of --controller, run_benchmarks' parts, the default tune.
 constexpr int kBenchParts = kBenchmarkParts + 3;
@@ -119,19 +86,11 @@ double time_default_tune(double fraction, int threads) {
   return seconds * static_cast<double>(whole) / static_cast<double>(job.settings.budget_rollouts);
 }
 
-}  // namespace
-
-int bench_command(const CommandContext& context) {
-  po::options_description cli("bench");
+// The options a config file may give too, defaulting to BenchSettings'.
+po::options_description bench_options() {
   po::options_description options("Benchmark");
   const BenchSettings defaults;
   // clang-format off
-  cli.add_options()
-    ("help,h", "show this help")
-    ("config", text_list(), "INI file with any bench option")
-    ("json", switch_value(), "print one JSON object instead of a table")
-    ("controllers-only", switch_value(),
-     "time the laws of --controller against the seed's only (the 'controllers' figures)");
   options.add_options()
     ("repetitions", integer(1, 1000)->default_value(defaults.repetitions),
      "timings per figure (the median is reported)")
@@ -149,6 +108,46 @@ int bench_command(const CommandContext& context) {
      "share of the robust tune (16 plants x 3000 candidates, 2 threads) that is timed and "
      "scaled to the whole");
   // clang-format on
+  return options;
+}
+
+// The settings of run_benchmarks `vm` gives (the options were range-checked as they were parsed).
+BenchSettings read_bench_settings(const po::variables_map& vm) {
+  BenchSettings s;
+  s.repetitions = vm["repetitions"].as<int>();
+  s.tune_evaluations = vm["tune-evaluations"].as<long>();
+  s.tune_scenarios = vm["tune-scenarios"].as<int>();
+  s.scaling_pairs = vm["scaling-pairs"].as<int>();
+  s.robust_tune_fraction = vm["robust-tune-fraction"].as<double>();
+  return s;
+}
+
+// Times what follows the laws of --controller into `f`: run_benchmarks' parts, the default tune
+// on `default_fraction` of its budget and Python's Problem.evaluate, each part shown on `line`
+// when there is one.
+void time_the_rest(const BenchSettings& s, double default_fraction,
+                   std::optional<BenchProgressLine>& line, BenchFigures& f) {
+  f.report = run_benchmarks(s);
+  f.default_tune_fraction = default_fraction;
+  if (line) line->show({"the default tune", 0, 1});
+  f.default_tune_s = time_default_tune(default_fraction, 2);
+  if (line) line->show({"Python's Problem.evaluate", 0, 1});
+  f.python = time_python_evaluate(64, s.repetitions, 2);
+}
+
+}  // namespace
+
+int bench_command(const CommandContext& context) {
+  po::options_description cli("bench");
+  // clang-format off
+  cli.add_options()
+    ("help,h", "show this help")
+    ("config", text_list(), "INI file with any bench option")
+    ("json", switch_value(), "print one JSON object instead of a table")
+    ("controllers-only", switch_value(),
+     "time the laws of --controller against the seed's only (the 'controllers' figures)");
+  // clang-format on
+  const po::options_description options = bench_options();
   const po::variables_map vm = parse_arguments(context.args, cli, options);
   if (vm.count("help")) {
     *context.out
@@ -157,13 +156,9 @@ int bench_command(const CommandContext& context) {
         << options << '\n';
     return 0;
   }
-  BenchSettings s;
-  s.repetitions = vm["repetitions"].as<int>();
-  s.tune_evaluations = vm["tune-evaluations"].as<long>();
-  s.tune_scenarios = vm["tune-scenarios"].as<int>();
-  s.scaling_pairs = vm["scaling-pairs"].as<int>();
-  s.robust_tune_fraction = vm["robust-tune-fraction"].as<double>();
+  BenchSettings s = read_bench_settings(vm);
   const bool controllers_only = vm["controllers-only"].as<bool>();
+  const bool json = vm["json"].as<bool>();
   std::optional<BenchProgressLine> line;
   if (context.shows_progress_line() && !controllers_only) {
     line.emplace(*context.err);
@@ -171,160 +166,23 @@ int bench_command(const CommandContext& context) {
   }
   if (line) line->show({"laws of --controller", 0, 0});
 
-  const std::vector<ControllerRolloutTimes> laws =
-      time_controller_rollouts(s.repetitions, s.batch_flights);
+  BenchFigures f;
+  f.laws = time_controller_rollouts(s.repetitions, s.batch_flights);
   if (controllers_only) {
-    if (vm["json"].as<bool>()) {
-      JsonObject json;
-      json.add_raw("controllers", controllers_json(laws))
-          .add("batch_width", static_cast<std::int64_t>(batch_width()))
-          .add("repetitions", s.repetitions)
-          .add("revision", kGitRevision);
-      *context.out << json.str() << '\n';
+    if (json) {
+      *context.out << controllers_only_json(f.laws, s.repetitions) << '\n';
     } else {
-      print_controllers(*context.out, laws, s.repetitions);
+      print_controllers(*context.out, f.laws, s.repetitions);
     }
     return 0;
   }
-  const BenchReport r = run_benchmarks(s);
-  const double default_fraction = vm["default-tune-fraction"].as<double>();
-  if (line) line->show({"the default tune", 0, 1});
-  const double default_tune_s = time_default_tune(default_fraction, 2);
-  if (line) line->show({"Python's Problem.evaluate", 0, 1});
-  const PythonEvaluateTiming python = time_python_evaluate(64, s.repetitions, 2);
+  time_the_rest(s, vm["default-tune-fraction"].as<double>(), line, f);
   line.reset();  // Ends the progress line before the report.
-
-  const double gazebo_ms = 65000.0;  // Gazebo flies the 65 s trajectory in real time.
-  const PhaseTimes& p = r.phases;
-  if (vm["json"].as<bool>()) {
-    JsonObject json;
-    json.add("steps_per_second_crazys", r.steps_per_second_crazys)
-        .add("steps_per_second_design", r.steps_per_second_design)
-        .add("rollout_ms_crazys", r.rollout_ms_crazys)
-        .add("rollout_ms_design", r.rollout_ms_design)
-        .add("rollout_ms_crazys_noisy", r.rollout_ms_crazys_noisy)
-        .add("noisy_over_bare_crazys", r.rollout_ms_crazys_noisy / r.rollout_ms_crazys)
-        .add("rollout_ms_crazys_noisy_own_seeds", r.rollout_ms_crazys_noisy_own_seeds)
-        .add("noisy_own_seeds_over_bare_crazys",
-             r.rollout_ms_crazys_noisy_own_seeds / r.rollout_ms_crazys)
-        .add("steps_per_second_crazys_scalar", r.steps_per_second_crazys_scalar)
-        .add("steps_per_second_design_scalar", r.steps_per_second_design_scalar)
-        .add("rollout_ms_crazys_scalar", r.rollout_ms_crazys_scalar)
-        .add("rollout_ms_design_scalar", r.rollout_ms_design_scalar)
-        .add("rollout_ms_design_reference", r.rollout_ms_design_reference)
-        .add("design_speedup_over_reference", r.rollout_ms_design_reference / r.rollout_ms_design)
-        .add("rollout_ms_design_reference_native", r.rollout_ms_design_reference_native)
-        .add("crazys_over_reference", r.rollout_ms_crazys / r.rollout_ms_design_reference)
-        .add("design_over_reference", r.rollout_ms_design / r.rollout_ms_design_reference)
-        .add("crazys_over_reference_native",
-             r.rollout_ms_crazys / r.rollout_ms_design_reference_native)
-        .add("design_over_reference_native",
-             r.rollout_ms_design / r.rollout_ms_design_reference_native)
-        .add("phase_ms_plant", p.plant_ms)
-        .add("phase_ms_odometry", p.odometry_ms)
-        .add("phase_ms_controller", p.controller_ms)
-        .add("phase_ms_noise", p.noise_ms)
-        .add("phase_ms_metrics", p.metrics_ms)
-        .add("phase_ms_rest", loop_rest_ms(p, r.rollout_ms_crazys_noisy))
-        .add("gazebo_speedup_crazys", gazebo_ms / r.rollout_ms_crazys)
-        .add("tune_evals_per_second_1t", r.tune_evals_per_second_1t)
-        .add("tune_evals_per_second_2t", r.tune_evals_per_second_2t)
-        .add("tune_scaling_2t", r.tune_scaling_2t)
-        .add("tune_scaling_2t_min", r.tune_scaling_2t_min)
-        .add("tune_scaling_2t_cpu", r.tune_scaling_2t_cpu)
-        .add("tune_cpu_share_2t", r.tune_cpu_share_2t)
-        .add("tune_evals_per_second_2t_one_refine_run", r.tune_evals_per_second_2t_one_refine_run)
-        .add("tune_scaling_2t_one_refine_run", r.tune_scaling_2t_one_refine_run)
-        .add("tune_scaling_2t_one_refine_run_min", r.tune_scaling_2t_one_refine_run_min)
-        .add("tune_evals_per_second_2t_cmaes_refine", r.tune_evals_per_second_2t_cmaes_refine)
-        .add("tune_scaling_2t_cmaes_refine", r.tune_scaling_2t_cmaes_refine)
-        .add("tune_scaling_2t_cmaes_refine_min", r.tune_scaling_2t_cmaes_refine_min)
-        .add("tune_scenarios", s.tune_scenarios)
-        .add("robust_tune_s", r.robust_tune_s)
-        .add("robust_tune_fraction", s.robust_tune_fraction)
-        .add("default_tune_s", default_tune_s)
-        .add("default_tune_fraction", default_fraction)
-        .add("native_evaluate_ms", python.native_ms)
-        .add("python_evaluate_ms", python.measured ? python.python_ms : kNotMeasured)
-        .add("python_evaluate_over_native",
-             python.measured ? python.python_over_native() : kNotMeasured)
-        .add("peak_memory_mb", r.peak_memory_mb)
-        .add_raw("controllers", controllers_json(laws))
-        .add("batch_width", static_cast<std::int64_t>(batch_width()))
-        .add("repetitions", s.repetitions)
-        .add("revision", kGitRevision);
-    *context.out << json.str() << '\n';
-    return 0;
-  }
-  fmt::print(
-      *context.out,
-      "65 s flights (the handout's trajectory, without the 5 s hold of simulate and tune), 1 kHz "
-      "control, 1 ms RK4; median of {} timings, one thread, batches of {}\n",
-      s.repetitions, batch_width());
-  fmt::print(*context.out,
-             "  crazys  batch {:7.2f} ms ({:5.1f} M steps/s)   alone {:7.2f} ms   {:.0f}x Gazebo\n",
-             r.rollout_ms_crazys, r.steps_per_second_crazys / 1e6, r.rollout_ms_crazys_scalar,
-             gazebo_ms / r.rollout_ms_crazys);
-  fmt::print(*context.out,
-             "  crazys with a tune's odometry noise, batch {:7.2f} ms ({:.2f}x the bare flight); "
-             "each flight its own noise seed {:.2f} ms ({:.2f}x)\n",
-             r.rollout_ms_crazys_noisy, r.rollout_ms_crazys_noisy / r.rollout_ms_crazys,
-             r.rollout_ms_crazys_noisy_own_seeds,
-             r.rollout_ms_crazys_noisy_own_seeds / r.rollout_ms_crazys);
-  fmt::print(*context.out, "  design  batch {:7.2f} ms ({:5.1f} M steps/s)   alone {:7.2f} ms\n",
-             r.rollout_ms_design, r.steps_per_second_design / 1e6, r.rollout_ms_design_scalar);
-  fmt::print(
-      *context.out,
-      "  straightforward design flight (reference) {:.2f} ms with our flags, {:.2f} ms with -O3 "
-      "-march=native\n",
-      r.rollout_ms_design_reference, r.rollout_ms_design_reference_native);
-  fmt::print(*context.out,
-             "  batch against the reference: crazys {:.3f}x its time ({:.3f}x the native build's), "
-             "design {:.3f}x ({:.3f}x)\n",
-             r.rollout_ms_crazys / r.rollout_ms_design_reference,
-             r.rollout_ms_crazys / r.rollout_ms_design_reference_native,
-             r.rollout_ms_design / r.rollout_ms_design_reference,
-             r.rollout_ms_design / r.rollout_ms_design_reference_native);
-  fmt::print(*context.out,
-             "noisy crazys batch rollout by phase, each timed alone on the flight's inputs (ms):\n"
-             "  {}\n",
-             phase_line(p, r.rollout_ms_crazys_noisy));
-  fmt::print(
-      *context.out,
-      "tune ({} scenario{}): {:.1f} evaluations/s on 1 thread, {:.1f} on 2; scaling {:.2f}x "
-      "(median of {} adjacent pairs, lowest {:.2f}x; {:.2f}x by CPU time, the 2-thread runs got "
-      "{:.0f} % of two cores)\n",
-      s.tune_scenarios, s.tune_scenarios > 1 ? "s" : "", r.tune_evals_per_second_1t,
-      r.tune_evals_per_second_2t, r.tune_scaling_2t, s.scaling_pairs, r.tune_scaling_2t_min,
-      r.tune_scaling_2t_cpu, 100.0 * r.tune_cpu_share_2t);
-  fmt::print(*context.out,
-             "  with the Sbplx refinement in one run (--refine-runs 1): {:.1f} evaluations/s on 2 "
-             "threads; scaling {:.2f}x (lowest {:.2f}x)\n",
-             r.tune_evals_per_second_2t_one_refine_run, r.tune_scaling_2t_one_refine_run,
-             r.tune_scaling_2t_one_refine_run_min);
-  fmt::print(*context.out,
-             "  with the CMA-ES refinement (--refine cmaes): {:.1f} evaluations/s on 2 threads; "
-             "scaling {:.2f}x (lowest {:.2f}x)\n",
-             r.tune_evals_per_second_2t_cmaes_refine, r.tune_scaling_2t_cmaes_refine,
-             r.tune_scaling_2t_cmaes_refine_min);
-  fmt::print(*context.out,
-             "robust tune, {} plants x {} candidates on 2 threads: {:.1f} s ({:g} of it timed)\n",
-             kRobustTuneScenarios, kRobustTuneCandidates, r.robust_tune_s, s.robust_tune_fraction);
-  fmt::print(*context.out,
-             "default tune (quadtune tune, the robust preset) on 2 threads: {:.0f} s, its search "
-             "and refinement scaled from {:g} of the budget (the validation's flights besides)\n",
-             default_tune_s, default_fraction);
-  if (python.measured) {
-    fmt::print(
-        *context.out,
-        "Python: quadtune.Problem.evaluate on 64 candidates x 8 plants, 2 threads, {:.1f} ms a "
-        "call, {:.1f} ms of it tune's Evaluator ({:.3f}x, the median of the calls' ratios)\n",
-        python.python_ms, python.native_ms, python.python_over_native());
+  if (json) {
+    *context.out << bench_json(s, f) << '\n';
   } else {
-    fmt::print(*context.out, "Python: Problem.evaluate not measured ({})\n", python.note);
+    print_bench_table(*context.out, s, f);
   }
-  print_controllers(*context.out, laws, s.repetitions);
-  fmt::print(*context.out, "peak memory {:.1f} MB\n", r.peak_memory_mb);
   return 0;
 }
 
