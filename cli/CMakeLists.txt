@@ -57,6 +57,7 @@ add_library(quadtune_cli
   front_plot.cc
   gains_export.cc
   identify_command.cc
+  identify_job.cc
   identify_report.cc
   json.cc
   option_parsing.cc

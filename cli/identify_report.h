@@ -1,10 +1,13 @@
-// The page of an identify fit: one self-contained HTML file (figures inline, no network) that a
-// person opens in a browser. It shows what was fitted and how the fit ended, the model
-// mismatches and what the flight cannot identify, the record (path, altitude and attitude, rotor
-// speeds and commands), each window's prediction error with the start plant and with the fitted
-// one, the parameters with their standard deviations, the residuals against the noise the record
-// shows, and the commands that go on from the fit; drawn by scripts/identify_report.py
-// (cli/python_script.h) with matplotlib.
+// The report of an identify fit, in three forms: the text identify prints, one JSON object
+// (--json, and the page's data) and the page.
+//
+// The page is one self-contained HTML file (figures inline, no network) that a person opens in a
+// browser. It shows what was fitted and how the fit ended, the model mismatches and what the
+// flight cannot identify, the record (path, altitude and attitude, rotor speeds and commands),
+// each window's prediction error with the start plant and with the fitted one, the parameters
+// with their standard deviations, the residuals against the noise the record shows, and the
+// commands that go on from the fit; drawn by scripts/identify_report.py (cli/python_script.h)
+// with matplotlib.
 #pragma once
 
 #include <cstddef>
@@ -19,6 +22,13 @@ namespace quadtune {
 
 // The script's text.
 const char* identify_report_script();
+
+// `report`, the fit of the record read from `source` starting at the plant named `plant_name`:
+// as lines of text, and as one JSON object (with a final newline) that the page reads too.
+std::string identify_report_text(const IdentifyReport& report, const std::string& source,
+                                 const std::string& plant_name);
+std::string identify_report_json(const IdentifyReport& report, const std::string& source,
+                                 const std::string& plant_name);
 
 struct IdentifyPage {
   std::string fit_json;         // The fit as `identify --json` prints it.
