@@ -86,6 +86,118 @@ std::string free_problem(const std::string& list) {
   return any ? "" : kAllowed;
 }
 
+// Throws UsageError(message) unless `ok`.
+void require(bool ok, const std::string& message) {
+  if (!ok) throw UsageError(message);
+}
+
+// --out, --threads and the test options, into `job`.
+void read_run_options(const po::variables_map& vm, TuneJob& job) {
+  job.out = vm["out"].as<std::string>();
+  require(!job.out.empty(), "option 'out' = '': must be a folder name");
+  while (job.out.size() > 1 && job.out.back() == '/') job.out.pop_back();
+  job.threads = vm["threads"].as<int>();
+  require(job.threads >= 1 && job.threads <= kMaxThreads,
+          fmt::format("option 'threads' = {}: must be an integer in [1, {}]", job.threads,
+                      kMaxThreads));
+  if (vm.count("checkpoint-seconds"))
+    job.checkpoint_seconds = vm["checkpoint-seconds"].as<double>();
+  if (vm.count("test-interrupt-after")) job.interrupt_after = vm["test-interrupt-after"].as<long>();
+}
+
+// The training problem of `job`'s flight on the plants `scenarios` draws from its seed: the
+// plants, their trajectories, the cost and the noise streams.
+void read_training_problem(const po::variables_map& vm, const ScenarioSetOptions& scenarios,
+                           TuneJob& job) {
+  TuningProblem& p = job.problem;
+  p.model = job.flight.model;
+  p.trajectory = *job.flight.trajectory;
+  p.options = job.flight.options;
+  p.crazys = job.flight.crazys;
+  p.plant_vehicle = job.flight.plant_vehicle;
+  const ScenarioSet set =
+      scenarios.make(job.flight.scenario, job.settings.seed, ScenarioStream::kTraining);
+  p.scenarios = set.scenarios;
+  job.scenario_trajectory_specs = set.trajectories;
+  if (set.any_trajectory()) {
+    for (const std::string& spec : set.trajectories) {
+      p.scenario_trajectories.push_back(scenario_trajectory(p.trajectory, spec));
+      const QuinticTrajectory& t = p.scenario_trajectories.back();
+      require(t.end_time() + p.options.hold_s <= kMaxFlightSeconds,
+              fmt::format("option 'trajectory-families': the trajectory {} drawn for a training "
+                          "plant lasts {} s with the hold: at most {} s",
+                          quote(spec), t.end_time() + p.options.hold_s, kMaxFlightSeconds));
+    }
+  }
+  job.reference_scales = vm["tracking-scales"].as<std::string>() == "reference";
+  p.weights = read_cost_weights(vm);
+  p.aggregate = scenarios.aggregate;
+  p.cvar_alpha = scenarios.cvar_alpha;
+  const std::string streams = vm["noise-streams"].as<std::string>();
+  if (streams == "common") {
+    p.streams = NoiseStreams::kCommon;
+  } else if (streams == "per-candidate") {
+    p.streams = NoiseStreams::kPerCandidate;
+  } else {
+    throw UsageError(fmt::format("option 'noise-streams' = {}: must be 'common' or 'per-candidate'",
+                                 quote(streams)));
+  }
+}
+
+// --bounds over the default bounds of `controller`; throws UsageError for a malformed entry or a
+// gain given twice.
+GainBounds read_bounds(const po::variables_map& vm, ControllerKind controller) {
+  GainBounds bounds = default_gain_bounds(controller);
+  if (vm.count("bounds")) {
+    std::vector<std::string> seen;
+    for (const std::string& entry : vm["bounds"].as<std::vector<std::string>>()) {
+      const std::string problem = bound_problem(entry);
+      require(problem.empty(), fmt::format("option 'bounds' = {}: {}", quote(entry), problem));
+      const std::string name = entry.substr(0, entry.find('='));
+      require(std::find(seen.begin(), seen.end(), name) == seen.end(),
+              fmt::format("option 'bounds' = {}: {} has bounds already: give each "
+                          "gain's bounds once",
+                          quote(entry), name));
+      seen.push_back(name);
+      try {
+        apply_bound_override(entry, bounds);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(fmt::format("option 'bounds' = {}: {}", quote(entry), e.what()));
+      }
+    }
+  }
+  return bounds;
+}
+
+// --free and --no-ties, into `job`; throws UsageError when nothing is left to search.
+void read_searched_gains(const po::variables_map& vm, ControllerKind controller, TuneJob& job) {
+  const std::string free = vm["free"].as<std::string>();
+  try {
+    job.free = parse_free_gains(free, controller);
+  } catch (const std::invalid_argument& e) {
+    const std::string problem = free_problem(free);
+    throw UsageError(
+        fmt::format("option 'free' = {}: {}", quote(free), problem.empty() ? e.what() : problem));
+  }
+  job.ties = !vm["no-ties"].as<bool>();
+  bool any_searched = false;
+  const auto names = gain_names(controller);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const bool extra_pitch =
+        i >= kGainCount && extra_gain_specs(controller)[i - kGainCount].law == 2;
+    const std::string_view name = names[i];
+    const bool follows_roll =
+        job.ties && (name == "k3" || name == "lambda3" || name == "b3" || extra_pitch);
+    any_searched = any_searched || (job.free[i] && !follows_roll);
+  }
+  if (!any_searched) {
+    throw UsageError(fmt::format(
+        "option 'free' = {}: names only pitch gains, which follow the roll gains while roll and "
+        "pitch are tied; name k2, lambda2 or b2 instead, or give --no-ties",
+        quote(free)));
+  }
+}
+
 }  // namespace
 
 po::options_description run_cli_options(const std::string& command,
@@ -212,106 +324,18 @@ po::options_description tune_configurable_options() {
 TuneJob read_gain_job(const po::variables_map& vm) {
   // Every value below was range-checked as it was parsed; these checks repeat the ranges for
   // callers that fill `vm` another way, and add the checks across options.
-  auto require = [](bool ok, const std::string& message) {
-    if (!ok) throw UsageError(message);
-  };
   TuneJob job;
   job.flight = read_flight_setup(vm);
-  job.out = vm["out"].as<std::string>();
-  require(!job.out.empty(), "option 'out' = '': must be a folder name");
-  while (job.out.size() > 1 && job.out.back() == '/') job.out.pop_back();
-  job.threads = vm["threads"].as<int>();
-  require(job.threads >= 1 && job.threads <= kMaxThreads,
-          fmt::format("option 'threads' = {}: must be an integer in [1, {}]", job.threads,
-                      kMaxThreads));
-  if (vm.count("checkpoint-seconds"))
-    job.checkpoint_seconds = vm["checkpoint-seconds"].as<double>();
-  if (vm.count("test-interrupt-after")) job.interrupt_after = vm["test-interrupt-after"].as<long>();
-
+  read_run_options(vm, job);
   job.settings.seed = job.flight.scenario.seed;
   const ScenarioSetOptions scenarios = read_scenario_set_options(vm);
   job.scenario_count = scenarios.count;
   job.scenario_set = scenarios;
   job.validation_plants = vm["validation-plants"].as<int>();
-  TuningProblem& p = job.problem;
-  p.model = job.flight.model;
-  p.trajectory = *job.flight.trajectory;
-  p.options = job.flight.options;
-  p.crazys = job.flight.crazys;
-  p.plant_vehicle = job.flight.plant_vehicle;
-  const ScenarioSet set =
-      scenarios.make(job.flight.scenario, job.settings.seed, ScenarioStream::kTraining);
-  p.scenarios = set.scenarios;
-  job.scenario_trajectory_specs = set.trajectories;
-  if (set.any_trajectory()) {
-    for (const std::string& spec : set.trajectories) {
-      p.scenario_trajectories.push_back(scenario_trajectory(p.trajectory, spec));
-      const QuinticTrajectory& t = p.scenario_trajectories.back();
-      require(t.end_time() + p.options.hold_s <= kMaxFlightSeconds,
-              fmt::format("option 'trajectory-families': the trajectory {} drawn for a training "
-                          "plant lasts {} s with the hold: at most {} s",
-                          quote(spec), t.end_time() + p.options.hold_s, kMaxFlightSeconds));
-    }
-  }
-  job.reference_scales = vm["tracking-scales"].as<std::string>() == "reference";
-  p.weights = read_cost_weights(vm);
-  p.aggregate = scenarios.aggregate;
-  p.cvar_alpha = scenarios.cvar_alpha;
-  const std::string streams = vm["noise-streams"].as<std::string>();
-  if (streams == "common") {
-    p.streams = NoiseStreams::kCommon;
-  } else if (streams == "per-candidate") {
-    p.streams = NoiseStreams::kPerCandidate;
-  } else {
-    throw UsageError(fmt::format("option 'noise-streams' = {}: must be 'common' or 'per-candidate'",
-                                 quote(streams)));
-  }
-
+  read_training_problem(vm, scenarios, job);
   const ControllerKind controller = job.flight.gains.controller;
-  job.bounds = default_gain_bounds(controller);
-  if (vm.count("bounds")) {
-    std::vector<std::string> seen;
-    for (const std::string& entry : vm["bounds"].as<std::vector<std::string>>()) {
-      const std::string problem = bound_problem(entry);
-      require(problem.empty(), fmt::format("option 'bounds' = {}: {}", quote(entry), problem));
-      const std::string name = entry.substr(0, entry.find('='));
-      require(std::find(seen.begin(), seen.end(), name) == seen.end(),
-              fmt::format("option 'bounds' = {}: {} has bounds already: give each "
-                          "gain's bounds once",
-                          quote(entry), name));
-      seen.push_back(name);
-      try {
-        apply_bound_override(entry, job.bounds);
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(fmt::format("option 'bounds' = {}: {}", quote(entry), e.what()));
-      }
-    }
-  }
-  const std::string free = vm["free"].as<std::string>();
-  try {
-    job.free = parse_free_gains(free, controller);
-  } catch (const std::invalid_argument& e) {
-    const std::string problem = free_problem(free);
-    throw UsageError(
-        fmt::format("option 'free' = {}: {}", quote(free), problem.empty() ? e.what() : problem));
-  }
-  job.ties = !vm["no-ties"].as<bool>();
-  bool any_searched = false;
-  const auto names = gain_names(controller);
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    const bool extra_pitch =
-        i >= kGainCount && extra_gain_specs(controller)[i - kGainCount].law == 2;
-    const std::string_view name = names[i];
-    const bool follows_roll =
-        job.ties && (name == "k3" || name == "lambda3" || name == "b3" || extra_pitch);
-    any_searched = any_searched || (job.free[i] && !follows_roll);
-  }
-  if (!any_searched) {
-    throw UsageError(fmt::format(
-        "option 'free' = {}: names only pitch gains, which follow the roll gains while roll and "
-        "pitch are tied; name k2, lambda2 or b2 instead, or give --no-ties",
-        quote(free)));
-  }
+  job.bounds = read_bounds(vm, controller);
+  read_searched_gains(vm, controller, job);
   make_search_space(job);  // Checks the start gains against the bounds.
   return job;
 }
@@ -333,9 +357,6 @@ void set_reference_scales(TuneJob& job) {
 }
 
 TuneJob read_job(const po::variables_map& vm) {
-  auto require = [](bool ok, const std::string& message) {
-    if (!ok) throw UsageError(message);
-  };
   TuneJob job = read_gain_job(vm);
   TuneSettings& t = job.settings;
   t.algorithm = vm["algo"].as<std::string>();
