@@ -46,8 +46,8 @@ add_library(quadtune_cli
   ${CMAKE_CURRENT_BINARY_DIR}/tune_presets.cc
   tune_preset.cc
   bench_command.cc
-  bench_report.cc
   bench_python.cc
+  bench_report.cc
   commands.cc
   controller_options.cc
   cost_options.cc
@@ -55,6 +55,7 @@ add_library(quadtune_cli
   flight_json.cc
   flight_options.cc
   front_plot.cc
+  front_table.cc
   gains_export.cc
   identify_command.cc
   identify_job.cc
@@ -81,8 +82,8 @@ add_library(quadtune_cli
   simulate_command.cc
   stop_signal.cc
   sweep_command.cc
-  sweep_job.cc
   sweep_grid.cc
+  sweep_job.cc
   sweep_table.cc
   tune_command.cc
   tune_job.cc

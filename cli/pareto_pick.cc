@@ -1,11 +1,8 @@
 #include "cli/pareto_pick.h"
 
-#include <charconv>
 #include <cmath>
 #include <fstream>
-#include <functional>
 #include <limits>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -28,26 +25,6 @@ std::vector<std::string> prefer_words() {
   return words;
 }
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream in(line);
-  for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
-
-// Whether `text` is a number as from_chars reads one ("nan" and "inf" are, unlike
-// parse_number).
-bool parse_any_number(const std::string& text, double& value) {
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  return !text.empty() && ec == std::errc() && ptr == text.data() + text.size();
-}
-
-double number_or_nan(const std::string& text) {
-  double v = 0.0;
-  return parse_any_number(text, v) ? v : std::numeric_limits<double>::quiet_NaN();
-}
-
 }  // namespace
 
 po::options_description pareto_pick_options() {
@@ -66,109 +43,6 @@ po::options_description pareto_pick_options() {
     ("help,h", "show this help");
   // clang-format on
   return d;
-}
-
-int FrontTable::column(const std::string& name) const {
-  for (std::size_t i = 0; i < columns.size(); ++i) {
-    if (columns[i] == name) return static_cast<int>(i);
-  }
-  return -1;
-}
-
-FrontTable read_front_table(const std::string& path, const PickRules& rules) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(fmt::format("cannot read {}", path));
-  FrontTable t;
-  std::vector<long> lines;  // The file's line of each row.
-  std::vector<std::vector<std::string>> texts;
-  std::string line;
-  for (long number = 1; std::getline(in, line); ++number) {
-    if (line.rfind("#", 0) == 0) continue;
-    if (t.columns.empty()) {
-      t.columns = split(line);
-      continue;
-    }
-    std::vector<std::string> fields = split(line);
-    if (fields.size() != t.columns.size()) {
-      throw std::runtime_error(fmt::format("{} line {}: {} fields where the header has {}", path,
-                                           number, fields.size(), t.columns.size()));
-    }
-    std::vector<double> row;
-    for (const std::string& f : fields) row.push_back(number_or_nan(f));
-    t.rows.push_back(std::move(row));
-    texts.push_back(std::move(fields));
-    lines.push_back(number);
-  }
-  if (t.columns.empty()) throw std::runtime_error(fmt::format("{}: no header row", path));
-  if (t.rows.empty()) throw std::runtime_error(fmt::format("{}: no point under its header", path));
-  auto require = [&](const std::string& name) {
-    const int c = t.column(name);
-    if (c < 0) {
-      throw std::runtime_error(
-          fmt::format("{}: no column '{}'; not the front.csv of quadtune pareto", path, name));
-    }
-    return c;
-  };
-  // Each value of column `c` read as a number, then `problem` of it ("" when it is in range).
-  auto check = [&](int c, const std::function<std::string(double)>& problem) {
-    for (std::size_t r = 0; r < t.rows.size(); ++r) {
-      const std::string& text = texts[r][c];
-      double v = 0.0;
-      const std::string why = parse_any_number(text, v) ? problem(v) : "not a number";
-      if (!why.empty()) {
-        throw std::runtime_error(fmt::format("{} line {}, column '{}': {}: {}", path, lines[r],
-                                             t.columns[c], quote(text), why));
-      }
-    }
-  };
-  check(require("index"), [](double v) {
-    return v >= 0.0 && v == std::floor(v) && v < 1e15 ? "" : "must be a whole number >= 0";
-  });
-  std::vector<std::string> metrics = {"rms_position_error_m", "saturation_fraction",
-                                      "chattering_rad_s2"};
-  if (rules.prefer != "knee")
-    metrics.push_back(objective_column(objective_from_name(rules.prefer)));
-  for (const std::string& metric : metrics) {
-    check(require(metric), [](double v) { return v >= 0.0 ? "" : "must be a number >= 0"; });
-  }
-  if (rules.prefer == "knee") {
-    bool any = false;
-    for (std::size_t c = 0; c < t.columns.size(); ++c) {
-      if (t.columns[c].rfind("fitness_", 0) != 0) continue;
-      any = true;
-      check(static_cast<int>(c), [](double v) { return std::isnan(v) ? "must be a number" : ""; });
-    }
-    if (!any) {
-      throw std::runtime_error(fmt::format(
-          "{}: no fitness_ column for the knee; not the front.csv of quadtune pareto", path));
-    }
-  }
-  // The law: the one whose own gains are columns (their names are unique across the laws).
-  ControllerKind law = ControllerKind::kSeed;
-  for (const ControllerKind kind : all_controller_kinds()) {
-    const auto specs = extra_gain_specs(kind);
-    if (specs.empty() || t.column(std::string(specs[0].name)) < 0) continue;
-    if (law != ControllerKind::kSeed) {
-      throw std::runtime_error(fmt::format("{}: columns of the gains of both the {} and the {} law",
-                                           path, to_string(law), to_string(kind)));
-    }
-    law = kind;
-  }
-  const std::vector<std::string_view> names = gain_names(law);
-  std::vector<int> gain_columns;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    gain_columns.push_back(require(std::string(names[i])));
-    check(gain_columns.back(), [&](double v) { return gain_value_problem(law, i, v); });
-  }
-  for (const std::vector<double>& row : t.rows) {
-    Gains gains;
-    gains.controller = law;
-    std::vector<double> values;
-    for (const int c : gain_columns) values.push_back(row[c]);
-    set_gain_values(gains, values);
-    t.gains.push_back(gains);
-  }
-  return t;
 }
 
 int pick_row(const FrontTable& front, const PickRules& rules) {
@@ -239,7 +113,7 @@ int pareto_pick_command(const CommandContext& context) {
                     "folder of quadtune pareto",
                     quote(dir)));
   }
-  const FrontTable front = read_front_table(path, rules);
+  const FrontTable front = read_front_table(path, rules.prefer);
   const int row = pick_row(front, rules);
   if (row < 0) {
     auto lowest = [&](const char* column) {

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/front_table.h"
 #include "cli/option_parsing.h"
-#include "core/gains.h"
 
 namespace quadtune {
 
@@ -24,19 +24,6 @@ struct PickRules {
   double max_chattering_rad_s2 = -1.0;
   std::string prefer = "knee";
 };
-
-// A front.csv read by column name, every column the pick reads checked when it is read.
-struct FrontTable {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;      // Numeric columns (the rest NaN).
-  std::vector<Gains> gains;                   // Each row's gain set, valid (validate()).
-  int column(const std::string& name) const;  // -1 when absent.
-};
-// Throws std::runtime_error naming the file, and the line and column of a value: a column the
-// pick with `rules` reads that is missing (index, the metrics, the fitness, the gains and the
-// law's own), a value there that is not a number, and one outside its range (an index that is not
-// a whole number >= 0, a NaN or negative metric, a NaN fitness, a gain validate() refuses).
-FrontTable read_front_table(const std::string& path, const PickRules& rules);
 
 // The row the rules choose, or -1 when no row is within the bounds.
 int pick_row(const FrontTable& front, const PickRules& rules);
