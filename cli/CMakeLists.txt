@@ -49,6 +49,7 @@ add_library(quadtune_cli
   bench_python.cc
   bench_report.cc
   commands.cc
+  config_files.cc
   controller_options.cc
   cost_options.cc
   export_command.cc
@@ -61,7 +62,9 @@ add_library(quadtune_cli
   identify_job.cc
   identify_report.cc
   json.cc
+  option_errors.cc
   option_parsing.cc
+  option_values.cc
   run_folder.cc
   run_lock.cc
   run_session.cc
