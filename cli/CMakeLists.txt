@@ -55,8 +55,10 @@ add_library(quadtune_cli
   export_command.cc
   flight_json.cc
   flight_options.cc
+  flight_reference.cc
   front_plot.cc
   front_table.cc
+  gain_options.cc
   gains_export.cc
   identify_command.cc
   identify_job.cc

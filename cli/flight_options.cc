@@ -1,22 +1,21 @@
 #include "cli/flight_options.h"
 
-#include <array>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "cli/controller_options.h"
+#include "cli/flight_reference.h"
+#include "cli/gain_options.h"
 #include "cli/plant_file.h"
 #include "cli/structure_options.h"
 #include "cli/usage_error.h"
 #include "core/file_checks.h"
 #include "core/text_fields.h"
 #include "core/trajectory_spec.h"
-#include "core/waypoint_text.h"
 
 namespace quadtune {
 
@@ -24,112 +23,7 @@ namespace {
 
 constexpr double kRadPerDeg = 0.017453292519943295;
 
-po::options_description gain_options() {
-  po::options_description d("Gains (each overrides --gains)");
-  for (const std::string_view name : gain_names()) {
-    const bool boundary_layer = name[0] == 'b';
-    d.add_options()(std::string(name).c_str(),
-                    number(boundary_layer ? Range::above(0.0) : Range::at_least(0.0)),
-                    fmt::format("gain {}", name).c_str());
-  }
-  std::vector<std::string> controllers;
-  for (const ControllerKind kind : all_controller_kinds())
-    controllers.emplace_back(to_string(kind));
-  d.add_options()("controller", one_of(controllers),
-                  "the law on the four surfaces: seed (the default: eqs 10-13), sigmoid (the "
-                  "seed's section VII law), super-twisting, smooth (a smooth saturation); a gains "
-                  "file names its own, which must be this one");
-  d.add(extra_gain_options());
-  d.add(structure_options());
-  return d;
-}
-
-// Why waypoint `k` cannot be a flight's ("" if it can): its time, coordinates and yaw against
-// the limits of waypoint_limits_problem.
-std::string waypoint_problem(const Waypoint& w, std::size_t k) {
-  if (!(w.time_s >= 0.0 && w.time_s <= kMaxFlightSeconds)) {
-    return fmt::format("waypoint {} time {} s: times must be in [0, {}] s", k, w.time_s,
-                       kMaxFlightSeconds);
-  }
-  for (int i = 0; i < 3; ++i) {
-    if (!(std::abs(w.position_m[i]) <= kMaxWaypointDistanceM)) {
-      return fmt::format("waypoint {} coordinate {} = {} m: coordinates must be in [-{}, {}] m", k,
-                         "xyz"[i], w.position_m[i], kMaxWaypointDistanceM, kMaxWaypointDistanceM);
-    }
-  }
-  if (!(std::abs(w.yaw_rad) <= kMaxWaypointYawRad)) {
-    return fmt::format("waypoint {} yaw {} rad: yaws must be in [-{}, {}] rad", k, w.yaw_rad,
-                       kMaxWaypointYawRad, kMaxWaypointYawRad);
-  }
-  return "";
-}
-
-// Why `text` is not a list of waypoints ("" if it is one), in the words of an allowed-values
-// message.
-std::string waypoints_problem(const std::string& text, std::vector<Waypoint>* out) {
-  constexpr const char* kForm = "a trajectory is 't,x,y,z[,yaw]; t,x,y,z[,yaw]; ...' (s, m, rad)";
-  std::vector<Waypoint> waypoints;
-  std::stringstream entries(text);
-  std::string entry;
-  while (std::getline(entries, entry, ';')) {
-    if (entry.find_first_not_of(" \t") == std::string::npos) continue;
-    const std::size_t k = waypoints.size();
-    Waypoint w;
-    const std::string problem = parse_waypoint_row(entry, w);
-    if (!problem.empty()) return fmt::format("waypoint {} {}; {}", k, problem, kForm);
-    if (const std::string limits = waypoint_problem(w, k); !limits.empty()) return limits;
-    if (k > 0 && !(w.time_s > waypoints.back().time_s)) {
-      return fmt::format(
-          "waypoint {} time {} s does not come after waypoint {}'s {} s: times must strictly "
-          "increase",
-          k, w.time_s, k - 1, waypoints.back().time_s);
-    }
-    waypoints.push_back(w);
-  }
-  if (waypoints.size() < 2) {
-    return fmt::format("{} waypoint(s) given: at least two are needed; {}", waypoints.size(),
-                       kForm);
-  }
-  if (out != nullptr) *out = std::move(waypoints);
-  return "";
-}
-
-// The trajectory of --trajectory or --waypoints, before --time-scale.
-QuinticTrajectory read_trajectory(const po::variables_map& vm) {
-  if (vm.count("trajectory") && vm.count("waypoints")) {
-    throw UsageError(fmt::format(
-        "options 'trajectory' = {} and 'waypoints' = {} are both given: give a spec or "
-        "waypoints",
-        quote(vm["trajectory"].as<std::string>()), quote(vm["waypoints"].as<std::string>())));
-  }
-  if (vm.count("waypoints")) {
-    try {
-      return QuinticTrajectory(parse_waypoints(vm["waypoints"].as<std::string>()));
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(fmt::format("option 'waypoints': {}", e.what()));
-    }
-  }
-  if (!vm.count("trajectory")) return default_trajectory();
-  const std::string spec = vm["trajectory"].as<std::string>();
-  try {
-    QuinticTrajectory t = trajectory_from_spec(spec);
-    if (const std::string problem = waypoint_limits_problem(t.waypoints()); !problem.empty()) {
-      throw std::invalid_argument(problem);
-    }
-    return t;
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(fmt::format("option 'trajectory' = {}: {}", quote(spec), e.what()));
-  }
-}
-
 }  // namespace
-
-std::string waypoint_limits_problem(const std::vector<Waypoint>& waypoints) {
-  for (std::size_t k = 0; k < waypoints.size(); ++k) {
-    if (std::string problem = waypoint_problem(waypoints[k], k); !problem.empty()) return problem;
-  }
-  return "";
-}
 
 po::options_description flight_options() {
   const OdometryNoise noise;
@@ -263,64 +157,8 @@ std::string trajectory_specs_help() {
   return text;
 }
 
-std::vector<Waypoint> parse_waypoints(const std::string& text) {
-  std::vector<Waypoint> waypoints;
-  const std::string problem = waypoints_problem(text, &waypoints);
-  if (!problem.empty()) {
-    throw UsageError(fmt::format("option 'waypoints' = {}: {}", quote(text), problem));
-  }
-  return waypoints;
-}
-
-Gains read_gains_file(const std::string& path) {
-  po::variables_map vm;
-  parse_config_file(path, gain_options(), vm, "gains file");
-  std::array<double, kGainCount> values{};
-  std::string missing;
-  for (int i = 0; i < kGainCount; ++i) {
-    const std::string name(gain_names()[i]);
-    if (vm.count(name) == 0) {
-      missing += (missing.empty() ? "" : ", ") + name;
-    } else {
-      values[i] = vm[name].as<double>();
-    }
-  }
-  if (!missing.empty()) {
-    throw UsageError(fmt::format("gains file {} lacks {}: a gains file gives all 14 gains",
-                                 quote(path), missing));
-  }
-  Gains gains = Gains::from_array(values);
-  read_extra_gains_from_file(vm, path, gains);
-  gains.structure = read_structure_from_file(vm, path);
-  return gains;
-}
-
-std::string format_gains_ini(const Gains& gains, const std::vector<std::string>& comment_lines) {
-  std::string out;
-  for (const std::string& line : comment_lines) out += "# " + line + "\n";
-  const auto values = gains.to_array();
-  for (int i = 0; i < kGainCount; ++i) out += fmt::format("{} = {}\n", gain_names()[i], values[i]);
-  return out + format_extra_gains_ini(gains) + format_structure_ini(gains.structure);
-}
-
 std::string flight_description(const FlightSetup& setup) {
   return fmt::format("{} flying {}", setup.plant_name, setup.trajectory_name);
-}
-
-std::string published_set_arguments(const po::variables_map& vm) {
-  std::string undo;
-  if (vm.count("controller")) undo += " --controller seed";
-  const auto values = published_gains().to_array();
-  for (int i = 0; i < kGainCount; ++i) {
-    const std::string name(gain_names()[i]);
-    if (vm.count(name)) undo += fmt::format(" --{} {}", name, values[i]);
-  }
-  bool structure_given = vm.count("structure") != 0;
-  for (const auto& [key, value] : structure_field_values(seed_structure())) {
-    structure_given = structure_given || vm.count(key) != 0;
-  }
-  if (structure_given) undo += " " + seed_structure_arguments(vm);
-  return undo.empty() ? "" : "--gains published" + undo;
 }
 
 FlightSetup read_flight_setup(const po::variables_map& vm) {

@@ -66,7 +66,7 @@ const RunFiles& run_files(const std::string& dir) {
 }
 
 // The options after "--gains published" on scenario.ini's line that flies the published set as
-// the run flew it (the seed's law and structure, flight_options.h's published_set_arguments); none
+// the run flew it (the seed's law and structure, gain_options.h's published_set_arguments); none
 // when there is no such line (a run on the seed's design).
 std::vector<std::string> published_set_options_in(const std::string& scenario_text) {
   std::istringstream text(scenario_text);
