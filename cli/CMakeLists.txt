@@ -56,6 +56,7 @@ add_library(quadtune_cli
   flight_json.cc
   flight_options.cc
   flight_reference.cc
+  flight_setup.cc
   front_plot.cc
   front_table.cc
   gain_options.cc
