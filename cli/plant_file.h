@@ -1,5 +1,5 @@
 // Plants as data: every parameter of a simulated plant as `key = value` lines, read like every
-// other input (cli/option_parsing.h: unknown, repeated or out-of-range keys are errors naming the
+// other input (cli/config_files.h: unknown, repeated or out-of-range keys are errors naming the
 // file and the line), and the shipped presets (plants/*.ini, compiled into the binary so that an
 // installed quadtune has them too; they are also installed under share/quadtune/plants).
 //
