@@ -51,11 +51,10 @@ endif()
 if(QUADTUNE_ARCH)
   target_compile_options(quadtune_build_flags INTERFACE -march=${QUADTUNE_ARCH})
 endif()
-# No FMA instructions at all: GCC 12's SLP vectoriser emits vfmaddsub/vfmsubadd for a*b -/+ c*d
-# pairs despite -ffp-contract=off (with AVX-512 even under -mno-fma, whose EVEX forms belong to
-# AVX512F), which made a lone rollout differ in the last bit from the same rollout in a batch
-# (tests/batch_rollout_test.cc caught it). The lane code is vectorised by hand, so GCC's
-# auto-vectorisers are off; tests/no_fma_check.sh checks the binary.
+# No FMA instructions at all, and no auto-vectoriser: GCC's SLP vectoriser emits fused
+# vfmaddsub/vfmsubadd for a*b -/+ c*d pairs despite -ffp-contract=off (with AVX-512 even under
+# -mno-fma), so that a lone rollout and the same rollout in a batch would differ in the last bit.
+# The lane code is vectorised by hand. tests/no_fma_check.sh checks the binary.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   target_compile_options(quadtune_build_flags INTERFACE -mno-fma -fno-tree-vectorize)
   list(APPEND QUADTUNE_DETERMINISM_FLAGS -mno-fma -fno-tree-vectorize)
@@ -94,10 +93,8 @@ find_package(Ceres REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Threads REQUIRED)  # std::thread, in the refinement's lockstep runs.
 # pagmo2 (Debian libpagmo-dev, scripts/setup.sh) runs `quadtune pareto`: required, like NLopt and
-# Ceres, because a command set that depends on what the build machine happened to have would make
-# the README, the tests and the Python module's `run("pareto")` true on some machines only. It is
-# linked by the pareto/ library alone, which the installed package does not export, so projects
-# built on the installed libraries do not need it.
+# Ceres, so that every build has every command the README, the tests and the Python module name.
+# Only the pareto/ library links it.
 find_package(Pagmo 2.18 REQUIRED)
 
 # Python runs the tests of the exports, the module and the examples. Debian's /usr/bin/python3
@@ -176,7 +173,10 @@ add_subdirectory(bench)
 if(quadtune_build_mpi)
   add_subdirectory(cluster)
 endif()
-add_subdirectory(cli)
+add_subdirectory(io)
+add_subdirectory(sweep)
+add_subdirectory(session)
+add_subdirectory(apps/quadtune)
 if(quadtune_build_python)
   add_subdirectory(python)
 endif()

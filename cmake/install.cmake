@@ -1,5 +1,6 @@
-# cmake --install build --prefix P: the quadtune binary (bin/), the libraries core, sim, tuner,
-# identify (tuner/identify/) and pareto (lib/) with their headers as they are included
+# cmake --install build --prefix P: the quadtune binary (bin/), the libraries core, build_info
+# (the revision stamp), sim, tuner, identify (tuner/identify/), pareto, io, sweep and session
+# (lib/) with their headers as they are included
 # ("core/gains.h", under include/quadtune/, so that generic folder names stay out of P/include),
 # the Python module (python/CMakeLists.txt) and a CMake package, so that another project's
 #   find_package(quadtune 0.1 REQUIRED)
@@ -10,18 +11,17 @@
 # the command's bits.
 include(CMakePackageConfigHelpers)
 
-set(quadtune_exported core sim tuner identify pareto)
+set(quadtune_exported core build_info sim tuner identify pareto io sweep session)
 foreach(library ${quadtune_exported})
   set_target_properties(quadtune_${library} PROPERTIES EXPORT_NAME ${library})
   add_library(quadtune::${library} ALIAS quadtune_${library})
 endforeach()
 set_target_properties(quadtune_deterministic PROPERTIES EXPORT_NAME deterministic)
 add_library(quadtune::deterministic ALIAS quadtune_deterministic)
-foreach(folder core sim tuner pareto)
+foreach(folder core sim tuner pareto io sweep session)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/
           DESTINATION ${QUADTUNE_INSTALL_INCLUDEDIR}/${folder}
-          FILES_MATCHING PATTERN "*.h"
-          PATTERN "build_info.h" EXCLUDE)  # The CLI's revision stamp, not a library's.
+          FILES_MATCHING PATTERN "*.h")
 endforeach()
 install(TARGETS quadtune RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The plant presets as files to copy and edit (the binary has them compiled in).

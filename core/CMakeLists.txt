@@ -40,5 +40,6 @@ add_custom_target(quadtune_revision
   VERBATIM)
 add_library(quadtune_build_info STATIC ${build_info_source})
 add_dependencies(quadtune_build_info quadtune_revision)
-target_include_directories(quadtune_build_info PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(quadtune_build_info PRIVATE quadtune_build_flags)
+target_include_directories(quadtune_build_info PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                      $<INSTALL_INTERFACE:${QUADTUNE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(quadtune_build_info PRIVATE $<BUILD_INTERFACE:quadtune_build_flags>)

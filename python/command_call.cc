@@ -9,9 +9,9 @@
 
 #include <fmt/format.h>
 
-#include "cli/commands.h"
-#include "cli/stop_signal.h"
-#include "cli/usage_error.h"
+#include "apps/quadtune/commands.h"
+#include "session/stop_signal.h"
+#include "io/usage_error.h"
 
 namespace py = pybind11;
 
@@ -20,7 +20,7 @@ namespace quadtune::python {
 namespace {
 
 // The dispositions of SIGINT and SIGTERM when the call began, put back when it ends: a command
-// that stops on signals installs its own handlers (cli/stop_signal.h) over Python's.
+// that stops on signals installs its own handlers (session/stop_signal.h) over Python's.
 class SavedSignalHandlers {
  public:
   SavedSignalHandlers() {

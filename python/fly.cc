@@ -7,11 +7,11 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
-#include "cli/cost_options.h"
-#include "cli/flight_json.h"
-#include "cli/flight_options.h"
-#include "cli/option_parsing.h"
-#include "cli/usage_error.h"
+#include "io/cost_options.h"
+#include "io/flight_json.h"
+#include "io/flight_options.h"
+#include "io/option_parsing.h"
+#include "io/usage_error.h"
 #include "sim/rollout.h"
 #include "sim/trace.h"
 #include "tuner/evaluator.h"

@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include "cli/json.h"
-#include "cli/structure_options.h"
+#include "io/json.h"
+#include "io/structure_options.h"
 
 namespace py = pybind11;
 
@@ -17,7 +17,7 @@ py::dict gains_dict(const Gains& gains) {
   const auto names = gain_names(gains.controller);
   const auto values = gain_values(gains);
   for (std::size_t i = 0; i < names.size(); ++i) d[py::str(std::string(names[i]))] = values[i];
-  // The structure as gains_json writes it (cli/json.h): the same keys, the same types.
+  // The structure as gains_json writes it (io/json.h): the same keys, the same types.
   const py::dict parsed =
       py::module_::import("json").attr("loads")(gains_json(gains)).cast<py::dict>();
   for (const auto& [key, text] : structure_keys(gains.structure))

@@ -9,7 +9,7 @@ namespace quadtune::python {
 
 // The 14 gains, and for a law other than the seed's its name under "controller" and its own
 // gains after them; then the structure's keys as a gains file names them, with gains_json's
-// types (cli/json.h).
+// types (io/json.h).
 pybind11::dict gains_dict(const Gains& gains);
 
 }  // namespace quadtune::python

@@ -15,12 +15,12 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include "cli/controller_options.h"
-#include "cli/flight_options.h"
-#include "cli/json.h"
-#include "cli/structure_options.h"
-#include "cli/tune_job.h"
-#include "cli/usage_error.h"
+#include "io/controller_options.h"
+#include "io/flight_options.h"
+#include "io/json.h"
+#include "io/structure_options.h"
+#include "io/tune_job.h"
+#include "io/usage_error.h"
 #include "core/atomic_file.h"
 #include "core/build_info.h"
 #include "core/gains.h"

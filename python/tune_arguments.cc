@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 #include <pybind11/pybind11.h>
 
-#include "cli/usage_error.h"
+#include "io/usage_error.h"
 
 namespace py = pybind11;
 

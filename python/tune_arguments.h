@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/tune_job.h"
+#include "io/tune_job.h"
 
 namespace quadtune::python {
 

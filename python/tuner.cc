@@ -9,7 +9,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
-#include "cli/tune_job.h"
+#include "io/tune_job.h"
 #include "core/gains.h"
 #include "python/gains_dict.h"
 #include "python/tune_arguments.h"

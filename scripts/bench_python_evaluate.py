@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Times quadtune.Problem.evaluate on one batch, for `quadtune bench` (cli/bench_python.h).
+"""Times quadtune.Problem.evaluate on one batch, for `quadtune bench` (apps/quadtune/bench_python.h).
 
 usage: /usr/bin/python3 bench_python_evaluate.py MODULE_DIR CANDIDATES REPETITIONS THREADS
 

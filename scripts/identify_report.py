@@ -8,7 +8,7 @@ usage: /usr/bin/python3 identify_report.py --fit FIT.json --record RECORD.csv
                                            [--made-by COMMAND]
                                            [--command LABEL=COMMAND ...]
 
-`quadtune identify --report` (cli/identify_report.h) calls it with the fit as `identify --json`
+`quadtune identify --report` (apps/quadtune/identify_report.h) calls it with the fit as `identify --json`
 prints it, the record as the fit read it (RECORD.csv: time_s, x_m, y_m, z_m, roll_rad,
 pitch_rad, yaw_rad, w1..w4_rad_s and w_cmd1..w_cmd4_rad_s, NaN where not recorded) and each
 window's prediction error by channel group with the start plant and with the fitted one

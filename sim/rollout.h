@@ -97,7 +97,7 @@ struct RolloutInputs {
   const SimulationOptions& options;
   CrazySExtras crazys = {};  // CrazyS-only plant constants.
   // The plant's vehicle before mismatch, when it is not the controller's model (a plant preset
-  // or file: cli/plant_file.h); the mismatch scales it.
+  // or file: io/plant_file.h); the mismatch scales it.
   std::optional<VehicleParams> plant_vehicle = std::nullopt;
 
   const VehicleParams& plant_preset() const { return plant_vehicle ? *plant_vehicle : model; }

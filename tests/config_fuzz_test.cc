@@ -12,11 +12,11 @@
 
 #include <gtest/gtest.h>
 
-#include "cli/cost_options.h"
-#include "cli/flight_options.h"
-#include "cli/option_parsing.h"
-#include "cli/tune_job.h"
-#include "cli/usage_error.h"
+#include "io/cost_options.h"
+#include "io/flight_options.h"
+#include "io/option_parsing.h"
+#include "io/tune_job.h"
+#include "io/usage_error.h"
 
 namespace quadtune {
 namespace {

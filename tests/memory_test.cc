@@ -12,7 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cli/tune_outputs.h"
+#include "io/tune_outputs.h"
 #include "tuner/evaluator.h"
 #include "tuner/search_space.h"
 #include "tuner/tune.h"

@@ -4,7 +4,7 @@
 # does whenever it was signalled); a rank killed mid-run fails the job with mpirun's message naming
 # it, and leaves only complete files, from which --resume ends with the uninterrupted run's files.
 # The rank is killed while rank 0 waits before its third batch (QUADTUNE_TEST_HOLD_BEFORE_BATCH,
-# cli/main.cc), so the run cannot finish first however loaded the machine.
+# apps/quadtune/main.cc), so the run cannot finish first however loaded the machine.
 # Skipped (exit 77) where the binary was built without MPI or mpirun is missing.
 # usage: tests/mpi_signals.sh QUADTUNE_BINARY MPI_BUILD(ON|OFF) MPIEXEC
 set -euo pipefail

@@ -1,7 +1,7 @@
 // Plant files and presets: each preset restates the plant it names, a plant file that restates the
 // built-in CrazyS plant flies it bit for bit, files round-trip, bad files are clear errors, and a
 // plant set apart from the controller's model is what the plant flies.
-#include "cli/plant_file.h"
+#include "io/plant_file.h"
 
 #include <cstring>
 #include <filesystem>
@@ -12,7 +12,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "cli/usage_error.h"
+#include "io/usage_error.h"
 #include "sim/trace_csv.h"
 #include "tests/run_quadtune.h"
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# report.html of a tune or pareto folder (cli/run_report.h), on small runs of the design plant.
+# report.html of a tune or pareto folder (apps/quadtune/run_report.h), on small runs of the design plant.
 #   page:   tune writes the page at its end (not with --plot false, nor when interrupted, but
 #           once resumed to its end); `quadtune report DIR` writes the same bytes again; the page
 #           is under 3 MB and refers to nothing outside itself; it holds the four figures, a table

@@ -393,7 +393,7 @@ TEST_F(Resume, ANewRunRefusesAFolderThatHoldsARunUnlessTold) {
 
 // SIGTERM (twice) from outside, sent while the run waits before its fourth batch (the start
 // gains' flights that set the tracking scales and the published set's come first, then one
-// generation, checkpointed): QUADTUNE_TEST_HOLD_BEFORE_BATCH (cli/main.cc) holds it there until the test lets
+// generation, checkpointed): QUADTUNE_TEST_HOLD_BEFORE_BATCH (apps/quadtune/main.cc) holds it there until the test lets
 // it go, so that the run cannot finish before the signal however loaded the machine.
 TEST_F(Resume, SigtermFromOutside) {
   const fs::path reference = folder("sigterm_reference"), run = folder("sigterm");

@@ -1,7 +1,7 @@
 // The lock on a run's output: a second tune, pareto or sweep into an output in use fails at once
 // (exit 1, naming the output and the holder's pid), and the lock file a killed run left behind is
 // taken over with a warning.
-#include "cli/run_lock.h"
+#include "session/run_lock.h"
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -19,7 +19,7 @@
 #include <gtest/gtest.h>
 #include <spawn.h>
 
-#include "cli/run_folder.h"
+#include "session/run_folder.h"
 #include "tests/run_quadtune.h"
 
 extern char** environ;

@@ -1,5 +1,5 @@
-// The controller's structure in gains files and on the command line (cli/structure_options.h).
-#include "cli/structure_options.h"
+// The controller's structure in gains files and on the command line (io/structure_options.h).
+#include "io/structure_options.h"
 
 #include <cstdlib>
 #include <fstream>
@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "cli/flight_options.h"
-#include "cli/usage_error.h"
+#include "io/flight_options.h"
+#include "io/usage_error.h"
 
 namespace quadtune {
 namespace {

@@ -13,11 +13,11 @@
 #include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
-#include "cli/flight_options.h"
-#include "cli/plant_file.h"
-#include "cli/sweep_grid.h"
-#include "cli/sweep_table.h"
-#include "cli/usage_error.h"
+#include "io/flight_options.h"
+#include "io/plant_file.h"
+#include "sweep/sweep_grid.h"
+#include "sweep/sweep_table.h"
+#include "io/usage_error.h"
 #include "core/trajectory_spec.h"
 #include "tests/run_quadtune.h"
 

@@ -1,6 +1,6 @@
-// The report a tune ends with (cli/tune_report.h): its tables name the plant and the reference
+// The report a tune ends with (apps/quadtune/tune_report.h): its tables name the plant and the reference
 // flown, and keep their columns apart whatever the figures.
-#include "cli/tune_report.h"
+#include "apps/quadtune/tune_report.h"
 
 #include <sstream>
 #include <string>

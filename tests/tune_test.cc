@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cli/flight_options.h"
+#include "io/flight_options.h"
 
 namespace quadtune {
 namespace {

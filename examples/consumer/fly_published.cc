@@ -1,11 +1,12 @@
 // Flies the seed's published gains on the CrazyS plant through the installed library and prints
 // the status, the RMS position error and the cost as `quadtune simulate --json` names them; exits
-// 0 when the flight is ok.
+// 0 when the flight is ok and the shipped crazys preset (quadtune::io) is the model it flew.
 #include <fmt/format.h>
 
 #include "core/gains.h"
 #include "core/trajectory.h"
 #include "core/vehicle.h"
+#include "io/plant_file.h"
 #include "sim/rollout.h"
 #include "tuner/cost.h"
 #include "tuner/evaluator.h"
@@ -23,5 +24,10 @@ int main() {
   const Evaluation cost = judge(gains, {&result, 1}, CostWeights{}, Aggregate::kMean, 1.0);
   fmt::print("\"status\": \"{}\"\n\"rms_position_error_m\": {}\n\"cost\": {}\n",
              to_string(result.status), result.metrics.rms_position_error_m, cost.cost);
-  return result.status == RolloutStatus::kOk ? 0 : 1;
+  const PlantDescription preset = plant_preset("crazys");
+  const bool preset_is_model = preset.vehicle.mass_kg == model.mass_kg &&
+                               preset.vehicle.thrust_coefficient == model.thrust_coefficient &&
+                               preset.vehicle.moment_coefficient_m == model.moment_coefficient_m;
+  if (!preset_is_model) fmt::print(stderr, "the crazys preset is not crazyflie2()\n");
+  return result.status == RolloutStatus::kOk && preset_is_model ? 0 : 1;
 }
