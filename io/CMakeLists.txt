@@ -26,6 +26,7 @@ configure_file(tune_presets.cc.in ${CMAKE_CURRENT_BINARY_DIR}/tune_presets.cc @O
 add_library(quadtune_io
   ${CMAKE_CURRENT_BINARY_DIR}/plant_presets.cc
   ${CMAKE_CURRENT_BINARY_DIR}/tune_presets.cc
+  columns.cc
   config_files.cc
   controller_options.cc
   cost_options.cc

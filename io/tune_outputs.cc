@@ -16,63 +16,28 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include "io/json.h"
 #include "core/atomic_file.h"
+#include "io/columns.h"
+#include "io/json.h"
 
 namespace quadtune {
 
 namespace {
 
-// The columns of a history row between the index and the gains, each a field of the evaluation:
-// one list for the header, the writer and the reader.
-struct HistoryColumn {
-  const char* name;
-  double& (*field)(Evaluation&);
-};
-constexpr HistoryColumn kEvaluationColumns[] = {
-    {"cost", [](Evaluation& e) -> double& { return e.cost; }},
-    {"tracking", [](Evaluation& e) -> double& { return e.terms.tracking; }},
-    {"heading", [](Evaluation& e) -> double& { return e.terms.heading; }},
-    {"saturation", [](Evaluation& e) -> double& { return e.terms.saturation; }},
-    {"chattering", [](Evaluation& e) -> double& { return e.terms.chattering; }},
-    {"constraint", [](Evaluation& e) -> double& { return e.terms.constraint; }},
-    {"failure", [](Evaluation& e) -> double& { return e.terms.failure; }},
-    {"nominal_saturation_excess", [](Evaluation& e) -> double& { return e.nominal_excess; }},
-    // Every metric, so that a replayed evaluation is the evaluation flown, bit for bit.
-    {"rms_position_error_m",
-     [](Evaluation& e) -> double& { return e.metrics.rms_position_error_m; }},
-    {"max_position_error_m",
-     [](Evaluation& e) -> double& { return e.metrics.max_position_error_m; }},
-    {"rms_error_x_m", [](Evaluation& e) -> double& { return e.metrics.rms_axis_error_m.x(); }},
-    {"rms_error_y_m", [](Evaluation& e) -> double& { return e.metrics.rms_axis_error_m.y(); }},
-    {"rms_error_z_m", [](Evaluation& e) -> double& { return e.metrics.rms_axis_error_m.z(); }},
-    {"rms_attitude_error_rad",
-     [](Evaluation& e) -> double& { return e.metrics.rms_attitude_error_rad; }},
-    {"rms_yaw_error_rad", [](Evaluation& e) -> double& { return e.metrics.rms_yaw_error_rad; }},
-    {"saturation_fraction", [](Evaluation& e) -> double& { return e.metrics.saturation_fraction; }},
-    {"peak_rotor_speed_rad_s",
-     [](Evaluation& e) -> double& { return e.metrics.peak_rotor_speed_rad_s; }},
-    {"final_rotor_speed_rad_s",
-     [](Evaluation& e) -> double& { return e.metrics.final_rotor_speed_rad_s; }},
-    {"chattering_rad_s2", [](Evaluation& e) -> double& { return e.metrics.chattering_rad_s2; }},
-    {"control_effort_rad_s",
-     [](Evaluation& e) -> double& { return e.metrics.control_effort_rad_s; }},
-    {"commanded_tilt_p99_deg",
-     [](Evaluation& e) -> double& { return e.metrics.commanded_tilt_p99_deg; }},
-    {"commanded_tilt_max_deg",
-     [](Evaluation& e) -> double& { return e.metrics.commanded_tilt_max_deg; }},
-    {"commanded_tilt_over_limit_fraction",
-     [](Evaluation& e) -> double& { return e.metrics.commanded_tilt_over_limit_fraction; }},
-    {"commanded_tilt_over_peak_fraction",
-     [](Evaluation& e) -> double& { return e.metrics.commanded_tilt_over_peak_fraction; }},
-    {"max_yaw_error_rad", [](Evaluation& e) -> double& { return e.metrics.max_yaw_error_rad; }},
-    {"yaw_error_over_limit_fraction",
-     [](Evaluation& e) -> double& { return e.metrics.yaw_error_over_limit_fraction; }},
-    {"flown_time_s", [](Evaluation& e) -> double& { return e.metrics.flown_time_s; }},
-};
-constexpr int kEvaluationColumnCount = std::size(kEvaluationColumns);
-// The evaluation's columns, failed_flights, violating_flights.
-constexpr std::size_t kEvaluationFieldCount = kEvaluationColumnCount + 2;
+// A history row's fields between the index and the gains, each a field of the evaluation, in the
+// order of its header: the cost, its terms, the nominal excess and every metric (io/columns.h),
+// so that a replayed evaluation is the evaluation flown, bit for bit. One list for the header,
+// the writer and the reader.
+std::vector<double*> evaluation_values(Evaluation& e) {
+  std::vector<double*> values = {&e.cost};
+  for (const CostTermColumn& c : cost_term_columns()) values.push_back(&(e.terms.*c.term));
+  values.push_back(&e.nominal_excess);
+  for (const MetricColumn& c : metric_columns()) values.push_back(&c.field(e.metrics));
+  return values;
+}
+// The evaluation's values, failed_flights, violating_flights.
+const std::size_t kEvaluationFieldCount =
+    1 + cost_term_columns().size() + 1 + metric_columns().size() + 2;
 // index, the evaluation's fields, the gains.
 std::size_t history_columns(ControllerKind controller) {
   return 1 + kEvaluationFieldCount + gain_names(controller).size();
@@ -88,8 +53,10 @@ bool parse_field(const std::string& text, T& value) {
 }  // namespace
 
 std::string evaluation_header() {
-  std::string row;
-  for (const HistoryColumn& c : kEvaluationColumns) row += fmt::format("{},", c.name);
+  std::string row = fmt::format("{},", kCostColumn);
+  for (const CostTermColumn& c : cost_term_columns()) row += fmt::format("{},", c.name);
+  row += fmt::format("{},", kNominalExcessColumn);
+  for (const MetricColumn& c : metric_columns()) row += fmt::format("{},", c.name);
   return row + "failed_flights,violating_flights";
 }
 
@@ -97,7 +64,7 @@ std::string evaluation_fields(const Evaluation& evaluation) {
   std::string row;
   auto out = std::back_inserter(row);
   Evaluation e = evaluation;  // The column accessors take a mutable evaluation.
-  for (const HistoryColumn& c : kEvaluationColumns) fmt::format_to(out, "{},", c.field(e));
+  for (const double* value : evaluation_values(e)) fmt::format_to(out, "{},", *value);
   fmt::format_to(out, "{},{}", e.failed_flights, e.violating_flights);
   return row;
 }
@@ -107,7 +74,7 @@ bool parse_evaluation_fields(const std::vector<std::string>& fields, std::size_t
   if (fields.size() < offset + kEvaluationFieldCount) return false;
   bool ok = true;
   std::size_t f = offset;
-  for (const HistoryColumn& c : kEvaluationColumns) ok = ok && parse_field(fields[f++], c.field(e));
+  for (double* value : evaluation_values(e)) ok = ok && parse_field(fields[f++], *value);
   ok = ok && parse_field(fields[f++], e.failed_flights);
   ok = ok && parse_field(fields[f++], e.violating_flights);
   return ok;
@@ -116,7 +83,7 @@ bool parse_evaluation_fields(const std::vector<std::string>& fields, std::size_t
 std::string gains_header(ControllerKind controller) {
   std::string row;
   for (const std::string_view name : gain_names(controller))
-    row += fmt::format("{}{}", row.empty() ? "" : ",", name);
+    row += fmt::format("{}{}", row.empty() ? "" : ",", gain_column(name));
   return row;
 }
 

@@ -69,8 +69,8 @@ std::string evaluation_header();
 std::string evaluation_fields(const Evaluation& evaluation);
 bool parse_evaluation_fields(const std::vector<std::string>& fields, std::size_t offset,
                              Evaluation& evaluation);
-// "kp,kd,...,b4" (and the controller's own gains) and their values, likewise; parse reads the
-// gains of gains.controller.
+// "gain_kp,gain_kd,...,gain_b4" (and the controller's own gains) and their values, likewise;
+// parse reads the gains of gains.controller.
 std::string gains_header(ControllerKind controller = ControllerKind::kSeed);
 std::string gains_fields(const Gains& gains);
 bool parse_gains_fields(const std::vector<std::string>& fields, std::size_t offset, Gains& gains);

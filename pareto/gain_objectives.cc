@@ -102,7 +102,7 @@ std::string objective_column(GainObjective o) {
     case GainObjective::kSaturation:
       return "saturation_fraction";
     case GainObjective::kChattering:
-      return "chattering_rad_s2";
+      return "chattering";
     case GainObjective::kWorstTracking:
       return "worst_rms_position_error_m";
     case GainObjective::kCvarTracking:

@@ -11,8 +11,9 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
-#include "io/tune_job.h"
 #include "core/gains.h"
+#include "io/columns.h"
+#include "io/tune_job.h"
 #include "python/tune_arguments.h"
 #include "tuner/evaluator.h"
 
@@ -112,26 +113,21 @@ class Problem {
     if (!details) return column([](const Evaluation& e) { return e.cost; });
     py::dict d;
     d["cost"] = column([](const Evaluation& e) { return e.cost; });
-    d["tracking"] = column([](const Evaluation& e) { return e.terms.tracking; });
-    d["heading"] = column([](const Evaluation& e) { return e.terms.heading; });
-    d["saturation"] = column([](const Evaluation& e) { return e.terms.saturation; });
-    d["chattering"] = column([](const Evaluation& e) { return e.terms.chattering; });
-    d["constraint"] = column([](const Evaluation& e) { return e.terms.constraint; });
-    d["failure"] = column([](const Evaluation& e) { return e.terms.failure; });
-    d["nominal_saturation_excess"] = column([](const Evaluation& e) { return e.nominal_excess; });
+    for (const CostTermColumn& c : cost_term_columns()) {
+      d[py::str(std::string(c.name))] =
+          column([&c](const Evaluation& e) { return e.terms.*c.term; });
+    }
+    d[py::str(std::string(kNominalExcessColumn))] =
+        column([](const Evaluation& e) { return e.nominal_excess; });
     d["failed_flights"] = column([](const Evaluation& e) { return double(e.failed_flights); });
     d["violating_flights"] =
         column([](const Evaluation& e) { return double(e.violating_flights); });
-    d["rms_position_error_m"] =
-        column([](const Evaluation& e) { return e.metrics.rms_position_error_m; });
-    d["rms_yaw_error_rad"] =
-        column([](const Evaluation& e) { return e.metrics.rms_yaw_error_rad; });
-    d["saturation_fraction"] =
-        column([](const Evaluation& e) { return e.metrics.saturation_fraction; });
-    d["chattering_rad_s2"] =
-        column([](const Evaluation& e) { return e.metrics.chattering_rad_s2; });
-    d["commanded_tilt_p99_deg"] =
-        column([](const Evaluation& e) { return e.metrics.commanded_tilt_p99_deg; });
+    for (const MetricColumn& c : metric_columns()) {
+      d[py::str(std::string(c.name))] = column([&c](const Evaluation& e) {
+        Metrics m = e.metrics;  // The column accessors take a mutable value.
+        return c.field(m);
+      });
+    }
     return d;
   }
 

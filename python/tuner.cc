@@ -9,8 +9,9 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
-#include "io/tune_job.h"
 #include "core/gains.h"
+#include "io/columns.h"
+#include "io/tune_job.h"
 #include "python/gains_dict.h"
 #include "python/tune_arguments.h"
 #include "tuner/evaluator.h"
@@ -133,13 +134,10 @@ class Tuner {
     d["best_gains"] = gains_dict(best.gains);
     d["best_cost"] = best.cost;
     py::dict terms;
-    terms["tracking"] = best.terms.tracking;
-    terms["heading"] = best.terms.heading;
-    terms["saturation"] = best.terms.saturation;
-    terms["chattering"] = best.terms.chattering;
-    terms["constraint"] = best.terms.constraint;
-    terms["failure"] = best.terms.failure;
-    terms["nominal_saturation_excess"] = best.nominal_excess;
+    for (const CostTermColumn& c : cost_term_columns()) {
+      terms[py::str(std::string(c.name))] = best.terms.*c.term;
+    }
+    terms[py::str(std::string(kNominalExcessColumn))] = best.nominal_excess;
     d["best_terms"] = terms;
     d["evaluations"] = outcome.evaluations;
     d["rollouts"] = outcome.rollouts;

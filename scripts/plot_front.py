@@ -22,7 +22,7 @@ UNITS = {
     "cvar_rms_position_error_m": ("CVaR RMS position error (mm)", 1e3),
     "rms_yaw_error_rad": ("RMS yaw error (rad)", 1.0),
     "saturation_fraction": ("saturation (%)", 100.0),
-    "chattering_rad_s2": ("chattering (rad/s^2)", 1.0),
+    "chattering": ("chattering (rad/s^2)", 1.0),
 }
 
 

@@ -170,7 +170,7 @@ def front_table(rows, knee):
         mark = {"failed": "fail", "violating": "violates"}.get(r["feasibility"], "")
         row = cells([r["index"], r["generation"], r["feasibility"],
                      number(r["rms_position_error_m"], 1000),
-                     number(r["saturation_fraction"], 100), number(r["chattering_rad_s2"]),
+                     number(r["saturation_fraction"], 100), number(r["chattering"]),
                      number(r["commanded_tilt_p99_deg"])], mark)
         plants, flown = r.get("validation_plants", ""), r.get("validation_flown", "")
         lost = plants != "" and flown != plants

@@ -97,7 +97,7 @@ def table(name, csv, title):
     with open(f"{out}/{csv}", "w") as f:
         f.write(f"# regenerate: studies/identification.sh (BUDGET={budget})\n")
         f.write("plant,gains,status,flown_s,rms_position_error_m,rms_z_m,rms_yaw_error_rad,"
-                "saturation_fraction,chattering_rad_s2,commanded_tilt_p99_deg\n")
+                "saturation_fraction,chattering,commanded_tilt_p99_deg\n")
         for plant, gains, m in rows(name):
             z = m["rms_error_z_m"]
             f.write(f"{plant},{gains},{m['status']},{m['flown_time_s']},{m['rms_position_error_m']},"

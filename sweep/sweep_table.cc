@@ -8,10 +8,11 @@
 
 #include <fmt/format.h>
 
+#include "core/trajectory_spec.h"
+#include "io/columns.h"
 #include "io/controller_options.h"
 #include "io/flight_options.h"
 #include "io/usage_error.h"
-#include "core/trajectory_spec.h"
 #include "tuner/evaluator.h"
 
 namespace quadtune {
@@ -224,43 +225,17 @@ std::vector<std::string> sweep_columns(const SweepSettings& s) {
     }
     if (names_scenario_trajectories(s)) columns.emplace_back("scenario_trajectory");
   }
-  for (const char* name : {"status",
-                           "failure_reason",
-                           "failure_time_s",
-                           "failed_flights",
-                           "flown_time_s",
-                           "rms_position_error_m",
-                           "max_position_error_m",
-                           "rms_error_x_m",
-                           "rms_error_y_m",
-                           "rms_error_z_m",
-                           "rms_attitude_error_rad",
-                           "rms_yaw_error_rad",
-                           "saturation_fraction",
-                           "peak_rotor_speed_rad_s",
-                           "final_rotor_speed_rad_s",
-                           "chattering",
-                           "control_effort_rad_s",
-                           "commanded_tilt_p99_deg",
-                           "commanded_tilt_max_deg",
-                           "commanded_tilt_over_limit_fraction",
-                           "commanded_tilt_over_peak_fraction",
-                           "max_yaw_error_rad",
-                           "yaw_error_over_limit_fraction",
-                           "cost",
-                           "cost_tracking",
-                           "cost_heading",
-                           "cost_saturation",
-                           "cost_chattering",
-                           "cost_constraint",
-                           "cost_failure",
-                           "cost_nominal_saturation_excess"}) {
+  for (const char* name : {"status", "failure_reason", "failure_time_s", "failed_flights"}) {
     columns.emplace_back(name);
   }
-  for (const std::string_view g : gain_names()) columns.push_back(fmt::format("gain_{}", g));
+  for (const MetricColumn& c : metric_columns()) columns.emplace_back(c.name);
+  columns.emplace_back(kCostColumn);
+  for (const CostTermColumn& c : cost_term_columns()) columns.emplace_back(c.name);
+  columns.emplace_back(kNominalExcessColumn);
+  for (const std::string_view g : gain_names()) columns.push_back(gain_column(g));
   if (const auto law = table_controller(s)) {
     for (const ExtraGainSpec& spec : extra_gain_specs(*law)) {
-      columns.push_back(fmt::format("gain_{}", spec.name));
+      columns.push_back(gain_column(spec.name));
     }
   }
   return columns;
@@ -277,7 +252,6 @@ std::string sweep_csv(const SweepSettings& s, const std::vector<SweepRow>& rows,
   const bool trajectory_column = s.per_scenario && names_scenario_trajectories(s);
   for (std::size_t j = 0; j < rows.size(); ++j) {
     const SweepRow& r = rows[j];
-    const Metrics& m = r.metrics;
     const std::size_t i = j / per_row;  // The point.
     out += std::to_string(i);
     const std::vector<std::size_t> c = s.grid.coordinates(i);
@@ -298,19 +272,13 @@ std::string sweep_csv(const SweepSettings& s, const std::vector<SweepRow>& rows,
       }
     }
     // Shortest round-trip formatting: the same doubles always print the same text.
-    out += fmt::format(",{},{},{},{},{}", to_string(r.status), to_string(r.reason),
-                       r.failure_time_s, r.failed_flights, m.flown_time_s);
-    out += fmt::format(",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", m.rms_position_error_m,
-                       m.max_position_error_m, m.rms_axis_error_m.x(), m.rms_axis_error_m.y(),
-                       m.rms_axis_error_m.z(), m.rms_attitude_error_rad, m.rms_yaw_error_rad,
-                       m.saturation_fraction, m.peak_rotor_speed_rad_s, m.final_rotor_speed_rad_s,
-                       m.chattering_rad_s2, m.control_effort_rad_s, m.commanded_tilt_p99_deg,
-                       m.commanded_tilt_max_deg, m.commanded_tilt_over_limit_fraction,
-                       m.commanded_tilt_over_peak_fraction);
-    out += fmt::format(",{},{}", m.max_yaw_error_rad, m.yaw_error_over_limit_fraction);
-    out += fmt::format(",{},{},{},{},{},{},{},{}", r.total_cost(), r.cost.tracking, r.cost.heading,
-                       r.cost.saturation, r.cost.chattering, r.cost.constraint, r.cost.failure,
-                       r.nominal_excess);
+    out += fmt::format(",{},{},{},{}", to_string(r.status), to_string(r.reason), r.failure_time_s,
+                       r.failed_flights);
+    Metrics metrics = r.metrics;  // The column accessors take a mutable value.
+    for (const MetricColumn& c : metric_columns()) out += fmt::format(",{}", c.field(metrics));
+    out += fmt::format(",{}", r.total_cost());
+    for (const CostTermColumn& c : cost_term_columns()) out += fmt::format(",{}", r.cost.*c.term);
+    out += fmt::format(",{}", r.nominal_excess);
     for (const double g : r.gains.to_array()) out += fmt::format(",{}", g);
     for (std::size_t k = 0; k < extra; ++k) out += fmt::format(",{}", r.gains.extra[k]);
     out += "\n";

@@ -65,6 +65,8 @@ add_dependencies(run_lock_test quadtune)
 quadtune_test(config_fuzz_test quadtune_io)
 quadtune_test(structure_options_test quadtune_io)
 quadtune_test(plant_file_test quadtune_io)
+quadtune_test(columns_test quadtune_io)
+target_compile_definitions(columns_test PRIVATE QUADTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(plant_file_test PRIVATE QUADTUNE_BINARY="$<TARGET_FILE:quadtune>")
 add_dependencies(plant_file_test quadtune)
 # The sensor-noise coverage: six fits of seven parameters, the slowest of the identify tests.

@@ -490,13 +490,13 @@ TEST(Cli, TuneSimulateAndSweepGiveOneFlightOneCost) {
   const std::size_t published = summary.find("\"published\":");
   ASSERT_NE(published, std::string::npos) << summary;
   // The budget binds: without it simulate's cost would be the terms alone.
-  EXPECT_GT(json_number(summary, "nominal_saturation_excess", published), 0.0) << summary;
+  EXPECT_GT(json_number(summary, "cost_nominal_saturation_excess", published), 0.0) << summary;
   const std::string scenario = " --config " + handout + "/scenario.ini";
   const CommandResult refly = quadtune("simulate" + scenario + " --gains published --json");
   ASSERT_EQ(refly.exit_code, 0) << refly.out;
   EXPECT_EQ(json_number(refly.out, "cost"), json_number(summary, "published_cost")) << refly.out;
   EXPECT_EQ(json_number(refly.out, "cost_nominal_saturation_excess"),
-            json_number(summary, "nominal_saturation_excess", published));
+            json_number(summary, "cost_nominal_saturation_excess", published));
   const std::string table = (dir / "sweep.csv").string();
   const CommandResult sweep =
       quadtune("sweep" + scenario + " --vary gains=published --out " + table);

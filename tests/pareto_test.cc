@@ -138,7 +138,7 @@ TEST_F(Pareto, NoFrontRowIsDominatedByAnyEvaluationAndEveryOtherIsDominated) {
   }
   const std::string summary = read_file_bytes(dir_ / "run/summary.json");
   EXPECT_NE(summary.find("\"objectives\": {\"tracking\":\"rms_position_error_m\","
-                         "\"heading\":\"rms_yaw_error_rad\",\"chattering\":\"chattering_rad_s2\","
+                         "\"heading\":\"rms_yaw_error_rad\",\"chattering\":\"chattering\","
                          "\"saturation\":\"saturation_fraction\"}"),
             std::string::npos)
       << summary;
@@ -219,7 +219,7 @@ TEST_F(Pareto, AnEditedGainOfTheLawsOwnDoesNotResume) {
   ASSERT_EQ(pareto("--controller super-twisting --test-interrupt-after 13", "edited").exit_code,
             130);
   const std::string edited =
-      quadtune::testing::with_field(read_file_bytes(run + "/all.csv"), 5, "alpha1", "0.5");
+      quadtune::testing::with_field(read_file_bytes(run + "/all.csv"), 5, "gain_alpha1", "0.5");
   std::ofstream(run + "/all.csv", std::ios::trunc) << edited;
   const CommandResult r = run_quadtune("pareto --resume '" + run + "' --plot=false");
   EXPECT_EQ(r.exit_code, 1) << r.out;
@@ -234,8 +234,8 @@ TEST_F(Pareto, PickRulesChooseThePointTheySay) {
   std::string csv =
       "# a front written by hand\n"
       "index,feasibility,fitness_tracking,fitness_chattering,rms_position_error_m,"
-      "saturation_fraction,chattering_rad_s2,kp,kd,k1,k2,k3,k4,lambda1,lambda2,lambda3,lambda4,"
-      "b1,b2,b3,b4\n";
+      "saturation_fraction,chattering,gain_kp,gain_kd,gain_k1,gain_k2,gain_k3,gain_k4,"
+      "gain_lambda1,gain_lambda2,gain_lambda3,gain_lambda4,gain_b1,gain_b2,gain_b3,gain_b4\n";
   // index, tracking (m), chattering; saturation; kp marks the row.
   const char* rows[] = {"0,feasible,0.2,10,0.016,0.30,2e5,1,1,1,1,1,1,1,1,1,1,1,1,1,1",
                         "1,feasible,0.4,2,0.032,0.10,4e4,2,1,1,1,1,1,1,1,1,1,1,1,1,1",
@@ -276,7 +276,8 @@ TEST_F(Pareto, PickRulesChooseThePointTheySay) {
 TEST_F(Pareto, PickChecksEveryColumnItReadsAndEveryValueThere) {
   const std::string header =
       "index,feasibility,fitness_tracking,rms_position_error_m,saturation_fraction,"
-      "chattering_rad_s2,kp,kd,k1,k2,k3,k4,lambda1,lambda2,lambda3,lambda4,b1,b2,b3,b4";
+      "chattering,gain_kp,gain_kd,gain_k1,gain_k2,gain_k3,gain_k4,gain_lambda1,gain_lambda2,"
+      "gain_lambda3,gain_lambda4,gain_b1,gain_b2,gain_b3,gain_b4";
   const std::string good = "0,feasible,0.2,0.016,0.30,2e5,1,1,1,1,1,1,1,1,1,1,1,1,1,1";
   // The good row with field `at` replaced.
   auto row = [&](std::size_t at, const std::string& value) {
@@ -297,16 +298,18 @@ TEST_F(Pareto, PickChecksEveryColumnItReadsAndEveryValueThere) {
       {header, good, row(0, "1.5"), "",
        csv + " line 4, column 'index': '1.5': must be a whole number >= 0"},
       {header, good, row(7, "nan"), "",
-       csv + " line 4, column 'kd': 'nan': must be finite and >= 0"},
-      {header, good, row(7, "-1"), "", csv + " line 4, column 'kd': '-1': must be finite and >= 0"},
-      {header, good, row(7, "fast"), "", csv + " line 4, column 'kd': 'fast': not a number"},
-      {header, row(16, "0"), good, "", csv + " line 3, column 'b1': '0': must be finite and > 0"},
+       csv + " line 4, column 'gain_kd': 'nan': must be finite and >= 0"},
+      {header, good, row(7, "-1"), "",
+       csv + " line 4, column 'gain_kd': '-1': must be finite and >= 0"},
+      {header, good, row(7, "fast"), "", csv + " line 4, column 'gain_kd': 'fast': not a number"},
+      {header, row(16, "0"), good, "",
+       csv + " line 3, column 'gain_b1': '0': must be finite and > 0"},
       {header, good, row(3, "-0.1"), "",
        "column 'rms_position_error_m': '-0.1': must be a number >= 0"},
-      {header, good, row(5, "nan"), "", "column 'chattering_rad_s2': 'nan': must be a number >= 0"},
+      {header, good, row(5, "nan"), "", "column 'chattering': 'nan': must be a number >= 0"},
       {header, good, row(2, "nan"), "", "column 'fitness_tracking': 'nan': must be a number"},
       {header, good, good, "--prefer heading", csv + ": no column 'rms_yaw_error_rad'"},
-      {header + ",alpha1", good + ",1", good + ",1", "", csv + ": no column 'alpha2'"},
+      {header + ",gain_alpha1", good + ",1", good + ",1", "", csv + ": no column 'gain_alpha2'"},
   };
   fs::create_directories(front);
   const std::string out = (dir_ / "picked.ini").string();

@@ -358,7 +358,7 @@ TEST_F(Resume, AnEditedGainOfTheLawsOwnIsARunTimeError) {
           .exit_code,
       130);
   const std::string edited =
-      quadtune::testing::with_field(read(run / "history.csv"), 5, "alpha1", "0.5");
+      quadtune::testing::with_field(read(run / "history.csv"), 5, "gain_alpha1", "0.5");
   std::ofstream(run / "history.csv", std::ios::trunc) << edited;
   const CommandResult r = quadtune("tune --resume " + shell_quote(run.string()));
   EXPECT_EQ(r.exit_code, 1) << r.out;
@@ -393,8 +393,9 @@ TEST_F(Resume, ANewRunRefusesAFolderThatHoldsARunUnlessTold) {
 
 // SIGTERM (twice) from outside, sent while the run waits before its fourth batch (the start
 // gains' flights that set the tracking scales and the published set's come first, then one
-// generation, checkpointed): QUADTUNE_TEST_HOLD_BEFORE_BATCH (apps/quadtune/main.cc) holds it there until the test lets
-// it go, so that the run cannot finish before the signal however loaded the machine.
+// generation, checkpointed): QUADTUNE_TEST_HOLD_BEFORE_BATCH (apps/quadtune/main.cc) holds it there
+// until the test lets it go, so that the run cannot finish before the signal however loaded the
+// machine.
 TEST_F(Resume, SigtermFromOutside) {
   const fs::path reference = folder("sigterm_reference"), run = folder("sigterm");
   const fs::path go = run.parent_path() / "sigterm.go", held = go.string() + ".held";

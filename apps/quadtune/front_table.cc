@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "io/columns.h"
 #include "io/usage_error.h"
 #include "pareto/gain_objectives.h"
 
@@ -108,8 +109,7 @@ void check_pick_columns(const FrontText& f, const std::string& prefer) {
   f.check(f.require("index"), [](double v) {
     return v >= 0.0 && v == std::floor(v) && v < 1e15 ? "" : "must be a whole number >= 0";
   });
-  std::vector<std::string> metrics = {"rms_position_error_m", "saturation_fraction",
-                                      "chattering_rad_s2"};
+  std::vector<std::string> metrics = {"rms_position_error_m", "saturation_fraction", "chattering"};
   if (prefer != "knee") metrics.push_back(objective_column(objective_from_name(prefer)));
   for (const std::string& metric : metrics) {
     f.check(f.require(metric), [](double v) { return v >= 0.0 ? "" : "must be a number >= 0"; });
@@ -135,7 +135,7 @@ ControllerKind front_law(const FrontText& f) {
   ControllerKind law = ControllerKind::kSeed;
   for (const ControllerKind kind : all_controller_kinds()) {
     const auto specs = extra_gain_specs(kind);
-    if (specs.empty() || f.table.column(std::string(specs[0].name)) < 0) continue;
+    if (specs.empty() || f.table.column(gain_column(specs[0].name)) < 0) continue;
     if (law != ControllerKind::kSeed) {
       throw std::runtime_error(fmt::format("{}: columns of the gains of both the {} and the {} law",
                                            f.path, to_string(law), to_string(kind)));
@@ -150,7 +150,7 @@ std::vector<Gains> front_gains(const FrontText& f, ControllerKind law) {
   const std::vector<std::string_view> names = gain_names(law);
   std::vector<int> gain_columns;
   for (std::size_t i = 0; i < names.size(); ++i) {
-    gain_columns.push_back(f.require(std::string(names[i])));
+    gain_columns.push_back(f.require(gain_column(names[i])));
     f.check(gain_columns.back(), [&](double v) { return gain_value_problem(law, i, v); });
   }
   std::vector<Gains> sets;

@@ -57,7 +57,7 @@ int pick_row(const FrontTable& front, const PickRules& rules) {
     const std::vector<double>& row = front.rows[r];
     if (within(row, "rms_position_error_m", rules.max_rms_m) &&
         within(row, "saturation_fraction", rules.max_saturation) &&
-        within(row, "chattering_rad_s2", rules.max_chattering_rad_s2)) {
+        within(row, "chattering", rules.max_chattering_rad_s2)) {
       kept.push_back(static_cast<int>(r));
     }
   }
@@ -126,7 +126,7 @@ int pareto_pick_command(const CommandContext& context) {
         "no point of {} ({} points) is within the bounds; the front's lowest RMS is {:.4g} m, "
         "saturation {:.4g}, chattering {:.4g} rad/s^2",
         path, front.rows.size(), lowest("rms_position_error_m"), lowest("saturation_fraction"),
-        lowest("chattering_rad_s2")));
+        lowest("chattering")));
   }
   const std::vector<double>& r = front.rows[row];
   const long index = static_cast<long>(r[front.column("index")]);
@@ -146,7 +146,7 @@ int pareto_pick_command(const CommandContext& context) {
              "picked front.csv index {} ({}): RMS {:.1f} mm, saturation {:.1f} %, chattering "
              "{:.4g} rad/s^2 on the training plants\nwrote {}\n",
              index, rule, 1e3 * r[front.column("rms_position_error_m")],
-             100.0 * r[front.column("saturation_fraction")], r[front.column("chattering_rad_s2")],
+             100.0 * r[front.column("saturation_fraction")], r[front.column("chattering")],
              out);
   return 0;
 }

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "io/columns.h"
 #include "io/json.h"
 
 namespace quadtune {
@@ -100,30 +101,14 @@ std::string tune_report(const Evaluation& best, const Evaluation& published, int
 }
 
 std::string evaluation_json(const Evaluation& e) {
-  const Metrics& m = e.metrics;
+  // Every metric of the evaluation (the mean over its flights), under the names of every table.
+  Metrics m = e.metrics;  // The column accessors take a mutable value.
   JsonObject metrics;
-  metrics.add("rms_position_error_m", m.rms_position_error_m)
-      .add("rms_error_x_m", m.rms_axis_error_m.x())
-      .add("rms_error_y_m", m.rms_axis_error_m.y())
-      .add("rms_error_z_m", m.rms_axis_error_m.z())
-      .add("rms_yaw_error_rad", m.rms_yaw_error_rad)
-      .add("saturation_fraction", m.saturation_fraction)
-      .add("chattering", m.chattering_rad_s2)
-      .add("commanded_tilt_p99_deg", m.commanded_tilt_p99_deg)
-      .add("commanded_tilt_max_deg", m.commanded_tilt_max_deg)
-      .add("commanded_tilt_over_limit_fraction", m.commanded_tilt_over_limit_fraction)
-      .add("commanded_tilt_over_peak_fraction", m.commanded_tilt_over_peak_fraction)
-      .add("max_yaw_error_rad", m.max_yaw_error_rad)
-      .add("yaw_error_over_limit_fraction", m.yaw_error_over_limit_fraction);
+  for (const MetricColumn& c : metric_columns()) metrics.add(c.name, c.field(m));
   JsonObject o;
-  o.add("cost", e.cost)
-      .add("tracking", e.terms.tracking)
-      .add("heading", e.terms.heading)
-      .add("saturation", e.terms.saturation)
-      .add("chattering", e.terms.chattering)
-      .add("nominal_saturation_excess", e.nominal_excess)
-      .add("constraint", e.terms.constraint)
-      .add("failure", e.terms.failure)
+  o.add(kCostColumn, e.cost);
+  for (const CostTermColumn& c : cost_term_columns()) o.add(c.name, e.terms.*c.term);
+  o.add(kNominalExcessColumn, e.nominal_excess)
       .add("failed_flights", e.failed_flights)
       .add("violating_flights", e.violating_flights)
       .add_raw("metrics", metrics.str(false));

@@ -30,7 +30,7 @@ def refinement_violations(runs, seed, summary):
     with open(f"{runs}/seed_{seed}/history.csv") as f:
         rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
     refined = rows[len(rows) - summary["refine"]["evaluations"]:]
-    return sum(float(r["constraint"]) > 0 for r in refined), len(refined)
+    return sum(float(r["cost_constraint"]) > 0 for r in refined), len(refined)
 
 
 def mean(values):

@@ -24,12 +24,17 @@ def bits(values):
     return [struct.pack("<d", float(v)) for v in values]
 
 
+def history_rows(path):
+    """The rows of a tune's history.csv, by column."""
+    with open(path) as f:
+        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+
+
 def history(path):
     """The gains (file order) and cost of each evaluation in a tune's history.csv."""
-    with open(path) as f:
-        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    rows = history_rows(path)
     names = quadtune.gain_names()
-    return (np.array([[float(r[n]) for n in names] for r in rows]),
+    return (np.array([[float(r["gain_" + n]) for n in names] for r in rows]),
             np.array([float(r["cost"]) for r in rows]))
 
 
@@ -60,9 +65,17 @@ class ProblemTest(unittest.TestCase):
         problem = quadtune.Problem(**OPTIONS)
         details = problem.evaluate(self.gains[:3], details=True)
         self.assertEqual(bits(details["cost"]), bits(self.costs[:3]))
-        terms = sum(details[k] for k in ("tracking", "heading", "saturation", "chattering",
-                                         "constraint", "failure", "nominal_saturation_excess"))
+        terms = sum(details[k] for k in ("cost_tracking", "cost_heading", "cost_saturation",
+                                         "cost_chattering", "cost_constraint", "cost_failure",
+                                         "cost_nominal_saturation_excess"))
         np.testing.assert_allclose(terms, details["cost"], rtol=1e-12)
+        # One schema: every column of the details is history.csv's column of that name, bit for
+        # bit, and none of history's evaluation columns is missing.
+        rows = history_rows(os.path.join(self.folder, "history.csv"))[:3]
+        evaluation_columns = [c for c in rows[0] if c != "index" and not c.startswith("gain_")]
+        self.assertEqual(sorted(details), sorted(evaluation_columns))
+        for column in details:
+            self.assertEqual(bits(details[column]), bits([r[column] for r in rows]), column)
         self.assertTrue(np.all(details["rms_position_error_m"] > 0))
         self.assertEqual(problem.names, quadtune.gain_names())
         self.assertEqual(problem.scenarios, 2)

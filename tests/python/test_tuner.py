@@ -34,7 +34,7 @@ class TunerTest(unittest.TestCase):
         with open(os.path.join(folder, "history.csv")) as f:
             rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
         names = quadtune.gain_names()
-        cls.gains = np.array([[float(r[n]) for n in names] for r in rows])
+        cls.gains = np.array([[float(r["gain_" + n]) for n in names] for r in rows])
         cls.costs = np.array([float(r["cost"]) for r in rows])
 
     @classmethod
