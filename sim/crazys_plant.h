@@ -9,6 +9,10 @@
 // -|w_i| c_r v_perp, where v_perp is the rotor's air-relative velocity with its component along the
 // rotor axis removed, and a yaw drag torque -spin_i kM kF w_i^2. The forces act at r_i, so drag
 // also pitches and rolls the vehicle (the rotors sit h above the centre of mass).
+// Induced inflow drag (RotorPy's k_z; CrazyS has none, k_z = 0 there): each rotor's thrust falls
+// by k_z |w_i| v_z,i with v_z,i = e_z . (v_B + w_B x r_i) its air-relative velocity along its axis,
+// a force at r_i, so it also damps roll and pitch (rotors moving up with the body's rate lose
+// thrust, those moving down gain it: 2 k_z l^2 w per rad/s at hover speed w).
 //
 // Ground: a plane at z = 0. A vehicle on it stays at rest until the net force lifts it; one that
 // reaches it stops there, level, and the step reports the speed it arrived at.
@@ -237,6 +241,7 @@ class CrazySPlant {
   // sums of w_i^2.
   struct RotorTerms {
     T sum, sum_x, sum_y;    // S, Sx, Sy
+    T sum_xy;               // Sxy = sum s_i x_i y_i (with inflow drag only; else 0)
     Vec4<T> thrust_wrench;  // Thrust, its moments, yaw drag.
     T differential_speed;   // Omega = w1 - w2 + w3 - w4
   };
@@ -249,6 +254,7 @@ class CrazySPlant {
     r.sum = ((s1 + s2) + s3) + s4;
     r.sum_x = a_ * (((s1 - s2) - s3) + s4);  // Rotors 1 and 4 sit at x = +a.
     r.sum_y = a_ * (((s3 + s4) - s1) - s2);  // Rotors 3 and 4 sit at y = +a.
+    r.sum_xy = has_inflow_drag() ? T((a_ * a_) * (((s2 + s4) - s1) - s3)) : T(0.0);  // x y = +a^2.
     const Vec4<T> squared(rotor_speed[0] * rotor_speed[0], rotor_speed[1] * rotor_speed[1],
                           rotor_speed[2] * rotor_speed[2], rotor_speed[3] * rotor_speed[3]);
     r.thrust_wrench = mixer_.wrench(squared);
@@ -260,7 +266,12 @@ class CrazySPlant {
   //   sum s_i v_perp_i   = (S (Vx + wy h) - wz Sy,  S (Vy - wx h) + wz Sx)
   //   drag F = -c_d that, rolling moment M = -c_r that,
   //   drag moment about z = -c_d (Sx (Vy - wx h) - Sy (Vx + wy h) + 2 a^2 wz S),
-  //   drag moments about x, y = (-h F_y, h F_x)   (the forces act h above the centre of mass).
+  //   drag moments about x, y = (-h F_y, h F_x)   (the forces act h above the centre of mass);
+  // the inflow drag, with v_z,i = Vz + wx y_i - wy x_i and x_i^2 = y_i^2 = a^2:
+  //   F_z = -k_z sum s_i v_z,i = -k_z (S Vz + wx Sy - wy Sx),
+  //   moments about x, y = (sum y_i F_z,i, -sum x_i F_z,i)
+  //                      = (-k_z (Sy Vz + wx a^2 S - wy Sxy), k_z (Sx Vz + wx Sxy - wy a^2 S)),
+  //   none about z and none from h (the force is along the rotor axis).
   [[gnu::always_inline]] void motion_derivative(const Motion& y, const RotorTerms& rotors,
                                                 const Vec3<T>& wind_W, Motion& dy) const {
     const T qw = y[3], qx = y[4], qy = y[5], qz = y[6];
@@ -278,11 +289,20 @@ class CrazySPlant {
     const T swept_x = sum * along_x - wz * sum_y;  // sum s_i v_perp,x
     const T swept_y = sum * along_y + wz * sum_x;  // sum s_i v_perp,y
     const T drag_x = -cd * swept_x, drag_y = -cd * swept_y;
-    const Vec3<T> force_B(drag_x, drag_y, thrust_wrench[0]);
+    Vec3<T> force_B(drag_x, drag_y, thrust_wrench[0]);
     const T drag_yaw = -cd * ((sum_x * along_y - sum_y * along_x) + (2.0 * a_ * a_) * (wz * sum));
-    const Vec3<T> torque_B((thrust_wrench[1] - h * drag_y) - cr * swept_x,
-                           (thrust_wrench[2] + h * drag_x) - cr * swept_y,
-                           thrust_wrench[3] + drag_yaw);
+    Vec3<T> torque_B((thrust_wrench[1] - h * drag_y) - cr * swept_x,
+                     (thrust_wrench[2] + h * drag_x) - cr * swept_y, thrust_wrench[3] + drag_yaw);
+    // A branch on a constant every lane shares: a plant without inflow drag keeps its bits (adding
+    // a zero term is not neutral in IEEE arithmetic: -0 + 0 is +0, 0 * inf is NaN) and its cost.
+    if (has_inflow_drag()) {
+      const double kz = e_.inflow_drag_coefficient;
+      const T vz = v_air_B[2];
+      const T sum_aa = (a_ * a_) * sum;  // sum s_i x_i^2 = sum s_i y_i^2
+      force_B[2] = force_B[2] - kz * ((sum * vz + wx * sum_y) - wy * sum_x);
+      torque_B[0] = torque_B[0] - kz * ((sum_y * vz + wx * sum_aa) - wy * rotors.sum_xy);
+      torque_B[1] = torque_B[1] + kz * ((sum_x * vz + wx * rotors.sum_xy) - wy * sum_aa);
+    }
 
     const Vec3<T> accel = rotate(r_wb, force_B);
     for (int i = 0; i < 3; ++i) dy[i] = accel[i] * inverse_mass_;
@@ -301,6 +321,8 @@ class CrazySPlant {
     const Vec3<T> gyroscopic = cross(w_B, momentum);
     for (int i = 0; i < 3; ++i) dy[7 + i] = (torque_B[i] - gyroscopic[i]) * inverse_inertia_[i];
   }
+
+  bool has_inflow_drag() const { return e_.inflow_drag_coefficient != 0.0; }
 
   // The lanes in `touched` stop on the ground: level, at rest, yaw kept.
   GroundContact<T> land(State& s, const MaskOf<T>& touched) const {

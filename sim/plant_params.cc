@@ -26,9 +26,10 @@ void validate(const CrazySExtras& e) {
         fmt::format("rotor_height_m = {}: must be finite", e.rotor_height_m));
   }
   if (!std::isfinite(e.rotor_drag_coefficient) || e.rotor_drag_coefficient < 0.0 ||
-      !std::isfinite(e.rolling_moment_coefficient) || e.rolling_moment_coefficient < 0.0) {
+      !std::isfinite(e.rolling_moment_coefficient) || e.rolling_moment_coefficient < 0.0 ||
+      !std::isfinite(e.inflow_drag_coefficient) || e.inflow_drag_coefficient < 0.0) {
     throw std::invalid_argument(
-        "rotor drag and rolling moment coefficients must be finite and >= 0");
+        "rotor drag, rolling moment and inflow drag coefficients must be finite and >= 0");
   }
 }
 

@@ -7,13 +7,17 @@
 
 namespace quadtune {
 
-// CrazyS / RotorS (gazebo_motor_model.cpp, crazyflie2.xacro) values on the reference sheet.
+// CrazyS / RotorS (gazebo_motor_model.cpp, crazyflie2.xacro) values on the reference sheet. Per
+// rotor, v_perp is its air-relative velocity with the component along its axis removed and v_z
+// that component. The inflow drag k_z (thrust falling with the rotor's climb speed) is RotorPy's
+// (rotorpy/vehicles/multirotor.py); CrazyS has none, so 0 here.
 struct CrazySExtras {
   double rotor_height_m = 0.024;               // Rotor plane above the centre of mass, h (m).
   double motor_time_constant_up_s = 0.0125;    // First-order motor lag while speeding up (s).
   double motor_time_constant_down_s = 0.025;   // ... and while slowing down (s).
   double rotor_drag_coefficient = 8.06428e-5;  // c_d: F = -|w| c_d v_perp (N s^2 / m).
   double rolling_moment_coefficient = 1e-6;    // c_r: M = -|w| c_r v_perp (N s^2).
+  double inflow_drag_coefficient = 0.0;        // k_z: F_z = -|w| k_z v_z (N s^2 / m = kg/rad).
   double gravity_m_s2 = 9.8;                   // Gazebo's world (the controller assumes 9.81).
 };
 

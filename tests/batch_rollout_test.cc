@@ -40,7 +40,8 @@ void expect_identical(const RolloutResult& a, const RolloutResult& b, int i) {
 // Seven flights that differ in every per-lane respect: gains, mismatch, wind, gusts, noise,
 // delay and seed; some fail early, so lanes drop out while the others fly on. `turning`: the
 // reference also turns (the yaw law's reference terms and the heading-frame outer loop).
-void check_plant(PlantKind plant, bool turning = false) {
+// `crazys`: the rigid-body plant's constants.
+void check_plant(PlantKind plant, bool turning = false, const CrazySExtras& crazys = {}) {
   const VehicleParams model = crazyflie2();
   const QuinticTrajectory trajectory({{0, {0, 0, 0}},
                                       {3, {0, 0, 1}, turning ? 0.8 : 0.0},
@@ -64,7 +65,7 @@ void check_plant(PlantKind plant, bool turning = false) {
   scenarios[6].mismatch.thrust_coefficient_scale = 0.6;  // Cannot hold itself up.
   std::vector<RolloutInputs> inputs;
   for (int i = 0; i < 7; ++i)
-    inputs.push_back({model, gains[i], trajectory, scenarios[i], options});
+    inputs.push_back({model, gains[i], trajectory, scenarios[i], options, crazys});
   std::vector<const RolloutInputs*> pointers;
   for (const RolloutInputs& in : inputs) pointers.push_back(&in);
 
@@ -95,6 +96,23 @@ TEST(BatchRollout, CrazySLanesMatchLoneFlights) { check_plant(PlantKind::kCrazyS
 TEST(BatchRollout, DesignLanesMatchLoneFlights) { check_plant(PlantKind::kDesign); }
 TEST(BatchRollout, CrazySLanesMatchLoneFlightsOnATurningTrajectory) {
   check_plant(PlantKind::kCrazyS, true);
+}
+// RotorPy's inflow drag (k_z) on: its terms in the lanes are those of the lone flights, and
+// they change the flights (so the lanes did fly them).
+TEST(BatchRollout, CrazySLanesWithInflowDragMatchLoneFlights) {
+  CrazySExtras inflow;
+  inflow.inflow_drag_coefficient = 7.553e-7;
+  check_plant(PlantKind::kCrazyS, true, inflow);
+  const VehicleParams model = crazyflie2();
+  const QuinticTrajectory trajectory({{0, {0, 0, 0}}, {3, {0, 0, 1}}, {8, {0.6, -0.3, 1}}});
+  SimulationOptions options;
+  options.hold_s = 1.0;
+  const Gains gains = published_gains();
+  const Scenario scenario;
+  const RolloutResult with = fly({model, gains, trajectory, scenario, options, inflow});
+  const RolloutResult without = fly({model, gains, trajectory, scenario, options, CrazySExtras{}});
+  EXPECT_NE(with.metrics.rms_position_error_m, without.metrics.rms_position_error_m);
+  EXPECT_NE(with.metrics.rms_axis_error_m[2], without.metrics.rms_axis_error_m[2]);
 }
 TEST(BatchRollout, DesignLanesMatchLoneFlightsOnATurningTrajectory) {
   check_plant(PlantKind::kDesign, true);

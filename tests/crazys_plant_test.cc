@@ -95,6 +95,123 @@ TEST(CrazySPlant, GyroscopicTermHasTheDesignModelsSign) {
   EXPECT_NEAR(spinning[11] - still[11], ip / p.vehicle.inertia_yy_kg_m2 * 1000 * 1e-3, 1e-9);
 }
 
+// RotorPy's Crazyflie 2.0 (rotorpy/vehicles/crazyflie_params.py; plants/crazyflie.ini), the
+// vehicle RotorPy's inflow drag k_z belongs to.
+PlantParams rotorpy_crazyflie() {
+  PlantParams p = nominal();
+  p.vehicle.mass_kg = 0.03;
+  p.vehicle.inertia_xx_kg_m2 = p.vehicle.inertia_yy_kg_m2 = 1.43e-5;
+  p.vehicle.inertia_zz_kg_m2 = 2.89e-5;
+  p.vehicle.arm_length_m = 0.043;
+  p.vehicle.thrust_coefficient = 2.3e-8;
+  p.vehicle.moment_coefficient_m = 7.8e-10 / 2.3e-8;
+  p.vehicle.max_rotor_speed_rad_s = 2500;
+  p.crazys.motor_time_constant_up_s = p.crazys.motor_time_constant_down_s = 0.072;
+  p.crazys.rotor_drag_coefficient = 1.02506e-6;
+  p.crazys.rolling_moment_coefficient = 0.0;
+  p.crazys.rotor_height_m = 0.0;
+  p.crazys.gravity_m_s2 = 9.81;
+  p.crazys.inflow_drag_coefficient = 7.553e-7;
+  return p;
+}
+
+// What the inflow drag adds to dx/dt: the plant's derivative less that of the same plant with
+// k_z = 0.
+Plant::Body inflow_part(const PlantParams& p, const Plant::Body& x, const Eigen::Vector4d& w,
+                        const Eigen::Vector3d& wind_W) {
+  PlantParams off = p;
+  off.crazys.inflow_drag_coefficient = 0.0;
+  return Plant(p, 1e-3).derivative(x, w, wind_W) - Plant(off, 1e-3).derivative(x, w, wind_W);
+}
+
+TEST(CrazySPlant, InflowDragTakesThrustInAClimb) {
+  // Level, climbing at v_z, every rotor at w: each rotor meets the air at v_z along its axis and
+  // loses k_z w v_z of thrust, 4 k_z w v_z in all (2.7 mN, 9 % of g, at 0.5 m/s and hover
+  // speed); the rotors' forces are equal, so nothing turns.
+  const PlantParams p = rotorpy_crazyflie();
+  const double w = plant_hover_speed(p), vz = 0.5, kz = p.crazys.inflow_drag_coefficient;
+  const double m = p.vehicle.mass_kg;
+  State s = airborne({0, 0, 1}, Eigen::Vector4d::Constant(w));
+  s.body[5] = vz;
+  const Eigen::Vector3d still_air = Eigen::Vector3d::Zero();
+  Plant::Body d = inflow_part(p, s.body, s.rotor_speed_rad_s, still_air);
+  EXPECT_NEAR(d[5] * m, -4 * kz * w * vz, 1e-16);
+  EXPECT_NEAR(4 * kz * w * vz, 2.70e-3, 0.01e-3);
+  EXPECT_LT(d.segment<3>(10).cwiseAbs().maxCoeff(), 1e-12) << d.transpose();
+  EXPECT_EQ(d[3], 0.0);
+  EXPECT_EQ(d[4], 0.0);
+  // Descending, the rotors gain the same thrust.
+  s.body[5] = -vz;
+  d = inflow_part(p, s.body, s.rotor_speed_rad_s, still_air);
+  EXPECT_NEAR(d[5] * m, 4 * kz * w * vz, 1e-16);
+  // The air speed counts, not the ground speed: climbing with a wind that rises as fast, none.
+  s.body[5] = vz;
+  d = inflow_part(p, s.body, s.rotor_speed_rad_s, Eigen::Vector3d(0, 0, vz));
+  EXPECT_EQ(d[5], 0.0);
+}
+
+TEST(CrazySPlant, InflowDragDampsRollAndPitch) {
+  // At hover, rolling at p: rotor i at y_i = +-a meets the air at p y_i along its axis, so its
+  // force -k_z w p y_i, acting at y_i, gives the roll moment -k_z w p sum y_i^2 =
+  // -4 k_z w a^2 p = -2 k_z l^2 w p, and no net force (sum y_i = 0). Pitching at q likewise,
+  // x_i for y_i. For RotorPy's Crazyflie the damping 2 k_z l^2 w is 5.0e-6 N m s/rad.
+  const PlantParams p = rotorpy_crazyflie();
+  const double w = plant_hover_speed(p), l = p.vehicle.arm_length_m;
+  const double damping = 2 * p.crazys.inflow_drag_coefficient * l * l * w;
+  EXPECT_NEAR(damping, 5.0e-6, 0.01e-6);
+  const double rate = 2.0;
+  for (int axis = 0; axis < 2; ++axis) {
+    State s = airborne({0, 0, 1}, Eigen::Vector4d::Constant(w));
+    s.body[10 + axis] = rate;
+    const Plant::Body d = inflow_part(p, s.body, s.rotor_speed_rad_s, Eigen::Vector3d::Zero());
+    const double inertia = axis == 0 ? p.vehicle.inertia_xx_kg_m2 : p.vehicle.inertia_yy_kg_m2;
+    EXPECT_NEAR(d[10 + axis] * inertia, -damping * rate, 1e-18) << "axis " << axis;
+    EXPECT_NEAR(d[11 - axis], 0.0, 1e-12) << "axis " << axis;  // The other axis.
+    EXPECT_NEAR(d[12], 0.0, 1e-12) << "axis " << axis;
+    EXPECT_NEAR(d[5], 0.0, 1e-15) << "axis " << axis;
+  }
+}
+
+TEST(CrazySPlant, InflowDragIsTheSumOverTheRotors) {
+  // Any state (tilted, moving, turning, in wind, unequal rotors, rotors above the centre of
+  // mass): the plant's closed form against the sum written out rotor by rotor, RotorPy's
+  // H_z,i = -k_z w_i v_z,i at r_i with v_i = R^T (v_W - wind) + w_B x r_i and the moments r_i x H.
+  PlantParams p = rotorpy_crazyflie();
+  p.crazys.rotor_height_m = 0.02;  // Along the rotor axis: neither v_z,i nor r_i x H depend on it.
+  p.crazys.inflow_drag_coefficient = 2e-5;  // Large, so that it stands out of the rounding.
+  const Eigen::Quaterniond q = Eigen::Quaterniond(0.9, 0.1, -0.2, 0.3).normalized();
+  const Eigen::Vector3d v_W(0.4, -0.3, 0.6), w_B(1.5, -2.0, 0.7), wind_W(0.1, 0.2, -0.3);
+  const Eigen::Vector4d w(1700, 1850, 1790, 1620);
+  State s = airborne({0, 0, 1}, w);
+  s.body.segment<3>(3) = v_W;
+  s.body.segment<4>(6) << q.w(), q.x(), q.y(), q.z();
+  s.body.segment<3>(10) = w_B;
+  const Plant::Body d = inflow_part(p, s.body, w, wind_W);
+
+  const Eigen::Matrix3d r_WB = q.toRotationMatrix();
+  const Eigen::Vector3d v_air_B = r_WB.transpose() * (v_W - wind_W);
+  const double a = p.vehicle.arm_length_m / std::sqrt(2.0), h = p.crazys.rotor_height_m;
+  const Eigen::Vector3d rotors[4] = {{a, -a, h}, {-a, -a, h}, {-a, a, h}, {a, a, h}};
+  Eigen::Vector3d force_B = Eigen::Vector3d::Zero(), moment_B = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d v_i = v_air_B + w_B.cross(rotors[i]);
+    const Eigen::Vector3d h_i(0, 0, -p.crazys.inflow_drag_coefficient * w[i] * v_i.z());
+    force_B += h_i;
+    moment_B += rotors[i].cross(h_i);
+  }
+  ASSERT_GT(moment_B.head<2>().norm(), 1e-4);  // Far from nothing.
+  const Eigen::Vector3d accel_W = r_WB * force_B / p.vehicle.mass_kg;
+  const Eigen::Vector3d inertia(p.vehicle.inertia_xx_kg_m2, p.vehicle.inertia_yy_kg_m2,
+                                p.vehicle.inertia_zz_kg_m2);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(d[3 + i], accel_W[i], 1e-12) << i;
+    EXPECT_NEAR(d[10 + i], moment_B[i] / inertia[i], 1e-9) << i;
+  }
+  EXPECT_EQ(moment_B[2], 0.0);
+  EXPECT_EQ(d.head<3>(), Eigen::Vector3d::Zero());
+  EXPECT_EQ(d.segment<4>(6), Eigen::Vector4d::Zero());
+}
+
 TEST(CrazySPlant, QuaternionNormKeptWhileTumbling) {
   const PlantParams p = nominal();
   const Plant plant(p, 1e-3);
