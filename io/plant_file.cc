@@ -22,6 +22,9 @@ struct PlantKey {
   Range range;
   bool rigid_body_only;
   double* (*field)(PlantDescription&);
+  // A file may leave it out: the field keeps its default, a term that is then off (a key added
+  // after plant files were written, whose absence means what those files meant).
+  bool optional = false;
 };
 
 const std::vector<PlantKey>& plant_keys() {
@@ -57,6 +60,8 @@ const std::vector<PlantKey>& plant_keys() {
        [](PlantDescription& p) { return &p.crazys.rotor_drag_coefficient; }},
       {"rolling-moment-coefficient", "c_r, N s^2", non_negative, true,
        [](PlantDescription& p) { return &p.crazys.rolling_moment_coefficient; }},
+      {"inflow-drag-coefficient", "k_z, N s^2/m (default 0)", non_negative, true,
+       [](PlantDescription& p) { return &p.crazys.inflow_drag_coefficient; }, true},
       {"rotor-height", "m", Range::closed(-1.0, 1.0), true,
        [](PlantDescription& p) { return &p.crazys.rotor_height_m; }},
   };
@@ -85,7 +90,7 @@ PlantDescription describe_plant(const po::variables_map& vm, const std::string& 
   for (const PlantKey& key : plant_keys()) {
     const bool wanted = rigid_body || !key.rigid_body_only;
     if (vm.count(key.name) == 0) {
-      if (wanted) missing += (missing.empty() ? "" : ", ") + std::string(key.name);
+      if (wanted && !key.optional) missing += (missing.empty() ? "" : ", ") + std::string(key.name);
       continue;
     }
     if (!wanted) {

@@ -18,8 +18,12 @@
 //   motor-time-constant-up, motor-time-constant-down   first-order motor lag, s
 //   rotor-drag-coefficient      c_d: F = -|w| c_d v_perp per rotor, N s^2 / m
 //   rolling-moment-coefficient  c_r: M = -|w| c_r v_perp per rotor, N s^2
+//   inflow-drag-coefficient     k_z: F_z = -|w| k_z v_z per rotor along its axis, v_z the
+//                               rotor's air-relative velocity along it, N s^2 / m (RotorPy's
+//                               kg/rad); optional, default 0 (no such term, as in CrazyS)
 //   rotor-height                rotor plane above the centre of mass, m
-// A plant file gives every key its dynamics takes, each once.
+// A plant file gives every key its dynamics takes, each once (inflow-drag-coefficient may be left
+// out).
 //
 // A model file (the controller's model of the vehicle, --model-file) is a plant file or just its
 // model keys (the first list without `dynamics`); the controller reads mass, inertia, arm,

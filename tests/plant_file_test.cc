@@ -80,6 +80,17 @@ TEST(PlantPresets, CrazyflieHasThePublishedIdentification) {
   EXPECT_NEAR(4 * hover_rotor_speed(p.vehicle) * p.crazys.rotor_drag_coefficient, 7.3e-3, 1e-4);
   EXPECT_EQ(p.crazys.motor_time_constant_up_s, 0.072);
   EXPECT_NEAR(p.vehicle.moment_coefficient_m * p.vehicle.thrust_coefficient, 7.8e-10, 1e-24);
+  // RotorPy's induced inflow k_z: roll and pitch damping 2 k_z l^2 w of 5.0e-6 N m s/rad at hover.
+  EXPECT_EQ(p.crazys.inflow_drag_coefficient, 7.553e-7);
+  EXPECT_NEAR(2 * p.crazys.inflow_drag_coefficient * p.vehicle.arm_length_m *
+                  p.vehicle.arm_length_m * hover_rotor_speed(p.vehicle),
+              5.0e-6, 0.01e-6);
+}
+
+TEST(PlantPresets, CrazySHasNoInflowDrag) {
+  for (const char* name : {"crazys", "crazys-multibody"}) {
+    EXPECT_EQ(plant_preset(name).crazys.inflow_drag_coefficient, 0.0) << name;
+  }
 }
 
 TEST(PlantPresets, MultibodyHasTheCompositeLeverAndInertia) {
@@ -176,6 +187,22 @@ TEST(PlantFile, BadFilesAreClearErrors) {
               std::string::npos)
         << e.what();
   }
+}
+
+TEST(PlantFile, TheInflowDragMayBeLeftOutAndIsThenOff) {
+  // Plant files written before the key existed mean a plant without the term.
+  std::string text = plant_preset_text("crazyflie");
+  const std::string key = "inflow-drag-coefficient = 7.553e-07\n";
+  const auto at = text.find(key);
+  ASSERT_NE(at, std::string::npos);
+  const PlantDescription without = parse_plant_text(text.erase(at, key.size()), "old");
+  EXPECT_EQ(without.crazys.inflow_drag_coefficient, 0.0);
+  EXPECT_EQ(without.crazys.rotor_drag_coefficient,
+            plant_preset("crazyflie").crazys.rotor_drag_coefficient);
+  expect_usage_error(text + "inflow-drag-coefficient = -1e-7\n",
+                     {"'inflow-drag-coefficient'", ">= 0"});
+  expect_usage_error(plant_preset_text("design") + "inflow-drag-coefficient = 1e-7\n",
+                     {"'inflow-drag-coefficient'", "does not apply to dynamics = design"});
 }
 
 TEST(ModelFile, APlantFileOrItsModelKeysGiveTheModel) {
