@@ -44,9 +44,9 @@ PlantParams perturbed() {
 // atomically: each test runs in a process of its own (gtest_discover_tests), each writes the same
 // file at its start, and `ctest -j` runs them side by side, so a file truncated and written in
 // place could be read half written by another test (a torn row: "29 fields, the header has 39").
-std::string trace_file(const PlantParams& plant, const std::string& name) {
+std::string trace_file(const PlantParams& plant, const std::string& name,
+                       const Gains& gains = published_gains()) {
   const VehicleParams model = crazyflie2();
-  const Gains gains = published_gains();
   const QuinticTrajectory trajectory(std::vector<Waypoint>{
       {0.0, {0, 0, 0}}, {2.0, {0, 0, 1}}, {5.0, {1, 0, 1}}, {8.0, {1, 1, 1.3}}});
   Scenario scenario;
@@ -382,6 +382,67 @@ TEST(Identify, RecoversTheMotorLagFromRotorCommandsAlone) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("neither rotor speeds"), std::string::npos) << e.what();
   }
+}
+
+// The value of parameter k in `p`, for the parameters the inflow test fits.
+double value_in(const PlantParams& p, PlantParameter k) {
+  switch (k) {
+    case kInflowDragCoefficient:
+      return p.crazys.inflow_drag_coefficient;
+    case kRotorDragCoefficient:
+      return p.crazys.rotor_drag_coefficient;
+    case kInertiaXx:
+      return p.vehicle.inertia_xx_kg_m2;
+    case kInertiaYy:
+      return p.vehicle.inertia_yy_kg_m2;
+    case kInertiaZz:
+      return p.vehicle.inertia_zz_kg_m2;
+    default:
+      return NAN;
+  }
+}
+
+// RotorPy's Crazyflie (plants/crazyflie.ini) with its inflow drag k_z: a fit started from a
+// plant without it (k_z = 0, every other value right) finds it, with the rotor drag and the
+// inertia fitted beside it, from the climbs and descents and the roll and pitch of an 8.5 s
+// flight (kd 5: the published kd 1 diverges on this vehicle within 15 s).
+TEST(Identify, RecoversTheInflowDragOfAPlantThatHasIt) {
+  PlantParams crazyflie = nominal();
+  crazyflie.vehicle.mass_kg = 0.03;
+  crazyflie.vehicle.inertia_xx_kg_m2 = crazyflie.vehicle.inertia_yy_kg_m2 = 1.43e-5;
+  crazyflie.vehicle.inertia_zz_kg_m2 = 2.89e-5;
+  crazyflie.vehicle.arm_length_m = 0.043;
+  crazyflie.vehicle.thrust_coefficient = 2.3e-8;
+  crazyflie.vehicle.moment_coefficient_m = 7.8e-10 / 2.3e-8;
+  crazyflie.vehicle.max_rotor_speed_rad_s = 2500;
+  crazyflie.vehicle.gravity_m_s2 = crazyflie.crazys.gravity_m_s2 = 9.81;
+  crazyflie.crazys.motor_time_constant_up_s = crazyflie.crazys.motor_time_constant_down_s = 0.072;
+  crazyflie.crazys.rotor_drag_coefficient = 1.02506e-6;
+  crazyflie.crazys.rolling_moment_coefficient = 0.0;
+  crazyflie.crazys.rotor_height_m = 0.0;
+  crazyflie.crazys.inflow_drag_coefficient = 7.553e-7;
+  Gains gains = published_gains();
+  gains.kd = 5.0;
+  const FlightRecord record = read_flight_record(
+      trace_file(crazyflie, "identify_inflow.csv", gains), default_flight_columns());
+  PlantParams start = crazyflie;
+  start.crazys.inflow_drag_coefficient = 0.0;
+  IdentifyOptions o = fit("inflow-drag-coefficient,drag,inertia");
+  o.stride = kCoverageStride;
+  const IdentifyReport r = identify_plant(record, start, o);
+  EXPECT_TRUE(r.converged) << r.termination;
+  ASSERT_EQ(r.parameters.size(), 5u);
+  for (const FittedParameter& p : r.parameters) {
+    const double truth = value_in(crazyflie, p.parameter);
+    EXPECT_NEAR(p.value / truth, 1.0, 0.01) << p.key << " fitted " << p.value << " true " << truth;
+    EXPECT_TRUE(p.identifiable) << p.key;
+  }
+  EXPECT_EQ(r.parameters.front().key, std::string("inertia-xx"));
+  EXPECT_EQ(r.plant.crazys.inflow_drag_coefficient, r.parameters[4].value);
+  EXPECT_TRUE(r.mismatch.empty()) << r.mismatch.front();
+  // The start plant without the term does not explain the record: k_z is in the record.
+  EXPECT_GT(r.window_errors[r.window_errors.size() / 2].start[3],
+            10.0 * r.window_errors[r.window_errors.size() / 2].fitted[3]);
 }
 
 // Ceres logs each residual block it cannot evaluate, with its values, through Google logging on

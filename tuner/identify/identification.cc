@@ -51,6 +51,8 @@ const std::array<ParameterInfo, kParameterCount>& parameter_table() {
        [](PlantParams& p) { return &p.crazys.rotor_drag_coefficient; }, 1e-5},
       {kRollingMomentCoefficient, "rolling-moment-coefficient",
        [](PlantParams& p) { return &p.crazys.rolling_moment_coefficient; }, 1e-6},
+      {kInflowDragCoefficient, "inflow-drag-coefficient",
+       [](PlantParams& p) { return &p.crazys.inflow_drag_coefficient; }, 1e-6},
       {kRotorHeight, "rotor-height", [](PlantParams& p) { return &p.crazys.rotor_height_m; }, 0.01},
   }};
   return table;
@@ -601,9 +603,10 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
   // Physical values stay positive (a tenth of the start at least) where the plant needs them so.
   for (PlantParameter k : options.fit) {
     if (k == kRotorHeight) continue;
-    const double lower = k == kRotorDragCoefficient || k == kRollingMomentCoefficient
-                             ? -scaling.start[k] / scaling.scale[k]
-                             : -0.9 * scaling.start[k] / scaling.scale[k];
+    const double lower =
+        k == kRotorDragCoefficient || k == kRollingMomentCoefficient || k == kInflowDragCoefficient
+            ? -scaling.start[k] / scaling.scale[k]
+            : -0.9 * scaling.start[k] / scaling.scale[k];
     problem.SetParameterLowerBound(theta.data(), k, lower);
   }
 
@@ -696,7 +699,10 @@ IdentifyReport identify_plant(const FlightRecord& record, const PlantParams& sta
     }
   }
   for (PlantParameter k : options.fit) {
-    if (k == kRotorHeight || k == kRotorDragCoefficient || k == kRollingMomentCoefficient) continue;
+    if (k == kRotorHeight || k == kRotorDragCoefficient || k == kRollingMomentCoefficient ||
+        k == kInflowDragCoefficient) {
+      continue;
+    }
     if (theta[k] <= -0.9 * scaling.start[k] / scaling.scale[k] * (1.0 - 1e-9)) {
       report.mismatch.push_back(
           fmt::format("{} ended at the fit's bound, a tenth of its start value {:.4g}",

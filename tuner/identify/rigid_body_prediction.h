@@ -5,10 +5,11 @@
 //   p_W_dot = v_W,  v_W_dot = R_WB F_B / m - g e_z,  q_WB_dot = 1/2 q_WB (x) (0, w_B),
 //   I w_B_dot = tau_B - w_B x (I w_B + Ip Omega e_z),
 // thrust kF w^2 and yaw drag kM kF w^2 per rotor, rotor drag -|w| c_d v_perp and rolling moment
-// -|w| c_r v_perp at the rotors, h above the centre of mass, and the RotorS first-order motor
-// lag w += (1 - exp(-dt / tau)) (min(w_cmd, w_max) - w), tau_up when speeding up, tau_down when
-// slowing down; classic RK4 with the rotor speeds at each stage's time. No wind, no ground
-// (windows that touch the ground are left out by the caller).
+// -|w| c_r v_perp at the rotors, h above the centre of mass, the inflow drag -|w| k_z v_z along
+// each rotor's axis (v_z = e_z . (v_B + w_B x r_i), so it damps roll and pitch), and the RotorS
+// first-order motor lag w += (1 - exp(-dt / tau)) (min(w_cmd, w_max) - w), tau_up when speeding
+// up, tau_down when slowing down; classic RK4 with the rotor speeds at each stage's time. No wind,
+// no ground (windows that touch the ground are left out by the caller).
 #pragma once
 
 #include <cmath>
@@ -31,6 +32,7 @@ enum PlantParameter {
   kMotorTimeConstantDown,
   kRotorDragCoefficient,
   kRollingMomentCoefficient,
+  kInflowDragCoefficient,
   kRotorHeight,
   kParameterCount
 };
@@ -64,12 +66,14 @@ BodyState<T> body_derivative(const BodyState<T>& s, const Eigen::Matrix<W, 4, 1>
   using std::abs;
   const T a = p[kArmLength] / std::sqrt(2.0);
   const T h = p[kRotorHeight], cd = p[kRotorDragCoefficient], cr = p[kRollingMomentCoefficient];
-  // Rotor sums: S = sum |w_i|, Sx = sum |w_i| x_i, Sy = sum |w_i| y_i (rotors 1..4 at
-  // (+a,-a), (-a,-a), (-a,+a), (+a,+a)) and the mixer on w_i^2.
+  const T kz = p[kInflowDragCoefficient];
+  // Rotor sums: S = sum |w_i|, Sx = sum |w_i| x_i, Sy = sum |w_i| y_i, Sxy = sum |w_i| x_i y_i
+  // (rotors 1..4 at (+a,-a), (-a,-a), (-a,+a), (+a,+a)) and the mixer on w_i^2.
   const W s1 = abs(w[0]), s2 = abs(w[1]), s3 = abs(w[2]), s4 = abs(w[3]);
   const W sum = s1 + s2 + s3 + s4;
   const T sum_x = a * (s1 - s2 - s3 + s4);
   const T sum_y = a * (s3 + s4 - s1 - s2);
+  const T sum_xy = a * a * (s2 + s4 - s1 - s3);
   const W q1 = w[0] * w[0], q2 = w[1] * w[1], q3 = w[2] * w[2], q4 = w[3] * w[3];
   const T kf = p[kThrustCoefficient];
   const T thrust = kf * (q1 + q2 + q3 + q4);
@@ -89,9 +93,13 @@ BodyState<T> body_derivative(const BodyState<T>& s, const Eigen::Matrix<W, 4, 1>
   const T swept_y = sum * along_y + wz * sum_x;
   const T drag_x = -cd * swept_x, drag_y = -cd * swept_y;
   const T drag_yaw = -cd * ((sum_x * along_y - sum_y * along_x) + T(2.0) * a * a * wz * sum);
-  const Eigen::Matrix<T, 3, 1> force_B(drag_x, drag_y, thrust);
-  const Eigen::Matrix<T, 3, 1> torque_B(roll_moment - h * drag_y - cr * swept_x,
-                                        pitch_moment + h * drag_x - cr * swept_y,
+  // Inflow drag: rotor i's axial air speed v_z,i = Vz + wx y_i - wy x_i (x_i^2 = y_i^2 = a^2).
+  const T inflow = -kz * (sum * v_B[2] + wx * sum_y - wy * sum_x);
+  const T inflow_roll = -kz * (sum_y * v_B[2] + wx * a * a * sum - wy * sum_xy);
+  const T inflow_pitch = kz * (sum_x * v_B[2] + wx * sum_xy - wy * a * a * sum);
+  const Eigen::Matrix<T, 3, 1> force_B(drag_x, drag_y, thrust + inflow);
+  const Eigen::Matrix<T, 3, 1> torque_B(roll_moment - h * drag_y - cr * swept_x + inflow_roll,
+                                        pitch_moment + h * drag_x - cr * swept_y + inflow_pitch,
                                         yaw_moment + drag_yaw);
   BodyState<T> d;
   const Eigen::Matrix<T, 3, 1> accel = r * force_B / p[kMass];
