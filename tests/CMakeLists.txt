@@ -71,7 +71,7 @@ target_compile_definitions(plant_file_test PRIVATE QUADTUNE_BINARY="$<TARGET_FIL
 add_dependencies(plant_file_test quadtune)
 # The crazyflie preset against RotorPy's Crazyflie: figures stored in tests/data (written by
 # tests/data/rotorpy_crosscheck.py, which the test does not run).
-quadtune_test(rotorpy_crosscheck_test quadtune_cli)
+quadtune_test(rotorpy_crosscheck_test quadtune_io)
 target_compile_definitions(rotorpy_crosscheck_test
                            PRIVATE QUADTUNE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # The sensor-noise coverage: six fits of seven parameters, the slowest of the identify tests.

@@ -19,7 +19,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cli/plant_file.h"
+#include "io/plant_file.h"
 #include "sim/rollout.h"
 
 namespace quadtune {
