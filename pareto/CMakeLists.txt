@@ -3,6 +3,7 @@
 # links pagmo2.
 add_library(quadtune_pareto
   front.cc
+  gain_front.cc
   gain_objectives.cc
   gain_search.cc
   moo_search.cc

@@ -40,4 +40,22 @@ BatchFitness gain_fitness(Evaluator& evaluator, const SearchSpace& space,
   };
 }
 
+MooResult run_gain_search(Evaluator& evaluator, const SearchSpace& space,
+                          const std::vector<GainObjective>& objectives, MooSettings settings,
+                          const ParetoRecordSink& sink, const GenerationObserver& observer) {
+  settings.initial_points = {space.start_coordinates()};
+  int generation = 0;  // Of the batches being flown.
+  const auto records = [&](const std::vector<GainPoint>& batch) {
+    std::vector<ParetoRecord> tagged;
+    for (const GainPoint& p : batch) tagged.push_back({p, generation});
+    if (sink) sink(tagged);
+  };
+  return run_moo(gain_fitness(evaluator, space, objectives, records),
+                 static_cast<int>(objectives.size()), space.unit_box(), settings,
+                 [&](int done, const MooResult& now) {
+                   generation = done + 1;
+                   if (observer) observer(done, now);
+                 });
+}
+
 }  // namespace quadtune

@@ -162,6 +162,7 @@ add_test(NAME install.consumer
 # The pagmo2 layer of `quadtune pareto`.
 quadtune_test(moo_search_test quadtune_pareto)
 quadtune_test(gain_objectives_test quadtune_pareto)
+quadtune_test(gain_search_test quadtune_pareto)
 quadtune_test(pareto_test)
 target_compile_definitions(pareto_test PRIVATE QUADTUNE_BINARY="$<TARGET_FILE:quadtune>")
 add_dependencies(pareto_test quadtune)

@@ -130,7 +130,6 @@ ParetoReferences fly_references(Evaluator& evaluator, const ParetoJob& job) {
 // signal has come.
 MooResult search(Evaluator& evaluator, const SearchSpace& space, ParetoJob& job,
                  const ParetoLog& log, ParetoRun& run) {
-  job.search.initial_points = {space.start_coordinates()};
   job.search.stop_requested = [] { return stop_signal() != 0; };
   for (const ParetoRecord& r : log.rows) job.search.replay.fitness.push_back(r.point.fitness);
   job.search.replay.matches = [&](long index, const Eigen::VectorXd& u) {
@@ -138,10 +137,10 @@ MooResult search(Evaluator& evaluator, const SearchSpace& space, ParetoJob& job,
   };
   job.search.replay.on_replayed = [&](long first, long count) { run.add_replayed(first, count); };
   try {
-    return run_moo(gain_fitness(evaluator, space, job.objectives,
-                                [&](const std::vector<GainPoint>& batch) { run.add_batch(batch); }),
-                   static_cast<int>(job.objectives.size()), space.unit_box(), job.search,
-                   [&](int done, const MooResult& now) { run.end_generation(done, now); });
+    return run_gain_search(
+        evaluator, space, job.objectives, job.search,
+        [&](const std::vector<ParetoRecord>& batch) { run.add_batch(batch); },
+        [&](int done, const MooResult& now) { run.end_generation(done, now); });
   } catch (const MooReplayMismatch& e) {
     throw std::runtime_error(fmt::format("cannot resume {}: {}; {}", quote(job.base.out), e.what(),
                                          start_afresh_advice("pareto", job.base.out)));

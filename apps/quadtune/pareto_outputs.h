@@ -17,11 +17,6 @@
 
 namespace quadtune {
 
-struct ParetoRecord {
-  GainPoint point;
-  int generation = 0;
-};
-
 std::string pareto_header_row(const std::vector<GainObjective>& objectives, bool front,
                               ControllerKind controller = ControllerKind::kSeed);
 // `validation` only for a front row; null leaves its columns empty (an interrupted run).

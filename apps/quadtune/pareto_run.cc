@@ -42,41 +42,6 @@ std::vector<FitnessVector> fitness_of(const std::vector<const ParetoRecord*>& fr
 
 }  // namespace
 
-void FrontState::add(const std::vector<ParetoRecord>& batch) {
-  std::vector<FitnessVector> fitness;
-  std::vector<long> ids;
-  for (const ParetoRecord& r : batch) {
-    fitness.push_back(r.point.fitness);
-    ids.push_back(r.point.index);
-    records.emplace(r.point.index, r);
-    switch (feasibility(r.point.evaluation)) {
-      case Feasibility::kFeasible:
-        ++feasible;
-        break;
-      case Feasibility::kViolating:
-        ++violating;
-        break;
-      case Feasibility::kFailed:
-        ++failed;
-        break;
-    }
-  }
-  archive.add(fitness, ids);
-  std::map<long, ParetoRecord> kept;
-  for (const long id : archive.ids()) kept.emplace(id, records.at(id));
-  records = std::move(kept);
-}
-
-double FrontState::hypervolume(const FitnessVector& reference) const {
-  return feasible > 0 ? quadtune::hypervolume(archive.fitness(), reference) : 0.0;
-}
-
-std::vector<const ParetoRecord*> FrontState::front() const {
-  std::vector<const ParetoRecord*> out;
-  for (const auto& [id, r] : records) out.push_back(&r);
-  return out;
-}
-
 ParetoRun::ParetoRun(const RunSession& session, HistoryWriter& all, const ParetoJob& job,
                      const std::vector<std::string>& header, const ParetoLog& log,
                      ParetoReferences references, std::chrono::steady_clock::time_point start,
@@ -91,16 +56,12 @@ ParetoRun::ParetoRun(const RunSession& session, HistoryWriter& all, const Pareto
       planned_(planned_evaluations(job.search)),
       start_(start),
       last_checkpoint_(std::chrono::steady_clock::now()),
-      hypervolume_history_(job.objectives.size() <= 4),
+      hypervolume_history_(hypervolume_by_generation(job.objectives.size())),
       seen_(static_cast<long>(log.rows.size())) {}
 
-void ParetoRun::add_batch(const std::vector<GainPoint>& batch) {
-  std::vector<ParetoRecord> records;
-  for (const GainPoint& p : batch) {
-    records.push_back({p, generation_});
-    all_.add_row(pareto_row(records.back(), nullptr, false));
-  }
-  state_.add(records);
+void ParetoRun::add_batch(const std::vector<ParetoRecord>& batch) {
+  for (const ParetoRecord& r : batch) all_.add_row(pareto_row(r, nullptr, false));
+  state_.add(batch);
   seen_ += static_cast<long>(batch.size());
   const long interrupt_after = job_.base.interrupt_after;
   if (interrupt_after > 0 && seen_ >= interrupt_after &&
@@ -119,7 +80,6 @@ void ParetoRun::end_generation(int done, const MooResult& now) {
   if (hypervolume_history_) {
     hv_history_.emplace_back(now.evaluations * scenarios, state_.hypervolume(job_.reference));
   }
-  generation_ = done + 1;
   const auto t = std::chrono::steady_clock::now();
   const bool caught_up = now.evaluations >= static_cast<long>(log_.rows.size());
   if (caught_up && (std::chrono::duration<double>(t - last_checkpoint_).count() >=

@@ -1,12 +1,11 @@
 // A pareto run's state as the search reports it, and the files and report made from it: all.csv
-// growing by whole rows, the front so far (pagmo's sorting over the front and each batch, the
-// records of its members only: all.csv holds the rest on disk), checkpoints between generations,
-// and front.csv, knee.ini and summary.json rewritten at each, the summary last so that one saying
-// "complete" vouches for the others.
+// growing by whole rows, the front so far (pareto/gain_front.h: the records of its members only,
+// all.csv holds the rest on disk), checkpoints between generations, and front.csv, knee.ini and
+// summary.json rewritten at each, the summary last so that one saying "complete" vouches for the
+// others.
 #pragma once
 
 #include <chrono>
-#include <map>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -16,26 +15,12 @@
 #include "apps/quadtune/commands.h"
 #include "apps/quadtune/pareto_job.h"
 #include "apps/quadtune/pareto_outputs.h"
-#include "session/run_session.h"
 #include "io/tune_outputs.h"
-#include "pareto/front.h"
+#include "pareto/gain_front.h"
 #include "pareto/moo_search.h"
+#include "session/run_session.h"
 
 namespace quadtune {
-
-// The front so far and the counts of every evaluation by feasibility.
-struct FrontState {
-  ParetoArchive archive;
-  std::map<long, ParetoRecord> records;
-  long feasible = 0, violating = 0, failed = 0;
-
-  void add(const std::vector<ParetoRecord>& batch);
-  // pagmo's hypervolume of the front up to `reference`; 0 while no point is feasible.
-  double hypervolume(const FitnessVector& reference) const;
-  // The front's records in index order (feasible ones only when there are any: every feasible
-  // point dominates every penalised one).
-  std::vector<const ParetoRecord*> front() const;
-};
 
 // The published set and the --mark sets as the run flew them on the training plants.
 struct ParetoReferences {
@@ -54,7 +39,7 @@ class ParetoRun {
             const CommandContext& context);
 
   // Each evaluated batch: its rows in all.csv, the front, and the test hook's signal.
-  void add_batch(const std::vector<GainPoint>& batch);
+  void add_batch(const std::vector<ParetoRecord>& batch);
   // After the initial population and each generation: the hypervolume's history, a checkpoint
   // when due once the replay has caught up, and the progress.
   void end_generation(int done, const MooResult& now);
@@ -85,11 +70,9 @@ class ParetoRun {
   std::chrono::steady_clock::time_point start_, last_checkpoint_;
 
   FrontState state_;  // Replayed rows join it as the replayed run reaches them.
-  // pagmo's exact hypervolume is cheap for the fronts of up to four objectives seen here; beyond,
-  // its cost grows fast, so only the final value is computed.
+  // Whether hv_history_ is kept (hypervolume_by_generation).
   bool hypervolume_history_;
   std::vector<std::pair<long, double>> hv_history_;  // (rollouts, hypervolume) per generation.
-  int generation_ = 0;                               // Of the evaluations being made.
   int completed_generations_ = 0;
   long seen_;
   std::vector<ValidationSummary> validation_;
