@@ -69,25 +69,19 @@ struct ParetoCommandLine {
 // The options of the run: the command line's, or with --resume DIR those of DIR/config.ini;
 // nothing once --help has been printed.
 std::optional<ParetoCommandLine> read_command_line(const CommandContext& context) {
-  const po::options_description cli = pareto_cli_options();
-  po::options_description cli_all;
-  cli_all.add(cli).add(tune_hidden_options());
-  const po::options_description configurable = pareto_configurable_options();
   ParetoCommandLine line;
-  line.vm = parse_arguments(context.args, cli_all, configurable);
+  line.vm = read_pareto_arguments(context.args);
   if (line.vm.count("help")) {
-    *context.out << kHelp << cli << '\n'
+    *context.out << kHelp << pareto_cli_options() << '\n'
                  << pareto_pick_options() << '\n'
-                 << configurable << '\n'
+                 << pareto_configurable_options() << '\n'
                  << trajectory_specs_help();
     return std::nullopt;
   }
   line.resuming = line.vm.count("resume") != 0;
   if (line.resuming) {
-    line.vm = parse_arguments(
-        resume_arguments(line.vm, {"threads", "plot", "checkpoint-seconds", "test-interrupt-after"},
-                         "pareto"),
-        cli_all, configurable);
+    line.vm = read_pareto_arguments(resume_arguments(
+        line.vm, {"threads", "plot", "checkpoint-seconds", "test-interrupt-after"}, "pareto"));
   }
   return line;
 }

@@ -94,6 +94,12 @@ po::options_description pareto_configurable_options() {
   return d;
 }
 
+po::variables_map read_pareto_arguments(const std::vector<std::string>& args) {
+  po::options_description cli_all;
+  cli_all.add(pareto_cli_options()).add(tune_hidden_options());
+  return parse_arguments(args, cli_all, pareto_configurable_options());
+}
+
 ParetoJob read_pareto_job(const po::variables_map& vm) {
   auto require = [](bool ok, const std::string& message) {
     if (!ok) throw UsageError(message);

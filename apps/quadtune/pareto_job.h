@@ -44,6 +44,10 @@ struct ParetoJob {
   std::vector<Gains> mark_gains;
 };
 
+// `args` (pareto's words, without --pick) parsed against pareto's options and --config files:
+// what pareto reads its job from (read_pareto_job). Throws UsageError.
+po::variables_map read_pareto_arguments(const std::vector<std::string>& args);
+
 // Reads and checks every option; throws UsageError naming the option.
 ParetoJob read_pareto_job(const po::variables_map& vm);
 
