@@ -1,11 +1,12 @@
 # The Python package `quadtune`: python/quadtune/__init__.py and its compiled half _quadtune, put
 # together in build/python/quadtune, so that PYTHONPATH=build/python imports it from the build
-# tree. The module links the libraries and the command functions (quadtune_app): fly, Problem and Tuner call the library's flights,
-# evaluator and search, the other functions the commands' own.
+# tree. The module links the libraries and the command functions (quadtune_app): fly, Problem,
+# Tuner and Pareto call the library's flights, evaluator and searches, the other functions the
+# commands' own.
 set(QUADTUNE_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/quadtune)
 # NO_EXTRAS: no link-time optimisation or stripping, so the module builds as the libraries do.
 pybind11_add_module(_quadtune MODULE NO_EXTRAS module.cc command_call.cc fly.cc problem.cc
-                    tuner.cc tune_arguments.cc gains_dict.cc)
+                    tuner.cc tune_arguments.cc pareto.cc pareto_arguments.cc gains_dict.cc)
 target_link_libraries(_quadtune PRIVATE quadtune_app)
 target_include_directories(_quadtune PRIVATE ${PROJECT_SOURCE_DIR})
 set_target_properties(_quadtune PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${QUADTUNE_PYTHON_PACKAGE_DIR})

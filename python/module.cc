@@ -27,6 +27,7 @@
 #include "python/command_call.h"
 #include "python/fly.h"
 #include "python/gains_dict.h"
+#include "python/pareto.h"
 #include "python/problem.h"
 #include "python/tuner.h"
 
@@ -271,4 +272,5 @@ PYBIND11_MODULE(_quadtune, m) {
   bind_fly(m);
   bind_problem(m);
   bind_tuner(m);
+  bind_pareto(m);
 }

@@ -141,7 +141,7 @@ endif()
 # The Python module against the binary, and the example that uses it (matplotlib), run from the
 # build tree's package.
 if(TARGET _quadtune)
-  foreach(suite module controllers example problem tuner)
+  foreach(suite module controllers example problem tuner pareto)
     add_test(NAME python.${suite} COMMAND ${Python3_EXECUTABLE} -B -m unittest test_${suite}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties(python.${suite} PROPERTIES ENVIRONMENT

@@ -30,8 +30,9 @@ from . import _quadtune
 __version__ = _quadtune.version
 revision = _quadtune.revision
 
-__all__ = ["fly", "simulate", "sweep", "tune", "Problem", "Tuner", "run", "gain_sets", "gain_names", "controllers",
-           "default_gains", "read_gains", "write_gains", "read_trace", "read_sweep", "arguments"]
+__all__ = ["fly", "simulate", "sweep", "tune", "Problem", "Tuner", "Pareto", "run", "gain_sets",
+           "gain_names", "controllers", "default_gains", "read_gains", "write_gains", "read_trace",
+           "read_sweep", "arguments"]
 
 
 def _word(value):
@@ -272,6 +273,46 @@ class Tuner:
     def __getattr__(self, name):
         if name in ("names", "planned", "threads"):
             return getattr(self._tuner, name)
+        raise AttributeError(name)
+
+
+class Pareto:
+    """pareto's trade-off search as an object, through the library: no command line, no files.
+
+    Pareto(**options) takes pareto's options (algo, objectives, population, budget or
+    generations, hv_reference, seed, threads, and tune's flight, training-plant, cost and
+    searched-gain options; gains= is the start, as for simulate; out, resume, plot and mark,
+    which keep a run on disk or fly sets beside it, are refused) and builds the search
+    `quadtune pareto` would run. run(observer=None) searches with the GIL released and returns a
+    dict: "front" and "all" (every evaluation, in index order), each a dict of columns with a row
+    per point: index, generation, feasibility (feasible, violating, failed), feasible (bool),
+    failed_flights, violating_flights, objectives (n x len(objectives), physical units, the
+    columns objective_columns of all.csv), fitness (what the search minimised: the scaled
+    objectives, or the penalty of an infeasible point in every coordinate) and gains (n x
+    len(names)); gain_names, objective_names, hypervolume (the front's), history (per
+    generation: generation, evaluations, rollouts, hypervolume, front_size), evaluations,
+    rollouts, generations and stopped_early. The front and all are front.csv's and all.csv's
+    rows for the same options, bit for bit, on any thread count (pareto then also validates the
+    front on held-out plants and writes the run's files).
+
+    observer(generations, evaluations, hypervolume, front_size) is called after the initial
+    population (generations 0) and after each generation; the hypervolume is NaN for more than
+    four objectives, where pareto keeps none per generation either. Returning a true value stops
+    the search before the next generation (stopped_early); an exception it raises, or Ctrl-C,
+    stops it and is raised from run(). A Pareto runs one search at a time, and a second run()
+    while one runs raises RuntimeError.
+    """
+
+    def __init__(self, *, gains=None, **options):
+        self._pareto = _quadtune.Pareto(arguments(**_gain_options(gains, options)))
+
+    def run(self, observer=None):
+        return self._pareto.run(observer)
+
+    def __getattr__(self, name):
+        if name in ("names", "objectives", "objective_columns", "planned", "generations",
+                    "population", "reference", "threads"):
+            return getattr(self._pareto, name)
         raise AttributeError(name)
 
 
