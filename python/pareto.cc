@@ -35,9 +35,9 @@ struct GenerationRow {
 
 // Keeps every record and the front as `quadtune pareto` keeps them (FrontState), and passes the
 // end of each generation to the Python observer. Called by run_gain_search on the thread that
-// called run(), with the GIL released: the observer's call takes the GIL; its true answer, an
-// exception from it, or a signal Python has received (Ctrl-C) stops the search before the next
-// generation, and the exception is raised once the search has returned.
+// called run(), with the GIL released: the observer's call takes the GIL; its answer False (as
+// Tuner's observer), an exception from it, or a signal Python has received (Ctrl-C) stops the
+// search before the next generation, and the exception is raised once the search has returned.
 class ParetoRecorder {
  public:
   ParetoRecorder(py::object observer, const ParetoJob& job)
@@ -58,9 +58,7 @@ class ParetoRecorder {
     py::gil_scoped_acquire acquire;
     try {
       const py::object answer = observer_(done, now.evaluations, hypervolume, front_size);
-      const int stop = PyObject_IsTrue(answer.ptr());
-      if (stop < 0) throw py::error_already_set();
-      stop_ = stop == 1;
+      if (!answer.is_none() && !answer.cast<bool>()) stop_ = true;
     } catch (py::error_already_set& e) {
       error_.emplace(std::move(e));
       stop_ = true;
@@ -182,8 +180,8 @@ class Pareto {
 
   // Searches from the start gains; `observer(generations, evaluations, hypervolume, front_size)`
   // after the initial population and each generation (None: no calls), which stops the search by
-  // returning a true value or raising. Returns the front, every evaluation, the history and the
-  // counts.
+  // returning False (None or True go on) or raising. Returns the front, every evaluation, the
+  // history and the counts.
   py::dict run(const py::object& observer) {
     bool idle = false;
     if (!running_.compare_exchange_strong(idle, true)) {

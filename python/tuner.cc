@@ -1,7 +1,7 @@
 #include "python/tuner.h"
 
+#include <atomic>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -107,12 +107,18 @@ class Tuner {
   // (None: no calls), which stops the search by returning False or raising. Returns the best
   // gains, its cost and terms, the counts, the stop reasons and the history as arrays.
   py::dict run(const py::object& observer) {
-    const std::unique_lock<std::mutex> lock(busy_, std::try_to_lock);
-    if (!lock.owns_lock()) {
+    // A flag, not a mutex: the observer's call comes on the thread that holds it, and a mutex
+    // locked twice by one thread is undefined behaviour.
+    bool idle = false;
+    if (!running_.compare_exchange_strong(idle, true)) {
       throw std::runtime_error(
           "Tuner.run is already running on this Tuner (from its observer or another thread): a "
           "Tuner runs one search at a time; give each search a Tuner of its own");
     }
+    struct Done {
+      std::atomic<bool>& running;
+      ~Done() { running = false; }
+    } done{running_};
     PythonObserver progress(observer, planned());
     TuneSettings settings = job_.settings;
     settings.stop_requested = [&progress] { return progress.stop_requested(); };
@@ -160,7 +166,7 @@ class Tuner {
 
   TuneJob job_;
   std::unique_ptr<SearchSpace> space_;
-  std::mutex busy_;
+  std::atomic<bool> running_ = false;
 };
 
 }  // namespace

@@ -297,8 +297,8 @@ class Pareto:
 
     observer(generations, evaluations, hypervolume, front_size) is called after the initial
     population (generations 0) and after each generation; the hypervolume is NaN for more than
-    four objectives, where pareto keeps none per generation either. Returning a true value stops
-    the search before the next generation (stopped_early); an exception it raises, or Ctrl-C,
+    four objectives, where pareto keeps none per generation either. Returning False stops the
+    search before the next generation (stopped_early; None and True go on, as for Tuner); an exception it raises, or Ctrl-C,
     stops it and is raised from run(). A Pareto runs one search at a time, and a second run()
     while one runs raises RuntimeError.
     """

@@ -1,7 +1,7 @@
 """quadtune.Pareto against pareto: the search through the library evaluates what `quadtune pareto`
 writes to all.csv and keeps the front it writes to front.csv, with the hypervolume history of its
 summary.json, bit for bit, on one thread or two, for NSGA-II and for MOEA/D; the observer sees
-each generation and stops the search by returning True or raising, as Ctrl-C does; a second run()
+each generation and stops the search by returning False or raising, as Ctrl-C does; a second run()
 while one runs raises RuntimeError, never a hang; a bad option raises ValueError with the CLI's
 message."""
 import csv
@@ -124,7 +124,7 @@ class ParetoTest(unittest.TestCase):
 
         def observer(generations, evaluations, hypervolume, front_size):
             seen.append((generations, evaluations, hypervolume, front_size))
-            return generations >= 1
+            return generations < 1
 
         result = pareto.run(observer)
         self.assertTrue(result["stopped_early"])
@@ -137,9 +137,9 @@ class ParetoTest(unittest.TestCase):
         self.assertEqual([s[3] for s in seen], list(result["history"]["front_size"]))
         # What it flew before the stop is the start of pareto's all.csv.
         self.assertRowsAre(result["all"], self.files["nsga2"]["all"][:2 * population], pareto)
-        # None and False go on: the whole run.
+        # None and True go on: the whole run.
         self.assertFalse(pareto.run(lambda *progress: None)["stopped_early"])
-        self.assertFalse(pareto.run(lambda *progress: False)["stopped_early"])
+        self.assertFalse(pareto.run(lambda *progress: True)["stopped_early"])
 
     def test_an_exception_from_the_observer_stops_the_search_and_is_raised(self):
         pareto = quadtune.Pareto(**RUNS["moead"])
@@ -177,7 +177,7 @@ class ParetoTest(unittest.TestCase):
                 pareto.run()
             except RuntimeError as e:
                 errors.append(str(e))
-            return True
+            return False
 
         pareto.run(observer)
         self.assertEqual(len(errors), 1)
@@ -188,7 +188,7 @@ class ParetoTest(unittest.TestCase):
         def waiting(*progress):
             started.set()
             proceed.wait(30.0)
-            return True
+            return False
 
         runner = threading.Thread(target=pareto.run, args=(waiting,))
         runner.start()
