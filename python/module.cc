@@ -15,15 +15,15 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "core/atomic_file.h"
+#include "core/build_info.h"
+#include "core/gains.h"
 #include "io/controller_options.h"
 #include "io/flight_options.h"
 #include "io/json.h"
 #include "io/structure_options.h"
 #include "io/tune_job.h"
 #include "io/usage_error.h"
-#include "core/atomic_file.h"
-#include "core/build_info.h"
-#include "core/gains.h"
 #include "python/command_call.h"
 #include "python/fly.h"
 #include "python/gains_dict.h"
@@ -163,31 +163,9 @@ std::string tune_default_out() {
   return boost::any_cast<std::string>(value);
 }
 
-}  // namespace
-
-}  // namespace quadtune::python
-
-// At global scope: the macro defines the module's C entry point.
-PYBIND11_MODULE(_quadtune, m) {
-  using namespace quadtune;
-  using namespace quadtune::python;
-  m.doc() = "The compiled half of quadtune; use the package `quadtune`.";
-  m.attr("version") = kVersion;
-  m.attr("revision") = kGitRevision;
-
-  m.def(
-      "run",
-      [](const std::string& command, const std::vector<std::string>& args,
-         const py::object& progress) {
-        CommandCall call = call_command(command, args, progress);
-        return py::make_tuple(call.exit_code, py::bytes(call.out), py::bytes(call.err),
-                              call.callback_error, call.late_interrupt);
-      },
-      py::arg("command"), py::arg("args"), py::arg("progress") = py::none(),
-      "Runs a quadtune command in-process: (exit code, stdout, stderr, the progress callable's "
-      "exception or None, the exception of a Ctrl-C after the command had finished or None). "
-      "Usage errors raise ValueError, failures RuntimeError.");
-
+// gain_names, controllers, default_gains, gain_sets, read_gains and write_gains: the laws, their
+// gains and gains files.
+void bind_gains(py::module_& m) {
   m.def(
       "gain_names",
       [](const std::string& controller) {
@@ -265,7 +243,34 @@ PYBIND11_MODULE(_quadtune, m) {
       py::arg("path"), py::arg("gains"), py::arg("comments") = std::vector<std::string>{},
       "Writes the gains (the 14, or a law's under 'controller' with its own) as a gains file, "
       "atomically.");
+}
 
+}  // namespace
+
+}  // namespace quadtune::python
+
+// At global scope: the macro defines the module's C entry point.
+PYBIND11_MODULE(_quadtune, m) {
+  using namespace quadtune;
+  using namespace quadtune::python;
+  m.doc() = "The compiled half of quadtune; use the package `quadtune`.";
+  m.attr("version") = kVersion;
+  m.attr("revision") = kGitRevision;
+
+  m.def(
+      "run",
+      [](const std::string& command, const std::vector<std::string>& args,
+         const py::object& progress) {
+        CommandCall call = call_command(command, args, progress);
+        return py::make_tuple(call.exit_code, py::bytes(call.out), py::bytes(call.err),
+                              call.callback_error, call.late_interrupt);
+      },
+      py::arg("command"), py::arg("args"), py::arg("progress") = py::none(),
+      "Runs a quadtune command in-process: (exit code, stdout, stderr, the progress callable's "
+      "exception or None, the exception of a Ctrl-C after the command had finished or None). "
+      "Usage errors raise ValueError, failures RuntimeError.");
+
+  bind_gains(m);
   m.def("read_trace", &read_trace, py::arg("path"),
         "A trace CSV as a dict of column -> float64 array.");
   m.def("tune_default_out", &tune_default_out, "tune's default output folder.");

@@ -79,7 +79,7 @@ class ParetoTest(unittest.TestCase):
             self.assertEqual(list(table[key]), [int(r[key]) for r in rows])
         fitness = [[float(r["fitness_" + o]) for o in pareto.objectives] for r in rows]
         values = [[float(r[c]) for c in pareto.objective_columns] for r in rows]
-        gains = [[float(r[n]) for n in pareto.names] for r in rows]
+        gains = [[float(r["gain_" + n]) for n in pareto.names] for r in rows]
         self.assertEqual(bits(table["fitness"]), bits(fitness))
         self.assertEqual(bits(table["objectives"]), bits(values))
         self.assertEqual(bits(table["gains"]), bits(gains))
