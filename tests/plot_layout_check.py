@@ -79,7 +79,7 @@ def pareto_folder(folder):
     """A pareto run's files, narrow ranges on every objective, the published set failing and a
     --mark set violating."""
     os.makedirs(folder)
-    columns = ["index", "rms_position_error_m", "saturation_fraction", "chattering_rad_s2"]
+    columns = ["index", "rms_position_error_m", "saturation_fraction", "chattering"]
     rows = [[k, 0.020 + 0.0005 * k, 0.10 + 0.002 * (20 - k), 1.0e4 + 150 * k] for k in range(20)]
     for name, extra in (("front.csv", []), ("all.csv", ["feasibility"])):
         with open(os.path.join(folder, name), "w", newline="") as f:
@@ -95,7 +95,7 @@ def pareto_folder(folder):
 
     summary = {"objectives": {"tracking": "rms_position_error_m",
                               "saturation": "saturation_fraction",
-                              "chattering": "chattering_rad_s2"},
+                              "chattering": "chattering"},
                "published": point(2, "failed"), "marks": {"mine": point(5, "violating")},
                "knee": point(10, "feasible"), "algorithm": "nsga2", "evaluations": 20,
                "front_points": 20}
