@@ -223,6 +223,13 @@ if(Python3_Interpreter_FOUND)
                    ${PROJECT_SOURCE_DIR}/tests/bench_report_check.py ${PROJECT_SOURCE_DIR})
 endif()
 
+# No library includes a folder above it (tests/layering_check.py): the front ends stay on top.
+if(Python3_Interpreter_FOUND)
+  add_test(NAME scripts.layering
+           COMMAND ${Python3_EXECUTABLE} -B ${PROJECT_SOURCE_DIR}/tests/layering_check.py
+                   ${PROJECT_SOURCE_DIR})
+endif()
+
 # docs/options/*.md, which each command's page carries as its Options section, are what the
 # commands' --help renders (scripts/options_reference.py); the pages' copies are checked by
 # docs.* (tests/docs_examples.py).
